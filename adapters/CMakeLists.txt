@@ -1,0 +1,3 @@
+# Device adapters: each a small compiled library and a CMake component of the ActiveSense
+# package, declared with activesense_add_component() from cmake/ActiveSenseComponents.cmake.
+include(ActiveSenseComponents)

@@ -1,0 +1,10 @@
+# Google Benchmark microbenchmarks; built with ACTIVESENSE_BUILD_BENCHMARKS, never run by ctest.
+# Each benchmark that has a peer runs it in the same binary on the same input.
+find_package(benchmark REQUIRED)
+
+function(activesense_add_benchmark name)
+  add_executable(${name} ${ARGN})
+  target_link_libraries(${name} PRIVATE activesense benchmark::benchmark activesense_project_options)
+endfunction()
+
+activesense_add_benchmark(bench_core bench_core.cpp)

@@ -1,0 +1,5 @@
+# Programs a user runs. activesense_add_example(<name> <sources...>)
+function(activesense_add_example name)
+  add_executable(${name} ${ARGN})
+  target_link_libraries(${name} PRIVATE activesense activesense_project_options)
+endfunction()

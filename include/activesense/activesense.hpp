@@ -1,0 +1,6 @@
+#pragma once
+/// \file
+/// The umbrella header: every module of ActiveSense.
+
+#include "activesense/core.hpp"
+#include "activesense/version.hpp"

@@ -1,0 +1,48 @@
+find_package(Catch2 2 REQUIRED)
+include(Catch)
+
+# One Catch2 main, compiled once, shared by every module's test executable.
+add_library(activesense_test_main STATIC test_main.cpp)
+target_link_libraries(activesense_test_main PUBLIC Catch2::Catch2 activesense
+                                            PRIVATE activesense_project_options)
+
+# activesense_add_test_module(<module> <sources...>): one executable per module (links faster
+# than one per file), one source file per header, tests discovered into ctest.
+function(activesense_add_test_module module)
+  add_executable(test_${module} ${ARGN})
+  target_link_libraries(test_${module} PRIVATE activesense_test_main activesense_project_options)
+  target_compile_definitions(test_${module} PRIVATE
+    ACTIVESENSE_DATA_DIR="${ACTIVESENSE_DATA_DIR}")
+  catch_discover_tests(test_${module} TEST_PREFIX "${module}: ")
+endfunction()
+
+activesense_add_test_module(core
+  core/test_angles.cpp
+  core/test_check.cpp
+  core/test_error.cpp
+  core/test_gaussian.cpp
+  core/test_time.cpp)
+
+# Every public header compiles alone, from a translation unit of its own.
+file(GLOB_RECURSE _activesense_headers RELATIVE "${PROJECT_SOURCE_DIR}/include"
+     CONFIGURE_DEPENDS "${PROJECT_SOURCE_DIR}/include/activesense/*.hpp")
+set(_self_contained_sources "")
+foreach(header IN LISTS _activesense_headers)
+  string(MAKE_C_IDENTIFIER "${header}" stem)
+  set(source "${CMAKE_CURRENT_BINARY_DIR}/self_contained/${stem}.cpp")
+  file(CONFIGURE OUTPUT "${source}" CONTENT "#include \"${header}\"\n#include \"${header}\"  // include guard\n")
+  list(APPEND _self_contained_sources "${source}")
+endforeach()
+add_executable(test_headers_self_contained headers/self_contained_main.cpp ${_self_contained_sources})
+target_link_libraries(test_headers_self_contained PRIVATE activesense activesense_project_options)
+add_test(NAME "headers: each public header is self-contained" COMMAND test_headers_self_contained)
+
+# The umbrella header in two translation units linked together: no ODR violations.
+add_executable(test_headers_odr headers/odr_a.cpp headers/odr_b.cpp)
+target_link_libraries(test_headers_odr PRIVATE activesense activesense_project_options)
+add_test(NAME "headers: umbrella header links from two translation units" COMMAND test_headers_odr)
+
+add_subdirectory(consumer)
+
+add_test(NAME "version: package.xml agrees with version.hpp"
+         COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${PROJECT_SOURCE_DIR} -P ${CMAKE_CURRENT_SOURCE_DIR}/check_version.cmake)

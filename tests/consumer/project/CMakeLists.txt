@@ -1,0 +1,33 @@
+# A tiny outside project that uses ActiveSense the two ways users do.
+cmake_minimum_required(VERSION 3.22)
+project(ActiveSenseConsumer LANGUAGES CXX)
+
+string(REPLACE "," ";" components "${CONSUMER_COMPONENTS}")
+if(CONSUMER_MODE STREQUAL "package")
+  if(components)
+    find_package(ActiveSense CONFIG REQUIRED COMPONENTS ${components})
+  else()
+    find_package(ActiveSense CONFIG REQUIRED)
+  endif()
+  # A component that was never built must be reported as missing, not silently accepted.
+  find_package(ActiveSense CONFIG QUIET COMPONENTS no_such_component)
+  if(ActiveSense_no_such_component_FOUND)
+    message(FATAL_ERROR "find_package accepted a component that does not exist")
+  endif()
+else()
+  add_subdirectory("${ACTIVESENSE_SOURCE_DIR}" activesense)
+  # As a subproject, ActiveSense builds only the library: no tests, examples or benchmarks.
+  foreach(target test_core grip_demo activesense_test_main)
+    if(TARGET ${target})
+      message(FATAL_ERROR "add_subdirectory(ActiveSense) defined the project target ${target}")
+    endif()
+  endforeach()
+endif()
+
+add_executable(consumer main.cpp)
+target_link_libraries(consumer PRIVATE ActiveSense::activesense)
+foreach(component IN LISTS components)
+  if(CONSUMER_MODE STREQUAL "package")
+    target_link_libraries(consumer PRIVATE ActiveSense::${component})
+  endif()
+endforeach()
