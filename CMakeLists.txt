@@ -35,6 +35,7 @@ set(ACTIVESENSE_DATA_DIR "${_activesense_default_data}" CACHE PATH
 
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc imgcodecs)
+find_package(Boost 1.71 REQUIRED)  # header-only: Boost.Math (chi-square quantiles)
 
 # --- the header-only library --------------------------------------------------------------
 add_library(activesense INTERFACE)
@@ -43,7 +44,8 @@ target_include_directories(activesense INTERFACE
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 target_compile_features(activesense INTERFACE cxx_std_17)
-target_link_libraries(activesense INTERFACE Eigen3::Eigen opencv_core opencv_imgproc opencv_imgcodecs)
+target_link_libraries(activesense INTERFACE Eigen3::Eigen Boost::headers opencv_core opencv_imgproc
+                                            opencv_imgcodecs)
 set_target_properties(activesense PROPERTIES EXPORT_NAME activesense)
 
 include(ActiveSenseProjectOptions)  # activesense_project_options: warnings and sanitizers

@@ -1,5 +1,9 @@
 # Programs a user runs. activesense_add_example(<name> <sources...>)
+find_package(CLI11 2 REQUIRED)
+
 function(activesense_add_example name)
   add_executable(${name} ${ARGN})
-  target_link_libraries(${name} PRIVATE activesense activesense_project_options)
+  target_link_libraries(${name} PRIVATE activesense CLI11::CLI11 activesense_project_options)
 endfunction()
+
+activesense_add_example(stereo_tracking stereo_tracking.cpp)

@@ -11,6 +11,7 @@ target_link_libraries(activesense_test_main PUBLIC Catch2::Catch2 activesense
 function(activesense_add_test_module module)
   add_executable(test_${module} ${ARGN})
   target_link_libraries(test_${module} PRIVATE activesense_test_main activesense_project_options)
+  target_include_directories(test_${module} PRIVATE "${CMAKE_CURRENT_SOURCE_DIR}")
   target_compile_definitions(test_${module} PRIVATE
     ACTIVESENSE_DATA_DIR="${ACTIVESENSE_DATA_DIR}")
   catch_discover_tests(test_${module} TEST_PREFIX "${module}: ")
@@ -21,7 +22,31 @@ activesense_add_test_module(core
   core/test_check.cpp
   core/test_error.cpp
   core/test_gaussian.cpp
+  core/test_monotone_cubic.cpp
   core/test_time.cpp)
+
+activesense_add_test_module(geometry
+  geometry/test_intrinsics.cpp
+  geometry/test_projection.cpp
+  geometry/test_stereo_cameras.cpp
+  geometry/test_stereo_head.cpp
+  geometry/test_triangulation.cpp
+  geometry/test_zoom_lens.cpp)
+
+activesense_add_test_module(estimation
+  estimation/test_consistency.cpp
+  estimation/test_constant_acceleration.cpp
+  estimation/test_ekf.cpp
+  estimation/test_stereo_measurement.cpp)
+
+# Tests on the real data beside the project, registered only when it is found.
+if(ACTIVESENSE_DATA_DIR AND EXISTS "${ACTIVESENSE_DATA_DIR}/opencv-stereo")
+  find_package(OpenCV 4 REQUIRED COMPONENTS calib3d)
+  activesense_add_test_module(geometry_data geometry/data_opencv_stereo.cpp)
+  target_link_libraries(test_geometry_data PRIVATE opencv_calib3d)
+else()
+  message(STATUS "ActiveSense: no real data at '${ACTIVESENSE_DATA_DIR}'; data-driven tests are not registered")
+endif()
 
 # Every public header compiles alone, from a translation unit of its own.
 file(GLOB_RECURSE _activesense_headers RELATIVE "${PROJECT_SOURCE_DIR}/include"

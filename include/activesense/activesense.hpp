@@ -3,4 +3,6 @@
 /// The umbrella header: every module of ActiveSense.
 
 #include "activesense/core.hpp"
+#include "activesense/estimation.hpp"
+#include "activesense/geometry.hpp"
 #include "activesense/version.hpp"

@@ -6,4 +6,5 @@
 #include "activesense/core/check.hpp"
 #include "activesense/core/error.hpp"
 #include "activesense/core/gaussian.hpp"
+#include "activesense/core/monotone_cubic.hpp"
 #include "activesense/core/time.hpp"
