@@ -12,3 +12,5 @@ activesense_add_benchmark(bench_core bench_core.cpp)
 find_package(OpenCV 4 REQUIRED COMPONENTS video)
 activesense_add_benchmark(bench_estimation bench_estimation.cpp)
 target_link_libraries(bench_estimation PRIVATE opencv_video)
+
+activesense_add_benchmark(bench_grip bench_grip.cpp)

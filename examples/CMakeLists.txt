@@ -7,3 +7,4 @@ function(activesense_add_example name)
 endfunction()
 
 activesense_add_example(stereo_tracking stereo_tracking.cpp)
+activesense_add_example(grip_cost_bias grip_cost_bias.cpp)

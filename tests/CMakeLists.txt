@@ -39,6 +39,14 @@ activesense_add_test_module(estimation
   estimation/test_ekf.cpp
   estimation/test_stereo_measurement.cpp)
 
+activesense_add_test_module(grip
+  grip/test_exploration.cpp
+  grip/test_kernel_q.cpp
+  grip/test_monte_carlo.cpp
+  grip/test_movement_cost.cpp
+  grip/test_policy.cpp
+  grip/test_sample_file.cpp)
+
 # Tests on the real data beside the project, registered only when it is found.
 if(ACTIVESENSE_DATA_DIR AND EXISTS "${ACTIVESENSE_DATA_DIR}/opencv-stereo")
   find_package(OpenCV 4 REQUIRED COMPONENTS calib3d)

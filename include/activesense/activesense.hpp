@@ -5,4 +5,5 @@
 #include "activesense/core.hpp"
 #include "activesense/estimation.hpp"
 #include "activesense/geometry.hpp"
+#include "activesense/grip.hpp"
 #include "activesense/version.hpp"
