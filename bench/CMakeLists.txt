@@ -14,3 +14,4 @@ activesense_add_benchmark(bench_estimation bench_estimation.cpp)
 target_link_libraries(bench_estimation PRIVATE opencv_video)
 
 activesense_add_benchmark(bench_grip bench_grip.cpp)
+activesense_add_benchmark(bench_zoom bench_zoom.cpp)

@@ -47,6 +47,12 @@ activesense_add_test_module(grip
   grip/test_policy.cpp
   grip/test_sample_file.cpp)
 
+activesense_add_test_module(zoom
+  zoom/test_bivariate_normal.cpp
+  zoom/test_criterion.cpp
+  zoom/test_planner.cpp
+  zoom/test_visibility.cpp)
+
 # Tests on the real data beside the project, registered only when it is found.
 if(ACTIVESENSE_DATA_DIR AND EXISTS "${ACTIVESENSE_DATA_DIR}/opencv-stereo")
   find_package(OpenCV 4 REQUIRED COMPONENTS calib3d)

@@ -7,3 +7,4 @@
 #include "activesense/geometry.hpp"
 #include "activesense/grip.hpp"
 #include "activesense/version.hpp"
+#include "activesense/zoom.hpp"
