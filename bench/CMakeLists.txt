@@ -15,3 +15,7 @@ target_link_libraries(bench_estimation PRIVATE opencv_video)
 
 activesense_add_benchmark(bench_grip bench_grip.cpp)
 activesense_add_benchmark(bench_zoom bench_zoom.cpp)
+
+activesense_add_benchmark(bench_vision bench_vision.cpp)
+target_link_libraries(bench_vision PRIVATE opencv_video)
+target_compile_definitions(bench_vision PRIVATE ACTIVESENSE_DATA_DIR="${ACTIVESENSE_DATA_DIR}")

@@ -47,6 +47,11 @@ activesense_add_test_module(grip
   grip/test_policy.cpp
   grip/test_sample_file.cpp)
 
+activesense_add_test_module(vision
+  vision/test_hierarchical_tracker.cpp
+  vision/test_region_tracker.cpp
+  vision/test_roi_pyramid.cpp)
+
 activesense_add_test_module(zoom
   zoom/test_bivariate_normal.cpp
   zoom/test_criterion.cpp
@@ -58,6 +63,7 @@ if(ACTIVESENSE_DATA_DIR AND EXISTS "${ACTIVESENSE_DATA_DIR}/opencv-stereo")
   find_package(OpenCV 4 REQUIRED COMPONENTS calib3d)
   activesense_add_test_module(geometry_data geometry/data_opencv_stereo.cpp)
   target_link_libraries(test_geometry_data PRIVATE opencv_calib3d)
+  activesense_add_test_module(vision_data vision/data_real_sequences.cpp)
 else()
   message(STATUS "ActiveSense: no real data at '${ACTIVESENSE_DATA_DIR}'; data-driven tests are not registered")
 endif()

@@ -7,4 +7,5 @@
 #include "activesense/geometry.hpp"
 #include "activesense/grip.hpp"
 #include "activesense/version.hpp"
+#include "activesense/vision.hpp"
 #include "activesense/zoom.hpp"
