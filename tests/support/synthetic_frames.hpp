@@ -18,15 +18,19 @@ inline cv::Mat texture() {
   if (!std::string(ACTIVESENSE_DATA_DIR).empty()) image = cv::imread(path, cv::IMREAD_GRAYSCALE);
   cv::Mat f;
   if (image.empty()) {
-    f.create(480, 640, CV_32F);
-    std::mt19937_64 rng(1);
-    std::uniform_real_distribution<double> u(0.0, 1.0);
-    f.setTo(128.0f);
-    for (int k = 0; k < 40; ++k) {
-      const double fx = 0.02 + 0.25 * u(rng), fy = 0.02 + 0.25 * u(rng), ph = 6.28 * u(rng), a = 8.0 * u(rng);
-      for (int r = 0; r < f.rows; ++r)
-        for (int c = 0; c < f.cols; ++c) f.at<float>(r, c) += float(a * std::sin(fx * c + fy * r + ph));
+    // Noise smoothed at three scales and summed: texture at every scale, like a natural image,
+    // and no period (sums of sinusoids alias and repeat).
+    f = cv::Mat::zeros(480, 640, CV_32F);
+    cv::RNG rng(1);
+    for (const double sigma : {2.0, 6.0, 16.0}) {
+      cv::Mat noise(480, 640, CV_32F);
+      rng.fill(noise, cv::RNG::NORMAL, 0.0, 1.0);
+      cv::GaussianBlur(noise, noise, cv::Size(0, 0), sigma);
+      cv::Scalar mean, sd;
+      cv::meanStdDev(noise, mean, sd);
+      f += noise * (25.0 / sd[0]);
     }
+    f += 128.0;
   } else {
     image.convertTo(f, CV_32F);
   }

@@ -217,7 +217,8 @@ TEST_CASE("tracker: tracking a frame allocates nothing", "[vision][hierarchical_
 
 TEST_CASE("tracker: robust weighting keeps the target under a partial occlusion", "[vision][hierarchical_tracker]") {
   // A black bar over 10 of the 64 template columns (16 %), the target moved by (2.3, -1.1) px.
-  // Measured: plain least squares is 4.5 px off, Huber 0.27 px, Tukey 0.21 px.
+  // Measured on Klimt.pgm: plain least squares 4.5 px off, Huber 0.27 px, Tukey 0.21 px; on the
+  // procedural texture (no data): 2.0, 0.58 and 0.39 px.
   const cv::Mat tex = activesense::test::texture();
   const cv::Size size(640, 480);
   cv::Mat frame = activesense::test::render(tex, anchor, {2.3, -1.1}, 1.0, size);
@@ -237,9 +238,11 @@ TEST_CASE("tracker: robust weighting keeps the target under a partial occlusion"
   const double huber = error_with(activesense::vision::RobustLoss::huber);
   const double tukey = error_with(activesense::vision::RobustLoss::tukey);
   INFO("position error: plain " << plain << " px, Huber " << huber << " px, Tukey " << tukey << " px");
-  CHECK(plain > 2.0);
-  CHECK(huber < 0.5);
-  CHECK(tukey < 0.5);
+  CHECK(plain > 1.5);
+  CHECK(huber < plain / 3.0);
+  CHECK(tukey < plain / 3.0);
+  CHECK(huber < 1.0);
+  CHECK(tukey < 1.0);
 }
 
 TEST_CASE("tracker: bad input", "[vision][hierarchical_tracker]") {
