@@ -78,10 +78,26 @@ class RoiPyramid {
     return true;
   }
 
-  /// One pyramid step (the 5-tap binomial filter, even samples kept) from `in` into `out` of
-  /// size ((in + 1) / 2), borders replicated. Used for the templates too, so that templates and
-  /// run-time levels are filtered alike.
-  static void reduce(const cv::Mat& in, cv::Mat& out, cv::Mat& rows) {
+ private:
+  // Copies the region into `base`, repeating the image's border where the region leaves it.
+  void fill_with_border(const cv::Mat& image, cv::Mat& base) const {
+    for (int r = 0; r < base.rows; ++r) {
+      const int y = std::clamp(origin_.y + r, 0, image.rows - 1);
+      float* out = base.ptr<float>(r);
+      if (image.depth() == CV_8U) {
+        const unsigned char* in = image.ptr<unsigned char>(y);
+        for (int c = 0; c < base.cols; ++c) out[c] = float(in[std::clamp(origin_.x + c, 0, image.cols - 1)]);
+      } else {
+        const float* in = image.ptr<float>(y);
+        for (int c = 0; c < base.cols; ++c) out[c] = in[std::clamp(origin_.x + c, 0, image.cols - 1)];
+      }
+    }
+  }
+
+  // One pyramid step (the 5-tap binomial filter, even samples kept) from `in` into `out` of size
+  // ((in + 1) / 2), borders replicated, through the preallocated row buffer.
+  void reduce(const cv::Mat& in, cv::Mat& out) {
+    cv::Mat& rows = row_buffer_;
     const int w = in.cols, h = in.rows, ow = out.cols, oh = out.rows;
     // Horizontal pass at the even columns, every row: interior columns without clamping.
     const int interior_end = std::max(1, std::min(ow, (w - 3) / 2 + 1));
@@ -112,24 +128,6 @@ class RoiPyramid {
       for (int c = 0; c < ow; ++c) dst[c] = (m2[c] + p2[c] + 4.0f * (m1[c] + p1[c]) + 6.0f * c0[c]) * (1.0f / 16.0f);
     }
   }
-
- private:
-  // Copies the region into `base`, repeating the image's border where the region leaves it.
-  void fill_with_border(const cv::Mat& image, cv::Mat& base) const {
-    for (int r = 0; r < base.rows; ++r) {
-      const int y = std::clamp(origin_.y + r, 0, image.rows - 1);
-      float* out = base.ptr<float>(r);
-      if (image.depth() == CV_8U) {
-        const unsigned char* in = image.ptr<unsigned char>(y);
-        for (int c = 0; c < base.cols; ++c) out[c] = float(in[std::clamp(origin_.x + c, 0, image.cols - 1)]);
-      } else {
-        const float* in = image.ptr<float>(y);
-        for (int c = 0; c < base.cols; ++c) out[c] = in[std::clamp(origin_.x + c, 0, image.cols - 1)];
-      }
-    }
-  }
-
-  void reduce(const cv::Mat& in, cv::Mat& out) { reduce(in, out, row_buffer_); }
 
   std::vector<cv::Mat> buffers_;  // allocated once, at capacity
   std::vector<cv::Mat> levels_;   // views of the region in use
