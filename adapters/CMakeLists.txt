@@ -1,3 +1,5 @@
 # Device adapters: each a small compiled library and a CMake component of the ActiveSense
 # package, declared with activesense_add_component() from cmake/ActiveSenseComponents.cmake.
 include(ActiveSenseComponents)
+add_subdirectory(sim)
+add_subdirectory(replay)

@@ -19,3 +19,8 @@ activesense_add_benchmark(bench_zoom bench_zoom.cpp)
 activesense_add_benchmark(bench_vision bench_vision.cpp)
 target_link_libraries(bench_vision PRIVATE opencv_video)
 target_compile_definitions(bench_vision PRIVATE ACTIVESENSE_DATA_DIR="${ACTIVESENSE_DATA_DIR}")
+
+if(TARGET activesense_sim)
+  activesense_add_benchmark(bench_sim bench_sim.cpp)
+  target_link_libraries(bench_sim PRIVATE activesense_sim)
+endif()

@@ -47,6 +47,8 @@ activesense_add_test_module(grip
   grip/test_policy.cpp
   grip/test_sample_file.cpp)
 
+activesense_add_test_module(hw hw/test_devices.cpp)
+
 activesense_add_test_module(vision
   vision/test_hierarchical_tracker.cpp
   vision/test_region_tracker.cpp
@@ -57,6 +59,15 @@ activesense_add_test_module(zoom
   zoom/test_criterion.cpp
   zoom/test_planner.cpp
   zoom/test_visibility.cpp)
+
+if(TARGET activesense_sim)
+  activesense_add_test_module(sim sim/test_devices.cpp sim/test_world.cpp)
+  target_link_libraries(test_sim PRIVATE activesense_sim)
+endif()
+if(TARGET activesense_sim AND TARGET activesense_replay)
+  activesense_add_test_module(replay replay/test_replay.cpp)
+  target_link_libraries(test_replay PRIVATE activesense_sim activesense_replay)
+endif()
 
 # Tests on the real data beside the project, registered only when it is found.
 if(ACTIVESENSE_DATA_DIR AND EXISTS "${ACTIVESENSE_DATA_DIR}/opencv-stereo")

@@ -6,6 +6,7 @@
 #include "activesense/estimation.hpp"
 #include "activesense/geometry.hpp"
 #include "activesense/grip.hpp"
+#include "activesense/hw.hpp"
 #include "activesense/version.hpp"
 #include "activesense/vision.hpp"
 #include "activesense/zoom.hpp"

@@ -94,6 +94,8 @@ class StereoHead {
 
   Scalar baseline_m() const { return baseline_m_; }
   const HeadJointLimits<Scalar>& limits() const { return limits_; }
+  /// The mounting transform of one camera on its vergence link.
+  const Isometry& mount(Side side) const { return mount_[side == Side::left ? 0 : 1]; }
 
   /// The pose of one camera's optical frame in the head frame at the given joint angles.
   Isometry head_from_camera(Side side, const HeadJointState<Scalar>& q) const {

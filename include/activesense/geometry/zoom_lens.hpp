@@ -101,6 +101,16 @@ class ZoomLensModel {
   /// The motor position whose horizontal focal length is fx_px (clamped to the range).
   Scalar focal_to_position(Scalar fx_px) const { return fx_.inverse(fx_px); }
 
+  /// The calibration table this model was built from (to save it, e.g. with a recorded run).
+  std::vector<ZoomCalibrationPoint<Scalar>> table() const {
+    std::vector<ZoomCalibrationPoint<Scalar>> rows;
+    for (std::size_t i = 0; i < fx_.knots().size(); ++i) {
+      rows.push_back({fx_.knots()[i], fx_.values()[i], fy_.values()[i], cx_.values()[i], cy_.values()[i],
+                      sigma_.values()[i]});
+    }
+    return rows;
+  }
+
  private:
   static std::vector<Scalar> positions(const std::vector<ZoomCalibrationPoint<Scalar>>& table) {
     std::vector<Scalar> positions;

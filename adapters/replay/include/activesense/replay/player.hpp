@@ -1,0 +1,145 @@
+#pragma once
+/// \file
+/// Replaying a recorded run (issue #8): devices that implement the hw/ interfaces from a run
+/// folder. Frames and readings come back in the order and with the stamps they were recorded;
+/// commands are compared with the recorded ones (and counted), not executed, and return the
+/// status the real device returned.
+
+#include <deque>
+#include <filesystem>
+#include <map>
+#include <optional>
+#include <string>
+#include <utility>
+
+#include "activesense/hw/base.hpp"
+#include "activesense/hw/camera.hpp"
+#include "activesense/hw/gripper.hpp"
+#include "activesense/hw/head.hpp"
+#include "activesense/hw/lens.hpp"
+#include "activesense/replay/run_format.hpp"
+
+namespace activesense::replay {
+
+/// How the commands given during replay compare with the recorded ones.
+struct CommandComparison {
+  std::size_t matched = 0;
+  std::size_t mismatched = 0;  ///< same device and kind, other values
+  std::size_t unrecorded = 0;  ///< the run has no further command of that kind for the device
+  std::string first_mismatch;  ///< "run.log:<line>: recorded ..., replayed ..."
+};
+
+/// A parsed run folder. The constructor reads and checks run.log and metadata.yml completely:
+/// every record's fields, and that every frame file exists; it throws core::ParseError with the
+/// file, line and reason. A last line without its newline (a recorder that was killed) is
+/// dropped and reported by incomplete_tail(). Not thread-safe.
+class RunReader {
+ public:
+  explicit RunReader(const std::filesystem::path& folder);
+  RunReader(const RunReader&) = delete;
+  RunReader& operator=(const RunReader&) = delete;
+
+  const std::filesystem::path& folder() const { return folder_; }
+  const RunMetadata& metadata() const { return metadata_; }
+  bool incomplete_tail() const { return incomplete_tail_; }
+  std::size_t record_count() const { return record_count_; }
+
+  /// The next unread record of a device and kind, if any.
+  std::optional<Record> next(const std::string& device, const std::string& kind);
+  /// Compares a replayed command with the next recorded one of its kind; returns the recorded
+  /// status (or unsupported when nothing was recorded).
+  hw::DeviceStatus compare_command(const std::string& device, const std::string& kind,
+                                   const std::vector<std::string>& fields);
+  const CommandComparison& commands() const { return commands_; }
+
+  /// Decodes every frame; throws core::ParseError naming the first that cannot be decoded.
+  void verify_frames() const;
+
+  std::string log_file() const { return (folder_ / "run.log").string(); }
+
+ private:
+  std::filesystem::path folder_;
+  RunMetadata metadata_;
+  std::map<std::pair<std::string, std::string>, std::deque<Record>> queues_;
+  std::vector<Record> frames_;
+  std::size_t record_count_ = 0;
+  bool incomplete_tail_ = false;
+  CommandComparison commands_;
+};
+
+/// A recorded camera.
+class ReplayCamera final : public hw::Camera {
+ public:
+  ReplayCamera(RunReader& run, std::string device) : run_(run), device_(std::move(device)) {}
+  /// end_of_stream after the last frame; invalid_reading for a frame file that cannot be
+  /// decoded (last_error() names it).
+  hw::DeviceStatus grab(hw::Frame& frame, std::chrono::nanoseconds timeout) override;
+  const std::string& last_error() const { return last_error_; }
+
+ private:
+  RunReader& run_;
+  std::string device_;
+  std::string last_error_;
+};
+
+/// A recorded lens; its calibration comes from metadata.yml.
+class ReplayLens final : public hw::Lens {
+ public:
+  /// Throws core::ParseError when metadata.yml has no calibration for `device`.
+  ReplayLens(RunReader& run, std::string device);
+  const geometry::ZoomLensModel<double>& calibration() const override { return calibration_; }
+  hw::DeviceStatus command_position(double position, std::chrono::nanoseconds timeout) override;
+  hw::DeviceStatus read_state(hw::LensState& state, std::chrono::nanoseconds timeout) override;
+
+ private:
+  RunReader& run_;
+  std::string device_;
+  geometry::ZoomLensModel<double> calibration_;
+};
+
+/// A recorded head; its geometry comes from metadata.yml.
+class ReplayHead final : public hw::Head {
+ public:
+  /// Throws core::ParseError when metadata.yml has no geometry for `device`.
+  ReplayHead(RunReader& run, std::string device);
+  const geometry::StereoHead<double>& geometry() const override { return geometry_; }
+  hw::DeviceStatus command(const geometry::HeadJointState<double>& goal, const hw::HeadSpeeds& speeds,
+                           std::chrono::nanoseconds timeout) override;
+  hw::DeviceStatus read_state(hw::HeadState& state, std::chrono::nanoseconds timeout) override;
+
+ private:
+  RunReader& run_;
+  std::string device_;
+  geometry::StereoHead<double> geometry_;
+};
+
+/// A recorded base.
+class ReplayBase final : public hw::Base {
+ public:
+  ReplayBase(RunReader& run, std::string device) : run_(run), device_(std::move(device)) {}
+  hw::DeviceStatus command_velocity(const hw::BaseVelocity& velocity, std::chrono::nanoseconds timeout) override;
+  hw::DeviceStatus move_relative(const hw::Pose2& displacement, std::chrono::nanoseconds timeout) override;
+  hw::DeviceStatus read_odometry(hw::Odometry& odometry, std::chrono::nanoseconds timeout) override;
+  hw::DeviceStatus stop() noexcept override;
+
+ private:
+  RunReader& run_;
+  std::string device_;
+};
+
+/// A recorded gripper.
+class ReplayGripper final : public hw::Gripper {
+ public:
+  ReplayGripper(RunReader& run, std::string device) : run_(run), device_(std::move(device)) {}
+  hw::DeviceStatus open(std::chrono::nanoseconds timeout) override;
+  hw::DeviceStatus close(std::chrono::nanoseconds timeout) override;
+  hw::DeviceStatus lift(std::chrono::nanoseconds timeout) override;
+  hw::DeviceStatus lower(std::chrono::nanoseconds timeout) override;
+  hw::DeviceStatus read_state(hw::GripperState& state, std::chrono::nanoseconds timeout) override;
+
+ private:
+  RunReader& run_;
+  std::string device_;
+};
+
+}  // namespace activesense::replay

@@ -1,0 +1,146 @@
+#pragma once
+/// \file
+/// Recording a run (issue #8): wrappers around any hw/ devices that forward every call and
+/// write it, with its result, to a run folder (format in run_format.hpp and docs/replay.md).
+/// Each record is flushed as it is written, so a recorder that is killed leaves a run that is
+/// readable up to its last complete record.
+
+#include <filesystem>
+#include <fstream>
+#include <string>
+
+#include "activesense/hw/base.hpp"
+#include "activesense/hw/camera.hpp"
+#include "activesense/hw/gripper.hpp"
+#include "activesense/hw/head.hpp"
+#include "activesense/hw/lens.hpp"
+#include "activesense/replay/run_format.hpp"
+
+namespace activesense::replay {
+
+/// Writes one run folder. Not thread-safe: the devices of one run share it from one thread.
+class RunWriter {
+ public:
+  /// Creates `folder` (which must not exist yet, or be empty) with frames/, metadata.yml and
+  /// run.log. Throws core::ParseError when it cannot be written.
+  explicit RunWriter(const std::filesystem::path& folder, std::map<std::string, std::string> configuration = {});
+  RunWriter(const RunWriter&) = delete;
+  RunWriter& operator=(const RunWriter&) = delete;
+
+  /// Adds a device's calibration to metadata.yml (rewritten).
+  void add_lens(const std::string& device, const geometry::ZoomLensModel<double>& lens);
+  void add_head(const std::string& device, const geometry::StereoHead<double>& head);
+
+  /// Appends a record; a stamp of -1 means "the latest stamp seen" (for commands).
+  void write(Record record);
+  /// Saves a frame as PNG; returns its path relative to the folder.
+  std::string write_frame(const std::string& device, std::uint64_t sequence, const cv::Mat& image);
+
+  const std::filesystem::path& folder() const { return folder_; }
+
+ private:
+  std::filesystem::path folder_;
+  RunMetadata metadata_;
+  std::ofstream log_;
+  std::int64_t clock_ns_ = 0;
+};
+
+/// Records every frame a camera delivers.
+class RecordingCamera final : public hw::Camera {
+ public:
+  RecordingCamera(hw::Camera& inner, RunWriter& writer, std::string device);
+  hw::DeviceStatus grab(hw::Frame& frame, std::chrono::nanoseconds timeout) override;
+
+ protected:
+  hw::DeviceStatus on_configure() override;
+  hw::DeviceStatus on_activate() override { return inner_.activate(); }
+  hw::DeviceStatus on_deactivate() override { return inner_.deactivate(); }
+
+ private:
+  hw::Camera& inner_;
+  RunWriter& writer_;
+  std::string device_;
+};
+
+/// Records a lens' commands and readings; its calibration goes to metadata.yml.
+class RecordingLens final : public hw::Lens {
+ public:
+  RecordingLens(hw::Lens& inner, RunWriter& writer, std::string device);
+  const geometry::ZoomLensModel<double>& calibration() const override { return inner_.calibration(); }
+  hw::DeviceStatus command_position(double position, std::chrono::nanoseconds timeout) override;
+  hw::DeviceStatus read_state(hw::LensState& state, std::chrono::nanoseconds timeout) override;
+
+ protected:
+  hw::DeviceStatus on_configure() override;
+  hw::DeviceStatus on_activate() override { return inner_.activate(); }
+  hw::DeviceStatus on_deactivate() override { return inner_.deactivate(); }
+
+ private:
+  hw::Lens& inner_;
+  RunWriter& writer_;
+  std::string device_;
+};
+
+/// Records a head's commands and readings; its geometry goes to metadata.yml.
+class RecordingHead final : public hw::Head {
+ public:
+  RecordingHead(hw::Head& inner, RunWriter& writer, std::string device);
+  const geometry::StereoHead<double>& geometry() const override { return inner_.geometry(); }
+  hw::DeviceStatus command(const geometry::HeadJointState<double>& goal, const hw::HeadSpeeds& speeds,
+                           std::chrono::nanoseconds timeout) override;
+  hw::DeviceStatus read_state(hw::HeadState& state, std::chrono::nanoseconds timeout) override;
+
+ protected:
+  hw::DeviceStatus on_configure() override;
+  hw::DeviceStatus on_activate() override { return inner_.activate(); }
+  hw::DeviceStatus on_deactivate() override { return inner_.deactivate(); }
+
+ private:
+  hw::Head& inner_;
+  RunWriter& writer_;
+  std::string device_;
+};
+
+/// Records a base's commands and odometry.
+class RecordingBase final : public hw::Base {
+ public:
+  RecordingBase(hw::Base& inner, RunWriter& writer, std::string device);
+  hw::DeviceStatus command_velocity(const hw::BaseVelocity& velocity, std::chrono::nanoseconds timeout) override;
+  hw::DeviceStatus move_relative(const hw::Pose2& displacement, std::chrono::nanoseconds timeout) override;
+  hw::DeviceStatus read_odometry(hw::Odometry& odometry, std::chrono::nanoseconds timeout) override;
+  hw::DeviceStatus stop() noexcept override;
+
+ protected:
+  hw::DeviceStatus on_configure() override;
+  hw::DeviceStatus on_activate() override { return inner_.activate(); }
+  hw::DeviceStatus on_deactivate() override { return inner_.deactivate(); }
+
+ private:
+  hw::Base& inner_;
+  RunWriter& writer_;
+  std::string device_;
+};
+
+/// Records a gripper's commands and states.
+class RecordingGripper final : public hw::Gripper {
+ public:
+  RecordingGripper(hw::Gripper& inner, RunWriter& writer, std::string device);
+  hw::DeviceStatus open(std::chrono::nanoseconds timeout) override;
+  hw::DeviceStatus close(std::chrono::nanoseconds timeout) override;
+  hw::DeviceStatus lift(std::chrono::nanoseconds timeout) override;
+  hw::DeviceStatus lower(std::chrono::nanoseconds timeout) override;
+  hw::DeviceStatus read_state(hw::GripperState& state, std::chrono::nanoseconds timeout) override;
+
+ protected:
+  hw::DeviceStatus on_configure() override;
+  hw::DeviceStatus on_activate() override { return inner_.activate(); }
+  hw::DeviceStatus on_deactivate() override { return inner_.deactivate(); }
+
+ private:
+  hw::DeviceStatus record(const char* kind, hw::DeviceStatus status);
+  hw::Gripper& inner_;
+  RunWriter& writer_;
+  std::string device_;
+};
+
+}  // namespace activesense::replay

@@ -1,0 +1,287 @@
+#include "activesense/replay/player.hpp"
+
+#include <fstream>
+
+#include <opencv2/imgcodecs.hpp>
+
+#include "activesense/core/error.hpp"
+
+namespace activesense::replay {
+
+using hw::DeviceStatus;
+namespace fs = std::filesystem;
+
+namespace {
+
+// The fields an ok record of each kind carries (failed calls carry none), and which are
+// numbers. Frame: sequence, file; lens state: position fx fy cx cy width height moving; ...
+struct Schema {
+  const char* kind;
+  std::size_t fields;
+  std::size_t numeric;  // leading numeric fields
+};
+constexpr Schema schemas[] = {
+    {"frame", 2, 1},   {"command", 0, 0},  {"state", 0, 0}, {"odometry", 7, 7}, {"velocity", 3, 3},
+    {"move", 3, 3},    {"stop", 0, 0},     {"open", 0, 0},  {"close", 0, 0},    {"lift", 0, 0},
+    {"lower", 0, 0},
+};
+
+// "state" and "command" have device-specific lengths: lens 8 / 1, head 4 / 5, gripper 5.
+bool valid_length(const Record& r) {
+  const std::size_t n = r.fields.size();
+  if (r.kind == "state") return n == 8 || n == 4 || n == 5;
+  if (r.kind == "command") return n == 1 || n == 5;
+  for (const auto& s : schemas) {
+    if (r.kind == s.kind) return n == s.fields;
+  }
+  return false;
+}
+
+bool known_kind(const std::string& kind) {
+  for (const auto& s : schemas) {
+    if (kind == s.kind) return true;
+  }
+  return false;
+}
+
+std::size_t numeric_fields(const Record& r) {
+  if (r.kind == "state" && r.fields.size() == 5) return 4;  // the gripper's grip position may be "nan"
+  if (r.kind == "state" || r.kind == "command") return r.fields.size();
+  for (const auto& s : schemas) {
+    if (r.kind == s.kind) return s.numeric;
+  }
+  return 0;
+}
+
+}  // namespace
+
+RunReader::RunReader(const fs::path& folder) : folder_(folder) {
+  metadata_ = read_metadata(folder_ / "metadata.yml");
+  const std::string file = log_file();
+  std::ifstream in(file, std::ios::binary);
+  if (!in) throw core::ParseError(file, 0, fs::exists(file) ? "cannot be opened" : "missing");
+  std::string text(std::size_t(fs::file_size(file)), '\0');
+  in.read(text.data(), std::streamsize(text.size()));
+  text.resize(std::size_t(in.gcount()));
+  std::size_t line = 0, begin = 0;
+  while (begin < text.size()) {
+    const std::size_t end = text.find('\n', begin);
+    ++line;
+    if (end == std::string::npos) {  // the recorder stopped in the middle of this line
+      incomplete_tail_ = true;
+      break;
+    }
+    const std::string content = text.substr(begin, end - begin);
+    begin = end + 1;
+    if (line == 1) {
+      if (content != run_log_header) {
+        throw core::ParseError(file, 1, "expected the header '" + std::string(run_log_header) + "', got '" +
+                                            content.substr(0, 60) + "'");
+      }
+      continue;
+    }
+    if (content.empty() || content[0] == '#') continue;
+    Record r = parse_record(content, file, line);
+    if (!known_kind(r.kind)) throw core::ParseError(file, line, "unknown record kind '" + r.kind + "'");
+    if (r.status == DeviceStatus::ok && !valid_length(r)) {
+      throw core::ParseError(file, line, r.device + " " + r.kind + " record has " + std::to_string(r.fields.size()) +
+                                             " fields, which no device writes");
+    }
+    for (std::size_t i = 0; i < numeric_fields(r); ++i) number_field(r, i, file);
+    if (r.kind == "frame" && r.status == DeviceStatus::ok) {
+      const fs::path frame = folder_ / r.fields[1];
+      if (!fs::is_regular_file(frame)) throw core::ParseError(file, line, "frame file " + r.fields[1] + " is missing");
+      frames_.push_back(r);
+    }
+    queues_[{r.device, r.kind}].push_back(std::move(r));
+    ++record_count_;
+  }
+  if (line == 0) throw core::ParseError(file, 0, "is empty");
+}
+
+std::optional<Record> RunReader::next(const std::string& device, const std::string& kind) {
+  auto it = queues_.find({device, kind});
+  if (it == queues_.end() || it->second.empty()) return std::nullopt;
+  Record r = std::move(it->second.front());
+  it->second.pop_front();
+  return r;
+}
+
+DeviceStatus RunReader::compare_command(const std::string& device, const std::string& kind,
+                                        const std::vector<std::string>& fields) {
+  const auto recorded = next(device, kind);
+  if (!recorded) {
+    ++commands_.unrecorded;
+    return DeviceStatus::unsupported;
+  }
+  if (recorded->fields == fields) {
+    ++commands_.matched;
+  } else {
+    ++commands_.mismatched;
+    if (commands_.first_mismatch.empty()) {
+      std::string a, b;
+      for (const auto& f : recorded->fields) a += ' ' + f;
+      for (const auto& f : fields) b += ' ' + f;
+      commands_.first_mismatch = log_file() + ":" + std::to_string(recorded->line) + ": " + device + " " + kind +
+                                 " recorded" + a + ", replayed" + b;
+    }
+  }
+  return recorded->status;
+}
+
+void RunReader::verify_frames() const {
+  for (const auto& r : frames_) {
+    if (cv::imread((folder_ / r.fields[1]).string(), cv::IMREAD_UNCHANGED).empty()) {
+      throw core::ParseError(log_file(), r.line, "frame file " + r.fields[1] + " cannot be decoded");
+    }
+  }
+}
+
+// ---------------------------------------------------------------- devices
+
+DeviceStatus ReplayCamera::grab(hw::Frame& frame, std::chrono::nanoseconds) {
+  if (!active()) return DeviceStatus::not_active;
+  const auto r = run_.next(device_, "frame");
+  if (!r) return DeviceStatus::end_of_stream;
+  if (r->status != DeviceStatus::ok) return r->status;
+  cv::Mat image = cv::imread((run_.folder() / r->fields[1]).string(), cv::IMREAD_UNCHANGED);
+  if (image.empty()) {
+    last_error_ = run_.log_file() + ":" + std::to_string(r->line) + ": frame file " + r->fields[1] +
+                  " cannot be decoded";
+    return DeviceStatus::invalid_reading;
+  }
+  frame.image = image;
+  frame.stamp = core::Stamp(r->stamp_ns);
+  frame.sequence = std::stoull(r->fields[0]);
+  return DeviceStatus::ok;
+}
+
+namespace {
+
+const geometry::ZoomLensModel<double>& lens_of(const RunReader& run, const std::string& device) {
+  const auto it = run.metadata().lenses.find(device);
+  if (it == run.metadata().lenses.end()) {
+    throw core::ParseError((run.folder() / "metadata.yml").string(), 0, "no lens calibration for '" + device + "'");
+  }
+  return it->second;
+}
+
+geometry::StereoHead<double> head_of(const RunReader& run, const std::string& device) {
+  const auto it = run.metadata().heads.find(device);
+  if (it == run.metadata().heads.end()) {
+    throw core::ParseError((run.folder() / "metadata.yml").string(), 0, "no head geometry for '" + device + "'");
+  }
+  const auto& h = it->second;
+  return geometry::StereoHead<double>(h.baseline_m, h.limits, h.mount_left, h.mount_right);
+}
+
+double number(const RunReader& run, const Record& r, std::size_t i) { return number_field(r, i, run.log_file()); }
+
+}  // namespace
+
+ReplayLens::ReplayLens(RunReader& run, std::string device)
+    : run_(run), device_(std::move(device)), calibration_(lens_of(run_, device_)) {}
+
+DeviceStatus ReplayLens::command_position(double position, std::chrono::nanoseconds) {
+  if (!active()) return DeviceStatus::not_active;
+  return run_.compare_command(device_, "command", {format_number(position)});
+}
+
+DeviceStatus ReplayLens::read_state(hw::LensState& state, std::chrono::nanoseconds) {
+  if (!active()) return DeviceStatus::not_active;
+  const auto r = run_.next(device_, "state");
+  if (!r) return DeviceStatus::end_of_stream;
+  if (r->status != DeviceStatus::ok) return r->status;
+  if (r->fields.size() != 8) return DeviceStatus::invalid_reading;
+  state.position = number(run_, *r, 0);
+  state.intrinsics = {number(run_, *r, 1), number(run_, *r, 2), number(run_, *r, 3),
+                      number(run_, *r, 4), int(number(run_, *r, 5)), int(number(run_, *r, 6))};
+  state.moving = number(run_, *r, 7) != 0.0;
+  state.stamp = core::Stamp(r->stamp_ns);
+  return DeviceStatus::ok;
+}
+
+ReplayHead::ReplayHead(RunReader& run, std::string device)
+    : run_(run), device_(std::move(device)), geometry_(head_of(run_, device_)) {}
+
+DeviceStatus ReplayHead::command(const geometry::HeadJointState<double>& goal, const hw::HeadSpeeds& speeds,
+                                 std::chrono::nanoseconds) {
+  if (!active()) return DeviceStatus::not_active;
+  return run_.compare_command(device_, "command",
+                              {format_number(goal.tilt_rad), format_number(goal.vergence_left_rad),
+                               format_number(goal.vergence_right_rad), format_number(speeds.tilt_rad_s),
+                               format_number(speeds.vergence_rad_s)});
+}
+
+DeviceStatus ReplayHead::read_state(hw::HeadState& state, std::chrono::nanoseconds) {
+  if (!active()) return DeviceStatus::not_active;
+  const auto r = run_.next(device_, "state");
+  if (!r) return DeviceStatus::end_of_stream;
+  if (r->status != DeviceStatus::ok) return r->status;
+  if (r->fields.size() != 4) return DeviceStatus::invalid_reading;
+  state.joints = {number(run_, *r, 0), number(run_, *r, 1), number(run_, *r, 2)};
+  state.moving = number(run_, *r, 3) != 0.0;
+  state.stamp = core::Stamp(r->stamp_ns);
+  return DeviceStatus::ok;
+}
+
+DeviceStatus ReplayBase::command_velocity(const hw::BaseVelocity& v, std::chrono::nanoseconds) {
+  if (!active()) return DeviceStatus::not_active;
+  return run_.compare_command(device_, "velocity",
+                              {format_number(v.vx_m_s), format_number(v.vy_m_s), format_number(v.omega_rad_s)});
+}
+
+DeviceStatus ReplayBase::move_relative(const hw::Pose2& d, std::chrono::nanoseconds) {
+  if (!active()) return DeviceStatus::not_active;
+  return run_.compare_command(device_, "move", {format_number(d.x_m), format_number(d.y_m), format_number(d.yaw_rad)});
+}
+
+DeviceStatus ReplayBase::read_odometry(hw::Odometry& odometry, std::chrono::nanoseconds) {
+  if (!active()) return DeviceStatus::not_active;
+  const auto r = run_.next(device_, "odometry");
+  if (!r) return DeviceStatus::end_of_stream;
+  if (r->status != DeviceStatus::ok) return r->status;
+  odometry.pose = {number(run_, *r, 0), number(run_, *r, 1), number(run_, *r, 2)};
+  odometry.velocity = {number(run_, *r, 3), number(run_, *r, 4), number(run_, *r, 5)};
+  odometry.moving = number(run_, *r, 6) != 0.0;
+  odometry.stamp = core::Stamp(r->stamp_ns);
+  return DeviceStatus::ok;
+}
+
+DeviceStatus ReplayBase::stop() noexcept {
+  try {
+    run_.compare_command(device_, "stop", {});
+  } catch (...) {
+  }
+  return DeviceStatus::ok;
+}
+
+DeviceStatus ReplayGripper::open(std::chrono::nanoseconds) {
+  return active() ? run_.compare_command(device_, "open", {}) : DeviceStatus::not_active;
+}
+DeviceStatus ReplayGripper::close(std::chrono::nanoseconds) {
+  return active() ? run_.compare_command(device_, "close", {}) : DeviceStatus::not_active;
+}
+DeviceStatus ReplayGripper::lift(std::chrono::nanoseconds) {
+  return active() ? run_.compare_command(device_, "lift", {}) : DeviceStatus::not_active;
+}
+DeviceStatus ReplayGripper::lower(std::chrono::nanoseconds) {
+  return active() ? run_.compare_command(device_, "lower", {}) : DeviceStatus::not_active;
+}
+
+DeviceStatus ReplayGripper::read_state(hw::GripperState& state, std::chrono::nanoseconds) {
+  if (!active()) return DeviceStatus::not_active;
+  const auto r = run_.next(device_, "state");
+  if (!r) return DeviceStatus::end_of_stream;
+  if (r->status != DeviceStatus::ok) return r->status;
+  if (r->fields.size() != 5) return DeviceStatus::invalid_reading;
+  state.closed = number(run_, *r, 0) != 0.0;
+  state.lifted = number(run_, *r, 1) != 0.0;
+  state.holding = number(run_, *r, 2) != 0.0;
+  state.busy = number(run_, *r, 3) != 0.0;
+  state.grip_position_m = r->fields[4] == "nan" ? std::numeric_limits<double>::quiet_NaN() : number(run_, *r, 4);
+  state.stamp = core::Stamp(r->stamp_ns);
+  return DeviceStatus::ok;
+}
+
+}  // namespace activesense::replay

@@ -1,0 +1,99 @@
+#pragma once
+/// \file
+/// The simulated scene (issue #8): a 10 m x 10 m room (floor, four walls and a ceiling with
+/// procedural textures), a stand on the floor, and on it a bottle-like object with an elliptical
+/// cross-section and a printed label, so that its appearance changes with its rotation and it
+/// can be gripped only from two directions 180 degrees apart. World frame: z up, origin on the
+/// floor at the room's centre.
+
+#include <cstdint>
+#include <vector>
+
+#include <Eigen/Geometry>
+#include <opencv2/core.hpp>
+
+#include "activesense/core/angles.hpp"
+#include "activesense/geometry/intrinsics.hpp"
+
+namespace activesense::sim {
+
+/// The object and its stand. Defaults: a bottle 22 cm tall with a 6 cm x 9 cm elliptical
+/// cross-section on a 55 cm stand, grippable at the object poses 90 and 270 degrees (the
+/// paper's) within +-20 degrees. The object pose is its rotation relative to the line of sight
+/// from the robot (task/ and classify/ use the same convention; see docs/sim.md).
+struct ObjectParameters {
+  double semi_axis_x_m = 0.030;  ///< half width along the object's x axis (the narrow side)
+  double semi_axis_y_m = 0.045;  ///< half width along the object's y axis
+  double height_m = 0.22;
+  double stand_height_m = 0.55;  ///< the object's bottom above the floor
+  double stand_radius_m = 0.06;
+  std::vector<double> grip_poses_rad = {core::deg_to_rad(90.0), core::deg_to_rad(270.0)};
+  double grip_acceptance_rad = core::deg_to_rad(20.0);
+  std::uint64_t texture_seed = 7;  ///< the label and room textures
+
+  void validate() const;
+  /// The object's centre (on its axis, at half height) above the floor.
+  double centre_height_m() const { return stand_height_m + 0.5 * height_m; }
+};
+
+/// A camera placed in the world.
+struct WorldCamera {
+  Eigen::Isometry3d world_from_camera = Eigen::Isometry3d::Identity();  ///< optical frame: z forward
+  geometry::PinholeIntrinsics<double> intrinsics;
+};
+
+/// What a ray hits.
+enum class Surface : std::uint8_t { room, stand, object_side, object_top };
+
+/// A ray's first hit.
+struct Hit {
+  Surface surface = Surface::room;
+  Eigen::Vector3d point = Eigen::Vector3d::Zero();  ///< world frame
+  double distance = 0.0;                            ///< along the unit ray
+};
+
+/// The scene and its ray-casting renderer. Rendering writes grey 8-bit images; the object and
+/// stand are ray cast inside their projected bounding box, the room everywhere else. Textures
+/// are generated once from the seed. Immutable after construction except for the object's pose;
+/// render() is const and safe to call from several threads on distinct output images.
+class Scene {
+ public:
+  explicit Scene(const ObjectParameters& object);
+
+  const ObjectParameters& object() const { return object_; }
+
+  /// The object's pose on the floor: its axis at (x, y), rotated by yaw about z.
+  void set_object_pose(double x_m, double y_m, double yaw_rad);
+  Eigen::Vector2d object_xy() const { return object_xy_; }
+  double object_yaw_rad() const { return object_yaw_; }
+  /// The object's centre in the world frame.
+  Eigen::Vector3d object_centre() const;
+  /// While held by the gripper the object moves with it; `lifted_m` raises it above the stand.
+  void set_object_height_offset(double lifted_m) { lift_m_ = lifted_m; }
+  /// The object no longer stands on the stand (placed elsewhere): the stand is drawn empty.
+  void set_stand_xy(const Eigen::Vector2d& xy) { stand_xy_ = xy; }
+  Eigen::Vector2d stand_xy() const { return stand_xy_; }
+  double object_height_offset() const { return lift_m_; }
+
+  /// Renders the scene's shading (before noise) into `out` (CV_8U, camera size), lit with
+  /// `gain` times the nominal light.
+  void render(const WorldCamera& camera, double gain, cv::Mat& out) const;
+
+  /// The first surface along the ray through pixel (u, v) of `camera`.
+  Hit trace(const WorldCamera& camera, double u, double v) const;
+
+ private:
+  bool hit_object(const Eigen::Vector3d& origin, const Eigen::Vector3d& direction, Hit& hit, float& shade) const;
+  float room_texel(const Eigen::Vector3d& origin, const Eigen::Vector3d& direction, double& distance,
+                   Eigen::Vector3d& point) const;
+  cv::Rect object_box(const WorldCamera& camera) const;
+
+  ObjectParameters object_;
+  Eigen::Vector2d object_xy_ = Eigen::Vector2d::Zero();
+  Eigen::Vector2d stand_xy_ = Eigen::Vector2d::Zero();
+  double object_yaw_ = 0.0, cos_yaw_ = 1.0, sin_yaw_ = 0.0;
+  double lift_m_ = 0.0;
+  cv::Mat floor_, wall_, ceiling_, label_;  // CV_8U, power-of-two sizes for the room
+};
+
+}  // namespace activesense::sim

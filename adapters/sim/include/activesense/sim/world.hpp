@@ -1,0 +1,197 @@
+#pragma once
+/// \file
+/// The simulated robot world (issue #8): the scene, a holonomic base with odometry noise and
+/// slip, the stereo head with speed-limited, delayed tilt and vergence motors and noisy encoders,
+/// two 10x zoom lenses with motor speed, latency and a calibration error, a lift-like gripper,
+/// and the cameras' images with pixel noise, blur and lighting change. Time advances one frame
+/// period per step(); everything is deterministic for a seed. docs/sim.md describes the noise
+/// and latency model.
+
+#include <array>
+#include <cstdint>
+#include <deque>
+#include <random>
+#include <vector>
+
+#include "activesense/core/time.hpp"
+#include "activesense/geometry/stereo_head.hpp"
+#include "activesense/geometry/zoom_lens.hpp"
+#include "activesense/hw/base.hpp"
+#include "activesense/hw/gripper.hpp"
+#include "activesense/hw/head.hpp"
+#include "activesense/sim/scene.hpp"
+
+namespace activesense::sim {
+
+/// The robot's mechanics and sensors. Angles in radians, lengths in metres, times in seconds.
+struct RobotParameters {
+  // Base.
+  double max_speed_m_s = 0.3;
+  double max_omega_rad_s = core::deg_to_rad(45.0);
+  double max_acceleration_m_s2 = 0.6;
+  double max_angular_acceleration_rad_s2 = core::deg_to_rad(120.0);
+  double slip_sd = 0.03;          ///< per-run scale error of the true motion against the wheels' (fraction)
+  double motion_noise_sd = 0.01;  ///< per-step noise of the true motion (fraction of the step)
+  // Head on the base: the head frame's origin, and the head's geometry.
+  Eigen::Vector3d head_in_base_m = Eigen::Vector3d(0.10, 0.0, 0.80);
+  double baseline_m = 0.30;
+  double head_speed_rad_s = core::deg_to_rad(90.0);
+  double head_latency_s = 0.04;                      ///< from command to motion
+  double encoder_noise_rad = core::deg_to_rad(0.02);  ///< sd of the joint readings
+  // Lenses (for 640x480 sensors: 500..5000 px, a 10x zoom).
+  int width = 640, height = 480;
+  double wide_focal_px = 500.0;
+  double zoom_ratio = 10.0;
+  double lens_range = 1000.0;           ///< motor positions 0..lens_range
+  double lens_speed_per_s = 400.0;      ///< motor units per second
+  double lens_latency_s = 0.08;
+  double focal_error_sd = 0.005;        ///< per-run error of the true focal length against the calibration
+  double calibrated_sigma_px = 0.5;     ///< the pixel noise the lens calibration states for the trackers
+  // Gripper: jaws from the palm at gripper_palm_x_m forward to the mouth, closing across y.
+  double gripper_mouth_x_m = 0.50;
+  double gripper_palm_x_m = 0.35;
+  double gripper_max_lateral_m = 0.025;   ///< the object's axis must be this close to the jaws' centre line
+  double gripper_min_intrusion_m = 0.03;  ///< and at least this far inside the mouth
+  double gripper_motion_s = 0.6;          ///< open or close
+  double lift_motion_s = 1.0;             ///< lift or lower
+  double lift_height_m = 0.10;
+
+  void validate() const;
+};
+
+/// Image formation.
+struct RenderParameters {
+  double frame_period_s = 0.04;      ///< 25 Hz
+  double noise_sd = 2.0;             ///< grey levels
+  double blur_sigma_px = 0.6;        ///< optics; 0 disables
+  double lighting_amplitude = 0.10;  ///< the light's gain varies by +-this over lighting_period_s
+  double lighting_period_s = 30.0;
+};
+
+/// The whole world.
+struct WorldParameters {
+  ObjectParameters object;
+  RobotParameters robot;
+  RenderParameters render;
+  std::uint64_t seed = 1;
+  hw::Pose2 robot_start{-2.5, 0.4, 0.0};  ///< the base's pose in the world at t = 0
+  hw::Pose2 object_pose{0.0, 0.0, 0.0};   ///< the object's axis and yaw in the world
+};
+
+/// Where a camera renders the turntable views for training the pose classifier: the object at
+/// `distance_m` (horizontally, from the camera to the axis) seen at focal length `focal_px`
+/// from height `camera_height_m`, fixated on its centre.
+struct TurntableView {
+  double distance_m = 1.0;
+  double focal_px = 1500.0;
+  double camera_height_m = 0.80;
+};
+
+/// Ground truth for evaluation only (the algorithms never see it), like the paper's
+/// calibration pattern.
+struct GroundTruth {
+  core::Stamp stamp;
+  hw::Pose2 robot;                  ///< the base in the world
+  Eigen::Vector3d object_world;     ///< the object's centre in the world
+  Eigen::Vector3d object_in_head;   ///< the object's centre in the head frame
+  double object_pose_rad = 0.0;     ///< the object's rotation relative to the line of sight from the head
+  double gripper_pose_rad = 0.0;    ///< the object's rotation relative to the base's heading
+  double grip_angle_error_rad = 0.0;  ///< from gripper_pose_rad to the nearest grip pose (signed)
+  geometry::HeadJointState<double> joints;  ///< true joint angles
+  std::array<double, 2> focal_px{};         ///< true focal lengths, left and right
+  bool holding = false;
+  double grip_position_m = 0.0;  ///< how far the object's axis is inside the gripper's mouth
+};
+
+/// The simulated world. Not thread-safe; one World per thread (runs are independent).
+class World {
+ public:
+  explicit World(const WorldParameters& parameters);
+
+  const WorldParameters& parameters() const { return parameters_; }
+  const Scene& scene() const { return scene_; }
+
+  // Time.
+  core::Stamp now() const { return core::Stamp(std::int64_t(frame_) * period_ns_); }
+  std::uint64_t frame() const { return frame_; }
+  /// Advances the world by one frame period.
+  void step();
+
+  /// The image of one camera at the current frame (rendered on first request).
+  const cv::Mat& image(geometry::Side side);
+
+  // The calibrated models the devices report.
+  const geometry::StereoHead<double>& head_model() const { return head_; }
+  const geometry::ZoomLensModel<double>& lens_model() const { return lens_; }
+
+  // Head.
+  void command_head(const geometry::HeadJointState<double>& goal, const hw::HeadSpeeds& speeds);
+  hw::HeadState head_reading();
+  // Lenses.
+  void command_lens(geometry::Side side, double position);
+  double lens_position(geometry::Side side) const { return lens_position_[index(side)]; }
+  bool lens_moving(geometry::Side side) const;
+  // Base.
+  void command_base_velocity(const hw::BaseVelocity& velocity);
+  void move_base_relative(const hw::Pose2& displacement);
+  void stop_base();
+  hw::Odometry odometry() const;
+  // Gripper.
+  enum class GripperAction { open, close, lift, lower };
+  void command_gripper(GripperAction action);
+  hw::GripperState gripper_state() const;
+
+  /// A turntable view of the object at `pose_rad` (its rotation relative to the line of sight),
+  /// with the world's noise and blur: the training images of the pose classifier.
+  cv::Mat turntable(double pose_rad, const TurntableView& view, double gain = 1.0);
+
+  GroundTruth truth() const;
+
+ private:
+  static int index(geometry::Side side) { return side == geometry::Side::left ? 0 : 1; }
+  WorldCamera camera(geometry::Side side) const;
+  void finish_image(cv::Mat& image);
+  void step_base(double dt);
+  void step_head(double dt);
+  void step_lenses(double dt);
+  void step_gripper();
+  Eigen::Isometry3d world_from_base() const;
+  double lighting_gain() const;
+
+  WorldParameters parameters_;
+  Scene scene_;
+  geometry::StereoHead<double> head_;
+  geometry::ZoomLensModel<double> lens_;
+  std::int64_t period_ns_;
+  std::uint64_t frame_ = 0;
+  std::mt19937_64 rng_;
+  std::vector<std::int8_t> noise_;  // a pool of pixel noise, read from a random offset per image
+  std::array<cv::Mat, 2> images_;
+  std::array<std::uint64_t, 2> rendered_frame_{{~0ull, ~0ull}};
+
+  // Base: true pose in the world, odometry pose, velocity, and a relative-motion goal.
+  hw::Pose2 pose_, odometry_;
+  hw::BaseVelocity velocity_, commanded_velocity_;
+  bool relative_motion_ = false;
+  hw::Pose2 relative_goal_;  // in the odometry frame
+  double slip_scale_ = 1.0;
+
+  // Head and lenses: true states and delayed goals.
+  struct HeadGoal { std::int64_t apply_ns; geometry::HeadJointState<double> goal; hw::HeadSpeeds speeds; };
+  struct LensGoal { std::int64_t apply_ns; double position; };
+  geometry::HeadJointState<double> joints_, joint_goal_;
+  hw::HeadSpeeds joint_speeds_;
+  std::deque<HeadGoal> head_goals_;
+  std::array<double, 2> lens_position_{}, lens_goal_{}, focal_scale_{{1.0, 1.0}};
+  std::array<std::deque<LensGoal>, 2> lens_goals_;
+
+  // Gripper.
+  bool closed_ = false, lifted_ = false, holding_ = false;
+  std::int64_t gripper_busy_until_ns_ = 0;
+  GripperAction pending_ = GripperAction::open;
+  bool pending_valid_ = false;
+  Eigen::Vector3d held_in_base_ = Eigen::Vector3d::Zero();
+  double held_yaw_in_base_ = 0.0;
+};
+
+}  // namespace activesense::sim

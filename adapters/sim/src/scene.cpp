@@ -1,0 +1,273 @@
+#include "activesense/sim/scene.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+#include <opencv2/imgproc.hpp>
+
+#include "activesense/core/check.hpp"
+
+namespace activesense::sim {
+namespace {
+
+constexpr double room_half_m = 5.0;    // walls at x, y = +-5 m
+constexpr double room_height_m = 3.0;  // the ceiling
+constexpr double floor_texel_m = 0.01, wall_texel_m = 0.01, ceiling_texel_m = 0.04;
+constexpr int floor_size = 1024, wall_width = 1024, wall_height = 512, ceiling_size = 256;
+constexpr double wall_texel_z_m = room_height_m / wall_height;
+constexpr double inf = std::numeric_limits<double>::infinity();
+
+// Noise at several scales, summed and scaled to the given mean and standard deviation: texture
+// at every scale like a natural surface.
+cv::Mat multiscale_noise(cv::Size size, cv::RNG& rng, double mean, double sd, std::initializer_list<int> cells) {
+  cv::Mat sum = cv::Mat::zeros(size, CV_32F);
+  for (const int cell : cells) {
+    cv::Mat coarse(std::max(2, size.height / cell), std::max(2, size.width / cell), CV_32F), fine;
+    rng.fill(coarse, cv::RNG::NORMAL, 0.0, 1.0);
+    cv::resize(coarse, fine, size, 0.0, 0.0, cv::INTER_CUBIC);
+    sum += fine;
+  }
+  cv::Scalar m, s;
+  cv::meanStdDev(sum, m, s);
+  cv::Mat out;
+  sum.convertTo(out, CV_8U, sd / s[0], mean - m[0] * sd / s[0]);
+  return out;
+}
+
+// The label printed around the object: a light textured ground with a large dark disc on one
+// side, lines of "text" on another and a bar code on a third, so that every rotation looks
+// different.
+cv::Mat make_label(cv::RNG& rng) {
+  cv::Mat label = multiscale_noise({512, 256}, rng, 170.0, 18.0, {32, 8});
+  cv::circle(label, {64, 120}, 52, cv::Scalar(40), cv::FILLED, cv::LINE_AA);
+  cv::circle(label, {64, 120}, 22, cv::Scalar(210), cv::FILLED, cv::LINE_AA);
+  cv::putText(label, "Active", {150, 80}, cv::FONT_HERSHEY_DUPLEX, 1.3, cv::Scalar(30), 3, cv::LINE_AA);
+  cv::putText(label, "Sense", {160, 140}, cv::FONT_HERSHEY_DUPLEX, 1.3, cv::Scalar(60), 3, cv::LINE_AA);
+  for (int i = 0; i < 5; ++i) {
+    const int length = rng.uniform(60, 150);
+    cv::rectangle(label, cv::Rect(150, 165 + 14 * i, length, 7), cv::Scalar(70), cv::FILLED);
+  }
+  for (int x = 340; x < 470;) {
+    const int w = rng.uniform(2, 9);
+    cv::rectangle(label, cv::Rect(x, 60, w, 130), cv::Scalar(25), cv::FILLED);
+    x += w + rng.uniform(3, 10);
+  }
+  cv::rectangle(label, cv::Rect(0, 0, 512, 18), cv::Scalar(90), cv::FILLED);
+  cv::rectangle(label, cv::Rect(0, 238, 512, 18), cv::Scalar(90), cv::FILLED);
+  cv::GaussianBlur(label, label, cv::Size(0, 0), 1.2);
+  return label;
+}
+
+float bilinear(const cv::Mat& texture, double x, double y) {
+  const int w = texture.cols, h = texture.rows;
+  x = std::fmod(x, double(w));
+  if (x < 0) x += w;
+  y = std::clamp(y, 0.0, double(h - 1));
+  const int x0 = std::min(int(x), w - 1), y0 = std::min(int(y), h - 2);
+  const int x1 = x0 + 1 == w ? 0 : x0 + 1;
+  const float fx = float(x - x0), fy = float(y - y0);
+  const std::uint8_t* r0 = texture.ptr<std::uint8_t>(y0);
+  const std::uint8_t* r1 = texture.ptr<std::uint8_t>(y0 + 1);
+  return (1 - fy) * ((1 - fx) * r0[x0] + fx * r0[x1]) + fy * ((1 - fx) * r1[x0] + fx * r1[x1]);
+}
+
+// The nearer positive root of a t^2 + 2 b t + c = 0, infinity if none.
+double near_root(double a, double b, double c) {
+  const double disc = b * b - a * c;
+  if (!(disc >= 0.0) || a <= 0.0) return inf;
+  const double s = std::sqrt(disc);
+  const double t0 = (-b - s) / a, t1 = (-b + s) / a;
+  return t0 > 1e-9 ? t0 : (t1 > 1e-9 ? t1 : inf);
+}
+
+}  // namespace
+
+void ObjectParameters::validate() const {
+  core::require_positive("semi_axis_x_m", semi_axis_x_m);
+  core::require_positive("semi_axis_y_m", semi_axis_y_m);
+  core::require_positive("height_m", height_m);
+  core::require_positive("stand_height_m", stand_height_m);
+  core::require_positive("stand_radius_m", stand_radius_m);
+  core::require(centre_height_m() + height_m < room_height_m, "stand_height_m", stand_height_m,
+                "puts the object above the ceiling");
+  core::require(!grip_poses_rad.empty(), "grip_poses_rad", 0, "must name at least one direction");
+  core::require(grip_acceptance_rad > 0.0 && grip_acceptance_rad < core::pi<double>, "grip_acceptance_rad",
+                grip_acceptance_rad, "must be in (0, pi)");
+}
+
+Scene::Scene(const ObjectParameters& object) : object_(object) {
+  object_.validate();
+  cv::RNG rng(object_.texture_seed);
+  floor_ = multiscale_noise({floor_size, floor_size}, rng, 110.0, 30.0, {64, 16, 4});
+  wall_ = multiscale_noise({wall_width, wall_height}, rng, 150.0, 35.0, {64, 16, 4});
+  ceiling_ = multiscale_noise({ceiling_size, ceiling_size}, rng, 200.0, 10.0, {32});
+  label_ = make_label(rng);
+}
+
+void Scene::set_object_pose(double x_m, double y_m, double yaw_rad) {
+  core::require(std::isfinite(x_m) && std::isfinite(y_m) && std::isfinite(yaw_rad), "object pose", x_m,
+                "must be finite");
+  core::require(std::abs(x_m) < room_half_m - 0.5 && std::abs(y_m) < room_half_m - 0.5, "object position",
+                std::max(std::abs(x_m), std::abs(y_m)), "must be inside the room, 0.5 m from the walls");
+  object_xy_ = {x_m, y_m};
+  stand_xy_ = object_xy_;
+  object_yaw_ = yaw_rad;
+  cos_yaw_ = std::cos(yaw_rad);
+  sin_yaw_ = std::sin(yaw_rad);
+}
+
+Eigen::Vector3d Scene::object_centre() const {
+  return {object_xy_.x(), object_xy_.y(), object_.centre_height_m() + lift_m_};
+}
+
+// The ray against the object (elliptical cylinder and its top) and the stand (cylinder and its
+// top); on a hit, `hit` and the shaded albedo `shade` are set.
+bool Scene::hit_object(const Eigen::Vector3d& o, const Eigen::Vector3d& d, Hit& hit, float& shade) const {
+  double best = inf;
+  const double z0 = object_.stand_height_m + lift_m_, z1 = z0 + object_.height_m;
+  const double a = object_.semi_axis_x_m, b = object_.semi_axis_y_m;
+  // In the object frame, scaled so that the cross-section is the unit circle.
+  const double c = cos_yaw_, s = sin_yaw_;
+  const double px = o.x() - object_xy_.x(), py = o.y() - object_xy_.y();
+  const double ox = (c * px + s * py) / a, oy = (-s * px + c * py) / b;
+  const double dx = (c * d.x() + s * d.y()) / a, dy = (-s * d.x() + c * d.y()) / b;
+  double t = near_root(dx * dx + dy * dy, ox * dx + oy * dy, ox * ox + oy * oy - 1.0);
+  if (t < best) {
+    const double z = o.z() + t * d.z();
+    if (z >= z0 && z <= z1) {
+      best = t;
+      const double X = ox + t * dx, Y = oy + t * dy;
+      // Normal of the ellipse (object frame, unscaled), rotated to the world; headlight shading.
+      const double nx0 = X / a, ny0 = Y / b, norm = std::sqrt(nx0 * nx0 + ny0 * ny0);
+      const double nx = (c * nx0 - s * ny0) / norm, ny = (s * nx0 + c * ny0) / norm;
+      const double facing = std::max(0.0, -(nx * d.x() + ny * d.y()));
+      const double column = std::atan2(Y, X) * (label_.cols / (2.0 * core::pi<double>));
+      const double row = (z1 - z) / object_.height_m * (label_.rows - 1);
+      shade = float((0.45 + 0.55 * facing) * bilinear(label_, column, row));
+      hit.surface = Surface::object_side;
+    }
+  }
+  if (d.z() < 0.0 && o.z() > z1) {  // the top
+    t = (z1 - o.z()) / d.z();
+    const double X = ox + t * dx, Y = oy + t * dy;
+    if (t < best && X * X + Y * Y <= 1.0) {
+      best = t;
+      shade = float(200.0 * (0.45 - 0.55 * d.z()));
+      hit.surface = Surface::object_top;
+    }
+  }
+  // The stand: a circular cylinder from the floor to stand_height_m.
+  const double r = object_.stand_radius_m, h = object_.stand_height_m;
+  const double qx = (o.x() - stand_xy_.x()) / r, qy = (o.y() - stand_xy_.y()) / r;
+  const double ex = d.x() / r, ey = d.y() / r;
+  t = near_root(ex * ex + ey * ey, qx * ex + qy * ey, qx * qx + qy * qy - 1.0);
+  if (t < best) {
+    const double z = o.z() + t * d.z();
+    if (z >= 0.0 && z <= h) {
+      best = t;
+      const double facing = std::max(0.0, -((qx + t * ex) * d.x() + (qy + t * ey) * d.y()));
+      shade = float(90.0 * (0.45 + 0.55 * facing));
+      hit.surface = Surface::stand;
+    }
+  }
+  if (d.z() < 0.0 && o.z() > h) {
+    t = (h - o.z()) / d.z();
+    const double X = qx + t * ex, Y = qy + t * ey;
+    if (t < best && X * X + Y * Y <= 1.0) {
+      best = t;
+      shade = float(70.0 * (0.45 - 0.55 * d.z()));
+      hit.surface = Surface::stand;
+    }
+  }
+  if (best == inf) return false;
+  hit.distance = best;
+  hit.point = o + best * d;
+  return true;
+}
+
+float Scene::room_texel(const Eigen::Vector3d& o, const Eigen::Vector3d& d, double& distance,
+                        Eigen::Vector3d& point) const {
+  const double tx = d.x() > 0 ? (room_half_m - o.x()) / d.x() : (d.x() < 0 ? (-room_half_m - o.x()) / d.x() : inf);
+  const double ty = d.y() > 0 ? (room_half_m - o.y()) / d.y() : (d.y() < 0 ? (-room_half_m - o.y()) / d.y() : inf);
+  const double tz = d.z() > 0 ? (room_height_m - o.z()) / d.z() : (d.z() < 0 ? -o.z() / d.z() : inf);
+  distance = std::min({tx, ty, tz});
+  point = o + distance * d;
+  if (distance == tz) {
+    if (d.z() < 0) {
+      return floor_.at<std::uint8_t>(int(std::floor(point.y() / floor_texel_m)) & (floor_size - 1),
+                                     int(std::floor(point.x() / floor_texel_m)) & (floor_size - 1));
+    }
+    return ceiling_.at<std::uint8_t>(int(std::floor(point.y() / ceiling_texel_m)) & (ceiling_size - 1),
+                                     int(std::floor(point.x() / ceiling_texel_m)) & (ceiling_size - 1));
+  }
+  const double along = distance == tx ? point.y() + (d.x() > 0 ? 0.0 : 3.0) : point.x() + (d.y() > 0 ? 6.0 : 9.0);
+  const int row = std::clamp(int((room_height_m - point.z()) / wall_texel_z_m), 0, wall_height - 1);
+  return wall_.at<std::uint8_t>(row, int(std::floor(along / wall_texel_m)) & (wall_width - 1));
+}
+
+cv::Rect Scene::object_box(const WorldCamera& camera) const {
+  const auto& k = camera.intrinsics;
+  const Eigen::Isometry3d camera_from_world = camera.world_from_camera.inverse();
+  const double reach = std::max(object_.semi_axis_x_m, object_.semi_axis_y_m);
+  double u0 = inf, v0 = inf, u1 = -inf, v1 = -inf;
+  const auto add_box = [&](const Eigen::Vector2d& xy, double r, double z0, double z1) {
+    for (int i = 0; i < 8; ++i) {
+      const Eigen::Vector3d corner(xy.x() + (i & 1 ? r : -r), xy.y() + (i & 2 ? r : -r), i & 4 ? z1 : z0);
+      const Eigen::Vector3d p = camera_from_world * corner;
+      if (p.z() <= 1e-3) {
+        u0 = v0 = -inf;
+        u1 = v1 = inf;
+        return;
+      }
+      const double u = k.fx * p.x() / p.z() + k.cx, v = k.fy * p.y() / p.z() + k.cy;
+      u0 = std::min(u0, u), u1 = std::max(u1, u), v0 = std::min(v0, v), v1 = std::max(v1, v);
+    }
+  };
+  const double z0 = object_.stand_height_m + lift_m_;
+  add_box(object_xy_, reach, z0, z0 + object_.height_m);
+  add_box(stand_xy_, object_.stand_radius_m, 0.0, object_.stand_height_m);
+  const int x0 = int(std::floor(std::max(u0, -1.0))), y0 = int(std::floor(std::max(v0, -1.0)));
+  const int x1 = int(std::ceil(std::min(u1, double(k.width)))), y1 = int(std::ceil(std::min(v1, double(k.height))));
+  return cv::Rect(cv::Point(x0 - 1, y0 - 1), cv::Point(x1 + 2, y1 + 2)) & cv::Rect(0, 0, k.width, k.height);
+}
+
+void Scene::render(const WorldCamera& camera, double gain, cv::Mat& out) const {
+  const auto& k = camera.intrinsics;
+  k.validate();
+  out.create(k.height, k.width, CV_8U);
+  const Eigen::Matrix3d r = camera.world_from_camera.linear();
+  const Eigen::Vector3d o = camera.world_from_camera.translation();
+  const Eigen::Vector3d du = r.col(0) / k.fx;
+  const cv::Rect box = object_box(camera);
+  double distance = 0.0;
+  Eigen::Vector3d point;
+  Hit hit;
+  for (int v = 0; v < k.height; ++v) {
+    std::uint8_t* row = out.ptr<std::uint8_t>(v);
+    Eigen::Vector3d d = r * Eigen::Vector3d(-k.cx / k.fx, (v - k.cy) / k.fy, 1.0);
+    const bool in_rows = v >= box.y && v < box.y + box.height;
+    for (int u = 0; u < k.width; ++u, d += du) {
+      float shade = 0.0f;
+      if (!(in_rows && u >= box.x && u < box.x + box.width && hit_object(o, d.normalized(), hit, shade))) {
+        shade = room_texel(o, d, distance, point);
+      }
+      row[u] = cv::saturate_cast<std::uint8_t>(gain * shade);
+    }
+  }
+}
+
+Hit Scene::trace(const WorldCamera& camera, double u, double v) const {
+  const auto& k = camera.intrinsics;
+  const Eigen::Vector3d d =
+      (camera.world_from_camera.linear() * Eigen::Vector3d((u - k.cx) / k.fx, (v - k.cy) / k.fy, 1.0)).normalized();
+  const Eigen::Vector3d o = camera.world_from_camera.translation();
+  Hit hit;
+  float shade = 0.0f;
+  if (hit_object(o, d, hit, shade)) return hit;
+  hit.surface = Surface::room;
+  room_texel(o, d, hit.distance, hit.point);
+  return hit;
+}
+
+}  // namespace activesense::sim

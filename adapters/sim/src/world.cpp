@@ -1,0 +1,373 @@
+#include "activesense/sim/world.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include <opencv2/imgproc.hpp>
+
+#include "activesense/core/check.hpp"
+
+namespace activesense::sim {
+namespace {
+
+using geometry::Side;
+
+double step_toward(double from, double to, double max_step) { return from + std::clamp(to - from, -max_step, max_step); }
+
+// pose (+) displacement, the displacement given in the pose's own frame.
+hw::Pose2 compose(const hw::Pose2& pose, const hw::Pose2& d) {
+  const double c = std::cos(pose.yaw_rad), s = std::sin(pose.yaw_rad);
+  return {pose.x_m + c * d.x_m - s * d.y_m, pose.y_m + s * d.x_m + c * d.y_m,
+          core::wrap_pi(pose.yaw_rad + d.yaw_rad)};
+}
+
+geometry::ZoomLensModel<double> make_lens(const RobotParameters& r) {
+  const geometry::PinholeIntrinsics<double> wide{r.wide_focal_px, r.wide_focal_px, 0.5 * (r.width - 1),
+                                                 0.5 * (r.height - 1), r.width, r.height};
+  return geometry::ZoomLensModel<double>::parametric(wide, r.zoom_ratio, r.lens_range, 11, r.calibrated_sigma_px);
+}
+
+}  // namespace
+
+void RobotParameters::validate() const {
+  for (const auto& [name, value] :
+       {std::pair{"max_speed_m_s", max_speed_m_s}, {"max_omega_rad_s", max_omega_rad_s},
+        {"max_acceleration_m_s2", max_acceleration_m_s2},
+        {"max_angular_acceleration_rad_s2", max_angular_acceleration_rad_s2}, {"baseline_m", baseline_m},
+        {"head_speed_rad_s", head_speed_rad_s}, {"wide_focal_px", wide_focal_px}, {"lens_range", lens_range},
+        {"lens_speed_per_s", lens_speed_per_s}, {"calibrated_sigma_px", calibrated_sigma_px},
+        {"gripper_motion_s", gripper_motion_s}, {"lift_motion_s", lift_motion_s}, {"lift_height_m", lift_height_m},
+        {"gripper_max_lateral_m", gripper_max_lateral_m}}) {
+    core::require_positive(name, value);
+  }
+  for (const auto& [name, value] : {std::pair{"slip_sd", slip_sd}, {"motion_noise_sd", motion_noise_sd},
+                                    {"head_latency_s", head_latency_s}, {"encoder_noise_rad", encoder_noise_rad},
+                                    {"lens_latency_s", lens_latency_s}, {"focal_error_sd", focal_error_sd},
+                                    {"gripper_min_intrusion_m", gripper_min_intrusion_m}}) {
+    core::require(std::isfinite(value) && value >= 0.0, name, value, "must be finite and non-negative");
+  }
+  core::require(gripper_mouth_x_m > gripper_palm_x_m, "gripper_mouth_x_m", gripper_mouth_x_m,
+                "must be ahead of gripper_palm_x_m");
+  core::require(zoom_ratio > 1.0, "zoom_ratio", zoom_ratio, "must be above 1");
+  core::require(width >= 16 && height >= 16, "image size", width * height, "must be at least 16x16");
+}
+
+World::World(const WorldParameters& parameters)
+    : parameters_(parameters), scene_(parameters.object), head_(parameters.robot.baseline_m),
+      lens_(make_lens(parameters.robot)),
+      period_ns_(std::llround(parameters.render.frame_period_s * 1e9)), rng_(parameters.seed) {
+  parameters_.robot.validate();
+  const auto& render = parameters_.render;
+  core::require(render.frame_period_s > 1e-4 && render.frame_period_s < 1.0, "frame_period_s",
+                render.frame_period_s, "must be in (1e-4, 1) s");
+  core::require(render.noise_sd >= 0.0 && render.noise_sd < 50.0, "noise_sd", render.noise_sd, "must be in [0, 50)");
+  core::require(render.blur_sigma_px >= 0.0 && render.blur_sigma_px < 10.0, "blur_sigma_px", render.blur_sigma_px,
+                "must be in [0, 10)");
+  core::require(std::abs(render.lighting_amplitude) < 0.9, "lighting_amplitude", render.lighting_amplitude,
+                "must be below 0.9");
+  core::require_positive("lighting_period_s", render.lighting_period_s);
+  core::require(parameters_.robot_start.all_finite(), "robot_start", parameters_.robot_start.x_m, "must be finite");
+  scene_.set_object_pose(parameters_.object_pose.x_m, parameters_.object_pose.y_m, parameters_.object_pose.yaw_rad);
+
+  const auto& robot = parameters_.robot;
+  std::normal_distribution<double> unit(0.0, 1.0);
+  slip_scale_ = 1.0 + robot.slip_sd * unit(rng_);
+  for (double& scale : focal_scale_) scale = 1.0 + robot.focal_error_sd * unit(rng_);
+  noise_.resize(std::size_t(1) << 20);
+  for (auto& n : noise_) n = std::int8_t(std::clamp(std::lround(render.noise_sd * unit(rng_)), -127L, 127L));
+  pose_ = parameters_.robot_start;
+}
+
+void World::step() {
+  // The interval [now, now + dt] runs with the commands that have arrived by now.
+  const double dt = parameters_.render.frame_period_s;
+  step_head(dt);
+  step_lenses(dt);
+  step_base(dt);
+  ++frame_;
+  step_gripper();
+}
+
+// ---------------------------------------------------------------- images
+
+Eigen::Isometry3d World::world_from_base() const {
+  Eigen::Isometry3d t = Eigen::Isometry3d::Identity();
+  t.translation() = Eigen::Vector3d(pose_.x_m, pose_.y_m, 0.0);
+  t.linear() = Eigen::AngleAxisd(pose_.yaw_rad, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+  return t;
+}
+
+WorldCamera World::camera(Side side) const {
+  Eigen::Isometry3d base_from_head = Eigen::Isometry3d::Identity();
+  base_from_head.translation() = parameters_.robot.head_in_base_m;
+  auto k = lens_.intrinsics(lens_position_[index(side)]);
+  k.fx *= focal_scale_[index(side)];
+  k.fy *= focal_scale_[index(side)];
+  return {world_from_base() * base_from_head * head_.head_from_camera(side, joints_), k};
+}
+
+double World::lighting_gain() const {
+  const auto& r = parameters_.render;
+  return 1.0 + r.lighting_amplitude * std::sin(core::two_pi<double> * now().seconds() / r.lighting_period_s);
+}
+
+void World::finish_image(cv::Mat& image) {
+  if (parameters_.render.blur_sigma_px > 0.0) {
+    cv::GaussianBlur(image, image, cv::Size(0, 0), parameters_.render.blur_sigma_px);
+  }
+  if (parameters_.render.noise_sd > 0.0) {
+    const std::size_t n = image.total();
+    std::uniform_int_distribution<std::size_t> offset(0, noise_.size() - n);
+    const std::int8_t* noise = noise_.data() + offset(rng_);
+    std::uint8_t* pixel = image.ptr<std::uint8_t>();
+    for (std::size_t i = 0; i < n; ++i) pixel[i] = cv::saturate_cast<std::uint8_t>(int(pixel[i]) + noise[i]);
+  }
+}
+
+const cv::Mat& World::image(Side side) {
+  const int i = index(side);
+  if (rendered_frame_[i] != frame_) {
+    images_[i] = cv::Mat();  // a new buffer: frames handed out earlier stay valid
+    scene_.render(camera(side), lighting_gain(), images_[i]);
+    finish_image(images_[i]);
+    rendered_frame_[i] = frame_;
+  }
+  return images_[i];
+}
+
+cv::Mat World::turntable(double pose_rad, const TurntableView& view, double gain) {
+  core::require_positive("distance_m", view.distance_m);
+  core::require_positive("focal_px", view.focal_px);
+  core::require(std::isfinite(pose_rad), "pose_rad", pose_rad, "must be finite");
+  const Eigen::Vector3d centre = scene_.object_centre();
+  const double bearing = scene_.object_yaw_rad() - pose_rad;  // from the camera to the object
+  const Eigen::Vector3d eye(centre.x() - view.distance_m * std::cos(bearing),
+                            centre.y() - view.distance_m * std::sin(bearing), view.camera_height_m);
+  const Eigen::Vector3d forward = (centre - eye).normalized();
+  const Eigen::Vector3d right = forward.cross(Eigen::Vector3d::UnitZ()).normalized();
+  WorldCamera camera;
+  camera.world_from_camera.linear() << right, forward.cross(right), forward;
+  camera.world_from_camera.translation() = eye;
+  const auto& r = parameters_.robot;
+  camera.intrinsics = {view.focal_px, view.focal_px, 0.5 * (r.width - 1), 0.5 * (r.height - 1), r.width, r.height};
+  cv::Mat image;
+  scene_.render(camera, gain, image);
+  finish_image(image);
+  return image;
+}
+
+// ---------------------------------------------------------------- head and lenses
+
+void World::command_head(const geometry::HeadJointState<double>& goal, const hw::HeadSpeeds& speeds) {
+  head_goals_.push_back({now().ns() + std::llround(parameters_.robot.head_latency_s * 1e9), goal, speeds});
+}
+
+void World::step_head(double dt) {
+  while (!head_goals_.empty() && head_goals_.front().apply_ns <= now().ns()) {
+    joint_goal_ = head_goals_.front().goal;
+    joint_speeds_ = head_goals_.front().speeds;
+    head_goals_.pop_front();
+  }
+  const double top = parameters_.robot.head_speed_rad_s;
+  const auto speed = [top](double requested) { return requested > 0.0 ? std::min(requested, top) : top; };
+  joints_.tilt_rad = step_toward(joints_.tilt_rad, joint_goal_.tilt_rad, speed(joint_speeds_.tilt_rad_s) * dt);
+  joints_.vergence_left_rad = step_toward(joints_.vergence_left_rad, joint_goal_.vergence_left_rad,
+                                          speed(joint_speeds_.vergence_rad_s) * dt);
+  joints_.vergence_right_rad = step_toward(joints_.vergence_right_rad, joint_goal_.vergence_right_rad,
+                                           speed(joint_speeds_.vergence_rad_s) * dt);
+}
+
+hw::HeadState World::head_reading() {
+  std::normal_distribution<double> noise(0.0, parameters_.robot.encoder_noise_rad);
+  hw::HeadState state;
+  state.joints = {joints_.tilt_rad + noise(rng_), joints_.vergence_left_rad + noise(rng_),
+                  joints_.vergence_right_rad + noise(rng_)};
+  state.moving = !head_goals_.empty() || joints_.tilt_rad != joint_goal_.tilt_rad ||
+                 joints_.vergence_left_rad != joint_goal_.vergence_left_rad ||
+                 joints_.vergence_right_rad != joint_goal_.vergence_right_rad;
+  state.stamp = now();
+  return state;
+}
+
+void World::command_lens(Side side, double position) {
+  lens_goals_[index(side)].push_back(
+      {now().ns() + std::llround(parameters_.robot.lens_latency_s * 1e9), lens_.clamp_position(position)});
+}
+
+bool World::lens_moving(Side side) const {
+  const int i = index(side);
+  return !lens_goals_[i].empty() || lens_position_[i] != lens_goal_[i];
+}
+
+void World::step_lenses(double dt) {
+  for (int i = 0; i < 2; ++i) {
+    while (!lens_goals_[i].empty() && lens_goals_[i].front().apply_ns <= now().ns()) {
+      lens_goal_[i] = lens_goals_[i].front().position;
+      lens_goals_[i].pop_front();
+    }
+    lens_position_[i] = step_toward(lens_position_[i], lens_goal_[i], parameters_.robot.lens_speed_per_s * dt);
+  }
+}
+
+// ---------------------------------------------------------------- base
+
+void World::command_base_velocity(const hw::BaseVelocity& velocity) {
+  relative_motion_ = false;
+  commanded_velocity_ = velocity;
+}
+
+void World::move_base_relative(const hw::Pose2& displacement) {
+  relative_goal_ = compose(odometry_, displacement);
+  relative_motion_ = true;
+}
+
+void World::stop_base() {
+  relative_motion_ = false;
+  commanded_velocity_ = {};
+  velocity_ = {};
+}
+
+hw::Odometry World::odometry() const {
+  return {odometry_, velocity_, relative_motion_, now()};
+}
+
+void World::step_base(double dt) {
+  const auto& r = parameters_.robot;
+  if (relative_motion_) {
+    // Drive to the goal as the odometry sees it, decelerating in time.
+    const double c = std::cos(odometry_.yaw_rad), s = std::sin(odometry_.yaw_rad);
+    const double gx = relative_goal_.x_m - odometry_.x_m, gy = relative_goal_.y_m - odometry_.y_m;
+    const double ex = c * gx + s * gy, ey = -s * gx + c * gy;
+    const double eyaw = core::wrap_pi(relative_goal_.yaw_rad - odometry_.yaw_rad);
+    const double distance = std::hypot(ex, ey);
+    if (distance < 0.002 && std::abs(eyaw) < core::deg_to_rad(0.2)) {
+      relative_motion_ = false;
+      commanded_velocity_ = {};
+      velocity_ = {};
+      return;
+    }
+    const double speed = std::min({r.max_speed_m_s, 2.0 * distance, std::sqrt(2.0 * r.max_acceleration_m_s2 * distance)});
+    const double omega = std::copysign(
+        std::min({r.max_omega_rad_s, 2.0 * std::abs(eyaw), std::sqrt(2.0 * r.max_angular_acceleration_rad_s2 * std::abs(eyaw))}),
+        eyaw);
+    commanded_velocity_ = {distance > 0 ? speed * ex / distance : 0.0, distance > 0 ? speed * ey / distance : 0.0, omega};
+  }
+  // Acceleration limits, then the speed limits.
+  hw::BaseVelocity target = commanded_velocity_;
+  const double linear = std::hypot(target.vx_m_s, target.vy_m_s);
+  if (linear > r.max_speed_m_s) {
+    target.vx_m_s *= r.max_speed_m_s / linear;
+    target.vy_m_s *= r.max_speed_m_s / linear;
+  }
+  target.omega_rad_s = std::clamp(target.omega_rad_s, -r.max_omega_rad_s, r.max_omega_rad_s);
+  const double dvx = target.vx_m_s - velocity_.vx_m_s, dvy = target.vy_m_s - velocity_.vy_m_s;
+  const double dv = std::hypot(dvx, dvy), max_dv = r.max_acceleration_m_s2 * dt;
+  const double k = dv > max_dv ? max_dv / dv : 1.0;
+  velocity_.vx_m_s += k * dvx;
+  velocity_.vy_m_s += k * dvy;
+  velocity_.omega_rad_s = step_toward(velocity_.omega_rad_s, target.omega_rad_s, r.max_angular_acceleration_rad_s2 * dt);
+
+  // The wheels' step, which odometry integrates; the true step slips and is noisy.
+  const hw::Pose2 wheels{velocity_.vx_m_s * dt, velocity_.vy_m_s * dt, velocity_.omega_rad_s * dt};
+  std::normal_distribution<double> noise(0.0, r.motion_noise_sd);
+  const hw::Pose2 actual{wheels.x_m * slip_scale_ * (1.0 + noise(rng_)), wheels.y_m * slip_scale_ * (1.0 + noise(rng_)),
+                         wheels.yaw_rad * slip_scale_ * (1.0 + noise(rng_))};
+  odometry_ = compose(odometry_, wheels);
+  pose_ = compose(pose_, actual);
+  if (holding_) {
+    const Eigen::Vector3d p = world_from_base() * held_in_base_;
+    const Eigen::Vector2d stand = scene_.stand_xy();
+    scene_.set_object_pose(p.x(), p.y(), pose_.yaw_rad + held_yaw_in_base_);
+    scene_.set_stand_xy(stand);
+  }
+}
+
+// ---------------------------------------------------------------- gripper
+
+void World::command_gripper(GripperAction action) {
+  const auto& r = parameters_.robot;
+  const double duration =
+      action == GripperAction::open || action == GripperAction::close ? r.gripper_motion_s : r.lift_motion_s;
+  gripper_busy_until_ns_ = now().ns() + std::llround(duration * 1e9);
+  pending_ = action;
+  pending_valid_ = true;
+}
+
+void World::step_gripper() {
+  if (!pending_valid_ || now().ns() < gripper_busy_until_ns_) return;
+  pending_valid_ = false;
+  const GroundTruth t = truth();
+  const auto& r = parameters_.robot;
+  switch (pending_) {
+    case GripperAction::close: {
+      closed_ = true;
+      const Eigen::Vector3d in_base = world_from_base().inverse() * t.object_world;
+      const bool inside = t.grip_position_m >= r.gripper_min_intrusion_m &&
+                          t.grip_position_m <= r.gripper_mouth_x_m - r.gripper_palm_x_m &&
+                          std::abs(in_base.y()) <= r.gripper_max_lateral_m;
+      if (!lifted_ && inside && std::abs(t.grip_angle_error_rad) <= parameters_.object.grip_acceptance_rad) {
+        holding_ = true;
+        held_in_base_ = Eigen::Vector3d(in_base.x(), in_base.y(), 0.0);
+        held_yaw_in_base_ = core::wrap_pi(scene_.object_yaw_rad() - pose_.yaw_rad);
+      }
+      break;
+    }
+    case GripperAction::open:
+      closed_ = false;
+      holding_ = false;
+      break;
+    case GripperAction::lift:
+      lifted_ = true;
+      if (holding_) scene_.set_object_height_offset(r.lift_height_m);
+      break;
+    case GripperAction::lower:
+      lifted_ = false;
+      if (holding_) {
+        // Back on the stand when above it, otherwise down to the floor.
+        const bool over_stand = (scene_.object_xy() - scene_.stand_xy()).norm() < parameters_.object.stand_radius_m;
+        scene_.set_object_height_offset(over_stand ? 0.0 : -parameters_.object.stand_height_m);
+      }
+      break;
+  }
+}
+
+hw::GripperState World::gripper_state() const {
+  hw::GripperState state;
+  state.closed = closed_;
+  state.lifted = lifted_;
+  state.holding = holding_;
+  state.busy = pending_valid_;
+  if (holding_) state.grip_position_m = parameters_.robot.gripper_mouth_x_m - held_in_base_.x();
+  state.stamp = now();
+  return state;
+}
+
+// ---------------------------------------------------------------- ground truth
+
+GroundTruth World::truth() const {
+  GroundTruth t;
+  t.stamp = now();
+  t.robot = pose_;
+  t.object_world = scene_.object_centre();
+  Eigen::Isometry3d base_from_head = Eigen::Isometry3d::Identity();
+  base_from_head.translation() = parameters_.robot.head_in_base_m;
+  const Eigen::Isometry3d world_from_head = world_from_base() * base_from_head;
+  t.object_in_head = world_from_head.inverse() * t.object_world;
+  const Eigen::Vector3d head = world_from_head.translation();
+  const double bearing = std::atan2(t.object_world.y() - head.y(), t.object_world.x() - head.x());
+  t.object_pose_rad = core::wrap_two_pi(scene_.object_yaw_rad() - bearing);
+  t.gripper_pose_rad = core::wrap_two_pi(scene_.object_yaw_rad() - pose_.yaw_rad);
+  double best = core::two_pi<double>;
+  for (const double g : parameters_.object.grip_poses_rad) {
+    const double e = core::circular_difference(t.gripper_pose_rad, g);
+    if (std::abs(e) < std::abs(best)) best = e;
+  }
+  t.grip_angle_error_rad = best;
+  t.joints = joints_;
+  for (int i = 0; i < 2; ++i) t.focal_px[i] = lens_.intrinsics(lens_position_[i]).fx * focal_scale_[i];
+  t.holding = holding_;
+  t.grip_position_m = parameters_.robot.gripper_mouth_x_m - (world_from_base().inverse() * t.object_world).x();
+  return t;
+}
+
+}  // namespace activesense::sim

@@ -1,0 +1,53 @@
+#pragma once
+/// \file
+/// A holonomic mobile base (section 3.1): velocity commands in the base frame (REP 103: x
+/// forward, y left, yaw counter-clockwise), relative motions, odometry, and a stop that always
+/// works.
+
+#include <chrono>
+#include <cmath>
+
+#include "activesense/core/time.hpp"
+#include "activesense/hw/device.hpp"
+
+namespace activesense::hw {
+
+/// A planar pose or displacement: x, y in metres, yaw in radians.
+struct Pose2 {
+  double x_m = 0.0;
+  double y_m = 0.0;
+  double yaw_rad = 0.0;
+
+  bool all_finite() const { return std::isfinite(x_m) && std::isfinite(y_m) && std::isfinite(yaw_rad); }
+};
+
+/// A base velocity in the base frame.
+struct BaseVelocity {
+  double vx_m_s = 0.0;
+  double vy_m_s = 0.0;
+  double omega_rad_s = 0.0;
+
+  bool all_finite() const { return std::isfinite(vx_m_s) && std::isfinite(vy_m_s) && std::isfinite(omega_rad_s); }
+};
+
+/// Odometry: the base's pose in its odometry frame, and whether a relative motion is running.
+struct Odometry {
+  Pose2 pose;
+  BaseVelocity velocity;
+  bool moving = false;
+  core::Stamp stamp;
+};
+
+/// A holonomic base. A velocity command holds until the next command or stop(); move_relative()
+/// starts a motion by a displacement in the current base frame and returns (odometry reports
+/// `moving` until it is done). stop() must succeed whatever state the device is in.
+class Base : public Device {
+ public:
+  virtual DeviceStatus command_velocity(const BaseVelocity& velocity, std::chrono::nanoseconds timeout) = 0;
+  virtual DeviceStatus move_relative(const Pose2& displacement, std::chrono::nanoseconds timeout) = 0;
+  virtual DeviceStatus read_odometry(Odometry& odometry, std::chrono::nanoseconds timeout) = 0;
+  /// Stops all motion now; safe to call in any state, from error paths, and repeatedly.
+  virtual DeviceStatus stop() noexcept = 0;
+};
+
+}  // namespace activesense::hw

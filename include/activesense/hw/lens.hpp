@@ -1,0 +1,50 @@
+#pragma once
+/// \file
+/// A motorised zoom lens (section 2.1): commanded by motor position or focal length, read back
+/// with the intrinsics in force, calibrated by a geometry::ZoomLensModel.
+
+#include <chrono>
+#include <cmath>
+
+#include "activesense/core/time.hpp"
+#include "activesense/geometry/zoom_lens.hpp"
+#include "activesense/hw/device.hpp"
+
+namespace activesense::hw {
+
+/// The lens at one instant: its motor position, the intrinsics it gives, whether it moves.
+struct LensState {
+  double position = 0.0;
+  geometry::PinholeIntrinsics<double> intrinsics;
+  bool moving = false;
+  core::Stamp stamp;
+};
+
+/// A zoom lens. Commands return once the device accepted them (they do not wait for the
+/// motion); a position outside the calibration range returns invalid_argument.
+class Lens : public Device {
+ public:
+  /// The calibration (motor position <-> intrinsics) of this lens.
+  virtual const geometry::ZoomLensModel<double>& calibration() const = 0;
+
+  virtual DeviceStatus command_position(double position, std::chrono::nanoseconds timeout) = 0;
+  virtual DeviceStatus read_state(LensState& state, std::chrono::nanoseconds timeout) = 0;
+
+  /// Commands the motor position that gives focal length `fx_px` by the calibration.
+  DeviceStatus command_focal_length(double fx_px, std::chrono::nanoseconds timeout) {
+    const auto& lens = calibration();
+    if (!std::isfinite(fx_px) || fx_px < lens.min_focal_px() || fx_px > lens.max_focal_px()) {
+      return DeviceStatus::invalid_argument;
+    }
+    return command_position(lens.focal_to_position(fx_px), timeout);
+  }
+
+ protected:
+  /// For adapters: whether `position` is a command the calibration covers.
+  bool position_in_range(double position) const {
+    return std::isfinite(position) && position >= calibration().min_position() &&
+           position <= calibration().max_position();
+  }
+};
+
+}  // namespace activesense::hw

@@ -1,0 +1,92 @@
+#pragma once
+/// \file
+/// Two cameras, two zoom lenses and the head combined into one synchronised StereoFrame
+/// (ARCHITECTURE.md, "How data flows through one frame"): both images, one stamp, and the
+/// joint angles and intrinsics that held when they were taken.
+
+#include <algorithm>
+#include <chrono>
+#include <cstdint>
+
+#include "activesense/geometry/stereo_cameras.hpp"
+#include "activesense/hw/camera.hpp"
+#include "activesense/hw/head.hpp"
+#include "activesense/hw/lens.hpp"
+
+namespace activesense::hw {
+
+/// A synchronised stereo observation with the device state at capture.
+struct StereoFrame {
+  cv::Mat left, right;
+  core::Stamp stamp;  ///< the left image's acquisition stamp
+  std::uint64_t sequence = 0;
+  geometry::HeadJointState<double> joints;
+  LensState left_lens, right_lens;
+
+  /// Both cameras' poses and intrinsics at capture, for projection and the EKF.
+  geometry::StereoCameras<double> cameras(const geometry::StereoHead<double>& head) const {
+    return head.cameras(joints, left_lens.intrinsics, right_lens.intrinsics);
+  }
+};
+
+/// Grabs both cameras until their stamps agree within `max_skew`, then reads the head and both
+/// lenses. Holds references: the devices must outlive the rig. Not thread-safe.
+class StereoRig {
+ public:
+  StereoRig(Camera& left, Camera& right, Lens& left_lens, Lens& right_lens, Head& head,
+            std::chrono::nanoseconds max_skew = std::chrono::milliseconds(5))
+      : left_(left), right_(right), left_lens_(left_lens), right_lens_(right_lens), head_(head),
+        max_skew_(max_skew) {}
+
+  Camera& left_camera() { return left_; }
+  Camera& right_camera() { return right_; }
+  Lens& left_lens() { return left_lens_; }
+  Lens& right_lens() { return right_lens_; }
+  Head& head() { return head_; }
+
+  /// The next synchronised frame. On any status but ok, `frame` is left as it was. A camera
+  /// that lags is grabbed again (its older frame dropped) until the pair agrees or the timeout.
+  DeviceStatus grab(StereoFrame& frame, std::chrono::nanoseconds timeout) {
+    const auto deadline = std::chrono::steady_clock::now() + timeout;
+    const auto remaining = [&] {
+      return std::max(std::chrono::nanoseconds(0), std::chrono::duration_cast<std::chrono::nanoseconds>(
+                                                       deadline - std::chrono::steady_clock::now()));
+    };
+    Frame l, r;
+    DeviceStatus status = left_.grab(l, remaining());
+    if (status != DeviceStatus::ok) return status;
+    if ((status = right_.grab(r, remaining())) != DeviceStatus::ok) return status;
+    while (std::chrono::abs(l.stamp - r.stamp) > max_skew_) {
+      if (remaining() == std::chrono::nanoseconds(0)) return DeviceStatus::timeout;
+      status = l.stamp < r.stamp ? left_.grab(l, remaining()) : right_.grab(r, remaining());
+      if (status != DeviceStatus::ok) return status;
+    }
+    HeadState head;
+    LensState left_lens, right_lens;
+    if ((status = head_.read_state(head, remaining())) != DeviceStatus::ok) return status;
+    if ((status = left_lens_.read_state(left_lens, remaining())) != DeviceStatus::ok) return status;
+    if ((status = right_lens_.read_state(right_lens, remaining())) != DeviceStatus::ok) return status;
+    if (!head.joints.all_finite() || !std::isfinite(left_lens.intrinsics.fx) ||
+        !std::isfinite(right_lens.intrinsics.fx)) {
+      return DeviceStatus::invalid_reading;
+    }
+    frame.left = l.image;
+    frame.right = r.image;
+    frame.stamp = l.stamp;
+    frame.sequence = l.sequence;
+    frame.joints = head.joints;
+    frame.left_lens = left_lens;
+    frame.right_lens = right_lens;
+    return DeviceStatus::ok;
+  }
+
+ private:
+  Camera& left_;
+  Camera& right_;
+  Lens& left_lens_;
+  Lens& right_lens_;
+  Head& head_;
+  std::chrono::nanoseconds max_skew_;
+};
+
+}  // namespace activesense::hw

@@ -1,0 +1,169 @@
+// The device interfaces: lifecycle, statuses reaching the caller, the stereo rig's
+// synchronisation and its rejection of non-finite readings, with scripted fake devices.
+#include <catch2/catch.hpp>
+
+#include <deque>
+#include <limits>
+
+#include "activesense/hw.hpp"
+
+namespace as = activesense;
+using as::hw::DeviceStatus;
+using namespace std::chrono_literals;
+
+namespace {
+
+// A camera that plays a script of (status, stamp) pairs.
+class ScriptedCamera final : public as::hw::Camera {
+ public:
+  std::deque<std::pair<DeviceStatus, std::int64_t>> script;
+  int grabs = 0;
+  DeviceStatus grab(as::hw::Frame& frame, std::chrono::nanoseconds) override {
+    if (!active()) return DeviceStatus::not_active;
+    ++grabs;
+    if (script.empty()) return DeviceStatus::end_of_stream;
+    const auto [status, stamp] = script.front();
+    script.pop_front();
+    if (status != DeviceStatus::ok) return status;
+    frame.image = cv::Mat(8, 8, CV_8U, cv::Scalar(stamp % 256));
+    frame.stamp = as::core::Stamp(stamp);
+    frame.sequence = std::uint64_t(grabs);
+    return DeviceStatus::ok;
+  }
+};
+
+class FakeLens final : public as::hw::Lens {
+ public:
+  as::geometry::ZoomLensModel<double> model =
+      as::geometry::ZoomLensModel<double>::parametric({500, 500, 319.5, 239.5, 640, 480}, 10.0);
+  double commanded = -1.0;
+  double reported_fx = 500.0;
+  const as::geometry::ZoomLensModel<double>& calibration() const override { return model; }
+  DeviceStatus command_position(double position, std::chrono::nanoseconds) override {
+    if (!active()) return DeviceStatus::not_active;
+    if (!position_in_range(position)) return DeviceStatus::invalid_argument;
+    commanded = position;
+    return DeviceStatus::ok;
+  }
+  DeviceStatus read_state(as::hw::LensState& state, std::chrono::nanoseconds) override {
+    if (!active()) return DeviceStatus::not_active;
+    state.intrinsics = model.intrinsics(0.0);
+    state.intrinsics.fx = reported_fx;
+    return DeviceStatus::ok;
+  }
+};
+
+class FakeHead final : public as::hw::Head {
+ public:
+  as::geometry::StereoHead<double> model{0.3};
+  DeviceStatus read_status = DeviceStatus::ok;
+  double tilt = 0.1;
+  const as::geometry::StereoHead<double>& geometry() const override { return model; }
+  DeviceStatus command(const as::geometry::HeadJointState<double>& goal, const as::hw::HeadSpeeds&,
+                       std::chrono::nanoseconds) override {
+    return goal_allowed(goal) ? DeviceStatus::ok : DeviceStatus::invalid_argument;
+  }
+  DeviceStatus read_state(as::hw::HeadState& state, std::chrono::nanoseconds) override {
+    if (read_status != DeviceStatus::ok) return read_status;
+    state.joints.tilt_rad = tilt;
+    return DeviceStatus::ok;
+  }
+};
+
+struct Rig {
+  ScriptedCamera left, right;
+  FakeLens left_lens, right_lens;
+  FakeHead head;
+  as::hw::StereoRig rig{left, right, left_lens, right_lens, head, 5ms};
+  Rig() {
+    for (as::hw::Device* d : std::initializer_list<as::hw::Device*>{&left, &right, &left_lens, &right_lens, &head}) {
+      REQUIRE(as::hw::bring_up(*d) == DeviceStatus::ok);
+    }
+  }
+};
+
+}  // namespace
+
+TEST_CASE("hw: the lifecycle gates every call") {
+  ScriptedCamera camera;
+  camera.script = {{DeviceStatus::ok, 1}};
+  as::hw::Frame frame;
+  CHECK(camera.lifecycle_state() == as::hw::LifecycleState::unconfigured);
+  CHECK(camera.grab(frame, 10ms) == DeviceStatus::not_active);
+  CHECK(camera.activate() == DeviceStatus::not_active);  // not configured
+  CHECK(camera.configure() == DeviceStatus::ok);
+  CHECK(camera.activate() == DeviceStatus::ok);
+  CHECK(camera.configure() == DeviceStatus::not_active);  // cannot re-configure while active
+  CHECK(camera.grab(frame, 10ms) == DeviceStatus::ok);
+  CHECK(camera.deactivate() == DeviceStatus::ok);
+  CHECK(camera.grab(frame, 10ms) == DeviceStatus::not_active);
+  CHECK(camera.lifecycle_state() == as::hw::LifecycleState::inactive);
+}
+
+TEST_CASE("hw: the stereo rig pairs frames by stamp and drops the lagging camera's old frame") {
+  Rig r;
+  r.left.script = {{DeviceStatus::ok, 0}, {DeviceStatus::ok, 40'000'000}};
+  r.right.script = {{DeviceStatus::ok, 40'000'000}};
+  as::hw::StereoFrame frame;
+  REQUIRE(r.rig.grab(frame, 100ms) == DeviceStatus::ok);
+  CHECK(frame.stamp.ns() == 40'000'000);
+  CHECK(r.left.grabs == 2);
+  CHECK(frame.joints.tilt_rad == 0.1);
+  CHECK(frame.left_lens.intrinsics.fx == 500.0);
+}
+
+TEST_CASE("hw: a camera's timeout or fault reaches the caller and leaves the frame as it was") {
+  Rig r;
+  as::hw::StereoFrame frame;
+  frame.stamp = as::core::Stamp(7);
+  r.left.script = {{DeviceStatus::timeout, 0}};
+  CHECK(r.rig.grab(frame, 10ms) == DeviceStatus::timeout);
+  r.left.script = {{DeviceStatus::ok, 0}};
+  r.right.script = {{DeviceStatus::fault, 0}};
+  CHECK(r.rig.grab(frame, 10ms) == DeviceStatus::fault);
+  r.left.script = {{DeviceStatus::ok, 0}};
+  r.right.script = {{DeviceStatus::ok, 0}};
+  r.head.read_status = DeviceStatus::timeout;
+  CHECK(r.rig.grab(frame, 10ms) == DeviceStatus::timeout);
+  CHECK(frame.stamp.ns() == 7);
+  CHECK(frame.left.empty());
+}
+
+TEST_CASE("hw: non-finite readings are rejected, not passed on") {
+  Rig r;
+  as::hw::StereoFrame frame;
+  r.left.script = {{DeviceStatus::ok, 0}};
+  r.right.script = {{DeviceStatus::ok, 0}};
+  r.head.tilt = std::numeric_limits<double>::quiet_NaN();
+  CHECK(r.rig.grab(frame, 10ms) == DeviceStatus::invalid_reading);
+  r.head.tilt = 0.0;
+  r.left.script = {{DeviceStatus::ok, 0}};
+  r.right.script = {{DeviceStatus::ok, 0}};
+  r.right_lens.reported_fx = std::numeric_limits<double>::infinity();
+  CHECK(r.rig.grab(frame, 10ms) == DeviceStatus::invalid_reading);
+  CHECK(frame.left.empty());
+}
+
+TEST_CASE("hw: a camera that never catches up ends in a timeout, not a hang") {
+  Rig r;
+  for (int i = 0; i < 1000; ++i) r.left.script.push_back({DeviceStatus::ok, 0});  // stuck stamp
+  r.right.script = {{DeviceStatus::ok, 1'000'000'000}};
+  as::hw::StereoFrame frame;
+  const DeviceStatus status = r.rig.grab(frame, 1ms);
+  CHECK((status == DeviceStatus::timeout || status == DeviceStatus::end_of_stream));
+}
+
+TEST_CASE("hw: commands outside the limits or non-finite are refused before they are sent") {
+  Rig r;
+  CHECK(r.left_lens.command_focal_length(1000.0, 10ms) == DeviceStatus::ok);
+  CHECK(r.left_lens.commanded == Approx(r.left_lens.model.focal_to_position(1000.0)));
+  CHECK(r.left_lens.command_focal_length(100.0, 10ms) == DeviceStatus::invalid_argument);
+  CHECK(r.left_lens.command_focal_length(std::numeric_limits<double>::quiet_NaN(), 10ms) ==
+        DeviceStatus::invalid_argument);
+  CHECK(r.left_lens.command_position(1e6, 10ms) == DeviceStatus::invalid_argument);
+  CHECK(r.head.command({2.0, 0.0, 0.0}, {}, 10ms) == DeviceStatus::invalid_argument);
+  CHECK(r.head.command({0.0, std::numeric_limits<double>::quiet_NaN(), 0.0}, {}, 10ms) ==
+        DeviceStatus::invalid_argument);
+  CHECK(r.head.command({0.1, -0.1, 0.1}, {}, 10ms) == DeviceStatus::ok);
+  CHECK(std::string(as::hw::to_string(DeviceStatus::invalid_reading)) == "invalid_reading");
+}

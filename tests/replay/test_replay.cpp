@@ -1,0 +1,280 @@
+// Record and replay: a simulated run written through the recording devices and read back
+// through the replay devices gives bit-identical tracker and EKF output; malformed runs are
+// rejected with the file, the line and the reason; a half-written run reads up to its last
+// complete record.
+#include <catch2/catch.hpp>
+
+#include <filesystem>
+#include <fstream>
+#include <random>
+
+#include <unistd.h>
+
+#include "activesense/estimation/constant_acceleration.hpp"
+#include "activesense/estimation/stereo_measurement.hpp"
+#include "activesense/geometry/projection.hpp"
+#include "activesense/geometry/triangulation.hpp"
+#include "activesense/replay/player.hpp"
+#include "activesense/replay/recorder.hpp"
+#include "activesense/sim/devices.hpp"
+#include "activesense/vision/hierarchical_tracker.hpp"
+
+namespace as = activesense;
+namespace fs = std::filesystem;
+using as::hw::DeviceStatus;
+using namespace std::chrono_literals;
+
+namespace {
+
+fs::path fresh_folder(const std::string& name) {
+  const fs::path folder = fs::temp_directory_path() / ("activesense_test_" + name + "_" + std::to_string(::getpid()));
+  fs::remove_all(folder);
+  return folder;
+}
+
+struct Estimate {
+  Eigen::Matrix<double, 9, 1> state;
+  Eigen::Vector2d left, right;
+  bool operator==(const Estimate& o) const { return state == o.state && left == o.left && right == o.right; }
+};
+
+// Tracks the object in both cameras and fuses them in the EKF, steering the head at the
+// estimate: what the task does every frame, reduced to its data path.
+std::vector<Estimate> track(as::hw::StereoRig& rig, as::hw::Head& head, const cv::Rect2d& left_region,
+                            const cv::Rect2d& right_region, int frames) {
+  as::hw::StereoFrame frame;
+  REQUIRE(rig.grab(frame, 100ms) == DeviceStatus::ok);
+  as::vision::HierarchicalTracker left, right;
+  REQUIRE(left.initialise(frame.left, left_region));
+  REQUIRE(right.initialise(frame.right, right_region));
+  const auto& geometry = head.geometry();
+  const auto cameras0 = frame.cameras(geometry);
+  const auto centre = [](const cv::Rect2d& r) { return Eigen::Vector2d(r.x + 0.5 * r.width - 0.5, r.y + 0.5 * r.height - 0.5); };
+  const auto t0 = as::geometry::triangulate(cameras0, centre(left_region), centre(right_region), 1.0, 1.0);
+  REQUIRE(t0.ok());
+  Eigen::Matrix<double, 9, 1> x0 = Eigen::Matrix<double, 9, 1>::Zero();
+  x0.head<3>() = t0.point;
+  Eigen::Matrix<double, 9, 9> p0 = Eigen::Matrix<double, 9, 9>::Identity() * 0.1;
+  p0.topLeftCorner<3, 3>() = t0.covariance;
+  as::estimation::TargetFilter<double> filter(x0, p0);
+  const as::estimation::ConstantAccelerationModel<double> model{0.05};
+  std::vector<Estimate> out;
+  as::core::Stamp last = frame.stamp;
+  for (int i = 0; i < frames; ++i) {
+    REQUIRE(rig.grab(frame, 100ms) == DeviceStatus::ok);
+    model.predict(filter, as::core::seconds_between(last, frame.stamp));
+    last = frame.stamp;
+    const auto l = left.track(frame.left), r = right.track(frame.right);
+    REQUIRE(l.status == as::vision::TrackStatus::tracking);
+    REQUIRE(r.status == as::vision::TrackStatus::tracking);
+    Eigen::Vector4d z;
+    z << l.position, r.position;
+    as::estimation::update_stereo(filter, frame.cameras(geometry), z, as::estimation::stereo_noise(0.5, 0.5));
+    const auto fixation = geometry.fixate(Eigen::Vector3d(filter.state().head<3>()));
+    if (fixation.ok()) head.command(fixation.joints, {}, 10ms);
+    out.push_back({filter.state(), l.position, r.position});
+  }
+  return out;
+}
+
+// A sim robot whose head and left/right lenses are brought to the object first, and the
+// object's regions in both images at that moment.
+struct Scenario {
+  as::sim::SimRobot robot{as::sim::WorldParameters{}};
+  cv::Rect2d left_region, right_region;
+  Scenario() {
+    auto& world = robot.world();
+    robot.head().command(world.head_model().fixate(world.truth().object_in_head).joints, {}, 10ms);
+    robot.left_lens().command_position(500.0, 10ms);
+    robot.right_lens().command_position(500.0, 10ms);
+    as::hw::Frame frame;
+    for (int i = 0; i < 60; ++i) robot.left_camera().grab(frame, 10ms);
+    // The regions the next frame will show the object in (the world holds still meanwhile).
+    const auto t = world.truth();
+    const auto k = world.lens_model().intrinsics(500.0);
+    const auto cameras = world.head_model().cameras(t.joints, k, k);
+    const auto region = [&](const as::geometry::CameraView<double>& view) {
+      const auto p = as::geometry::project(view, t.object_in_head);
+      return cv::Rect2d(p.pixel.x() - 15.5, p.pixel.y() - 15.5, 32, 32);
+    };
+    left_region = region(cameras.left);
+    right_region = region(cameras.right);
+  }
+};
+
+struct Recording {
+  as::replay::RunWriter writer;
+  as::replay::RecordingCamera left, right;
+  as::replay::RecordingLens left_lens, right_lens;
+  as::replay::RecordingHead head;
+  as::hw::StereoRig rig{left, right, left_lens, right_lens, head, 1ms};
+  Recording(const fs::path& folder, as::sim::SimRobot& robot)
+      : writer(folder, {{"purpose", "test"}}), left(robot.left_camera(), writer, "camera_left"),
+        right(robot.right_camera(), writer, "camera_right"), left_lens(robot.left_lens(), writer, "lens_left"),
+        right_lens(robot.right_lens(), writer, "lens_right"), head(robot.head(), writer, "head") {
+    for (as::hw::Device* d : std::initializer_list<as::hw::Device*>{&left, &right, &left_lens, &right_lens, &head}) {
+      REQUIRE(as::hw::bring_up(*d) == DeviceStatus::ok);
+    }
+  }
+};
+
+struct Replay {
+  as::replay::RunReader run;
+  as::replay::ReplayCamera left{run, "camera_left"}, right{run, "camera_right"};
+  as::replay::ReplayLens left_lens{run, "lens_left"}, right_lens{run, "lens_right"};
+  as::replay::ReplayHead head{run, "head"};
+  as::hw::StereoRig rig{left, right, left_lens, right_lens, head, 1ms};
+  explicit Replay(const fs::path& folder) : run(folder) {
+    for (as::hw::Device* d : std::initializer_list<as::hw::Device*>{&left, &right, &left_lens, &right_lens, &head}) {
+      REQUIRE(as::hw::bring_up(*d) == DeviceStatus::ok);
+    }
+  }
+};
+
+// One recorded run shared by the tests (recording writes PNGs: do it once).
+const fs::path& recorded_run(std::vector<Estimate>* live = nullptr) {
+  static const fs::path folder = fresh_folder("run");
+  static std::vector<Estimate> estimates;
+  static bool done = false;
+  if (!done) {
+    Scenario scenario;
+    Recording recording(folder, scenario.robot);
+    estimates = track(recording.rig, recording.head, scenario.left_region, scenario.right_region, 20);
+    done = true;
+  }
+  if (live) *live = estimates;
+  return folder;
+}
+
+void copy_run(const fs::path& from, const fs::path& to) {
+  fs::remove_all(to);
+  fs::copy(from, to, fs::copy_options::recursive);
+}
+
+std::vector<std::string> lines_of(const fs::path& file) {
+  std::ifstream in(file);
+  std::vector<std::string> lines;
+  for (std::string line; std::getline(in, line);) lines.push_back(line);
+  return lines;
+}
+
+void write_lines(const fs::path& file, const std::vector<std::string>& lines, bool last_newline = true) {
+  std::ofstream out(file, std::ios::trunc);
+  for (std::size_t i = 0; i < lines.size(); ++i) out << lines[i] << (i + 1 < lines.size() || last_newline ? "\n" : "");
+}
+
+}  // namespace
+
+TEST_CASE("replay: a recorded sim run replays through the tracker and the EKF bit-identically") {
+  std::vector<Estimate> live;
+  const fs::path& folder = recorded_run(&live);
+  REQUIRE(live.size() == 20);
+  Scenario scenario;  // only for the same initial regions (deterministic)
+  Replay replay(folder);
+  CHECK_FALSE(replay.run.incomplete_tail());
+  CHECK(replay.run.metadata().configuration.at("purpose") == "test");
+  CHECK(replay.run.metadata().heads.at("head").baseline_m == 0.30);
+  const auto replayed = track(replay.rig, replay.head, scenario.left_region, scenario.right_region, 20);
+  REQUIRE(replayed.size() == live.size());
+  for (std::size_t i = 0; i < live.size(); ++i) CHECK(replayed[i] == live[i]);
+  // Every head command of the replay was the recorded one.
+  CHECK(replay.run.commands().matched == 20);
+  CHECK(replay.run.commands().mismatched == 0);
+  CHECK(replay.run.commands().unrecorded == 0);
+  // And then the recording ends.
+  as::hw::StereoFrame frame;
+  CHECK(replay.rig.grab(frame, 10ms) == DeviceStatus::end_of_stream);
+  replay.run.verify_frames();
+}
+
+TEST_CASE("replay: readings come back with their original stamps, in order") {
+  Replay replay(recorded_run());
+  as::hw::Frame a, b;
+  REQUIRE(replay.left.grab(a, 10ms) == DeviceStatus::ok);
+  REQUIRE(replay.left.grab(b, 10ms) == DeviceStatus::ok);
+  CHECK((b.stamp - a.stamp) == 40ms);
+  CHECK(b.sequence == a.sequence + 1);
+  as::hw::LensState lens;
+  REQUIRE(replay.left_lens.read_state(lens, 10ms) == DeviceStatus::ok);
+  CHECK(lens.position == 500.0);
+  CHECK(lens.stamp == a.stamp);
+  // A different command than recorded is counted, with where it differs.
+  replay.head.command({0.0, 0.0, 0.0}, {}, 10ms);
+  CHECK(replay.run.commands().mismatched == 1);
+  CHECK_THAT(replay.run.commands().first_mismatch, Catch::Contains("run.log:"));
+}
+
+TEST_CASE("replay: a half-written run is readable up to its last complete record") {
+  const fs::path folder = fresh_folder("half");
+  copy_run(recorded_run(), folder);
+  auto lines = lines_of(folder / "run.log");
+  const std::size_t keep = lines.size() / 2;
+  lines.resize(keep);
+  lines.back() = lines.back().substr(0, lines.back().size() / 2);  // cut in the middle of a record
+  write_lines(folder / "run.log", lines, false);
+  as::replay::RunReader run(folder);
+  CHECK(run.incomplete_tail());
+  CHECK(run.record_count() == keep - 2);  // minus the header and the cut line
+  fs::remove_all(folder);
+}
+
+TEST_CASE("replay: corrupted, truncated and missing files are rejected with file, line and reason") {
+  const fs::path folder = fresh_folder("bad");
+  const auto expect_error = [&](const std::string& line_text, std::size_t line, const std::string& reason) {
+    copy_run(recorded_run(), folder);
+    auto lines = lines_of(folder / "run.log");
+    lines[line - 1] = line_text;
+    write_lines(folder / "run.log", lines);
+    try {
+      as::replay::RunReader run(folder);
+      FAIL("no error for '" << line_text << "'");
+    } catch (const as::core::ParseError& e) {
+      CHECK(e.line() == line);
+      CHECK_THAT(e.file(), Catch::EndsWith("run.log"));
+      CHECK_THAT(e.reason(), Catch::Contains(reason));
+    }
+  };
+  expect_error("# something else", 1, "header");
+  expect_error("12x camera_left frame ok 1 frames/a.png", 3, "stamp");
+  expect_error("0 camera_left frame ok", 3, "fields");
+  expect_error("0 head state sideways 1 2 3 0", 3, "unknown status");
+  expect_error("0 head state ok 0.1 nan 0.3 0", 4, "not a finite number");
+  expect_error("0 head teleport ok", 4, "unknown record kind");
+  expect_error("0 camera_left frame ok 7 frames/none.png", 3, "missing");
+
+  // A frame file that is truncated: found by verify_frames() and by the camera.
+  copy_run(recorded_run(), folder);
+  fs::path first_frame;
+  for (const auto& entry : fs::directory_iterator(folder / "frames")) {
+    if (first_frame.empty() || entry.path() < first_frame) first_frame = entry.path();
+  }
+  fs::resize_file(first_frame, 40);
+  {
+    as::replay::RunReader run(folder);
+    CHECK_THROWS_AS(run.verify_frames(), as::core::ParseError);
+    as::replay::ReplayCamera camera(run, first_frame.filename().string().rfind("camera_left", 0) == 0 ? "camera_left"
+                                                                                                     : "camera_right");
+    REQUIRE(as::hw::bring_up(camera) == DeviceStatus::ok);
+    as::hw::Frame frame;
+    CHECK(camera.grab(frame, 10ms) == DeviceStatus::invalid_reading);
+    CHECK_THAT(camera.last_error(), Catch::Contains("cannot be decoded"));
+  }
+  // A missing or malformed metadata file.
+  fs::remove(folder / "metadata.yml");
+  CHECK_THROWS_WITH(as::replay::RunReader(folder), Catch::Contains("metadata.yml") && Catch::Contains("missing"));
+  std::ofstream(folder / "metadata.yml") << "%YAML:1.0\nformat: something\n";
+  CHECK_THROWS_WITH(as::replay::RunReader(folder), Catch::Contains("not an activesense-run"));
+  std::ofstream(folder / "metadata.yml", std::ios::trunc) << "{{{ not yaml";
+  CHECK_THROWS_AS(as::replay::RunReader(folder), as::core::ParseError);
+  // A missing log.
+  fs::remove_all(folder);
+  CHECK_THROWS_AS(as::replay::RunReader(folder), as::core::ParseError);
+}
+
+TEST_CASE("replay: the recorder refuses a folder that holds something") {
+  const fs::path folder = fresh_folder("occupied");
+  fs::create_directories(folder);
+  std::ofstream(folder / "x.txt") << "x";
+  CHECK_THROWS_WITH(as::replay::RunWriter(folder), Catch::Contains("not empty"));
+  fs::remove_all(folder);
+}
