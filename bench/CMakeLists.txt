@@ -24,3 +24,7 @@ if(TARGET activesense_sim)
   activesense_add_benchmark(bench_sim bench_sim.cpp)
   target_link_libraries(bench_sim PRIVATE activesense_sim)
 endif()
+
+activesense_add_benchmark(bench_classify bench_classify.cpp)
+target_include_directories(bench_classify PRIVATE "${PROJECT_SOURCE_DIR}/examples" "${PROJECT_SOURCE_DIR}/tests")
+target_compile_definitions(bench_classify PRIVATE ACTIVESENSE_DATA_DIR="${ACTIVESENSE_DATA_DIR}")

@@ -12,3 +12,5 @@ activesense_add_example(grip_cost_bias grip_cost_bias.cpp)
 find_package(OpenCV 4 REQUIRED COMPONENTS videoio)
 activesense_add_example(track_sequence track_sequence.cpp)
 target_link_libraries(track_sequence PRIVATE opencv_videoio)
+
+activesense_add_example(eval_pose eval_pose/main.cpp)

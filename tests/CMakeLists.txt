@@ -17,6 +17,10 @@ function(activesense_add_test_module module)
   catch_discover_tests(test_${module} TEST_PREFIX "${module}: ")
 endfunction()
 
+activesense_add_test_module(classify
+  classify/test_haar_wavelet.cpp
+  classify/test_wavelet_classifier.cpp)
+
 activesense_add_test_module(core
   core/test_angles.cpp
   core/test_check.cpp
@@ -75,6 +79,8 @@ if(ACTIVESENSE_DATA_DIR AND EXISTS "${ACTIVESENSE_DATA_DIR}/opencv-stereo")
   activesense_add_test_module(geometry_data geometry/data_opencv_stereo.cpp)
   target_link_libraries(test_geometry_data PRIVATE opencv_calib3d)
   activesense_add_test_module(vision_data vision/data_real_sequences.cpp)
+  activesense_add_test_module(classify_data classify/data_coil.cpp)
+  target_include_directories(test_classify_data PRIVATE "${PROJECT_SOURCE_DIR}/examples")
 else()
   message(STATUS "ActiveSense: no real data at '${ACTIVESENSE_DATA_DIR}'; data-driven tests are not registered")
 endif()

@@ -2,6 +2,7 @@
 /// \file
 /// The umbrella header: every module of ActiveSense.
 
+#include "activesense/classify.hpp"
 #include "activesense/core.hpp"
 #include "activesense/estimation.hpp"
 #include "activesense/geometry.hpp"

@@ -1,0 +1,467 @@
+#pragma once
+/// \file
+/// The wavelet-feature statistical pose classifier of the paper (section 2.2), after Grzegorzek
+/// et al. (2003): each cell of a grid of local neighbourhoods over the region gives the Haar
+/// features c = (ln |b_s|, ln sum |d_s|) (haar_wavelet.hpp); for every class kappa and training
+/// pose phi_j each object cell's feature is a normal density N(mu, diag sigma^2) learned from the
+/// training views (their lighting variants and shifts by +-1 pixel), background cells have the
+/// uniform density p_b over the features' range. Classification maximises
+///   ln p(c | kappa, phi) = sum_m max(ln N(c_m | mu_m(kappa, phi), sigma_m), ln p_b)
+/// (the max makes clutter and occlusion cost no more than background) over classes and poses;
+/// between training poses the means and deviations are interpolated linearly, so the pose is
+/// refined continuously, not quantised to the training step. A gain change of the lighting adds
+/// ln g to every feature; each hypothesis is scored at its most likely g (within 1/1.5..1.5).
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <map>
+#include <string>
+#include <vector>
+
+#include <opencv2/core.hpp>
+#include <opencv2/imgproc.hpp>
+
+#include "activesense/classify/haar_wavelet.hpp"
+#include "activesense/classify/pose_classifier.hpp"
+#include "activesense/core/angles.hpp"
+#include "activesense/core/check.hpp"
+#include "activesense/core/error.hpp"
+
+namespace activesense::classify {
+
+/// Parameters of the wavelet classifier. Plain value type.
+struct WaveletClassifierParameters {
+  int region_px = 128;           ///< the square region classified (and trained on)
+  int scale = 3;                 ///< wavelet scale s: cells of 2^s x 2^s pixels
+  int augment_shift_px = 1;      ///< training variants shifted by up to this many pixels each way
+  float min_sigma = 0.03f;      ///< floor on every feature's standard deviation (log units)
+  float object_fraction = 0.5f;  ///< a cell is object when at least this share of it is object
+  int refine_steps = 32;         ///< interpolated poses per training interval in the refinement
+  int max_hypotheses = 4;        ///< hypotheses returned at most
+  double confidence_cells = 16.0;  ///< effectively independent cells, for the confidence
+
+  void validate() const {
+    core::require(scale >= 1 && scale <= 5, "scale", scale, "must be in [1, 5]");
+    core::require(region_px >= (4 << scale) && region_px % (1 << scale) == 0, "region_px", region_px,
+                  "must be a multiple of 2^scale and hold at least 4 cells across");
+    core::require(augment_shift_px >= 0 && augment_shift_px <= 4, "augment_shift_px", augment_shift_px,
+                  "must be in [0, 4]");
+    core::require(min_sigma > 0.0f && std::isfinite(min_sigma), "min_sigma", min_sigma, "must be positive");
+    core::require(object_fraction > 0.0f && object_fraction <= 1.0f, "object_fraction", object_fraction,
+                  "must be in (0, 1]");
+    core::require(refine_steps >= 1 && refine_steps <= 64, "refine_steps", refine_steps, "must be in [1, 64]");
+    core::require(max_hypotheses >= 1, "max_hypotheses", max_hypotheses, "must be at least 1");
+    core::require_positive("confidence_cells", confidence_cells);
+  }
+};
+
+/// The wavelet pose classifier. classify() is const and safe to call from several threads;
+/// train() and load() are not.
+class WaveletPoseClassifier final : public PoseClassifier {
+ public:
+  explicit WaveletPoseClassifier(WaveletClassifierParameters parameters = {}) : parameters_(parameters) {
+    parameters_.validate();
+  }
+
+  const WaveletClassifierParameters& parameters() const { return parameters_; }
+  cv::Size region_size() const override { return {parameters_.region_px, parameters_.region_px}; }
+  bool empty() const { return classes_.empty(); }
+  /// The trained classes, in increasing order.
+  std::vector<int> classes() const {
+    std::vector<int> out;
+    for (const auto& c : classes_) out.push_back(c.object_class);
+    return out;
+  }
+
+  void train(const std::vector<TrainingView>& views) override {
+    core::require(!views.empty(), "views", 0, "must not be empty");
+    std::map<std::pair<int, double>, std::vector<const TrainingView*>> groups;
+    for (const auto& v : views) {
+      core::require(std::isfinite(v.pose_rad), "pose_rad", v.pose_rad, "must be finite");
+      core::require(v.image.size() == region_size(), "training image width", v.image.cols,
+                    "must equal region_px = " + std::to_string(parameters_.region_px));
+      core::require(v.mask.empty() || v.mask.size() == v.image.size(), "training mask width", v.mask.cols,
+                    "must equal the image's");
+      groups[{v.object_class, quantise(core::wrap_two_pi(v.pose_rad))}].push_back(&v);
+    }
+    std::vector<ClassModel> classes;
+    float low_min = std::numeric_limits<float>::max(), low_max = -low_min, high_min = low_min, high_max = -low_min;
+    for (const auto& [key, members] : groups) {
+      if (classes.empty() || classes.back().object_class != key.first) classes.push_back({key.first, {}});
+      PoseModel pose = learn_pose(key.second, members);
+      for (int m = 0; m < cells(); ++m) {
+        low_min = std::min(low_min, pose.mean[2 * m]), low_max = std::max(low_max, pose.mean[2 * m]);
+        high_min = std::min(high_min, pose.mean[2 * m + 1]), high_max = std::max(high_max, pose.mean[2 * m + 1]);
+      }
+      classes.back().poses.push_back(std::move(pose));
+    }
+    classes_ = std::move(classes);
+    // The uniform background density over the range the features take (widened by 1 each way).
+    log_background_ = -std::log(double(low_max - low_min) + 2.0) - std::log(double(high_max - high_min) + 2.0);
+  }
+
+  Classification classify(const cv::Mat& region) const override {
+    Classification result;
+    if (classes_.empty()) return result;
+    if (region.empty() || region.channels() != 1 || (region.depth() != CV_8U && region.depth() != CV_32F)) {
+      result.status = ClassifyStatus::invalid_image;
+      return result;
+    }
+    if (region.size() != region_size()) {
+      result.status = ClassifyStatus::wrong_size;
+      return result;
+    }
+    std::vector<float> c;
+    if (!features(region, c)) {
+      result.status = ClassifyStatus::invalid_image;
+      return result;
+    }
+    // Every training pose of every class, then refinement of the best local maxima.
+    struct Coarse { std::size_t cls, pose; double ll; };
+    std::vector<Coarse> coarse;
+    double best = -std::numeric_limits<double>::infinity();
+    for (std::size_t k = 0; k < classes_.size(); ++k) {
+      for (std::size_t j = 0; j < classes_[k].poses.size(); ++j) {
+        const double ll = log_likelihood(c, classes_[k].poses[j]);
+        coarse.push_back({k, j, ll});
+        best = std::max(best, ll);
+      }
+    }
+    const double temperature = double(cells()) / parameters_.confidence_cells;
+    double mass = 0.0;
+    for (const auto& e : coarse) mass += std::exp((e.ll - best) / temperature);
+    std::vector<Coarse> maxima;
+    std::size_t offset = 0;
+    for (std::size_t k = 0; k < classes_.size(); ++k) {
+      const std::size_t n = classes_[k].poses.size();
+      for (std::size_t j = 0; j < n; ++j) {
+        const double ll = coarse[offset + j].ll;
+        const double prev = coarse[offset + (j + n - 1) % n].ll, next = coarse[offset + (j + 1) % n].ll;
+        // Local maxima on the circle of poses; of a plateau, its first pose.
+        if (n == 1 || (ll >= prev && ll >= next && (ll > prev || j == 0))) maxima.push_back(coarse[offset + j]);
+      }
+      offset += n;
+    }
+    std::sort(maxima.begin(), maxima.end(), [](const Coarse& a, const Coarse& b) { return a.ll > b.ll; });
+    if (maxima.size() > std::size_t(parameters_.max_hypotheses)) maxima.resize(std::size_t(parameters_.max_hypotheses));
+    for (const auto& m : maxima) {
+      PoseHypothesis h = refine(c, m.cls, m.pose);
+      h.confidence = std::exp((m.ll - best) / temperature) / mass;
+      result.hypotheses.push_back(h);
+    }
+    std::stable_sort(result.hypotheses.begin(), result.hypotheses.end(),
+                     [](const PoseHypothesis& a, const PoseHypothesis& b) { return a.score > b.score; });
+    result.status = ClassifyStatus::ok;
+    return result;
+  }
+
+  /// Saves the trained model (OpenCV FileStorage YAML, format "activesense-wavelet-model",
+  /// version 1; docs/classify.md). Throws core::ParseError when the file cannot be written.
+  void save(const std::string& file) const {
+    cv::FileStorage fs(file, cv::FileStorage::WRITE);
+    if (!fs.isOpened()) throw core::ParseError(file, 0, "cannot be written");
+    const auto& p = parameters_;
+    fs << "format" << "activesense-wavelet-model" << "format_version" << 1;
+    fs << "region_px" << p.region_px << "scale" << p.scale << "augment_shift_px" << p.augment_shift_px
+       << "min_sigma" << p.min_sigma << "object_fraction" << p.object_fraction << "refine_steps" << p.refine_steps
+       << "max_hypotheses" << p.max_hypotheses << "confidence_cells" << p.confidence_cells;
+    fs << "log_background" << log_background_ << "classes" << "[";
+    for (const auto& c : classes_) {
+      fs << "{" << "class" << c.object_class << "poses" << "[";
+      for (const auto& pose : c.poses) {
+        fs << "{" << "pose_rad" << pose.pose_rad << "mean" << cv::Mat(pose.mean, false) << "sigma"
+           << cv::Mat(pose.sigma, false) << "object" << cv::Mat(pose.object, false) << "}";
+      }
+      fs << "]" << "}";
+    }
+    fs << "]";
+  }
+
+  /// Loads a model saved by save(). Throws core::ParseError (file, reason) for a missing or
+  /// malformed file, another format or version, or inconsistent sizes; the classifier is left
+  /// as it was.
+  void load(const std::string& file) {
+    WaveletClassifierParameters p;
+    std::vector<ClassModel> classes;
+    double log_background = 0.0;
+    try {
+      cv::FileStorage fs(file, cv::FileStorage::READ);
+      if (!fs.isOpened()) throw core::ParseError(file, 0, "cannot be opened");
+      if (std::string(fs["format"]) != "activesense-wavelet-model") {
+        throw core::ParseError(file, 0, "not an activesense-wavelet-model file");
+      }
+      if (int(fs["format_version"]) != 1) {
+        throw core::ParseError(file, 0, "format_version " + std::to_string(int(fs["format_version"])) +
+                                            " is not supported (this library reads 1)");
+      }
+      p.region_px = int(fs["region_px"]);
+      p.scale = int(fs["scale"]);
+      p.augment_shift_px = int(fs["augment_shift_px"]);
+      p.min_sigma = float(fs["min_sigma"]);
+      p.object_fraction = float(fs["object_fraction"]);
+      p.refine_steps = int(fs["refine_steps"]);
+      p.max_hypotheses = int(fs["max_hypotheses"]);
+      p.confidence_cells = double(fs["confidence_cells"]);
+      try {
+        p.validate();
+      } catch (const core::InvalidArgument& e) {
+        throw core::ParseError(file, 0, std::string("parameters: ") + e.what());
+      }
+      log_background = double(fs["log_background"]);
+      if (!std::isfinite(log_background)) throw core::ParseError(file, 0, "log_background is not finite");
+      const int n = (p.region_px >> p.scale) * (p.region_px >> p.scale);
+      for (const auto& cls : fs["classes"]) {
+        ClassModel model{int(cls["class"]), {}};
+        if (!classes.empty() && model.object_class <= classes.back().object_class) {
+          throw core::ParseError(file, 0, "classes must be listed in increasing order");
+        }
+        for (const auto& node : cls["poses"]) {
+          PoseModel pose;
+          pose.pose_rad = double(node["pose_rad"]);
+          cv::Mat mean, sigma, object;
+          node["mean"] >> mean;
+          node["sigma"] >> sigma;
+          node["object"] >> object;
+          if (int(mean.total()) != 2 * n || int(sigma.total()) != 2 * n || int(object.total()) != n ||
+              mean.type() != CV_32F || sigma.type() != CV_32F || object.type() != CV_8U) {
+            throw core::ParseError(file, 0, "class " + std::to_string(model.object_class) +
+                                                ": a pose's mean, sigma or object has the wrong size or type");
+          }
+          pose.mean.assign(mean.begin<float>(), mean.end<float>());
+          pose.sigma.assign(sigma.begin<float>(), sigma.end<float>());
+          pose.object.assign(object.begin<std::uint8_t>(), object.end<std::uint8_t>());
+          if (!std::isfinite(pose.pose_rad) ||
+              std::any_of(pose.mean.begin(), pose.mean.end(), [](float v) { return !std::isfinite(v); }) ||
+              std::any_of(pose.sigma.begin(), pose.sigma.end(), [](float v) { return !(v > 0.0f) || !std::isfinite(v); })) {
+            throw core::ParseError(file, 0, "class " + std::to_string(model.object_class) +
+                                                ": non-finite pose, mean or sigma");
+          }
+          pose.prepare();
+          model.poses.push_back(std::move(pose));
+        }
+        if (model.poses.empty()) throw core::ParseError(file, 0, "class " + std::to_string(model.object_class) + " has no poses");
+        classes.push_back(std::move(model));
+      }
+      if (classes.empty()) throw core::ParseError(file, 0, "holds no classes");
+    } catch (const cv::Exception& e) {
+      throw core::ParseError(file, 0, "malformed: " + e.msg);
+    }
+    parameters_ = p;
+    classes_ = std::move(classes);
+    log_background_ = log_background;
+  }
+
+ private:
+  struct PoseModel {
+    double pose_rad = 0.0;
+    std::vector<float> mean, sigma;   // 2 per cell: low, high
+    std::vector<std::uint8_t> object;  // 1 per cell
+    std::vector<float> inv_sigma, inv_var, log_norm;  // derived
+    void prepare() {
+      inv_sigma.resize(sigma.size());
+      inv_var.resize(sigma.size());
+      log_norm.resize(sigma.size());
+      for (std::size_t i = 0; i < sigma.size(); ++i) {
+        inv_sigma[i] = 1.0f / sigma[i];
+        inv_var[i] = inv_sigma[i] * inv_sigma[i];
+        log_norm[i] = -std::log(sigma[i]) - 0.918938533f;  // -ln(sigma sqrt(2 pi))
+      }
+    }
+  };
+  struct ClassModel {
+    int object_class;
+    std::vector<PoseModel> poses;  // by increasing pose
+  };
+
+  int cells() const {
+    const int n = parameters_.region_px >> parameters_.scale;
+    return n * n;
+  }
+  // Poses equal to 1e-9 rad are one training pose.
+  static double quantise(double pose) { return std::round(pose * 1e9) * 1e-9; }
+
+  // The features of a region; false if a pixel is not finite.
+  bool features(const cv::Mat& region, std::vector<float>& c) const {
+    cv::Mat f;
+    region.convertTo(f, CV_32F);
+    if (!cv::checkRange(f)) return false;
+    cv::Mat low, high;
+    haar_cell_features(f, parameters_.scale, low, high);
+    c.resize(std::size_t(2 * cells()));
+    const float* lo = low.ptr<float>();
+    const float* hi = high.ptr<float>();
+    for (int m = 0; m < cells(); ++m) {
+      c[std::size_t(2 * m)] = lo[m];
+      c[std::size_t(2 * m + 1)] = hi[m];
+    }
+    return true;
+  }
+
+  PoseModel learn_pose(double pose_rad, const std::vector<const TrainingView*>& views) const {
+    const int n = cells(), shift = parameters_.augment_shift_px;
+    std::vector<double> sum(std::size_t(2 * n), 0.0), sum2(std::size_t(2 * n), 0.0);
+    std::vector<double> object_share(std::size_t(n), 0.0);
+    int samples = 0;
+    std::vector<float> c;
+    for (const TrainingView* v : views) {
+      for (int dy = -shift; dy <= shift; ++dy) {
+        for (int dx = -shift; dx <= shift; ++dx) {
+          cv::Mat shifted;
+          const cv::Mat m = (cv::Mat_<double>(2, 3) << 1, 0, dx, 0, 1, dy);
+          cv::warpAffine(v->image, shifted, m, v->image.size(), cv::INTER_NEAREST, cv::BORDER_REPLICATE);
+          core::require(features(shifted, c), "training image", v->object_class, "has non-finite pixels");
+          for (std::size_t i = 0; i < c.size(); ++i) {
+            sum[i] += c[i];
+            sum2[i] += double(c[i]) * c[i];
+          }
+          ++samples;
+        }
+      }
+      // Object or background: the mask given, else Otsu's threshold of the grey values.
+      cv::Mat mask = v->mask;
+      if (mask.empty()) {
+        cv::Mat grey;
+        v->image.convertTo(grey, CV_8U);
+        cv::threshold(grey, mask, 0, 255, cv::THRESH_BINARY | cv::THRESH_OTSU);
+      }
+      cv::Mat share;
+      cv::resize(mask != 0, share, cv::Size(parameters_.region_px >> parameters_.scale, parameters_.region_px >> parameters_.scale),
+                 0, 0, cv::INTER_AREA);
+      for (int m = 0; m < n; ++m) object_share[std::size_t(m)] += share.ptr<std::uint8_t>()[m] / 255.0;
+    }
+    PoseModel pose;
+    pose.pose_rad = pose_rad;
+    pose.mean.resize(std::size_t(2 * n));
+    pose.sigma.resize(std::size_t(2 * n));
+    pose.object.resize(std::size_t(n));
+    for (std::size_t i = 0; i < pose.mean.size(); ++i) {
+      const double mean = sum[i] / samples;
+      const double var = std::max(0.0, sum2[i] / samples - mean * mean);
+      pose.mean[i] = float(mean);
+      pose.sigma[i] = std::max(parameters_.min_sigma, float(std::sqrt(var)));
+    }
+    for (int m = 0; m < n; ++m) {
+      pose.object[std::size_t(m)] = object_share[std::size_t(m)] / double(views.size()) >= parameters_.object_fraction;
+    }
+    pose.prepare();
+    return pose;
+  }
+
+  // The unknown lighting gain g adds ln g to every feature (both are logarithms of linear
+  // coefficients): its maximum-likelihood estimate over the object cells, clamped to +-ln 1.5.
+  static float log_gain(const std::vector<float>& c, const std::vector<float>& mean, const std::vector<float>& inv_var,
+                        const std::vector<std::uint8_t>& object) {
+    double num = 0.0, den = 0.0;
+    for (std::size_t m = 0; m < object.size(); ++m) {
+      if (!object[m]) continue;
+      for (std::size_t i = 2 * m; i < 2 * m + 2; ++i) {
+        num += double(inv_var[i]) * (c[i] - mean[i]);
+        den += inv_var[i];
+      }
+    }
+    return den > 0.0 ? float(std::clamp(num / den, -0.405, 0.405)) : 0.0f;
+  }
+
+  // ln p(c | pose) at a training pose, from the precomputed 1 / sigma and normalisers, at the
+  // most likely gain.
+  double log_likelihood(const std::vector<float>& c, const PoseModel& pose) const {
+    const float lb = float(log_background_);
+    const float g = log_gain(c, pose.mean, pose.inv_var, pose.object);
+    double ll = 0.0;
+    const int n = cells();
+    for (int m = 0; m < n; ++m) {
+      if (!pose.object[std::size_t(m)]) {
+        ll += lb;
+        continue;
+      }
+      const std::size_t i = std::size_t(2 * m);
+      const float z0 = (c[i] - g - pose.mean[i]) * pose.inv_sigma[i];
+      const float z1 = (c[i + 1] - g - pose.mean[i + 1]) * pose.inv_sigma[i + 1];
+      ll += std::max(-0.5f * (z0 * z0 + z1 * z1) + pose.log_norm[i] + pose.log_norm[i + 1], lb);
+    }
+    return ll;
+  }
+
+  // ln p(c | a (1 - t) + b t) at the most likely gain: means and deviations interpolated; a
+  // cell is object when it is in both poses, or in the nearer one (whose density it takes).
+  struct Interpolated {
+    std::vector<float> mean, sigma, inv_var;
+    std::vector<std::uint8_t> object;
+  };
+  double log_likelihood(const std::vector<float>& c, const PoseModel& a, const PoseModel& b, double t,
+                        Interpolated& scratch) const {
+    const float u = float(t), w = 1.0f - u;
+    const PoseModel& nearer = t < 0.5 ? a : b;
+    const std::size_t n = std::size_t(cells());
+    auto& [mean, sigma, inv_var, object] = scratch;
+    mean.resize(2 * n), sigma.resize(2 * n), inv_var.resize(2 * n), object.resize(n);
+    for (std::size_t m = 0; m < n; ++m) {
+      const bool both = a.object[m] && b.object[m];
+      object[m] = both || nearer.object[m];
+      for (std::size_t i = 2 * m; i < 2 * m + 2; ++i) {
+        mean[i] = both ? w * a.mean[i] + u * b.mean[i] : nearer.mean[i];
+        sigma[i] = both ? w * a.sigma[i] + u * b.sigma[i] : nearer.sigma[i];
+        inv_var[i] = 1.0f / (sigma[i] * sigma[i]);
+      }
+    }
+    const float lb = float(log_background_);
+    const float g = log_gain(c, mean, inv_var, object);
+    double ll = 0.0;
+    for (std::size_t m = 0; m < n; ++m) {
+      if (!object[m]) {
+        ll += lb;
+        continue;
+      }
+      float cell = 0.0f;
+      for (std::size_t i = 2 * m; i < 2 * m + 2; ++i) {
+        const float z = (c[i] - g - mean[i]) / sigma[i];
+        cell += -0.5f * z * z - std::log(sigma[i]) - 0.918938533f;
+      }
+      ll += std::max(cell, lb);
+    }
+    return ll;
+  }
+
+  // The best pose between the neighbours of training pose j, by the interpolated densities and a
+  // parabola through the best three.
+  PoseHypothesis refine(const std::vector<float>& c, std::size_t k, std::size_t j) const {
+    const auto& poses = classes_[k].poses;
+    const std::size_t n = poses.size();
+    PoseHypothesis h;
+    h.object_class = classes_[k].object_class;
+    h.pose_rad = poses[j].pose_rad;
+    h.score = log_likelihood(c, poses[j]);
+    if (n < 2) return h;
+    const int steps = parameters_.refine_steps;
+    const std::size_t prev = (j + n - 1) % n, next = (j + 1) % n;
+    const double span_prev = core::wrap_two_pi(poses[j].pose_rad - poses[prev].pose_rad);
+    const double span_next = core::wrap_two_pi(poses[next].pose_rad - poses[j].pose_rad);
+    // Offsets -steps..steps: negative toward prev, positive toward next.
+    std::vector<double> ll(std::size_t(2 * steps + 1));
+    Interpolated scratch;
+    for (int i = -steps; i <= steps; ++i) {
+      const double t = double(std::abs(i)) / steps;
+      ll[std::size_t(i + steps)] =
+          log_likelihood(c, poses[j], i < 0 ? poses[prev] : poses[next], t, scratch);
+    }
+    const auto best = std::size_t(std::max_element(ll.begin(), ll.end()) - ll.begin());
+    const int i = int(best) - steps;
+    double offset = i;
+    if (best > 0 && best + 1 < ll.size()) {
+      const double y0 = ll[best - 1], y1 = ll[best], y2 = ll[best + 1];
+      const double denominator = y0 - 2.0 * y1 + y2;
+      if (denominator < 0.0) offset += std::clamp(0.5 * (y0 - y2) / denominator, -0.5, 0.5);
+    }
+    const double angle = offset < 0 ? offset / steps * span_prev : offset / steps * span_next;
+    h.pose_rad = core::wrap_two_pi(poses[j].pose_rad + angle);
+    h.score = ll[best];
+    return h;
+  }
+
+  WaveletClassifierParameters parameters_;
+  std::vector<ClassModel> classes_;
+  double log_background_ = 0.0;
+};
+
+}  // namespace activesense::classify

@@ -1,0 +1,185 @@
+// The wavelet pose classifier on generated turntable objects with exact poses: continuous pose
+// between training poses, robustness, ambiguity, statuses, and the model file.
+#include <catch2/catch.hpp>
+
+#include <cstdio>
+#include <fstream>
+#include <sstream>
+#include <limits>
+
+#include <opencv2/imgproc.hpp>
+
+#include "activesense/classify/wavelet_classifier.hpp"
+#include "support/turntable.hpp"
+
+namespace as = activesense;
+using as::classify::ClassifyStatus;
+
+namespace {
+
+const as::test::CylinderTexture object_a{1, 360.0}, object_b{2, 360.0}, symmetric_c{3, 180.0};
+
+// Trained every 10 degrees on three objects (classes 1, 2 and 3).
+const as::classify::WaveletPoseClassifier& trained() {
+  static const as::classify::WaveletPoseClassifier classifier = [] {
+    as::classify::WaveletPoseClassifier c;
+    std::vector<as::classify::TrainingView> views;
+    for (int deg = 0; deg < 360; deg += 10) {
+      const double pose = as::core::deg_to_rad(double(deg));
+      views.push_back({as::test::turntable_view(object_a, pose), 1, pose, {}});
+      views.push_back({as::test::turntable_view(object_b, pose), 2, pose, {}});
+      views.push_back({as::test::turntable_view(symmetric_c, pose), 3, pose, {}});
+    }
+    c.train(views);
+    return c;
+  }();
+  return classifier;
+}
+
+double pose_error_deg(double a_rad, double b_rad) {
+  return std::abs(as::core::rad_to_deg(as::core::circular_difference(a_rad, b_rad)));
+}
+
+}  // namespace
+
+TEST_CASE("wavelet classifier: the pose between training poses is recovered, not quantised") {
+  const auto& classifier = trained();
+  std::vector<double> errors;
+  for (const double deg : {3.0, 5.0, 7.5, 123.0, 245.0, 356.0}) {
+    for (const auto& [texture, cls] : {std::pair{object_a, 1}, std::pair{object_b, 2}}) {
+      const auto result = classifier.classify(as::test::turntable_view(texture, as::core::deg_to_rad(deg)));
+      REQUIRE(result.ok());
+      CHECK(result.best().object_class == cls);
+      const double error = pose_error_deg(result.best().pose_rad, as::core::deg_to_rad(deg));
+      CHECK(error < 2.0);
+      errors.push_back(error);
+    }
+  }
+  // Quantised to the 10-degree training step the mean error would be about 2.6 degrees here.
+  double mean = 0.0;
+  for (const double e : errors) mean += e / double(errors.size());
+  CHECK(mean < 1.0);
+}
+
+TEST_CASE("wavelet classifier: robust to a gain change of 20 %, pixel noise and background clutter") {
+  const auto& classifier = trained();
+  cv::RNG rng(5);
+  for (const double deg : {15.0, 95.0, 205.0}) {
+    const double pose = as::core::deg_to_rad(deg);
+    const cv::Mat clean = as::test::turntable_view(object_a, pose);
+    std::vector<cv::Mat> variants;
+    for (const double gain : {0.8, 1.2}) {
+      cv::Mat g;
+      clean.convertTo(g, CV_8U, gain);
+      variants.push_back(g);
+    }
+    cv::Mat noisy;
+    cv::Mat noise(clean.size(), CV_32F);
+    rng.fill(noise, cv::RNG::NORMAL, 0.0, 5.0);
+    cv::Mat f;
+    clean.convertTo(f, CV_32F);
+    cv::Mat(f + noise).convertTo(noisy, CV_8U);
+    variants.push_back(noisy);
+    // Clutter: a textured background where the training views had a dark one.
+    cv::Mat clutter(clean.size(), CV_8U);
+    rng.fill(clutter, cv::RNG::UNIFORM, 0, 120);
+    cv::GaussianBlur(clutter, clutter, cv::Size(0, 0), 2.0);
+    cv::Mat cluttered = clean.clone();
+    clutter.copyTo(cluttered, clean <= 10);
+    variants.push_back(cluttered);
+    for (const auto& image : variants) {
+      const auto result = classifier.classify(image);
+      REQUIRE(result.ok());
+      CHECK(result.best().object_class == 1);
+      CHECK(pose_error_deg(result.best().pose_rad, pose) < 3.0);
+    }
+  }
+}
+
+TEST_CASE("wavelet classifier: an object that looks alike from opposite sides gives both poses") {
+  const auto& classifier = trained();
+  const double pose = as::core::deg_to_rad(40.0);
+  const auto result = classifier.classify(as::test::turntable_view(symmetric_c, pose));
+  REQUIRE(result.ok());
+  REQUIRE(result.hypotheses.size() >= 2);
+  CHECK(result.hypotheses[0].object_class == 3);
+  CHECK(result.hypotheses[1].object_class == 3);
+  const double e0 = pose_error_deg(result.hypotheses[0].pose_rad, pose);
+  const double e1 = pose_error_deg(result.hypotheses[1].pose_rad, pose);
+  // One at 40, the other at 220 degrees, with about the same confidence.
+  CHECK(std::min(e0, e1) < 2.0);
+  CHECK(std::max(e0, e1) == Approx(180.0).margin(2.0));
+  CHECK(result.hypotheses[1].confidence > 0.2);
+  // A distinct object's best hypothesis takes nearly all the confidence.
+  const auto clear = classifier.classify(as::test::turntable_view(object_a, pose));
+  CHECK(clear.best().confidence > 0.9);
+  double total = 0.0;
+  for (const auto& h : clear.hypotheses) total += h.confidence;
+  CHECK(total <= 1.0 + 1e-9);
+}
+
+TEST_CASE("wavelet classifier: bad input gets a status, never a crash") {
+  as::classify::WaveletPoseClassifier empty;
+  CHECK(empty.classify(cv::Mat::zeros(128, 128, CV_8U)).status == ClassifyStatus::empty_model);
+  const auto& classifier = trained();
+  CHECK(classifier.classify(cv::Mat::zeros(64, 64, CV_8U)).status == ClassifyStatus::wrong_size);
+  CHECK(classifier.classify(cv::Mat()).status == ClassifyStatus::invalid_image);
+  CHECK(classifier.classify(cv::Mat::zeros(128, 128, CV_8UC3)).status == ClassifyStatus::invalid_image);
+  cv::Mat nan(128, 128, CV_32F, cv::Scalar(100.0f));
+  nan.at<float>(5, 5) = std::numeric_limits<float>::quiet_NaN();
+  CHECK(classifier.classify(nan).status == ClassifyStatus::invalid_image);
+  CHECK_FALSE(classifier.classify(nan).ok());
+  // An all-black region is valid input and gets an answer.
+  CHECK(classifier.classify(cv::Mat::zeros(128, 128, CV_8U)).ok());
+  // Training input is checked.
+  as::classify::WaveletPoseClassifier c;
+  CHECK_THROWS_WITH(c.train({}), Catch::Contains("views"));
+  CHECK_THROWS_WITH(c.train({{cv::Mat::zeros(64, 64, CV_8U), 1, 0.0, {}}}), Catch::Contains("region_px"));
+  CHECK_THROWS_WITH(c.train({{cv::Mat::zeros(128, 128, CV_8U), 1, std::nan(""), {}}}), Catch::Contains("pose_rad"));
+  as::classify::WaveletClassifierParameters p;
+  p.scale = 7;
+  CHECK_THROWS_WITH(as::classify::WaveletPoseClassifier(p), Catch::Contains("scale"));
+}
+
+TEST_CASE("wavelet classifier: a saved model loads back to the same answers; malformed files are rejected") {
+  const std::string file = "test_wavelet_model.yml";
+  trained().save(file);
+  as::classify::WaveletPoseClassifier loaded;
+  loaded.load(file);
+  CHECK(loaded.classes() == std::vector<int>{1, 2, 3});
+  for (const double deg : {12.0, 200.0}) {
+    const cv::Mat image = as::test::turntable_view(object_b, as::core::deg_to_rad(deg));
+    const auto a = trained().classify(image), b = loaded.classify(image);
+    REQUIRE(b.ok());
+    CHECK(a.best().object_class == b.best().object_class);
+    CHECK(a.best().pose_rad == b.best().pose_rad);
+    CHECK(a.best().score == b.best().score);
+  }
+  const auto rejects = [&](const std::string& text, const std::string& reason) {
+    { std::ofstream(file, std::ios::trunc) << text; }
+    as::classify::WaveletPoseClassifier c;
+    CHECK_THROWS_WITH(c.load(file), Catch::Contains(reason));
+    CHECK(c.empty());
+  };
+  rejects("%YAML:1.0\nformat: other\n", "not an activesense-wavelet-model");
+  rejects("%YAML:1.0\nformat: activesense-wavelet-model\nformat_version: 2\n", "format_version 2");
+  rejects("%YAML:1.0\nformat: activesense-wavelet-model\nformat_version: 1\nregion_px: 128\nscale: 9\n", "scale");
+  rejects("{{{{", "malformed");
+  // A model whose pose has a mean of the wrong size.
+  {
+    cv::FileStorage fs(file, cv::FileStorage::WRITE);
+    fs << "format" << "activesense-wavelet-model" << "format_version" << 1 << "region_px" << 128 << "scale" << 3
+       << "augment_shift_px" << 1 << "min_sigma" << 0.02 << "object_fraction" << 0.5 << "refine_steps" << 8
+       << "max_hypotheses" << 4 << "confidence_cells" << 16.0 << "log_background" << -3.0;
+    fs << "classes" << "[" << "{" << "class" << 1 << "poses" << "[" << "{" << "pose_rad" << 0.0 << "mean"
+       << cv::Mat::zeros(1, 511, CV_32F) << "sigma" << cv::Mat::ones(1, 512, CV_32F) << "object"
+       << cv::Mat::ones(1, 256, CV_8U) << "}" << "]" << "}" << "]";
+  }
+  {
+    as::classify::WaveletPoseClassifier c;
+    CHECK_THROWS_WITH(c.load(file), Catch::Contains("wrong size"));
+  }
+  as::classify::WaveletPoseClassifier c;
+  CHECK_THROWS_WITH(c.load("does/not/exist.yml"), Catch::Contains("cannot be opened"));
+  std::remove(file.c_str());
+}
