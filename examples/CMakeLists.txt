@@ -14,3 +14,8 @@ activesense_add_example(track_sequence track_sequence.cpp)
 target_link_libraries(track_sequence PRIVATE opencv_videoio)
 
 activesense_add_example(eval_pose eval_pose/main.cpp)
+
+if(TARGET activesense_sim)
+  activesense_add_example(grip_demo grip_demo.cpp)
+  target_link_libraries(grip_demo PRIVATE activesense_sim)
+endif()

@@ -8,6 +8,7 @@
 #include "activesense/geometry.hpp"
 #include "activesense/grip.hpp"
 #include "activesense/hw.hpp"
+#include "activesense/task.hpp"
 #include "activesense/version.hpp"
 #include "activesense/vision.hpp"
 #include "activesense/zoom.hpp"

@@ -135,7 +135,7 @@ const cv::Mat& World::image(Side side) {
   return images_[i];
 }
 
-cv::Mat World::turntable(double pose_rad, const TurntableView& view, double gain) {
+WorldCamera World::turntable_camera(double pose_rad, const TurntableView& view) const {
   core::require_positive("distance_m", view.distance_m);
   core::require_positive("focal_px", view.focal_px);
   core::require(std::isfinite(pose_rad), "pose_rad", pose_rad, "must be finite");
@@ -150,10 +150,26 @@ cv::Mat World::turntable(double pose_rad, const TurntableView& view, double gain
   camera.world_from_camera.translation() = eye;
   const auto& r = parameters_.robot;
   camera.intrinsics = {view.focal_px, view.focal_px, 0.5 * (r.width - 1), 0.5 * (r.height - 1), r.width, r.height};
+  return camera;
+}
+
+cv::Mat World::turntable(double pose_rad, const TurntableView& view, double gain) {
   cv::Mat image;
-  scene_.render(camera, gain, image);
+  scene_.render(turntable_camera(pose_rad, view), gain, image);
   finish_image(image);
   return image;
+}
+
+cv::Mat World::turntable_mask(double pose_rad, const TurntableView& view, const cv::Rect& box) const {
+  const WorldCamera camera = turntable_camera(pose_rad, view);
+  cv::Mat mask(box.size(), CV_8U);
+  for (int y = 0; y < box.height; ++y) {
+    for (int x = 0; x < box.width; ++x) {
+      const Surface s = scene_.trace(camera, box.x + x, box.y + y).surface;
+      mask.at<std::uint8_t>(y, x) = s == Surface::object_side || s == Surface::object_top ? 255 : 0;
+    }
+  }
+  return mask;
 }
 
 // ---------------------------------------------------------------- head and lenses

@@ -144,6 +144,10 @@ class World {
   /// A turntable view of the object at `pose_rad` (its rotation relative to the line of sight),
   /// with the world's noise and blur: the training images of the pose classifier.
   cv::Mat turntable(double pose_rad, const TurntableView& view, double gain = 1.0);
+  /// The camera of that view.
+  WorldCamera turntable_camera(double pose_rad, const TurntableView& view) const;
+  /// Which pixels of `box` in that view show the object (255) and which not (0).
+  cv::Mat turntable_mask(double pose_rad, const TurntableView& view, const cv::Rect& box) const;
 
   GroundTruth truth() const;
 

@@ -1,0 +1,107 @@
+// grip_demo: the project's main job. In the simulated world: trains the pose classifier on the
+// sim's turntable and the grip planner with the rating oracle (or loads both from --models),
+// then runs one complete gripping run (the paper's Fig. 6) and reports it: progress while it
+// runs, a summary at the end, and a report folder with pictures (--out).
+//
+//   grip_demo [--seed N] [--start x,y,yaw_deg] [--object-yaw-deg D] [--fixed-zoom]
+//             [--trials N] [--models DIR] [--out DIR]
+#include <chrono>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+
+#include <CLI/CLI.hpp>
+#include <opencv2/imgcodecs.hpp>
+
+#include "grip_common.hpp"
+#include "grip_report.hpp"
+
+namespace as = activesense;
+namespace fs = std::filesystem;
+
+int main(int argc, char** argv) {
+  CLI::App app{"The simulated gripping demo (the paper's section 3 in one run)"};
+  std::uint64_t seed = 1;
+  std::vector<double> start{-2.6, 0.5, -5.0};
+  double object_yaw_deg = 30.0;
+  bool fixed_zoom = false;
+  int trials = 30;
+  std::string models, out = "grip_demo_report";
+  app.add_option("--seed", seed, "random seed of the world");
+  app.add_option("--start", start, "the robot's start pose x_m,y_m,yaw_deg (the object is at the origin)")
+      ->delimiter(',')->expected(3);
+  app.add_option("--object-yaw-deg", object_yaw_deg, "the object's rotation in the world");
+  app.add_flag("--fixed-zoom", fixed_zoom, "a fixed focal length instead of the zoom planning of eq. (5)");
+  app.add_option("--trials", trials, "grip-training trials (section 3.1)")->check(CLI::Range(4, 400));
+  app.add_option("--models", models, "folder to load the trained models from, or to save them to");
+  app.add_option("--out", out, "the report folder");
+  CLI11_PARSE(app, argc, argv);
+  const auto wall_start = std::chrono::steady_clock::now();
+
+  as::sim::WorldParameters world;
+  world.seed = seed;
+  world.robot_start = {start[0], start[1], as::core::deg_to_rad(start[2])};
+  world.object_pose = {0.0, 0.0, as::core::deg_to_rad(object_yaw_deg)};
+  auto parameters = demo::task_parameters(world);
+  parameters.zoom_planning = !fixed_zoom;
+  fs::create_directories(out);
+
+  // 1. The pose classifier, trained on the turntable (the paper's section 3.1).
+  as::classify::WaveletPoseClassifier classifier;
+  const std::string classifier_file = models.empty() ? "" : models + "/classifier.yml";
+  const std::string samples_file = models.empty() ? "" : models + "/grip_samples.txt";
+  if (!classifier_file.empty() && fs::exists(classifier_file)) {
+    classifier.load(classifier_file);
+    std::printf("classifier: loaded %s\n", classifier_file.c_str());
+  } else {
+    const auto views = demo::turntable_views(world, parameters);
+    classifier.train(views);
+    std::printf("classifier: trained on %zu turntable views (every 10 degrees, 2 lightings)\n", views.size());
+    if (!classifier_file.empty()) {
+      fs::create_directories(models);
+      classifier.save(classifier_file);
+    }
+  }
+
+  // 2. The grip planner, trained with the rating oracle (section 3.1).
+  as::grip::MonteCarloLearner<double> learner;
+  if (!samples_file.empty() && fs::exists(samples_file)) {
+    learner = as::grip::load_learner<double>(samples_file);
+    std::printf("grip planner: loaded %zu trials from %s\n", learner.episodes().size(), samples_file.c_str());
+  } else {
+    std::printf("grip planner: training, %d trials rated by the oracle\n", trials);
+    learner = demo::train_grip(world, classifier, trials, seed + 100, true);
+    if (!samples_file.empty()) as::grip::save_learner(learner, samples_file);
+  }
+  std::printf("grip planner: kernel width %.1f deg\n", as::core::rad_to_deg(learner.parameters().kernel.width_rad));
+
+  // 3. The gripping run.
+  as::sim::SimRobot robot(world);
+  as::task::GrippingTask task(demo::devices(robot), classifier, learner.policy(),
+                              demo::operator_selection(robot, parameters.tracking.template_px), parameters);
+  demo::RunRecorder recorder(robot.world(), out);
+  task.on_frame = [&](const as::task::FrameRecord& r, const as::hw::StereoFrame& frame) {
+    recorder.add(r, frame);
+    if (std::getenv("ACTIVESENSE_DEBUG")) {
+      const auto t = robot.world().truth();
+      std::printf("%6.2f %-12s %-8s d %.3f fL %.0f fR %.0f L(%.1f,%.1f)%d R(%.1f,%.1f)%d tilt %.1f vl %.1f vr %.1f\n",
+                  r.stamp.seconds(), as::task::to_string(r.phase), as::task::to_string(r.target), r.distance_m,
+                  r.focal_left_px, r.focal_right_px, r.image_position[0].x(), r.image_position[0].y(), int(r.tracking[0]),
+                  r.image_position[1].x(), r.image_position[1].y(), int(r.tracking[1]), as::core::rad_to_deg(t.joints.tilt_rad),
+                  as::core::rad_to_deg(t.joints.vergence_left_rad), as::core::rad_to_deg(t.joints.vergence_right_rad));
+    }
+    if (r.stamp.ns() % 1'000'000'000 < 40'000'000) {
+      std::printf("t %6.2f s  %-14s  distance %5.2f m  sd %5.1f mm  focal L/R %5.0f/%5.0f px  %s\n",
+                  r.stamp.seconds(), as::task::to_string(r.phase), r.distance_m, 1000.0 * r.position_sd_m,
+                  r.focal_left_px, r.focal_right_px, as::task::to_string(r.target));
+    }
+  };
+  const auto& report = task.run();
+  const auto truth = robot.world().truth();
+  recorder.finish(report);
+  const double wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
+  demo::print_summary(report, truth, recorder, wall_s);
+  std::printf("report folder: %s\n", out.c_str());
+  return report.success ? 0 : 2;
+}

@@ -1,0 +1,246 @@
+// The report of a simulated gripping run: every frame's estimate beside the ground truth, the
+// camera views with the tracker's regions at key moments, a top view of the robot's path, and the
+// zoom levels and position uncertainty over time, as PNG pictures, frames.csv and summary.json.
+#pragma once
+
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <map>
+
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
+
+#include "activesense/activesense.hpp"
+#include "activesense/sim/world.hpp"
+
+namespace demo {
+
+namespace as = activesense;
+
+struct FrameRow {
+  as::task::FrameRecord record;
+  as::sim::GroundTruth truth;
+};
+
+// A line chart of several series over time.
+inline cv::Mat chart(const std::string& title, const std::vector<double>& t,
+                     const std::vector<std::pair<std::string, std::vector<double>>>& series, const std::string& unit,
+                     const std::vector<std::pair<double, std::string>>& marks = {}) {
+  const int w = 900, h = 320, left = 70, right = 20, top = 40, bottom = 40;
+  cv::Mat image(h, w, CV_8UC3, cv::Scalar(255, 255, 255));
+  double lo = 1e300, hi = -1e300;
+  for (const auto& [name, v] : series) {
+    for (const double x : v) {
+      if (std::isfinite(x)) lo = std::min(lo, x), hi = std::max(hi, x);
+    }
+  }
+  if (!(hi > lo)) hi = lo + 1.0;
+  const double t0 = t.empty() ? 0.0 : t.front(), t1 = t.empty() ? 1.0 : std::max(t.back(), t0 + 1e-9);
+  const auto px = [&](double time, double value) {
+    return cv::Point(int(left + (time - t0) / (t1 - t0) * (w - left - right)),
+                     int(h - bottom - (value - lo) / (hi - lo) * (h - top - bottom)));
+  };
+  cv::rectangle(image, cv::Point(left, top), cv::Point(w - right, h - bottom), cv::Scalar(0, 0, 0));
+  cv::putText(image, title, {left, 25}, cv::FONT_HERSHEY_SIMPLEX, 0.6, cv::Scalar(0, 0, 0), 1, cv::LINE_AA);
+  char text[64];
+  for (const double v : {lo, 0.5 * (lo + hi), hi}) {
+    std::snprintf(text, sizeof text, "%.3g", v);
+    cv::putText(image, text, {5, px(t0, v).y + 4}, cv::FONT_HERSHEY_SIMPLEX, 0.4, cv::Scalar(0, 0, 0), 1, cv::LINE_AA);
+  }
+  cv::putText(image, unit, {5, top - 5}, cv::FONT_HERSHEY_SIMPLEX, 0.4, cv::Scalar(0, 0, 0), 1, cv::LINE_AA);
+  std::snprintf(text, sizeof text, "time (s), %.0f .. %.0f", t0, t1);
+  cv::putText(image, text, {w / 2 - 60, h - 12}, cv::FONT_HERSHEY_SIMPLEX, 0.45, cv::Scalar(0, 0, 0), 1, cv::LINE_AA);
+  for (const auto& [time, label] : marks) {
+    cv::line(image, px(time, lo), px(time, hi), cv::Scalar(200, 200, 200));
+    cv::putText(image, label, px(time, hi) + cv::Point(2, 12), cv::FONT_HERSHEY_SIMPLEX, 0.35, cv::Scalar(90, 90, 90), 1,
+                cv::LINE_AA);
+  }
+  const cv::Scalar colours[] = {{200, 60, 20}, {20, 120, 220}, {40, 160, 40}, {120, 40, 160}};
+  for (std::size_t s = 0; s < series.size(); ++s) {
+    const auto& v = series[s].second;
+    for (std::size_t i = 1; i < v.size() && i < t.size(); ++i) {
+      if (std::isfinite(v[i - 1]) && std::isfinite(v[i])) {
+        cv::line(image, px(t[i - 1], v[i - 1]), px(t[i], v[i]), colours[s % 4], 2, cv::LINE_AA);
+      }
+    }
+    cv::putText(image, series[s].first, {w - right - 240, top + 18 + 18 * int(s)}, cv::FONT_HERSHEY_SIMPLEX, 0.5,
+                colours[s % 4], 1, cv::LINE_AA);
+  }
+  return image;
+}
+
+// Records a run frame by frame; writes the report folder at the end.
+class RunRecorder {
+ public:
+  RunRecorder(as::sim::World& world, std::string folder) : world_(world), folder_(std::move(folder)) {}
+
+  void add(const as::task::FrameRecord& r, const as::hw::StereoFrame& frame) {
+    rows_.push_back({r, world_.truth()});
+    // Key moments: the first tracked frame, and the first frame of every later phase.
+    if (r.phase != last_phase_ || rows_.size() == 1) {
+      last_phase_ = r.phase;
+      snapshot(r, frame, std::to_string(snapshots_++) + "_" + as::task::to_string(r.phase));
+    }
+  }
+
+  const std::vector<FrameRow>& rows() const { return rows_; }
+
+  void finish(const as::task::TaskReport& report) {
+    namespace fs = std::filesystem;
+    fs::create_directories(folder_);
+    std::ofstream csv(folder_ + "/frames.csv");
+    csv << "t_s,phase,target,est_x_m,est_y_m,est_z_m,true_x_m,true_y_m,true_z_m,error_mm,sd_mm,distance_est_m,"
+           "distance_true_m,focal_left_px,focal_right_px,robot_x_m,robot_y_m,robot_yaw_deg\n";
+    std::vector<double> t, sd, error, fl, fr, de, dt;
+    for (const auto& row : rows_) {
+      const auto& r = row.record;
+      const Eigen::Vector3d truth = row.truth.object_in_head;
+      const double e = (r.position - truth).norm();
+      const double true_distance = std::hypot(truth.x(), truth.y());
+      char line[512];
+      std::snprintf(line, sizeof line, "%.3f,%s,%s,%.5f,%.5f,%.5f,%.5f,%.5f,%.5f,%.2f,%.2f,%.4f,%.4f,%.1f,%.1f,%.4f,%.4f,%.2f\n",
+                    r.stamp.seconds(), as::task::to_string(r.phase), as::task::to_string(r.target), r.position.x(),
+                    r.position.y(), r.position.z(), truth.x(), truth.y(), truth.z(), 1000.0 * e,
+                    1000.0 * r.position_sd_m, r.distance_m, true_distance, r.focal_left_px, r.focal_right_px,
+                    row.truth.robot.x_m, row.truth.robot.y_m, as::core::rad_to_deg(row.truth.robot.yaw_rad));
+      csv << line;
+      t.push_back(r.stamp.seconds());
+      sd.push_back(1000.0 * r.position_sd_m);
+      error.push_back(1000.0 * e);
+      fl.push_back(r.focal_left_px);
+      fr.push_back(r.focal_right_px);
+      de.push_back(r.distance_m);
+      dt.push_back(true_distance + world_.parameters().object.semi_axis_x_m);
+    }
+    std::vector<std::pair<double, std::string>> marks;
+    for (const auto& span : report.phases) marks.push_back({span.start.seconds(), as::task::to_string(span.phase)});
+    cv::Mat zoom = chart("focal lengths chosen by the zoom planner", t, {{"left", fl}, {"right", fr}}, "px", marks);
+    cv::Mat uncertainty = chart("3-D position: filter sd and true error", t, {{"sd (filter)", sd}, {"error (truth)", error}},
+                                "mm", marks);
+    cv::Mat distance = chart("head-to-axis distance", t, {{"estimate", de}, {"truth", dt}}, "m", marks);
+    cv::Mat stacked;
+    cv::vconcat(std::vector<cv::Mat>{zoom, uncertainty, distance}, stacked);
+    cv::imwrite(folder_ + "/zoom_uncertainty_distance.png", stacked);
+    cv::imwrite(folder_ + "/top_view.png", top_view(report));
+  }
+
+ private:
+  void snapshot(const as::task::FrameRecord& r, const as::hw::StereoFrame& frame, const std::string& name) {
+    std::array<cv::Mat, 2> views;
+    const std::array<const cv::Mat*, 2> images{&frame.left, &frame.right};
+    for (int i = 0; i < 2; ++i) {
+      cv::cvtColor(*images[std::size_t(i)], views[std::size_t(i)], cv::COLOR_GRAY2BGR);
+      const auto& p = r.image_position[std::size_t(i)];
+      const double half = 0.5 * r.template_px;
+      const cv::Scalar colour = r.tracking[std::size_t(i)] ? cv::Scalar(40, 200, 40) : cv::Scalar(40, 40, 220);
+      cv::rectangle(views[std::size_t(i)], cv::Point2d(p.x() - half, p.y() - half), cv::Point2d(p.x() + half, p.y() + half),
+                    colour, 2, cv::LINE_AA);
+      char text[160];
+      std::snprintf(text, sizeof text, "%s  %s  f=%.0f px  t=%.2f s", i == 0 ? "left" : "right", as::task::to_string(r.phase),
+                    i == 0 ? r.focal_left_px : r.focal_right_px, r.stamp.seconds());
+      cv::putText(views[std::size_t(i)], text, {10, 25}, cv::FONT_HERSHEY_SIMPLEX, 0.6, cv::Scalar(0, 255, 255), 2, cv::LINE_AA);
+    }
+    cv::Mat both;
+    cv::hconcat(views[0], views[1], both);
+    cv::imwrite(folder_ + "/views_" + name + ".png", both);
+  }
+
+  cv::Mat top_view(const as::task::TaskReport& report) const {
+    const int size = 700;
+    cv::Mat image(size, size, CV_8UC3, cv::Scalar(255, 255, 255));
+    double reach = 1.0;
+    for (const auto& row : rows_) reach = std::max({reach, std::abs(row.truth.robot.x_m), std::abs(row.truth.robot.y_m)});
+    const double scale = 0.45 * size / (reach + 0.3);
+    const auto px = [&](double x, double y) { return cv::Point(int(size / 2 - y * scale), int(size / 2 - x * scale)); };
+    // The object: its axes and the grippable directions.
+    const auto& object = world_.parameters().object;
+    const double yaw = world_.scene().object_yaw_rad();
+    const Eigen::Vector2d c = world_.scene().object_xy();
+    std::vector<cv::Point> outline;
+    for (int i = 0; i < 64; ++i) {
+      const double a = i * as::core::two_pi<double> / 64.0;
+      const double x = object.semi_axis_x_m * std::cos(a), y = object.semi_axis_y_m * std::sin(a);
+      outline.push_back(px(c.x() + std::cos(yaw) * x - std::sin(yaw) * y, c.y() + std::sin(yaw) * x + std::cos(yaw) * y));
+    }
+    cv::fillConvexPoly(image, outline, cv::Scalar(60, 60, 60), cv::LINE_AA);
+    for (const double g : object.grip_poses_rad) {
+      // The base sees pose g when its heading is yaw - g; it then stands at the opposite side.
+      const double heading = yaw - g;
+      const double from = heading + as::core::pi<double>;
+      cv::arrowedLine(image, px(c.x() + 0.6 * std::cos(from), c.y() + 0.6 * std::sin(from)),
+                      px(c.x() + 0.12 * std::cos(from), c.y() + 0.12 * std::sin(from)), cv::Scalar(40, 160, 40), 2,
+                      cv::LINE_AA, 0, 0.15);
+    }
+    // The robot's true path, coloured by phase, and its odometry.
+    std::map<as::task::Phase, cv::Scalar> colour{{as::task::Phase::approach, {200, 60, 20}},
+                                                 {as::task::Phase::classify, {0, 160, 220}},
+                                                 {as::task::Phase::circle, {160, 40, 160}},
+                                                 {as::task::Phase::final_approach, {20, 20, 200}},
+                                                 {as::task::Phase::back_off, {120, 120, 120}}};
+    const auto start = world_.parameters().robot_start;
+    for (std::size_t i = 1; i < rows_.size(); ++i) {
+      const auto& a = rows_[i - 1].truth.robot;
+      const auto& b = rows_[i].truth.robot;
+      const auto it = colour.find(rows_[i].record.phase);
+      cv::line(image, px(a.x_m, a.y_m), px(b.x_m, b.y_m), it == colour.end() ? cv::Scalar(0, 0, 0) : it->second, 2,
+               cv::LINE_AA);
+      const auto& oa = rows_[i - 1].record.odometry;
+      const auto& ob = rows_[i].record.odometry;
+      const auto odom = [&](const as::hw::Pose2& o) {
+        return px(start.x_m + std::cos(start.yaw_rad) * o.x_m - std::sin(start.yaw_rad) * o.y_m,
+                  start.y_m + std::sin(start.yaw_rad) * o.x_m + std::cos(start.yaw_rad) * o.y_m);
+      };
+      if (i % 3 == 0) cv::line(image, odom(oa), odom(ob), cv::Scalar(180, 180, 180), 1, cv::LINE_AA);
+    }
+    int y = 20;
+    for (const auto& [phase, c2] : colour) {
+      cv::putText(image, as::task::to_string(phase), {10, y}, cv::FONT_HERSHEY_SIMPLEX, 0.5, c2, 1, cv::LINE_AA);
+      y += 18;
+    }
+    cv::putText(image, "grey: odometry; green arrows: grippable directions", {10, size - 30}, cv::FONT_HERSHEY_SIMPLEX, 0.45,
+                cv::Scalar(0, 0, 0), 1, cv::LINE_AA);
+    cv::putText(image, report.success ? "gripped" : ("failed: " + report.failure), {10, size - 10}, cv::FONT_HERSHEY_SIMPLEX,
+                0.5, report.success ? cv::Scalar(40, 160, 40) : cv::Scalar(20, 20, 200), 1, cv::LINE_AA);
+    return image;
+  }
+
+  as::sim::World& world_;
+  std::string folder_;
+  std::vector<FrameRow> rows_;
+  as::task::Phase last_phase_ = as::task::Phase::select_target;
+  int snapshots_ = 0;
+};
+
+inline void print_summary(const as::task::TaskReport& report, const as::sim::GroundTruth& truth,
+                          const RunRecorder& recorder, double wall_s) {
+  std::printf("\n== summary ==\n%s after %d frames (%.1f s simulated, %.1f s wall)\n",
+              report.success ? "SUCCESS: the object was gripped and placed" : ("FAILED: " + report.failure).c_str(),
+              report.frames, recorder.rows().empty() ? 0.0 : recorder.rows().back().record.stamp.seconds(), wall_s);
+  std::printf("%-16s %10s\n", "phase", "duration_s");
+  for (const auto& span : report.phases) {
+    std::printf("%-16s %10.2f\n", as::task::to_string(span.phase), as::core::seconds_between(span.start, span.end));
+  }
+  if (report.target_lost) {
+    std::printf("target lost in phase %s (%s)\n", as::task::to_string(report.lost_in),
+                as::task::early_phase(report.lost_in) ? "early" : "late");
+  } else {
+    std::printf("target not lost\n");
+  }
+  if (std::isfinite(report.classified_pose_rad)) {
+    std::printf("classified pose %.1f deg (class %d, confidence %.2f)\n", as::core::rad_to_deg(report.classified_pose_rad),
+                report.object_class, report.classification.best().confidence);
+  }
+  if (std::isfinite(report.planned_action_rad)) {
+    std::printf("planned move around the object %.1f deg, moved %.1f deg\n",
+                as::core::rad_to_deg(as::core::wrap_pi(report.planned_action_rad)),
+                -as::core::rad_to_deg(report.circled_rad));
+  }
+  std::printf("final grip angle error (truth) %.1f deg (acceptable within 20)\n",
+              as::core::rad_to_deg(truth.grip_angle_error_rad));
+  if (report.gripper.holding || std::isfinite(report.gripper.grip_position_m)) {
+    std::printf("grip position %.1f mm (ideal 80 mm)\n", 1000.0 * report.gripper.grip_position_m);
+  }
+}
+
+}  // namespace demo

@@ -1,0 +1,267 @@
+#pragma once
+/// \file
+/// The paper's tracking system (section 2.1), one frame at a time: a hierarchical region tracker
+/// per camera, the 9-state EKF fusing their image positions into the target's 3-D position,
+/// velocity and acceleration in the head frame, with the base's motion from odometry removed
+/// (estimation::apply_ego_motion) and the lenses' zoom changes passed to the trackers. Beyond
+/// the paper: each tracker is predicted from the filter's projection; a tracker whose template
+/// has grown or shrunk too much is re-initialised at the template size (the paper grows it from
+/// 16x16 to 32x32 after zooming in); a tracker that lost the target while the other camera still
+/// sees it is re-acquired by normalised cross-correlation of the other camera's view around the
+/// filter's projection.
+
+#include <array>
+#include <cmath>
+
+#include <opencv2/imgproc.hpp>
+
+#include "activesense/estimation/consistency.hpp"
+#include "activesense/estimation/constant_acceleration.hpp"
+#include "activesense/estimation/stereo_measurement.hpp"
+#include "activesense/geometry/projection.hpp"
+#include "activesense/geometry/triangulation.hpp"
+#include "activesense/hw/stereo_rig.hpp"
+#include "activesense/vision/hierarchical_tracker.hpp"
+
+namespace activesense::task {
+
+/// Parameters of the stereo target tracker. Plain value type.
+struct StereoTrackerParameters {
+  vision::TrackerParameters tracker;
+  int template_px = 32;                 ///< template size at (re-)initialisation
+  double jerk_psd = 0.05;               ///< q of the white-jerk model, m^2/s^5
+  double gate_probability = 0.999;      ///< chi-square gate of the updates
+  double sigma_px = 1.5;                ///< the trackers' position noise, pixels
+  double initial_velocity_sd = 0.3;     ///< m/s
+  double initial_acceleration_sd = 0.5; ///< m/s^2
+  double min_template_scale = 0.6;      ///< re-initialise the template outside [min, max]
+  double max_template_scale = 1.7;
+  double reacquire_min_zncc = 0.6;      ///< re-acquisition by the other camera's view
+  int lost_after_frames = 8;            ///< frames without any update before the target is lost
+
+  void validate() const {
+    tracker.validate();
+    core::require(template_px >= 8, "template_px", template_px, "must be at least 8");
+    core::require_positive("jerk_psd", jerk_psd);
+    core::require(gate_probability > 0.0 && gate_probability < 1.0, "gate_probability", gate_probability,
+                  "must be in (0, 1)");
+    core::require_positive("sigma_px", sigma_px);
+    core::require(min_template_scale > 0.0 && min_template_scale < 1.0 && max_template_scale > 1.0,
+                  "min_template_scale", min_template_scale, "and max_template_scale must bracket 1");
+    core::require(lost_after_frames >= 1, "lost_after_frames", lost_after_frames, "must be at least 1");
+  }
+};
+
+/// The tracking state after a frame.
+enum class TargetStatus {
+  not_initialised,
+  stereo,  ///< both cameras updated the filter
+  mono,    ///< one camera did
+  coasting,  ///< no camera did this frame; the filter predicted
+  lost,      ///< no update for lost_after_frames frames
+};
+
+inline const char* to_string(TargetStatus status) {
+  switch (status) {
+    case TargetStatus::not_initialised: return "not_initialised";
+    case TargetStatus::stereo: return "stereo";
+    case TargetStatus::mono: return "mono";
+    case TargetStatus::coasting: return "coasting";
+    case TargetStatus::lost: return "lost";
+  }
+  return "unknown";
+}
+
+/// What one frame gave.
+struct TargetObservation {
+  TargetStatus status = TargetStatus::not_initialised;
+  std::array<vision::TrackResult, 2> tracks;  ///< left, right
+  Eigen::Vector3d position = Eigen::Vector3d::Zero();    ///< head frame
+  Eigen::Matrix3d covariance = Eigen::Matrix3d::Identity();
+  int frames_without_update = 0;
+  int reinitialised = 0;  ///< templates re-taken or re-acquired this frame
+};
+
+/// Two trackers and the EKF. Not thread-safe; one per target.
+class StereoTargetTracker {
+ public:
+  explicit StereoTargetTracker(StereoTrackerParameters parameters = {})
+      : parameters_(parameters), model_{parameters.jerk_psd},
+        trackers_{vision::HierarchicalTracker(parameters.tracker), vision::HierarchicalTracker(parameters.tracker)} {
+    parameters_.validate();
+  }
+
+  bool initialised() const { return initialised_; }
+  const estimation::TargetFilter<double>& filter() const { return filter_; }
+  const StereoTrackerParameters& parameters() const { return parameters_; }
+  const vision::HierarchicalTracker& tracker(geometry::Side side) const { return trackers_[index(side)]; }
+
+  /// Starts on a frame with the target's region in each image; the initial position is
+  /// triangulated. Returns false (nothing changed) if either region cannot be tracked or the
+  /// triangulation fails.
+  bool initialise(const hw::StereoFrame& frame, const geometry::StereoHead<double>& head, const cv::Rect2d& left,
+                  const cv::Rect2d& right) {
+    const auto cameras = frame.cameras(head);
+    std::array<vision::HierarchicalTracker, 2> trackers{vision::HierarchicalTracker(parameters_.tracker),
+                                                        vision::HierarchicalTracker(parameters_.tracker)};
+    if (!trackers[0].initialise(frame.left, left) || !trackers[1].initialise(frame.right, right)) return false;
+    const double sl = parameters_.sigma_px, sr = parameters_.sigma_px;
+    const auto t = geometry::triangulate(cameras, trackers[0].position(), trackers[1].position(), sl, sr);
+    if (!t.ok()) return false;
+    Eigen::Matrix<double, 9, 1> x = Eigen::Matrix<double, 9, 1>::Zero();
+    x.head<3>() = t.point;
+    Eigen::Matrix<double, 9, 9> p = Eigen::Matrix<double, 9, 9>::Zero();
+    p.topLeftCorner<3, 3>() = t.covariance;
+    p.block<3, 3>(3, 3) = Eigen::Matrix3d::Identity() * std::pow(parameters_.initial_velocity_sd, 2);
+    p.block<3, 3>(6, 6) = Eigen::Matrix3d::Identity() * std::pow(parameters_.initial_acceleration_sd, 2);
+    filter_ = estimation::TargetFilter<double>(x, p);
+    trackers_ = std::move(trackers);
+    last_ = frame;
+    stamp_ = frame.stamp;
+    frames_without_update_ = 0;
+    initialised_ = true;
+    return true;
+  }
+
+  /// The head moved rigidly since the last frame: a point p of the old head frame is
+  /// R p + t in the new one (from odometry, for a head fixed on the base).
+  bool apply_ego_motion(const Eigen::Isometry3d& new_from_old) {
+    return initialised_ && estimation::apply_ego_motion(filter_, Eigen::Matrix3d(new_from_old.linear()),
+                                                        Eigen::Vector3d(new_from_old.translation()));
+  }
+
+  /// The filter predicted to `stamp` without changing it: the belief the zoom planner needs.
+  estimation::TargetFilter<double> predicted(core::Stamp stamp) const {
+    estimation::TargetFilter<double> f = filter_;
+    const double dt = core::seconds_between(stamp_, stamp);
+    if (dt > 0.0) model_.predict(f, dt);
+    return f;
+  }
+
+  /// Tracks the target into the next frame and updates the filter.
+  TargetObservation update(const hw::StereoFrame& frame, const geometry::StereoHead<double>& head) {
+    TargetObservation out;
+    if (!initialised_) return out;
+    const double dt = core::seconds_between(stamp_, frame.stamp);
+    if (dt > 0.0) model_.predict(filter_, dt);
+    stamp_ = frame.stamp;
+    const auto cameras = frame.cameras(head);
+    const std::array<const cv::Mat*, 2> images{&frame.left, &frame.right};
+    const std::array<const hw::LensState*, 2> lenses{&frame.left_lens, &frame.right_lens};
+    const std::array<const hw::LensState*, 2> previous{&last_.left_lens, &last_.right_lens};
+    const Eigen::Vector3d predicted = filter_.state().head<3>();
+    for (int i = 0; i < 2; ++i) {
+      auto& tracker = trackers_[std::size_t(i)];
+      const auto& k0 = previous[std::size_t(i)]->intrinsics;
+      const auto& k1 = lenses[std::size_t(i)]->intrinsics;
+      const double ratio = k1.fx / k0.fx;
+      const auto projection = geometry::project(cameras[side(i)], predicted);
+      double scale = tracker.scale();
+      if (std::abs(ratio - 1.0) > 1e-9) scale *= ratio;
+      if (projection.ok()) tracker.set_prediction(projection.pixel, scale);
+      out.tracks[std::size_t(i)] = tracker.track(*images[std::size_t(i)]);
+    }
+    // The update: both cameras, else each one alone. A camera whose position the gate rejects
+    // while the other's is accepted has lost the target as surely as one that reports it.
+    const double sl = parameters_.sigma_px, sr = parameters_.sigma_px;
+    std::array<bool, 2> tracking{out.tracks[0].status == vision::TrackStatus::tracking,
+                                 out.tracks[1].status == vision::TrackStatus::tracking};
+    bool updated = false;
+    if (tracking[0] && tracking[1]) {
+      Eigen::Vector4d z;
+      z << out.tracks[0].position, out.tracks[1].position;
+      updated = estimation::update_stereo(filter_, cameras, z, estimation::stereo_noise(sl, sr),
+                                          estimation::chi_square_quantile(parameters_.gate_probability, 4))
+                    .accepted();
+      if (updated) out.status = TargetStatus::stereo;
+    }
+    if (!updated) {
+      std::array<bool, 2> accepted{false, false};
+      for (int i = 0; i < 2 && !updated; ++i) {
+        if (!tracking[std::size_t(i)]) continue;
+        accepted[std::size_t(i)] =
+            estimation::update_mono(filter_, cameras[side(i)], Eigen::Vector2d(out.tracks[std::size_t(i)].position),
+                                    Eigen::Matrix2d(Eigen::Matrix2d::Identity() * sl * sl),
+                                    estimation::chi_square_quantile(parameters_.gate_probability, 2))
+                .accepted();
+        updated = accepted[std::size_t(i)];
+      }
+      if (updated) {
+        out.status = TargetStatus::mono;
+        // Re-acquire the other camera from the accepted one's view.
+        const int good = accepted[0] ? 0 : 1, bad = 1 - good;
+        if (reacquire(bad, frame, cameras, out.tracks[std::size_t(good)], out)) ++out.reinitialised;
+      }
+    }
+    frames_without_update_ = updated ? 0 : frames_without_update_ + 1;
+    if (!updated) out.status = TargetStatus::coasting;
+    if (frames_without_update_ >= parameters_.lost_after_frames) out.status = TargetStatus::lost;
+    // Templates that have grown or shrunk too far are taken again at the nominal size.
+    for (int i = 0; i < 2; ++i) {
+      const auto& t = out.tracks[std::size_t(i)];
+      if (t.status == vision::TrackStatus::tracking &&
+          (t.scale > parameters_.max_template_scale || t.scale < parameters_.min_template_scale)) {
+        if (trackers_[std::size_t(i)].initialise(*images[std::size_t(i)], region_at(t.position))) ++out.reinitialised;
+      }
+    }
+    out.position = filter_.state().head<3>();
+    out.covariance = filter_.covariance().topLeftCorner<3, 3>();
+    out.frames_without_update = frames_without_update_;
+    last_ = frame;
+    return out;
+  }
+
+ private:
+  static int index(geometry::Side side) { return side == geometry::Side::left ? 0 : 1; }
+  static geometry::Side side(int i) { return i == 0 ? geometry::Side::left : geometry::Side::right; }
+
+  cv::Rect2d region_at(const Eigen::Vector2d& centre) const {
+    const double s = parameters_.template_px;
+    return {centre.x() - 0.5 * (s - 1.0), centre.y() - 0.5 * (s - 1.0), s, s};
+  }
+
+  // Camera i lost the target: search the other camera's view of it, scaled by the focal
+  // lengths' ratio, around the filter's projection into camera i.
+  bool reacquire(int i, const hw::StereoFrame& frame, const geometry::StereoCameras<double>& cameras,
+                 const vision::TrackResult& other_track, TargetObservation& out) {
+    const cv::Mat& image = i == 0 ? frame.left : frame.right;
+    const cv::Mat& other = i == 0 ? frame.right : frame.left;
+    const auto projection = geometry::project(cameras[side(i)], Eigen::Vector3d(filter_.state().head<3>()));
+    if (!projection.ok()) return false;
+    const double ratio = cameras[side(i)].intrinsics.fx / cameras[side(1 - i)].intrinsics.fx;
+    const int s = parameters_.template_px;
+    const cv::Rect source(int(std::lround(other_track.position.x() - 0.5 * s / ratio)),
+                          int(std::lround(other_track.position.y() - 0.5 * s / ratio)),
+                          std::max(4, int(std::lround(s / ratio))), std::max(4, int(std::lround(s / ratio))));
+    if ((source & cv::Rect(0, 0, other.cols, other.rows)) != source) return false;
+    cv::Mat patch;
+    cv::resize(other(source), patch, cv::Size(s, s), 0, 0, cv::INTER_AREA);
+    const int margin = 3 * s;
+    const cv::Rect window = cv::Rect(int(projection.pixel.x()) - margin, int(projection.pixel.y()) - margin,
+                                     2 * margin, 2 * margin) &
+                            cv::Rect(0, 0, image.cols, image.rows);
+    if (window.width <= s || window.height <= s) return false;
+    cv::Mat score;
+    cv::matchTemplate(image(window), patch, score, cv::TM_CCOEFF_NORMED);
+    double best = 0.0;
+    cv::Point at;
+    cv::minMaxLoc(score, nullptr, &best, nullptr, &at);
+    if (!(best >= parameters_.reacquire_min_zncc)) return false;
+    const Eigen::Vector2d centre(window.x + at.x + 0.5 * (s - 1.0), window.y + at.y + 0.5 * (s - 1.0));
+    auto& tracker = trackers_[std::size_t(i)];
+    if (!tracker.initialise(image, region_at(centre))) return false;
+    out.tracks[std::size_t(i)] = tracker.track(image);
+    return out.tracks[std::size_t(i)].status == vision::TrackStatus::tracking;
+  }
+
+  StereoTrackerParameters parameters_;
+  estimation::ConstantAccelerationModel<double> model_;
+  std::array<vision::HierarchicalTracker, 2> trackers_;
+  estimation::TargetFilter<double> filter_{Eigen::Matrix<double, 9, 1>::Zero(), Eigen::Matrix<double, 9, 9>::Identity()};
+  hw::StereoFrame last_;
+  core::Stamp stamp_;
+  int frames_without_update_ = 0;
+  bool initialised_ = false;
+};
+
+}  // namespace activesense::task
