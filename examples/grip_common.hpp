@@ -7,7 +7,6 @@
 #pragma once
 
 #include <cstdio>
-#include <cstdlib>
 #include <filesystem>
 #include <random>
 
@@ -84,7 +83,7 @@ inline as::task::GrippingTaskParameters task_parameters(const as::sim::WorldPara
 // amount, and the judge (the rating oracle) rates the result; `trials` times. Returns the learner.
 inline as::grip::MonteCarloLearner<double> train_grip(const as::sim::WorldParameters& world_parameters,
                                                       const as::classify::PoseClassifier& classifier, int trials,
-                                                      std::uint64_t seed, bool verbose) {
+                                                      std::uint64_t seed, bool verbose, bool trace = false) {
   as::sim::WorldParameters p = world_parameters;
   p.seed = seed;
   p.robot_start = {-1.5, 0.0, 0.0};
@@ -100,13 +99,18 @@ inline as::grip::MonteCarloLearner<double> train_grip(const as::sim::WorldParame
       [&]() -> std::optional<int> {
         const int rating = oracle.rate(robot.world(), judge_rng);
         if (verbose) {
-          std::printf("  trial %zu: true grip angle error %6.1f deg, rating %d\n", task.report().training.size() + 1,
-                      as::core::rad_to_deg(robot.world().truth().grip_angle_error_rad), rating);
+          const auto& r = task.report();
+          std::printf("  trial %2zu: classified pose %5.1f deg, moved for %6.1f deg: planned pose %5.1f, true %5.1f deg; "
+                      "rating %d\n",
+                      r.training.size() + 1, as::core::rad_to_deg(r.classified_pose_rad),
+                      as::core::rad_to_deg(as::core::wrap_pi(r.planned_action_rad)),
+                      as::core::rad_to_deg(as::core::wrap_two_pi(r.classified_pose_rad + r.planned_action_rad)),
+                      as::core::rad_to_deg(robot.world().truth().gripper_pose_rad), rating);
         }
         return rating;
       },
       seed);
-  if (std::getenv("ACTIVESENSE_DEBUG")) {
+  if (trace) {
     task.on_frame = [&](const as::task::FrameRecord& r, const as::hw::StereoFrame&) {
       const auto t = robot.world().truth();
       std::printf("%6.2f %-12s %-8s d %.3f (true %.3f) fL %.0f fR %.0f err %.1f mm L(%.1f,%.1f)%d R(%.1f,%.1f)%d\n",

@@ -4,10 +4,9 @@
 // runs, a summary at the end, and a report folder with pictures (--out).
 //
 //   grip_demo [--seed N] [--start x,y,yaw_deg] [--object-yaw-deg D] [--fixed-zoom]
-//             [--trials N] [--models DIR] [--out DIR]
+//             [--trials N] [--models DIR] [--out DIR] [--trace]
 #include <chrono>
 #include <cstdio>
-#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 
@@ -25,7 +24,7 @@ int main(int argc, char** argv) {
   std::uint64_t seed = 1;
   std::vector<double> start{-2.6, 0.5, -5.0};
   double object_yaw_deg = 30.0;
-  bool fixed_zoom = false;
+  bool fixed_zoom = false, trace = false;
   int trials = 30;
   std::string models, out = "grip_demo_report";
   app.add_option("--seed", seed, "random seed of the world");
@@ -36,6 +35,7 @@ int main(int argc, char** argv) {
   app.add_option("--trials", trials, "grip-training trials (section 3.1)")->check(CLI::Range(4, 400));
   app.add_option("--models", models, "folder to load the trained models from, or to save them to");
   app.add_option("--out", out, "the report folder");
+  app.add_flag("--trace", trace, "print every frame: phase, estimate, focal lengths, tracker positions, joints");
   CLI11_PARSE(app, argc, argv);
   const auto wall_start = std::chrono::steady_clock::now();
 
@@ -71,7 +71,7 @@ int main(int argc, char** argv) {
     std::printf("grip planner: loaded %zu trials from %s\n", learner.episodes().size(), samples_file.c_str());
   } else {
     std::printf("grip planner: training, %d trials rated by the oracle\n", trials);
-    learner = demo::train_grip(world, classifier, trials, seed + 100, true);
+    learner = demo::train_grip(world, classifier, trials, seed + 100, true, trace);
     if (!samples_file.empty()) as::grip::save_learner(learner, samples_file);
   }
   std::printf("grip planner: kernel width %.1f deg\n", as::core::rad_to_deg(learner.parameters().kernel.width_rad));
@@ -83,7 +83,7 @@ int main(int argc, char** argv) {
   demo::RunRecorder recorder(robot.world(), out);
   task.on_frame = [&](const as::task::FrameRecord& r, const as::hw::StereoFrame& frame) {
     recorder.add(r, frame);
-    if (std::getenv("ACTIVESENSE_DEBUG")) {
+    if (trace) {
       const auto t = robot.world().truth();
       std::printf("%6.2f %-12s %-8s d %.3f fL %.0f fR %.0f L(%.1f,%.1f)%d R(%.1f,%.1f)%d tilt %.1f vl %.1f vr %.1f\n",
                   r.stamp.seconds(), as::task::to_string(r.phase), as::task::to_string(r.target), r.distance_m,

@@ -236,8 +236,9 @@ inline void print_summary(const as::task::TaskReport& report, const as::sim::Gro
                 as::core::rad_to_deg(as::core::wrap_pi(report.planned_action_rad)),
                 -as::core::rad_to_deg(report.circled_rad));
   }
-  std::printf("final grip angle error (truth) %.1f deg (acceptable within 20)\n",
-              as::core::rad_to_deg(truth.grip_angle_error_rad));
+  std::printf("final grip angle error (truth) %.1f deg (acceptable within 20); the object's axis %.1f mm inside the "
+              "gripper's mouth (truth)\n",
+              as::core::rad_to_deg(truth.grip_angle_error_rad), 1000.0 * truth.grip_position_m);
   if (report.gripper.holding || std::isfinite(report.gripper.grip_position_m)) {
     std::printf("grip position %.1f mm (ideal 80 mm)\n", 1000.0 * report.gripper.grip_position_m);
   }

@@ -92,15 +92,18 @@ struct GrippingTaskParameters {
   double back_off_m = 0.5;
   bool zoom_planning = true;                ///< eq. (5) every frame; otherwise fixed_focal_px
   double fixed_focal_px = 1000.0;
-  double template_footprint_m = 0.025;      ///< the template must cover at least this much of the target
+  double template_footprint_m = 0.07;       ///< the template must cover at least this much of the target
   zoom::ZoomPlannerParameters<double> planner;
   double max_speed_m_s = 0.25;
   double max_omega_rad_s = 0.6;
   double phase_timeout_s = 60.0;            ///< a phase that takes longer fails the run
   std::chrono::nanoseconds device_timeout = std::chrono::milliseconds(200);
   int training_trials = 0;                  ///< > 0: the grip-training session instead of a grip
+  int classify_search_px = 12;              ///< the classified region is searched +-this (x), +-half (y)
+  int recentre_every_frames = 8;            ///< while circling, the tracked point goes back to the front
 
   GrippingTaskParameters() {
+    tracking.template_px = 48;
     planner.max_position_step = 400.0 * 0.04;  // the lenses' speed per 25 Hz frame
     planner.min_visibility = 0.99;
     planner.template_half_size_px = 16.0;
@@ -275,6 +278,13 @@ class GrippingTask {
     const Eigen::Vector3d in_base = target + parameters_.head_in_base_m;
     const double bearing = std::atan2(in_base.y(), in_base.x());
     const auto t = parameters_.device_timeout;
+    // Driving on a belief that no stereo measurement holds in depth would drift: the base waits
+    // (one camera constrains only the direction) until both cameras see the target again.
+    const bool moving_phase = phase_ == Phase::approach || phase_ == Phase::circle || phase_ == Phase::final_approach;
+    if (moving_phase && observation_.status != TargetStatus::stereo) {
+      command(devices_.base.command_velocity({0.0, 0.0, 0.0}, t), "base");
+      return;
+    }
     switch (phase_) {
       case Phase::approach: {
         const double error = axis_distance(target) - parameters_.classification_distance_m;
@@ -305,6 +315,7 @@ class GrippingTask {
         // Section 3.1: a random movement around the object.
         const double action = core::wrap_two_pi(grip::uniform_action<double>(rng_));
         training_action_ = action;
+        report_.planned_action_rad = action;
         start_circle(core::wrap_pi(action), odometry.pose.yaw_rad, bearing);
         enter(Phase::circle, frame.stamp);
         break;
@@ -336,7 +347,7 @@ class GrippingTask {
         }
         const double lateral = std::atan2(in_base.y(), std::max(0.05, surface_x));
         command(devices_.base.command_velocity(
-                    {std::clamp(0.8 * ex, -0.12, 0.12), std::clamp(1.0 * ey, -0.06, 0.06),
+                    {std::clamp(0.8 * ex, -0.2, 0.2), std::clamp(1.0 * ey, -0.06, 0.06),
                      std::clamp(0.5 * lateral, -0.2, 0.2)},
                     t),
                 "base");
@@ -365,15 +376,26 @@ class GrippingTask {
     const Eigen::Vector3d axis = target + parameters_.object_radius_m * horizontal_unit(target);
     const auto p = geometry::project(cameras.left, axis);
     if (!p.ok()) return;
+    // The tracked point need not be the object's centre line: the region is searched over
+    // shifts around it and the best-scoring one is kept.
     const cv::Size size = classifier_.region_size();
-    const cv::Rect box(int(std::lround(p.pixel.x() - 0.5 * (size.width - 1))),
-                       int(std::lround(p.pixel.y() - 0.5 * (size.height - 1))), size.width, size.height);
-    cv::Mat region;
-    const cv::Rect inside = box & cv::Rect(0, 0, frame.left.cols, frame.left.rows);
-    if (inside.area() == 0) return;
-    cv::copyMakeBorder(frame.left(inside), region, inside.y - box.y, box.y + box.height - inside.y - inside.height,
-                       inside.x - box.x, box.x + box.width - inside.x - inside.width, cv::BORDER_REPLICATE);
-    report_.classification = classifier_.classify(region);
+    const int reach = parameters_.classify_search_px, step = std::max(1, reach / 4);
+    classify::Classification best;
+    for (int dy = -reach / 2; dy <= reach / 2; dy += step) {
+      for (int dx = -reach; dx <= reach; dx += step) {
+        const cv::Rect box(int(std::lround(p.pixel.x() - 0.5 * (size.width - 1))) + dx,
+                           int(std::lround(p.pixel.y() - 0.5 * (size.height - 1))) + dy, size.width, size.height);
+        const cv::Rect inside = box & cv::Rect(0, 0, frame.left.cols, frame.left.rows);
+        if (inside.area() == 0) continue;
+        cv::Mat region;
+        cv::copyMakeBorder(frame.left(inside), region, inside.y - box.y, box.y + box.height - inside.y - inside.height,
+                           inside.x - box.x, box.x + box.width - inside.x - inside.width, cv::BORDER_REPLICATE);
+        auto c = classifier_.classify(region);
+        if (c.ok() && (!best.ok() || c.best().score > best.best().score)) best = std::move(c);
+        if (!c.ok() && !best.ok()) best = std::move(c);
+      }
+    }
+    report_.classification = std::move(best);
     if (!report_.classification.ok()) {
       fail(std::string("classification: ") + classify::to_string(report_.classification.status));
       return;
@@ -409,6 +431,13 @@ class GrippingTask {
         stop_and_enter(Phase::final_approach, frame.stamp);
       }
       return;
+    }
+    // The tracked surface point turns away as the robot circles the object: every few frames it
+    // is moved back to the object's front, the axis being the point plus the nominal radius.
+    if (++circle_frames_ % parameters_.recentre_every_frames == 0) {
+      const double r = parameters_.object_radius_m;
+      const Eigen::Vector3d axis = target + r * horizontal_unit(target);
+      tracker_.recentre(frame, devices_.rig.head().geometry(), axis - r * horizontal_unit(axis));
     }
     const double radius = std::hypot(in_base.x(), in_base.y());
     const double speed = std::clamp(1.5 * remaining * circle_radius_, -parameters_.max_speed_m_s, parameters_.max_speed_m_s);
@@ -478,9 +507,12 @@ class GrippingTask {
         in.classifier.tolerance = 1.0;
       }
       const auto decision = planner_.plan(in);
-      if (!decision.ok() && decision.status != zoom::ZoomStatus::below_visibility_floor) return true;
-      left = decision.left_position;
-      right = decision.right_position;
+      left = frame.left_lens.position;
+      right = frame.right_lens.position;
+      if (decision.ok() || decision.status == zoom::ZoomStatus::below_visibility_floor) {
+        left = decision.left_position;
+        right = decision.right_position;
+      }
       // The lens speed limit can keep every reachable candidate outside w_c's tolerance; the left
       // lens is then driven to the classifier's zoom directly, the planner choosing the right one.
       if (phase_ == Phase::classify) left = in.classifier.preferred_left_position;
@@ -579,6 +611,7 @@ class GrippingTask {
   core::Stamp phase_start_;
   bool phase_started_ = false;
   hw::Pose2 last_odometry_;
+  int circle_frames_ = 0;
   double circle_angle_ = 0.0, circle_yaw0_ = 0.0, circle_bearing0_ = 0.0, circle_radius_ = 1.0;
   double training_action_ = 0.0;
   bool classify_requested_ = false;

@@ -6,9 +6,9 @@
 /// (estimation::apply_ego_motion) and the lenses' zoom changes passed to the trackers. Beyond
 /// the paper: each tracker is predicted from the filter's projection; a tracker whose template
 /// has grown or shrunk too much is re-initialised at the template size (the paper grows it from
-/// 16x16 to 32x32 after zooming in); a tracker that lost the target while the other camera still
-/// sees it is re-acquired by normalised cross-correlation of the other camera's view around the
-/// filter's projection.
+/// 16x16 to 32x32 after zooming in), and so is one whose correlation drops (the target turns as
+/// the robot circles it); when only one camera has tracked for two frames, both templates are
+/// taken again at the filter's projections (recentre()).
 
 #include <array>
 #include <cmath>
@@ -36,7 +36,7 @@ struct StereoTrackerParameters {
   double initial_acceleration_sd = 0.5; ///< m/s^2
   double min_template_scale = 0.6;      ///< re-initialise the template outside [min, max]
   double max_template_scale = 1.7;
-  double reacquire_min_zncc = 0.6;      ///< re-acquisition by the other camera's view
+  float refresh_zncc = 0.85f;           ///< a template that matches worse is taken again (appearance change)
   int lost_after_frames = 8;            ///< frames without any update before the target is lost
 
   void validate() const {
@@ -123,6 +123,27 @@ class StereoTargetTracker {
     return true;
   }
 
+  /// Moves the tracked point to `point` (head frame), e.g. back to the front of an object the
+  /// robot circles: both templates are taken again at its projections and the filter's position
+  /// is set to it (velocity, acceleration and covariance are kept). Returns false, changing
+  /// nothing, when a projection is outside the image or without texture.
+  bool recentre(const hw::StereoFrame& frame, const geometry::StereoHead<double>& head, const Eigen::Vector3d& point) {
+    if (!initialised_ || !point.allFinite()) return false;
+    const auto cameras = frame.cameras(head);
+    const auto l = geometry::project(cameras.left, point), r = geometry::project(cameras.right, point);
+    if (!l.ok() || !r.ok()) return false;
+    std::array<vision::HierarchicalTracker, 2> trackers{vision::HierarchicalTracker(parameters_.tracker),
+                                                        vision::HierarchicalTracker(parameters_.tracker)};
+    if (!trackers[0].initialise(frame.left, region_at(l.pixel)) || !trackers[1].initialise(frame.right, region_at(r.pixel))) {
+      return false;
+    }
+    trackers_ = std::move(trackers);
+    Eigen::Matrix<double, 9, 1> x = filter_.state();
+    x.head<3>() = point;
+    filter_.reset(x, filter_.covariance());
+    return true;
+  }
+
   /// The head moved rigidly since the last frame: a point p of the old head frame is
   /// R p + t in the new one (from odometry, for a head fixed on the base).
   bool apply_ego_motion(const Eigen::Isometry3d& new_from_old) {
@@ -186,21 +207,26 @@ class StereoTargetTracker {
                 .accepted();
         updated = accepted[std::size_t(i)];
       }
-      if (updated) {
-        out.status = TargetStatus::mono;
-        // Re-acquire the other camera from the accepted one's view.
-        const int good = accepted[0] ? 0 : 1, bad = 1 - good;
-        if (reacquire(bad, frame, cameras, out.tracks[std::size_t(good)], out)) ++out.reinitialised;
-      }
+      if (updated) out.status = TargetStatus::mono;
+    }
+    // One camera alone does not hold the depth: after two such frames both templates are taken
+    // again at the filter's projections (its error then is a few millimetres).
+    frames_mono_ = out.status == TargetStatus::mono ? frames_mono_ + 1 : 0;
+    if (frames_mono_ >= 2 && recentre(frame, head, Eigen::Vector3d(filter_.state().head<3>()))) {
+      ++out.reinitialised;
+      frames_mono_ = 0;
     }
     frames_without_update_ = updated ? 0 : frames_without_update_ + 1;
     if (!updated) out.status = TargetStatus::coasting;
     if (frames_without_update_ >= parameters_.lost_after_frames) out.status = TargetStatus::lost;
-    // Templates that have grown or shrunk too far are taken again at the nominal size.
+    // Templates that have grown or shrunk too far, or whose target has turned so that they match
+    // worse, are taken again at the nominal size where they are (after an accepted update: the
+    // position is consistent with the other camera's).
     for (int i = 0; i < 2; ++i) {
       const auto& t = out.tracks[std::size_t(i)];
-      if (t.status == vision::TrackStatus::tracking &&
-          (t.scale > parameters_.max_template_scale || t.scale < parameters_.min_template_scale)) {
+      if (updated && t.status == vision::TrackStatus::tracking &&
+          (t.scale > parameters_.max_template_scale || t.scale < parameters_.min_template_scale ||
+           t.zncc < parameters_.refresh_zncc)) {
         if (trackers_[std::size_t(i)].initialise(*images[std::size_t(i)], region_at(t.position))) ++out.reinitialised;
       }
     }
@@ -220,47 +246,13 @@ class StereoTargetTracker {
     return {centre.x() - 0.5 * (s - 1.0), centre.y() - 0.5 * (s - 1.0), s, s};
   }
 
-  // Camera i lost the target: search the other camera's view of it, scaled by the focal
-  // lengths' ratio, around the filter's projection into camera i.
-  bool reacquire(int i, const hw::StereoFrame& frame, const geometry::StereoCameras<double>& cameras,
-                 const vision::TrackResult& other_track, TargetObservation& out) {
-    const cv::Mat& image = i == 0 ? frame.left : frame.right;
-    const cv::Mat& other = i == 0 ? frame.right : frame.left;
-    const auto projection = geometry::project(cameras[side(i)], Eigen::Vector3d(filter_.state().head<3>()));
-    if (!projection.ok()) return false;
-    const double ratio = cameras[side(i)].intrinsics.fx / cameras[side(1 - i)].intrinsics.fx;
-    const int s = parameters_.template_px;
-    const cv::Rect source(int(std::lround(other_track.position.x() - 0.5 * s / ratio)),
-                          int(std::lround(other_track.position.y() - 0.5 * s / ratio)),
-                          std::max(4, int(std::lround(s / ratio))), std::max(4, int(std::lround(s / ratio))));
-    if ((source & cv::Rect(0, 0, other.cols, other.rows)) != source) return false;
-    cv::Mat patch;
-    cv::resize(other(source), patch, cv::Size(s, s), 0, 0, cv::INTER_AREA);
-    const int margin = 3 * s;
-    const cv::Rect window = cv::Rect(int(projection.pixel.x()) - margin, int(projection.pixel.y()) - margin,
-                                     2 * margin, 2 * margin) &
-                            cv::Rect(0, 0, image.cols, image.rows);
-    if (window.width <= s || window.height <= s) return false;
-    cv::Mat score;
-    cv::matchTemplate(image(window), patch, score, cv::TM_CCOEFF_NORMED);
-    double best = 0.0;
-    cv::Point at;
-    cv::minMaxLoc(score, nullptr, &best, nullptr, &at);
-    if (!(best >= parameters_.reacquire_min_zncc)) return false;
-    const Eigen::Vector2d centre(window.x + at.x + 0.5 * (s - 1.0), window.y + at.y + 0.5 * (s - 1.0));
-    auto& tracker = trackers_[std::size_t(i)];
-    if (!tracker.initialise(image, region_at(centre))) return false;
-    out.tracks[std::size_t(i)] = tracker.track(image);
-    return out.tracks[std::size_t(i)].status == vision::TrackStatus::tracking;
-  }
-
   StereoTrackerParameters parameters_;
   estimation::ConstantAccelerationModel<double> model_;
   std::array<vision::HierarchicalTracker, 2> trackers_;
   estimation::TargetFilter<double> filter_{Eigen::Matrix<double, 9, 1>::Zero(), Eigen::Matrix<double, 9, 9>::Identity()};
   hw::StereoFrame last_;
   core::Stamp stamp_;
-  int frames_without_update_ = 0;
+  int frames_without_update_ = 0, frames_mono_ = 0;
   bool initialised_ = false;
 };
 
