@@ -19,25 +19,29 @@ namespace demo {
 namespace as = activesense;
 using namespace std::chrono_literals;
 
-// The classifier's training views: the object on the turntable every `step_deg`, at two
-// lighting gains, seen by the left camera at the task's classification distance and focal length.
+// The classifier's training views: the object on the turntable every `step_deg`, seen by the
+// left camera at the task's classification distance and focal length.
 inline std::vector<as::classify::TrainingView> turntable_views(const as::sim::WorldParameters& world_parameters,
                                                                const as::task::GrippingTaskParameters& task,
                                                                int step_deg = 10) {
-  as::sim::WorldParameters p = world_parameters;
-  p.object_pose = {0.0, 0.0, 0.0};
-  p.seed = world_parameters.seed + 1000;
-  as::sim::World world(p);
   const as::sim::TurntableView view{task.classification_distance_m, task.classifier_focal_px,
-                                    p.robot.head_in_base_m.z()};
+                                    world_parameters.robot.head_in_base_m.z()};
   const int size = 128;
-  const cv::Rect box((p.robot.width - size) / 2, (p.robot.height - size) / 2, size, size);
+  const cv::Rect box((world_parameters.robot.width - size) / 2, (world_parameters.robot.height - size) / 2, size, size);
   std::vector<as::classify::TrainingView> views;
-  for (int deg = 0; deg < 360; deg += step_deg) {
-    const double pose = as::core::deg_to_rad(double(deg));
-    const cv::Mat mask = world.turntable_mask(pose, view, box);
-    for (const double gain : {0.9, 1.1}) {
-      views.push_back({world.turntable(pose, view, gain)(box).clone(), 1, pose, mask});
+  // The turntable turned to three places in the room, so that the background behind the object
+  // varies, and two lighting gains.
+  for (const double table_yaw_deg : {0.0, 120.0, 240.0}) {
+    as::sim::WorldParameters p = world_parameters;
+    p.object_pose = {0.0, 0.0, as::core::deg_to_rad(table_yaw_deg)};
+    p.seed = world_parameters.seed + 1000 + std::uint64_t(table_yaw_deg);
+    as::sim::World world(p);
+    for (int deg = 0; deg < 360; deg += step_deg) {
+      const double pose = as::core::deg_to_rad(double(deg));
+      const cv::Mat mask = world.turntable_mask(pose, view, box);
+      for (const double gain : {0.9, 1.1}) {
+        views.push_back({world.turntable(pose, view, gain)(box).clone(), 1, pose, mask});
+      }
     }
   }
   return views;

@@ -57,7 +57,7 @@ int main(int argc, char** argv) {
   } else {
     const auto views = demo::turntable_views(world, parameters);
     classifier.train(views);
-    std::printf("classifier: trained on %zu turntable views (every 10 degrees, 2 lightings)\n", views.size());
+    std::printf("classifier: trained on %zu turntable views (every 10 degrees, 3 backgrounds, 2 lightings)\n", views.size());
     if (!classifier_file.empty()) {
       fs::create_directories(models);
       classifier.save(classifier_file);
