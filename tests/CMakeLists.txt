@@ -89,24 +89,29 @@ else()
   message(STATUS "ActiveSense: no real data at '${ACTIVESENSE_DATA_DIR}'; data-driven tests are not registered")
 endif()
 
-# Every public header compiles alone, from a translation unit of its own.
-file(GLOB_RECURSE _activesense_headers RELATIVE "${PROJECT_SOURCE_DIR}/include"
-     CONFIGURE_DEPENDS "${PROJECT_SOURCE_DIR}/include/activesense/*.hpp")
-set(_self_contained_sources "")
-foreach(header IN LISTS _activesense_headers)
-  string(MAKE_C_IDENTIFIER "${header}" stem)
-  set(source "${CMAKE_CURRENT_BINARY_DIR}/self_contained/${stem}.cpp")
-  file(CONFIGURE OUTPUT "${source}" CONTENT "#include \"${header}\"\n#include \"${header}\"  // include guard\n")
-  list(APPEND _self_contained_sources "${source}")
-endforeach()
-add_executable(test_headers_self_contained headers/self_contained_main.cpp ${_self_contained_sources})
-target_link_libraries(test_headers_self_contained PRIVATE activesense activesense_project_options)
-add_test(NAME "headers: each public header is self-contained" COMMAND test_headers_self_contained)
+# Compile-time checks (no run-time behaviour to sanitise): scripts/test turns them off in the
+# sanitizer build.
+option(ACTIVESENSE_HEADER_TESTS "Compile every public header alone, and the umbrella header in two units" ON)
+if(ACTIVESENSE_HEADER_TESTS)
+  # Every public header compiles alone, from a translation unit of its own.
+  file(GLOB_RECURSE _activesense_headers RELATIVE "${PROJECT_SOURCE_DIR}/include"
+       CONFIGURE_DEPENDS "${PROJECT_SOURCE_DIR}/include/activesense/*.hpp")
+  set(_self_contained_sources "")
+  foreach(header IN LISTS _activesense_headers)
+    string(MAKE_C_IDENTIFIER "${header}" stem)
+    set(source "${CMAKE_CURRENT_BINARY_DIR}/self_contained/${stem}.cpp")
+    file(CONFIGURE OUTPUT "${source}" CONTENT "#include \"${header}\"\n#include \"${header}\"  // include guard\n")
+    list(APPEND _self_contained_sources "${source}")
+  endforeach()
+  add_executable(test_headers_self_contained headers/self_contained_main.cpp ${_self_contained_sources})
+  target_link_libraries(test_headers_self_contained PRIVATE activesense activesense_project_options)
+  add_test(NAME "headers: each public header is self-contained" COMMAND test_headers_self_contained)
 
-# The umbrella header in two translation units linked together: no ODR violations.
-add_executable(test_headers_odr headers/odr_a.cpp headers/odr_b.cpp)
-target_link_libraries(test_headers_odr PRIVATE activesense activesense_project_options)
-add_test(NAME "headers: umbrella header links from two translation units" COMMAND test_headers_odr)
+  # The umbrella header in two translation units linked together: no ODR violations.
+  add_executable(test_headers_odr headers/odr_a.cpp headers/odr_b.cpp)
+  target_link_libraries(test_headers_odr PRIVATE activesense activesense_project_options)
+  add_test(NAME "headers: umbrella header links from two translation units" COMMAND test_headers_odr)
+endif()
 
 add_subdirectory(consumer)
 
