@@ -19,3 +19,19 @@ if(TARGET activesense_sim)
   activesense_add_example(grip_demo grip_demo.cpp)
   target_link_libraries(grip_demo PRIVATE activesense_sim)
 endif()
+if(TARGET activesense_sim)
+  activesense_add_example(train_grip train_grip.cpp)
+  target_link_libraries(train_grip PRIVATE activesense_sim)
+endif()
+
+# Smoke tests of the programs: they run, and end with success.
+if(ACTIVESENSE_BUILD_TESTS AND TARGET train_grip)
+  add_test(NAME "examples: train_grip runs two rated trials and writes the sample file"
+           COMMAND train_grip --trials 2 --out "${CMAKE_CURRENT_BINARY_DIR}/smoke_grip_samples.txt")
+  set_tests_properties("examples: train_grip runs two rated trials and writes the sample file" PROPERTIES TIMEOUT 300)
+endif()
+if(ACTIVESENSE_BUILD_TESTS AND ACTIVESENSE_DATA_DIR AND EXISTS "${ACTIVESENSE_DATA_DIR}/coil20")
+  add_test(NAME "examples: eval_pose on COIL-20 objects 1-4 writes its JSON"
+           COMMAND eval_pose --data "${ACTIVESENSE_DATA_DIR}/coil20" --objects 1-4 --method both
+                   --json "${CMAKE_CURRENT_BINARY_DIR}/smoke_eval_pose.json")
+endif()

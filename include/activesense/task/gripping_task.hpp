@@ -99,7 +99,7 @@ struct GrippingTaskParameters {
   double phase_timeout_s = 60.0;            ///< a phase that takes longer fails the run
   std::chrono::nanoseconds device_timeout = std::chrono::milliseconds(200);
   int training_trials = 0;                  ///< > 0: the grip-training session instead of a grip
-  int classify_search_px = 12;              ///< the classified region is searched +-this (x), +-half (y)
+  int classify_search_px = 24;              ///< the classified region is searched +-this (x), +-half (y)
   int recentre_every_frames = 8;            ///< while circling, the tracked point goes back to the front
 
   GrippingTaskParameters() {

@@ -1,0 +1,43 @@
+// train_grip: the grip-training phase of section 3.1 alone, in the simulated world. The robot
+// stands in front of the object, classifies its pose, moves around it by a random amount, and
+// the rating oracle (the paper's human judge) rates the result 0..10; the trials are saved as a
+// sample file (grip/sample_file.hpp) that grip_demo --models loads.
+//
+//   train_grip [--seed N] [--trials N] [--object-yaw-deg D] [--classifier FILE] [--out FILE]
+#include <cstdio>
+#include <filesystem>
+
+#include <CLI/CLI.hpp>
+
+#include "grip_common.hpp"
+
+namespace as = activesense;
+
+int main(int argc, char** argv) {
+  CLI::App app{"Grip training with the rating oracle (the paper's section 3.1)"};
+  std::uint64_t seed = 1;
+  int trials = 30;
+  double object_yaw_deg = 30.0;
+  std::string classifier_file, out = "grip_samples.txt";
+  app.add_option("--seed", seed, "random seed of the world and the exploration");
+  app.add_option("--trials", trials, "rated trials")->check(CLI::Range(1, 1000));
+  app.add_option("--object-yaw-deg", object_yaw_deg, "the object's rotation in the world");
+  app.add_option("--classifier", classifier_file, "a saved classifier to use (trained on the turntable otherwise)");
+  app.add_option("--out", out, "the sample file to write");
+  CLI11_PARSE(app, argc, argv);
+
+  as::sim::WorldParameters world;
+  world.seed = seed;
+  world.object_pose = {0.0, 0.0, as::core::deg_to_rad(object_yaw_deg)};
+  as::classify::WaveletPoseClassifier classifier;
+  if (!classifier_file.empty()) {
+    classifier.load(classifier_file);
+  } else {
+    classifier.train(demo::turntable_views(world, demo::task_parameters(world)));
+  }
+  const auto learner = demo::train_grip(world, classifier, trials, seed + 100, true);
+  as::grip::save_learner(learner, out);
+  std::printf("train_grip: %zu rated trials saved to %s; kernel width by leave-one-out %.1f deg\n",
+              learner.episodes().size(), out.c_str(), as::core::rad_to_deg(learner.parameters().kernel.width_rad));
+  return learner.episodes().size() == std::size_t(trials) ? 0 : 2;
+}
