@@ -332,7 +332,6 @@ class GrippingTask {
           report_.success = true;
           enter(Phase::done, frame.stamp);
         } else {
-          classify_requested_ = false;
           enter(Phase::classify, frame.stamp);
         }
         break;
@@ -614,7 +613,6 @@ class GrippingTask {
   int circle_frames_ = 0;
   double circle_angle_ = 0.0, circle_yaw0_ = 0.0, circle_bearing0_ = 0.0, circle_radius_ = 1.0;
   double training_action_ = 0.0;
-  bool classify_requested_ = false;
   bool place_opened_ = false;
 };
 
