@@ -1,6 +1,7 @@
 #include "activesense/sim/scene.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <limits>
 
@@ -61,8 +62,7 @@ cv::Mat make_label(cv::RNG& rng) {
 
 float bilinear(const cv::Mat& texture, double x, double y) {
   const int w = texture.cols, h = texture.rows;
-  x = std::fmod(x, double(w));
-  if (x < 0) x += w;
+  if (x < 0.0 || x >= w) x -= w * std::floor(x / w);
   y = std::clamp(y, 0.0, double(h - 1));
   const int x0 = std::min(int(x), w - 1), y0 = std::min(int(y), h - 2);
   const int x1 = x0 + 1 == w ? 0 : x0 + 1;
@@ -72,12 +72,19 @@ float bilinear(const cv::Mat& texture, double x, double y) {
   return (1 - fy) * ((1 - fx) * r0[x0] + fx * r0[x1]) + fy * ((1 - fx) * r1[x0] + fx * r1[x1]);
 }
 
+// floor(x) as an int for |x| < 2^31, without a call into libm (x86-64 has no float floor
+// instruction before SSE4.1).
+inline int floor_to_int(float x) {
+  const int i = int(x);
+  return i - int(x < float(i));
+}
+
 // The nearer positive root of a t^2 + 2 b t + c = 0, infinity if none.
 double near_root(double a, double b, double c) {
   const double disc = b * b - a * c;
   if (!(disc >= 0.0) || a <= 0.0) return inf;
-  const double s = std::sqrt(disc);
-  const double t0 = (-b - s) / a, t1 = (-b + s) / a;
+  const double s = std::sqrt(disc), inv_a = 1.0 / a;
+  const double t0 = (-b - s) * inv_a, t1 = (-b + s) * inv_a;
   return t0 > 1e-9 ? t0 : (t1 > 1e-9 ? t1 : inf);
 }
 
@@ -121,27 +128,29 @@ Eigen::Vector3d Scene::object_centre() const {
   return {object_xy_.x(), object_xy_.y(), object_.centre_height_m() + lift_m_};
 }
 
-// The ray against the object (elliptical cylinder and its top) and the stand (cylinder and its
-// top); on a hit, `hit` and the shaded albedo `shade` are set.
+// The ray o + t d (d of any length) against the object (elliptical cylinder and its top) and
+// the stand (cylinder and its top); on a hit, `hit` and the shaded albedo `shade` are set.
 bool Scene::hit_object(const Eigen::Vector3d& o, const Eigen::Vector3d& d, Hit& hit, float& shade) const {
   double best = inf;
   const double z0 = object_.stand_height_m + lift_m_, z1 = z0 + object_.height_m;
-  const double a = object_.semi_axis_x_m, b = object_.semi_axis_y_m;
+  const double inv_a = 1.0 / object_.semi_axis_x_m, inv_b = 1.0 / object_.semi_axis_y_m;
   // In the object frame, scaled so that the cross-section is the unit circle.
   const double c = cos_yaw_, s = sin_yaw_;
   const double px = o.x() - object_xy_.x(), py = o.y() - object_xy_.y();
-  const double ox = (c * px + s * py) / a, oy = (-s * px + c * py) / b;
-  const double dx = (c * d.x() + s * d.y()) / a, dy = (-s * d.x() + c * d.y()) / b;
+  const double ox = (c * px + s * py) * inv_a, oy = (-s * px + c * py) * inv_b;
+  const double dx = (c * d.x() + s * d.y()) * inv_a, dy = (-s * d.x() + c * d.y()) * inv_b;
   double t = near_root(dx * dx + dy * dy, ox * dx + oy * dy, ox * ox + oy * oy - 1.0);
+  double inv_length = 0.0;  // 1 / |d|, computed on the first hit (shading wants the unit ray)
   if (t < best) {
     const double z = o.z() + t * d.z();
     if (z >= z0 && z <= z1) {
       best = t;
+      inv_length = 1.0 / d.norm();
       const double X = ox + t * dx, Y = oy + t * dy;
       // Normal of the ellipse (object frame, unscaled), rotated to the world; headlight shading.
-      const double nx0 = X / a, ny0 = Y / b, norm = std::sqrt(nx0 * nx0 + ny0 * ny0);
-      const double nx = (c * nx0 - s * ny0) / norm, ny = (s * nx0 + c * ny0) / norm;
-      const double facing = std::max(0.0, -(nx * d.x() + ny * d.y()));
+      const double nx0 = X * inv_a, ny0 = Y * inv_b, inv_norm = 1.0 / std::sqrt(nx0 * nx0 + ny0 * ny0);
+      const double nx = (c * nx0 - s * ny0) * inv_norm, ny = (s * nx0 + c * ny0) * inv_norm;
+      const double facing = std::max(0.0, -(nx * d.x() + ny * d.y()) * inv_length);
       const double column = std::atan2(Y, X) * (label_.cols / (2.0 * core::pi<double>));
       const double row = (z1 - z) / object_.height_m * (label_.rows - 1);
       shade = float((0.45 + 0.55 * facing) * bilinear(label_, column, row));
@@ -153,20 +162,22 @@ bool Scene::hit_object(const Eigen::Vector3d& o, const Eigen::Vector3d& d, Hit& 
     const double X = ox + t * dx, Y = oy + t * dy;
     if (t < best && X * X + Y * Y <= 1.0) {
       best = t;
-      shade = float(200.0 * (0.45 - 0.55 * d.z()));
+      if (inv_length == 0.0) inv_length = 1.0 / d.norm();
+      shade = float(200.0 * (0.45 - 0.55 * d.z() * inv_length));
       hit.surface = Surface::object_top;
     }
   }
   // The stand: a circular cylinder from the floor to stand_height_m.
-  const double r = object_.stand_radius_m, h = object_.stand_height_m;
-  const double qx = (o.x() - stand_xy_.x()) / r, qy = (o.y() - stand_xy_.y()) / r;
-  const double ex = d.x() / r, ey = d.y() / r;
+  const double inv_r = 1.0 / object_.stand_radius_m, h = object_.stand_height_m;
+  const double qx = (o.x() - stand_xy_.x()) * inv_r, qy = (o.y() - stand_xy_.y()) * inv_r;
+  const double ex = d.x() * inv_r, ey = d.y() * inv_r;
   t = near_root(ex * ex + ey * ey, qx * ex + qy * ey, qx * qx + qy * qy - 1.0);
   if (t < best) {
     const double z = o.z() + t * d.z();
     if (z >= 0.0 && z <= h) {
       best = t;
-      const double facing = std::max(0.0, -((qx + t * ex) * d.x() + (qy + t * ey) * d.y()));
+      if (inv_length == 0.0) inv_length = 1.0 / d.norm();
+      const double facing = std::max(0.0, -((qx + t * ex) * d.x() + (qy + t * ey) * d.y()) * inv_length);
       shade = float(90.0 * (0.45 + 0.55 * facing));
       hit.surface = Surface::stand;
     }
@@ -176,12 +187,13 @@ bool Scene::hit_object(const Eigen::Vector3d& o, const Eigen::Vector3d& d, Hit& 
     const double X = qx + t * ex, Y = qy + t * ey;
     if (t < best && X * X + Y * Y <= 1.0) {
       best = t;
-      shade = float(70.0 * (0.45 - 0.55 * d.z()));
+      if (inv_length == 0.0) inv_length = 1.0 / d.norm();
+      shade = float(70.0 * (0.45 - 0.55 * d.z() * inv_length));
       hit.surface = Surface::stand;
     }
   }
   if (best == inf) return false;
-  hit.distance = best;
+  hit.distance = best / inv_length;
   hit.point = o + best * d;
   return true;
 }
@@ -232,6 +244,42 @@ cv::Rect Scene::object_box(const WorldCamera& camera) const {
   return cv::Rect(cv::Point(x0 - 1, y0 - 1), cv::Point(x1 + 2, y1 + 2)) & cv::Rect(0, 0, k.width, k.height);
 }
 
+void Scene::render_room_row(const Eigen::Vector3d& o, const Eigen::Vector3d& d0, const Eigen::Vector3d& du,
+                            const std::uint8_t* lit, std::uint8_t* row, int width) const {
+  // The same surfaces and texels as room_texel(), in single precision and without branches in
+  // the intersection, so that the compiler vectorises it: positions in the room are below 10 m,
+  // so float keeps them to a few micrometres, far under the 1 cm texel.
+  const float ox = float(o.x()), oy = float(o.y()), oz = float(o.z());
+  const float ax = float(d0.x()), ay = float(d0.y()), az = float(d0.z());
+  const float bx = float(du.x()), by = float(du.y()), bz = float(du.z());
+  const float half = float(room_half_m), top = float(room_height_m);
+  const std::uint8_t* floor = floor_.ptr<std::uint8_t>();
+  const std::uint8_t* ceiling = ceiling_.ptr<std::uint8_t>();
+  const std::uint8_t* wall = wall_.ptr<std::uint8_t>();
+  for (int u = 0; u < width; ++u) {
+    const float dx = ax + float(u) * bx, dy = ay + float(u) * by, dz = az + float(u) * bz;
+    // 1/0 is +-inf: a ray parallel to a pair of walls never meets them.
+    const float tx = (std::copysign(half, dx) - ox) / dx;
+    const float ty = (std::copysign(half, dy) - oy) / dy;
+    const float tz = ((dz > 0.0f ? top : 0.0f) - oz) / dz;
+    const float t = std::min(std::min(tx, ty), tz);
+    const float px = ox + t * dx, py = oy + t * dy;
+    std::uint8_t texel;
+    if (t == tz) {
+      texel = dz < 0.0f ? floor[(floor_to_int((py * float(1.0 / floor_texel_m))) & (floor_size - 1)) * floor_size +
+                                (floor_to_int((px * float(1.0 / floor_texel_m))) & (floor_size - 1))]
+                        : ceiling[(floor_to_int((py * float(1.0 / ceiling_texel_m))) & (ceiling_size - 1)) * ceiling_size +
+                                  (floor_to_int((px * float(1.0 / ceiling_texel_m))) & (ceiling_size - 1))];
+    } else {
+      const float pz = oz + t * dz;
+      const float along = t == tx ? py + (dx > 0.0f ? 0.0f : 3.0f) : px + (dy > 0.0f ? 6.0f : 9.0f);
+      const int r = std::clamp(int((top - pz) * float(1.0 / wall_texel_z_m)), 0, wall_height - 1);
+      texel = wall[r * wall_width + (floor_to_int((along * float(1.0 / wall_texel_m))) & (wall_width - 1))];
+    }
+    row[u] = lit[texel];
+  }
+}
+
 void Scene::render(const WorldCamera& camera, double gain, cv::Mat& out) const {
   const auto& k = camera.intrinsics;
   k.validate();
@@ -240,19 +288,17 @@ void Scene::render(const WorldCamera& camera, double gain, cv::Mat& out) const {
   const Eigen::Vector3d o = camera.world_from_camera.translation();
   const Eigen::Vector3d du = r.col(0) / k.fx;
   const cv::Rect box = object_box(camera);
-  double distance = 0.0;
-  Eigen::Vector3d point;
+  std::array<std::uint8_t, 256> lit;  // the room's texels under the light
+  for (int i = 0; i < 256; ++i) lit[std::size_t(i)] = cv::saturate_cast<std::uint8_t>(float(gain) * float(i));
   Hit hit;
   for (int v = 0; v < k.height; ++v) {
     std::uint8_t* row = out.ptr<std::uint8_t>(v);
-    Eigen::Vector3d d = r * Eigen::Vector3d(-k.cx / k.fx, (v - k.cy) / k.fy, 1.0);
-    const bool in_rows = v >= box.y && v < box.y + box.height;
-    for (int u = 0; u < k.width; ++u, d += du) {
+    const Eigen::Vector3d d0 = r * Eigen::Vector3d(-k.cx / k.fx, (v - k.cy) / k.fy, 1.0);
+    render_room_row(o, d0, du, lit.data(), row, k.width);
+    if (v < box.y || v >= box.y + box.height) continue;
+    for (int u = box.x; u < box.x + box.width; ++u) {
       float shade = 0.0f;
-      if (!(in_rows && u >= box.x && u < box.x + box.width && hit_object(o, d.normalized(), hit, shade))) {
-        shade = room_texel(o, d, distance, point);
-      }
-      row[u] = cv::saturate_cast<std::uint8_t>(gain * shade);
+      if (hit_object(o, d0 + u * du, hit, shade)) row[u] = cv::saturate_cast<std::uint8_t>(gain * shade);
     }
   }
 }

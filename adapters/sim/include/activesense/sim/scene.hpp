@@ -87,6 +87,10 @@ class Scene {
   float room_texel(const Eigen::Vector3d& origin, const Eigen::Vector3d& direction, double& distance,
                    Eigen::Vector3d& point) const;
   cv::Rect object_box(const WorldCamera& camera) const;
+  // One image row of the room, rays d0 + u du for u in [0, width); `lit` maps a texel to its
+  // lit grey level.
+  void render_room_row(const Eigen::Vector3d& origin, const Eigen::Vector3d& d0, const Eigen::Vector3d& du,
+                       const std::uint8_t* lit, std::uint8_t* row, int width) const;
 
   ObjectParameters object_;
   Eigen::Vector2d object_xy_ = Eigen::Vector2d::Zero();
