@@ -47,19 +47,26 @@ inline std::vector<as::classify::TrainingView> turntable_views(const as::sim::Wo
   return views;
 }
 
-// The operator: points the head at the object and zooms in, lets the devices settle, then marks
-// the object's centre in the left image.
-inline as::task::TargetSelector operator_selection(as::sim::SimRobot& robot, int template_px) {
+// The operator: points the head at the object and zooms in (with zoom planning; otherwise the
+// lenses go to the task's fixed focal length), lets the devices settle, then marks the object's
+// centre in the left image with a square the size the task's templates take at that focal
+// length and distance.
+inline as::task::TargetSelector operator_selection(as::sim::SimRobot& robot,
+                                                   const as::task::GrippingTaskParameters& parameters) {
   auto& world = robot.world();
   const auto truth = world.truth();
   robot.head().command(world.head_model().fixate(truth.object_in_head).joints, {}, 10ms);
   const double distance = truth.object_in_head.norm();
-  const double focal = std::clamp(40.0 * distance / 0.09, world.lens_model().min_focal_px(), world.lens_model().max_focal_px());
+  const double focal = parameters.zoom_planning ? std::clamp(40.0 * distance / 0.09, world.lens_model().min_focal_px(),
+                                                             world.lens_model().max_focal_px())
+                                                : parameters.fixed_focal_px;
   robot.left_lens().command_focal_length(focal, 10ms);
   robot.right_lens().command_focal_length(focal, 10ms);
   as::hw::Frame frame;
   for (int i = 0; i < 75; ++i) robot.left_camera().grab(frame, 10ms);
-  return [&robot, template_px](const as::hw::StereoFrame& f) -> std::optional<cv::Rect2d> {
+  const double size = std::clamp(std::round(parameters.template_footprint_m * focal / distance),
+                                 double(parameters.min_template_px), double(parameters.tracking.template_px));
+  return [&robot, size](const as::hw::StereoFrame& f) -> std::optional<cv::Rect2d> {
     auto& w = robot.world();
     const auto t = w.truth();
     auto k = f.left_lens.intrinsics;
@@ -67,8 +74,7 @@ inline as::task::TargetSelector operator_selection(as::sim::SimRobot& robot, int
     const auto cameras = w.head_model().cameras(t.joints, k, k);
     const auto p = as::geometry::project(cameras.left, t.object_in_head);
     if (!p.ok()) return std::nullopt;
-    const double s = template_px;
-    return cv::Rect2d(p.pixel.x() - 0.5 * (s - 1.0), p.pixel.y() - 0.5 * (s - 1.0), s, s);
+    return cv::Rect2d(p.pixel.x() - 0.5 * (size - 1.0), p.pixel.y() - 0.5 * (size - 1.0), size, size);
   };
 }
 
@@ -96,7 +102,7 @@ inline as::grip::MonteCarloLearner<double> train_grip(const as::sim::WorldParame
   parameters.training_trials = trials;
   parameters.phase_timeout_s = 120.0;
   as::task::GrippingTask task(devices(robot), classifier, std::nullopt,
-                              operator_selection(robot, parameters.tracking.template_px), parameters);
+                              operator_selection(robot, parameters), parameters);
   std::mt19937_64 judge_rng(seed + 7);
   const as::sim::RatingOracle oracle;
   task.set_training(
@@ -117,11 +123,17 @@ inline as::grip::MonteCarloLearner<double> train_grip(const as::sim::WorldParame
   if (trace) {
     task.on_frame = [&](const as::task::FrameRecord& r, const as::hw::StereoFrame&) {
       const auto t = robot.world().truth();
-      std::printf("%6.2f %-12s %-8s d %.3f (true %.3f) fL %.0f fR %.0f err %.1f mm L(%.1f,%.1f)%d R(%.1f,%.1f)%d\n",
+      // The estimated axis (tracked surface point plus the nominal radius) against the true one.
+      const Eigen::Vector3d q = r.position;
+      const double n = std::max(1e-9, std::hypot(q.x(), q.y()));
+      const Eigen::Vector3d axis = q + parameters.object_radius_m * Eigen::Vector3d(q.x() / n, q.y() / n, 0.0);
+      const Eigen::Vector3d e = 1000.0 * (axis - t.object_in_head);
+      std::printf("%6.2f %-12s %-8s d %.3f (true %.3f) fL %.0f fR %.0f axis err (%.0f,%.0f,%.0f) mm L(%.1f,%.1f)%d "
+                  "R(%.1f,%.1f)%d\n",
                   r.stamp.seconds(), as::task::to_string(r.phase), as::task::to_string(r.target), r.distance_m,
-                  std::hypot(t.object_in_head.x(), t.object_in_head.y()), r.focal_left_px, r.focal_right_px,
-                  1000 * (r.position - t.object_in_head).norm(), r.image_position[0].x(), r.image_position[0].y(),
-                  int(r.tracking[0]), r.image_position[1].x(), r.image_position[1].y(), int(r.tracking[1]));
+                  std::hypot(t.object_in_head.x(), t.object_in_head.y()), r.focal_left_px, r.focal_right_px, e.x(),
+                  e.y(), e.z(), r.image_position[0].x(), r.image_position[0].y(), int(r.tracking[0]),
+                  r.image_position[1].x(), r.image_position[1].y(), int(r.tracking[1]));
     };
   }
   const auto& report = task.run();

@@ -79,7 +79,7 @@ int main(int argc, char** argv) {
   // 3. The gripping run.
   as::sim::SimRobot robot(world);
   as::task::GrippingTask task(demo::devices(robot), classifier, learner.policy(),
-                              demo::operator_selection(robot, parameters.tracking.template_px), parameters);
+                              demo::operator_selection(robot, parameters), parameters);
   demo::RunRecorder recorder(robot.world(), out);
   task.on_frame = [&](const as::task::FrameRecord& r, const as::hw::StereoFrame& frame) {
     recorder.add(r, frame);

@@ -3,7 +3,7 @@
 // the rating oracle (the paper's human judge) rates the result 0..10; the trials are saved as a
 // sample file (grip/sample_file.hpp) that grip_demo --models loads.
 //
-//   train_grip [--seed N] [--trials N] [--object-yaw-deg D] [--classifier FILE] [--out FILE]
+//   train_grip [--seed N] [--trials N] [--object-yaw-deg D] [--classifier FILE] [--out FILE] [--trace]
 #include <cstdio>
 #include <filesystem>
 
@@ -18,12 +18,14 @@ int main(int argc, char** argv) {
   std::uint64_t seed = 1;
   int trials = 30;
   double object_yaw_deg = 30.0;
+  bool trace = false;
   std::string classifier_file, out = "grip_samples.txt";
   app.add_option("--seed", seed, "random seed of the world and the exploration");
   app.add_option("--trials", trials, "rated trials")->check(CLI::Range(1, 1000));
   app.add_option("--object-yaw-deg", object_yaw_deg, "the object's rotation in the world");
   app.add_option("--classifier", classifier_file, "a saved classifier to use (trained on the turntable otherwise)");
   app.add_option("--out", out, "the sample file to write");
+  app.add_flag("--trace", trace, "print every frame: phase, estimate against the truth, focal lengths, tracker positions");
   CLI11_PARSE(app, argc, argv);
 
   as::sim::WorldParameters world;
@@ -35,7 +37,7 @@ int main(int argc, char** argv) {
   } else {
     classifier.train(demo::turntable_views(world, demo::task_parameters(world)));
   }
-  const auto learner = demo::train_grip(world, classifier, trials, seed + 100, true);
+  const auto learner = demo::train_grip(world, classifier, trials, seed + 100, true, trace);
   as::grip::save_learner(learner, out);
   std::printf("train_grip: %zu rated trials saved to %s; kernel width by leave-one-out %.1f deg\n",
               learner.episodes().size(), out.c_str(), as::core::rad_to_deg(learner.parameters().kernel.width_rad));

@@ -24,6 +24,14 @@ struct CameraView {
 
   /// The camera's optical centre in the head frame.
   Eigen::Matrix<Scalar, 3, 1> centre() const { return head_from_camera.translation(); }
+
+  /// The unit direction, in the head frame, of the viewing ray through pixel `px` (the inverse
+  /// of the pinhole projection up to depth).
+  Eigen::Matrix<Scalar, 3, 1> viewing_ray(const Eigen::Matrix<Scalar, 2, 1>& px) const {
+    const auto& k = intrinsics;
+    const Eigen::Matrix<Scalar, 3, 1> normalised((px.x() - k.cx) / k.fx, (px.y() - k.cy) / k.fy, Scalar(1));
+    return head_from_camera.linear() * normalised.normalized();
+  }
 };
 
 /// Both cameras of a stereo pair at one instant, in one head frame.

@@ -52,13 +52,8 @@ Triangulation<Scalar> triangulate(const StereoCameras<Scalar>& cameras,
       !cameras.right.head_from_camera.matrix().allFinite()) {
     return result;
   }
-  const auto ray = [](const CameraView<Scalar>& camera, const Eigen::Matrix<Scalar, 2, 1>& px) {
-    const auto& k = camera.intrinsics;
-    const Vec3 normalised((px.x() - k.cx) / k.fx, (px.y() - k.cy) / k.fy, Scalar(1));
-    return Vec3(camera.head_from_camera.linear() * normalised.normalized());
-  };
   const Vec3 c1 = cameras.left.centre(), c2 = cameras.right.centre();
-  const Vec3 d1 = ray(cameras.left, left_px), d2 = ray(cameras.right, right_px);
+  const Vec3 d1 = cameras.left.viewing_ray(left_px), d2 = cameras.right.viewing_ray(right_px);
   // Closest approach: minimise |c1 + l1 d1 - c2 - l2 d2| over l1, l2.
   const Scalar b = d1.dot(d2);
   const Vec3 w = c1 - c2;

@@ -10,16 +10,24 @@
 ///                  is found by normalised cross-correlation; trackers and EKF start -> approach
 ///   approach       turn toward the target and drive until the head-to-axis distance (the EKF's
 ///                  depth plus the object's nominal radius) is classification_distance_m, facing
-///                  it within 1 degree -> classify
+///                  it within 1 degree -> classify; the first time it faces the target within 1
+///                  degree, if measure_pause_s > 0 -> measure
+///   measure        the base stands for measure_pause_s while the distance estimate is averaged
+///                  (the paper's 10 s pause, section 3.2) -> approach
 ///   classify       the base stands; the left lens goes to classifier_focal_px (w_c of eq. (16));
 ///                  once there and still, the left image region around the target is classified
 ///                  -> plan_grip (training: -> explore)
 ///   plan_grip      the policy's action for the pose relative to the base's heading -> circle
-///   circle         move on the circle around the target by the action, facing it -> final_approach
+///   circle         move on the circle around the target by the action, facing it -> locate
 ///                  (training: -> rate)
+///   locate         the base stands; as in classify, the left lens at classifier_focal_px and the
+///                  classifier's search find the object's centre; the tracker is re-centred there
+///                  (the template has slid over the turning surface while circling) -> final_approach
 ///   final_approach drive until the target's surface is grip_surface_x_m ahead of the base centre,
 ///                  centred on it -> grip
 ///   grip           close the gripper; holding -> lift, not holding -> failed
+///   explore, rate  (training) a random action, then the judge's rating -> approach, or done after
+///                  training_trials
 ///   lift, back_off, place   lift, back off, lower to the floor, open -> done
 /// Losing the target (no tracker update for lost_after_frames frames) before grip fails the run
 /// and records the phase. A device fault fails the run; the base is always stopped at the end.
@@ -46,16 +54,18 @@
 
 namespace activesense::task {
 
-enum class Phase { select_target, approach, classify, plan_grip, circle, final_approach, grip, lift, back_off, place,
-                   explore, rate, done, failed };
+enum class Phase { select_target, approach, measure, classify, plan_grip, circle, locate, final_approach, grip, lift,
+                   back_off, place, explore, rate, done, failed };
 
 inline const char* to_string(Phase phase) {
   switch (phase) {
     case Phase::select_target: return "select_target";
     case Phase::approach: return "approach";
+    case Phase::measure: return "measure";
     case Phase::classify: return "classify";
     case Phase::plan_grip: return "plan_grip";
     case Phase::circle: return "circle";
+    case Phase::locate: return "locate";
     case Phase::final_approach: return "final_approach";
     case Phase::grip: return "grip";
     case Phase::lift: return "lift";
@@ -71,7 +81,8 @@ inline const char* to_string(Phase phase) {
 
 /// Before classification a loss is "early", after it "late" (the paper's counts).
 inline bool early_phase(Phase phase) {
-  return phase == Phase::select_target || phase == Phase::approach || phase == Phase::classify;
+  return phase == Phase::select_target || phase == Phase::approach || phase == Phase::measure ||
+         phase == Phase::classify;
 }
 
 /// The devices the task drives. The rig holds the cameras, lenses and head.
@@ -99,8 +110,10 @@ struct GrippingTaskParameters {
   double phase_timeout_s = 60.0;            ///< a phase that takes longer fails the run
   std::chrono::nanoseconds device_timeout = std::chrono::milliseconds(200);
   int training_trials = 0;                  ///< > 0: the grip-training session instead of a grip
-  int classify_search_px = 24;              ///< the classified region is searched +-this (x), +-half (y)
+  int classify_search_px = 48;              ///< the classified region is searched +-this (x), +-half (y)
   int recentre_every_frames = 8;            ///< while circling, the tracked point goes back to the front
+  double measure_pause_s = 0.0;             ///< > 0: the measure phase (the paper's distance measurement)
+  int min_template_px = 16;                 ///< the template shrinks to cover template_footprint_m, not below this
 
   GrippingTaskParameters() {
     tracking.template_px = 48;
@@ -151,6 +164,9 @@ struct TaskReport {
   int object_class = -1;
   double planned_action_rad = std::numeric_limits<double>::quiet_NaN();   ///< the policy's, in [0, 2 pi)
   double circled_rad = std::numeric_limits<double>::quiet_NaN();          ///< travelled around the target
+  double measured_distance_m = std::numeric_limits<double>::quiet_NaN();  ///< mean over the measure phase
+  int measured_frames = 0;
+  double located_pose_rad = std::numeric_limits<double>::quiet_NaN();     ///< the classifier's pose in locate
   hw::GripperState gripper;
   std::vector<grip::GripStep<double>> training;  ///< the training session's trials
   int frames = 0;
@@ -172,6 +188,10 @@ class GrippingTask {
                   "is needed unless the task runs a training session");
     core::require_positive("classification_distance_m", parameters_.classification_distance_m);
     core::require_positive("phase_timeout_s", parameters_.phase_timeout_s);
+    core::require(parameters_.min_template_px >= 8 && parameters_.min_template_px <= parameters_.tracking.template_px,
+                  "min_template_px", parameters_.min_template_px, "must be in [8, tracking.template_px]");
+    core::require(parameters_.measure_pause_s >= 0.0, "measure_pause_s", parameters_.measure_pause_s,
+                  "must not be negative");
   }
 
   /// For the training session: the judge and the exploration's generator.
@@ -229,6 +249,12 @@ class GrippingTask {
       }
     }
     const Eigen::Vector3d target = tracker_.filter().state().head<3>();
+    // The templates cover at most template_footprint_m of the target (less texture of the
+    // background), at least min_template_px, at most tracking.template_px.
+    const double focal = std::min(frame.left_lens.intrinsics.fx, frame.right_lens.intrinsics.fx);
+    const double fitting = parameters_.template_footprint_m * focal / std::max(0.05, target.norm());
+    tracker_.set_template_px(int(std::clamp(std::lround(fitting), long(parameters_.min_template_px),
+                                            long(parameters_.tracking.template_px))));
     if (!command_gaze_and_zoom(frame, target)) return false;
     act(frame, odometry, target);
 
@@ -245,7 +271,7 @@ class GrippingTask {
       record.image_position[std::size_t(i)] = observation_.tracks[std::size_t(i)].position;
       record.tracking[std::size_t(i)] = observation_.tracks[std::size_t(i)].status == vision::TrackStatus::tracking;
     }
-    record.template_px = parameters_.tracking.template_px;
+    record.template_px = tracker_.parameters().template_px;
     if (on_frame) on_frame(record, frame);
     return phase_ != Phase::done && phase_ != Phase::failed;
   }
@@ -292,14 +318,28 @@ class GrippingTask {
         const double forward = std::abs(bearing) < core::deg_to_rad(15.0)
                                    ? std::clamp(0.8 * error, -parameters_.max_speed_m_s, parameters_.max_speed_m_s)
                                    : 0.0;
-        if (std::abs(error) < 0.02 && std::abs(bearing) < core::deg_to_rad(1.0)) {
+        const bool facing = std::abs(bearing) < core::deg_to_rad(1.0);
+        if (facing && !measured_ && parameters_.measure_pause_s > 0.0) {
+          measured_ = true;
+          stop_and_enter(Phase::measure, frame.stamp);
+        } else if (std::abs(error) < 0.02 && facing) {
           stop_and_enter(Phase::classify, frame.stamp);
         } else {
           command(devices_.base.command_velocity({forward, 0.0, omega}, t), "base");
         }
         break;
       }
-      case Phase::classify: classify_when_ready(frame, target); break;
+      case Phase::measure:
+        command(devices_.base.command_velocity({0.0, 0.0, 0.0}, t), "base");
+        measured_sum_m_ += axis_distance(target);
+        report_.measured_frames += 1;
+        if (core::seconds_between(phase_start_, frame.stamp) >= parameters_.measure_pause_s) {
+          report_.measured_distance_m = measured_sum_m_ / report_.measured_frames;
+          enter(Phase::approach, frame.stamp);
+        }
+        break;
+      case Phase::classify:
+      case Phase::locate: classify_when_ready(frame, target); break;
       case Phase::plan_grip: {
         const auto decision = policy_->decide({report_.object_class, report_.classified_pose_rad});
         if (!decision.ok()) {
@@ -332,7 +372,7 @@ class GrippingTask {
           report_.success = true;
           enter(Phase::done, frame.stamp);
         } else {
-          enter(Phase::classify, frame.stamp);
+          enter(Phase::approach, frame.stamp);  // back to the classification distance, facing it
         }
         break;
       }
@@ -375,36 +415,61 @@ class GrippingTask {
     const Eigen::Vector3d axis = target + parameters_.object_radius_m * horizontal_unit(target);
     const auto p = geometry::project(cameras.left, axis);
     if (!p.ok()) return;
-    // The tracked point need not be the object's centre line: the region is searched over
-    // shifts around it and the best-scoring one is kept.
+    // The tracked point need not be the object's centre: the template slides over the surface
+    // as the robot circles. The region is searched over shifts around it, coarse to fine, and
+    // the best-scoring one is kept; its centre is where the object's centre is seen.
     const cv::Size size = classifier_.region_size();
-    const int reach = parameters_.classify_search_px, step = std::max(1, reach / 4);
+    const auto classify_at = [&](const Eigen::Vector2d& centre) {
+      const cv::Rect box(int(std::lround(centre.x() - 0.5 * (size.width - 1))),
+                         int(std::lround(centre.y() - 0.5 * (size.height - 1))), size.width, size.height);
+      const cv::Rect inside = box & cv::Rect(0, 0, frame.left.cols, frame.left.rows);
+      if (inside.area() == 0) return classify::Classification{};
+      cv::Mat region;
+      cv::copyMakeBorder(frame.left(inside), region, inside.y - box.y, box.y + box.height - inside.y - inside.height,
+                         inside.x - box.x, box.x + box.width - inside.x - inside.width, cv::BORDER_REPLICATE);
+      return classifier_.classify(region);
+    };
     classify::Classification best;
-    for (int dy = -reach / 2; dy <= reach / 2; dy += step) {
-      for (int dx = -reach; dx <= reach; dx += step) {
-        const cv::Rect box(int(std::lround(p.pixel.x() - 0.5 * (size.width - 1))) + dx,
-                           int(std::lround(p.pixel.y() - 0.5 * (size.height - 1))) + dy, size.width, size.height);
-        const cv::Rect inside = box & cv::Rect(0, 0, frame.left.cols, frame.left.rows);
-        if (inside.area() == 0) continue;
-        cv::Mat region;
-        cv::copyMakeBorder(frame.left(inside), region, inside.y - box.y, box.y + box.height - inside.y - inside.height,
-                           inside.x - box.x, box.x + box.width - inside.x - inside.width, cv::BORDER_REPLICATE);
-        auto c = classifier_.classify(region);
-        if (c.ok() && (!best.ok() || c.best().score > best.best().score)) best = std::move(c);
-        if (!c.ok() && !best.ok()) best = std::move(c);
+    Eigen::Vector2d best_centre = p.pixel;
+    const auto search = [&](const Eigen::Vector2d around, int reach_x, int step) {
+      for (int dy = -reach_x / 2; dy <= reach_x / 2; dy += step) {
+        for (int dx = -reach_x; dx <= reach_x; dx += step) {
+          const Eigen::Vector2d centre = around + Eigen::Vector2d(dx, dy);
+          auto c = classify_at(centre);
+          if ((c.ok() && (!best.ok() || c.best().score > best.best().score)) || (!c.ok() && !best.ok())) {
+            best = std::move(c);
+            best_centre = centre;
+          }
+        }
       }
-    }
-    report_.classification = std::move(best);
-    if (!report_.classification.ok()) {
-      fail(std::string("classification: ") + classify::to_string(report_.classification.status));
+    };
+    const int reach = parameters_.classify_search_px, coarse = std::max(1, reach / 4);
+    search(p.pixel, reach, coarse);
+    if (coarse > 1) search(best_centre, coarse, std::max(1, coarse / 4));
+    if (!best.ok()) {
+      if (phase_ == Phase::classify) report_.classification = best;
+      fail(std::string(phase_ == Phase::classify ? "classification: " : "locating the object: ") +
+           classify::to_string(best.status));
       return;
     }
+    // The object's centre is on the viewing ray through the best region's centre, at the
+    // estimate's range: the tracked point goes back to the object's front there.
+    const Eigen::Vector3d c = cameras.left.centre();
+    const Eigen::Vector3d seen_axis = c + (axis - c).norm() * cameras.left.viewing_ray(best_centre);
+    tracker_.recentre(frame, devices_.rig.head().geometry(),
+                      seen_axis - parameters_.object_radius_m * horizontal_unit(seen_axis));
     // The classifier's pose is relative to the left camera's line of sight; the grip policy
     // wants it relative to the base's heading.
-    const Eigen::Vector3d c = cameras.left.centre();
-    const double sight = std::atan2(axis.y() - c.y(), axis.x() - c.x());
-    report_.object_class = report_.classification.best().object_class;
-    report_.classified_pose_rad = core::wrap_two_pi(report_.classification.best().pose_rad + sight);
+    const double sight = std::atan2(seen_axis.y() - c.y(), seen_axis.x() - c.x());
+    const double pose = core::wrap_two_pi(best.best().pose_rad + sight);
+    if (phase_ == Phase::locate) {
+      report_.located_pose_rad = pose;
+      enter(Phase::final_approach, frame.stamp);
+      return;
+    }
+    report_.object_class = best.best().object_class;
+    report_.classified_pose_rad = pose;
+    report_.classification = std::move(best);
     enter(parameters_.training_trials > 0 ? Phase::explore : Phase::plan_grip, frame.stamp);
   }
 
@@ -427,7 +492,7 @@ class GrippingTask {
       if (parameters_.training_trials > 0) {
         stop_and_enter(Phase::rate, frame.stamp);
       } else {
-        stop_and_enter(Phase::final_approach, frame.stamp);
+        stop_and_enter(Phase::locate, frame.stamp);
       }
       return;
     }
@@ -500,7 +565,7 @@ class GrippingTask {
       in.joints = frame.joints;
       in.left_position = frame.left_lens.position;
       in.right_position = frame.right_lens.position;
-      if (phase_ == Phase::classify) {
+      if (classifier_zoom()) {
         in.classifier.pending = true;
         in.classifier.preferred_left_position = lens_l.focal_to_position(parameters_.classifier_focal_px);
         in.classifier.tolerance = 1.0;
@@ -514,15 +579,15 @@ class GrippingTask {
       }
       // The lens speed limit can keep every reachable candidate outside w_c's tolerance; the left
       // lens is then driven to the classifier's zoom directly, the planner choosing the right one.
-      if (phase_ == Phase::classify) left = in.classifier.preferred_left_position;
+      if (classifier_zoom()) left = in.classifier.preferred_left_position;
       // A template that covers too little of the target holds too little texture to track:
       // the focal length is capped so that template_px spans template_footprint_m.
       const double depth = std::max(0.05, target.norm());
       const double cap = parameters_.tracking.template_px * depth / parameters_.template_footprint_m;
-      if (phase_ != Phase::classify) left = std::min(left, lens_l.focal_to_position(cap));
+      if (!classifier_zoom()) left = std::min(left, lens_l.focal_to_position(cap));
       right = std::min(right, lens_r.focal_to_position(cap));
     } else {
-      const double f = phase_ == Phase::classify ? parameters_.classifier_focal_px : parameters_.fixed_focal_px;
+      const double f = classifier_zoom() ? parameters_.classifier_focal_px : parameters_.fixed_focal_px;
       left = lens_l.focal_to_position(f);
       right = lens_r.focal_to_position(parameters_.fixed_focal_px);
     }
@@ -558,6 +623,9 @@ class GrippingTask {
   double axis_distance(const Eigen::Vector3d& target) const {
     return std::hypot(target.x(), target.y()) + parameters_.object_radius_m;
   }
+
+  // While classifying or locating the left lens goes to the classifier's focal length.
+  bool classifier_zoom() const { return phase_ == Phase::classify || phase_ == Phase::locate; }
 
   bool tracking_matters() const {
     return phase_ != Phase::grip && phase_ != Phase::lift && phase_ != Phase::back_off && phase_ != Phase::place &&
@@ -613,6 +681,8 @@ class GrippingTask {
   int circle_frames_ = 0;
   double circle_angle_ = 0.0, circle_yaw0_ = 0.0, circle_bearing0_ = 0.0, circle_radius_ = 1.0;
   double training_action_ = 0.0;
+  bool measured_ = false;
+  double measured_sum_m_ = 0.0;
   bool place_opened_ = false;
 };
 

@@ -12,6 +12,7 @@
 
 #include <array>
 #include <cmath>
+#include <optional>
 
 #include <opencv2/imgproc.hpp>
 
@@ -38,6 +39,7 @@ struct StereoTrackerParameters {
   double max_template_scale = 1.7;
   float refresh_zncc = 0.85f;           ///< a template that matches worse is taken again (appearance change)
   int lost_after_frames = 8;            ///< frames without any update before the target is lost
+  int match_reach_px = 40;              ///< recentre(): the right match is searched +-this along the rows
 
   void validate() const {
     tracker.validate();
@@ -49,6 +51,7 @@ struct StereoTrackerParameters {
     core::require(min_template_scale > 0.0 && min_template_scale < 1.0 && max_template_scale > 1.0,
                   "min_template_scale", min_template_scale, "and max_template_scale must bracket 1");
     core::require(lost_after_frames >= 1, "lost_after_frames", lost_after_frames, "must be at least 1");
+    core::require(match_reach_px >= 0, "match_reach_px", match_reach_px, "must not be negative");
   }
 };
 
@@ -92,6 +95,13 @@ class StereoTargetTracker {
   }
 
   bool initialised() const { return initialised_; }
+
+  /// The size of the templates taken from now on (re-initialisation, recentre()), e.g. to keep
+  /// a template on the target as the focal length or the distance changes.
+  void set_template_px(int px) {
+    core::require(px >= 8, "template_px", px, "must be at least 8");
+    parameters_.template_px = px;
+  }
   const estimation::TargetFilter<double>& filter() const { return filter_; }
   const StereoTrackerParameters& parameters() const { return parameters_; }
   const vision::HierarchicalTracker& tracker(geometry::Side side) const { return trackers_[index(side)]; }
@@ -124,22 +134,28 @@ class StereoTargetTracker {
   }
 
   /// Moves the tracked point to `point` (head frame), e.g. back to the front of an object the
-  /// robot circles: both templates are taken again at its projections and the filter's position
-  /// is set to it (velocity, acceleration and covariance are kept). Returns false, changing
+  /// robot circles: the left template is taken again at its projection, the right one where
+  /// that patch matches best near the point's right projection (normalised cross-correlation on
+  /// the patch scaled by the focal-length ratio, +-match_reach_px along the rows), and the
+  /// filter's position is set to the triangulation of the two (velocity, acceleration and
+  /// covariance are kept). A point whose depth is wrong is so corrected by the match; without a
+  /// match (below 0.7) the right template is taken at the projection. Returns false, changing
   /// nothing, when a projection is outside the image or without texture.
   bool recentre(const hw::StereoFrame& frame, const geometry::StereoHead<double>& head, const Eigen::Vector3d& point) {
     if (!initialised_ || !point.allFinite()) return false;
     const auto cameras = frame.cameras(head);
     const auto l = geometry::project(cameras.left, point), r = geometry::project(cameras.right, point);
     if (!l.ok() || !r.ok()) return false;
+    const Eigen::Vector2d right_px = match_in_right(frame, l.pixel, r.pixel).value_or(r.pixel);
     std::array<vision::HierarchicalTracker, 2> trackers{vision::HierarchicalTracker(parameters_.tracker),
                                                         vision::HierarchicalTracker(parameters_.tracker)};
-    if (!trackers[0].initialise(frame.left, region_at(l.pixel)) || !trackers[1].initialise(frame.right, region_at(r.pixel))) {
+    if (!trackers[0].initialise(frame.left, region_at(l.pixel)) || !trackers[1].initialise(frame.right, region_at(right_px))) {
       return false;
     }
+    const auto t = geometry::triangulate(cameras, l.pixel, right_px, parameters_.sigma_px, parameters_.sigma_px);
     trackers_ = std::move(trackers);
     Eigen::Matrix<double, 9, 1> x = filter_.state();
-    x.head<3>() = point;
+    x.head<3>() = t.ok() ? t.point : point;
     filter_.reset(x, filter_.covariance());
     return true;
   }
@@ -240,6 +256,34 @@ class StereoTargetTracker {
  private:
   static int index(geometry::Side side) { return side == geometry::Side::left ? 0 : 1; }
   static geometry::Side side(int i) { return i == 0 ? geometry::Side::left : geometry::Side::right; }
+
+  // Where the left image's patch around `left_px` is seen in the right image, searched around
+  // `right_guess`; none when nothing correlates to 0.7.
+  std::optional<Eigen::Vector2d> match_in_right(const hw::StereoFrame& frame, const Eigen::Vector2d& left_px,
+                                                const Eigen::Vector2d& right_guess) const {
+    const cv::Rect image(0, 0, frame.left.cols, frame.left.rows);
+    const cv::Rect patch_box = cv::Rect(region_at(left_px)) & image;
+    if (patch_box.width < 8 || patch_box.height < 8) return std::nullopt;
+    const double scale = frame.right_lens.intrinsics.fx / frame.left_lens.intrinsics.fx;
+    cv::Mat patch;
+    cv::resize(frame.left(patch_box), patch, cv::Size(), scale, scale, cv::INTER_AREA);
+    if (patch.cols < 8 || patch.rows < 8) return std::nullopt;
+    const int reach_x = parameters_.match_reach_px, reach_y = std::max(2, reach_x / 6);
+    const cv::Rect window = cv::Rect(int(std::lround(right_guess.x() - 0.5 * patch.cols)) - reach_x,
+                                     int(std::lround(right_guess.y() - 0.5 * patch.rows)) - reach_y,
+                                     patch.cols + 2 * reach_x, patch.rows + 2 * reach_y) &
+                            cv::Rect(0, 0, frame.right.cols, frame.right.rows);
+    if (window.width < patch.cols || window.height < patch.rows) return std::nullopt;
+    cv::Mat score;
+    cv::matchTemplate(frame.right(window), patch, score, cv::TM_CCOEFF_NORMED);
+    double best = 0.0;
+    cv::Point at;
+    cv::minMaxLoc(score, nullptr, &best, nullptr, &at);
+    if (!(best >= 0.7)) return std::nullopt;
+    // The patch's centre relative to its box, scaled, at the best place.
+    const Eigen::Vector2d offset = scale * (left_px - Eigen::Vector2d(patch_box.x, patch_box.y));
+    return Eigen::Vector2d(window.x + at.x, window.y + at.y) + offset;
+  }
 
   cv::Rect2d region_at(const Eigen::Vector2d& centre) const {
     const double s = parameters_.template_px;
