@@ -16,12 +16,12 @@ target_link_libraries(track_sequence PRIVATE opencv_videoio)
 activesense_add_example(eval_pose eval_pose/main.cpp)
 
 if(TARGET activesense_sim)
-  activesense_add_example(grip_demo grip_demo.cpp)
-  target_link_libraries(grip_demo PRIVATE activesense_sim)
-endif()
-if(TARGET activesense_sim)
-  activesense_add_example(train_grip train_grip.cpp)
-  target_link_libraries(train_grip PRIVATE activesense_sim)
+  foreach(program grip_demo train_grip grip_experiment)
+    activesense_add_example(${program} ${program}.cpp)
+    target_link_libraries(${program} PRIVATE activesense_sim)
+  endforeach()
+  find_package(Threads REQUIRED)
+  target_link_libraries(grip_experiment PRIVATE Threads::Threads)
 endif()
 
 # Smoke tests of the programs: they run, and end with success.
@@ -29,6 +29,14 @@ if(ACTIVESENSE_BUILD_TESTS AND TARGET train_grip)
   add_test(NAME "examples: train_grip runs two rated trials and writes the sample file"
            COMMAND train_grip --trials 2 --out "${CMAKE_CURRENT_BINARY_DIR}/smoke_grip_samples.txt")
   set_tests_properties("examples: train_grip runs two rated trials and writes the sample file" PROPERTIES TIMEOUT 300)
+endif()
+if(ACTIVESENSE_BUILD_TESTS AND TARGET grip_experiment)
+  set(name "examples: grip_experiment, 2 series x 2, writes sane JSON figures")
+  add_test(NAME "${name}"
+           COMMAND ${CMAKE_COMMAND} -DPROGRAM=$<TARGET_FILE:grip_experiment>
+                   -DOUT=${CMAKE_CURRENT_BINARY_DIR}/smoke_grip_experiment
+                   -P ${CMAKE_CURRENT_SOURCE_DIR}/check_grip_experiment.cmake)
+  set_tests_properties("${name}" PROPERTIES TIMEOUT 600)
 endif()
 if(ACTIVESENSE_BUILD_TESTS AND ACTIVESENSE_DATA_DIR AND EXISTS "${ACTIVESENSE_DATA_DIR}/coil20")
   add_test(NAME "examples: eval_pose on COIL-20 objects 1-4 writes its JSON"

@@ -71,6 +71,8 @@ endif()
 if(TARGET activesense_sim)
   activesense_add_test_module(task task/test_gripping_task.cpp)
   target_link_libraries(test_task PRIVATE activesense_sim)
+  # The whole-run tests share the examples' turntable training and operator selection.
+  target_include_directories(test_task PRIVATE ${PROJECT_SOURCE_DIR}/examples)
 endif()
 if(TARGET activesense_sim AND TARGET activesense_replay)
   activesense_add_test_module(replay replay/test_replay.cpp)

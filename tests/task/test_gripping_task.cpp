@@ -1,11 +1,13 @@
 // The task layer on the simulated robot and on scripted input: tracking converges on the
 // ground truth, device faults and a missing target end the run as failed with the base stopped,
-// the loss path of the stereo tracker.
+// the loss path of the stereo tracker; whole runs pass the phases of Fig. 6 in order (gripping
+// and the training session), and a judge can end the session.
 #include <catch2/catch.hpp>
 
 #include "activesense/classify/wavelet_classifier.hpp"
 #include "activesense/sim/devices.hpp"
 #include "activesense/task/gripping_task.hpp"
+#include "grip_common.hpp"  // examples/: the turntable training views and the operator's selection
 
 namespace as = activesense;
 using as::hw::DeviceStatus;
@@ -143,4 +145,114 @@ TEST_CASE("task: the stereo tracker reports a target that vanished as lost after
     if (o.status == as::task::TargetStatus::lost) lost_at = i;
   }
   CHECK(lost_at == tracker.parameters().lost_after_frames);
+}
+
+// ---------------------------------------------------------------- whole runs, phase by phase
+
+namespace {
+
+// A policy that knows the object's grip poses (90 and 270 degrees): every classified pose gets
+// the rating 10 for the action that reaches the nearer one, 0 for the others. The learning is
+// tested in tests/grip; here the phases are.
+as::grip::GripPolicy<double> knowing_policy() {
+  as::grip::MonteCarloLearner<double> learner;
+  for (int pose = 0; pose < 360; pose += 15) {
+    const double p = as::core::deg_to_rad(double(pose));
+    for (int action = 0; action < 360; action += 15) {
+      const double a = as::core::deg_to_rad(double(action));
+      const double miss = std::min(std::abs(as::core::wrap_pi(p + a - as::core::deg_to_rad(90.0))),
+                                   std::abs(as::core::wrap_pi(p + a - as::core::deg_to_rad(270.0))));
+      learner.add_episode({{1, p, a, miss < as::core::deg_to_rad(8.0) ? 10.0 : 0.0}});
+    }
+  }
+  return learner.policy();
+}
+
+std::vector<Phase> phases_of(const as::task::TaskReport& report) {
+  std::vector<Phase> out;
+  for (const auto& span : report.phases) out.push_back(span.phase);
+  return out;
+}
+
+}  // namespace
+
+TEST_CASE("task: a whole run in the sim passes the phases of Fig. 6 in order and grips within the limits") {
+  as::sim::WorldParameters w;
+  w.seed = 5;
+  w.robot_start = {-2.2, 0.3, as::core::deg_to_rad(-8.0)};
+  w.object_pose = {0.0, 0.0, as::core::deg_to_rad(200.0)};
+  as::sim::SimRobot robot(w);
+  auto parameters = demo::task_parameters(w);
+  parameters.measure_pause_s = 1.0;
+  as::classify::WaveletPoseClassifier classifier;
+  classifier.train(demo::turntable_views(w, parameters, 20));
+  as::task::GrippingTask task(demo::devices(robot), classifier, knowing_policy(), demo::operator_selection(robot, parameters),
+                              parameters);
+  const auto& report = task.run(3000);
+  INFO(report.failure);
+  REQUIRE(report.success);
+  CHECK(task.phase() == Phase::done);
+  CHECK(phases_of(report) == std::vector<Phase>{Phase::select_target, Phase::approach, Phase::measure, Phase::approach,
+                                                Phase::classify, Phase::plan_grip, Phase::circle, Phase::locate,
+                                                Phase::final_approach, Phase::grip, Phase::lift, Phase::back_off,
+                                                Phase::place});
+  CHECK_FALSE(report.target_lost);
+  // The measure phase averaged about 1 s of frames at 25 Hz.
+  CHECK(report.measured_frames >= 24);
+  CHECK(report.measured_frames <= 27);
+  CHECK(std::isfinite(report.measured_distance_m));
+  const auto truth = robot.world().truth();
+  CHECK(report.gripper.holding == false);  // opened again on the floor
+  CHECK(truth.object_world.z() < w.object.stand_height_m);  // placed on the floor
+  // The classification and the final orientation (the paper's limits: 20 degrees).
+  CHECK(std::isfinite(report.classified_pose_rad));
+  CHECK(std::isfinite(report.located_pose_rad));
+  const double planned = report.classified_pose_rad + report.planned_action_rad;
+  CHECK(std::min(std::abs(as::core::wrap_pi(planned - as::core::deg_to_rad(90.0))),
+                 std::abs(as::core::wrap_pi(planned - as::core::deg_to_rad(270.0)))) < as::core::deg_to_rad(10.0));
+  // (The sim's gripper holds only from within 20 degrees of a grip pose: success means within.)
+  // The base stands at the end.
+  CHECK(robot.world().odometry().velocity.vx_m_s == 0.0);
+}
+
+TEST_CASE("task: the training session goes approach, classify, explore, circle, rate and again, then ends") {
+  as::sim::WorldParameters w;
+  w.seed = 6;
+  w.robot_start = {-1.5, 0.0, 0.0};
+  as::sim::SimRobot robot(w);
+  auto parameters = demo::task_parameters(w);
+  parameters.training_trials = 2;
+  as::classify::WaveletPoseClassifier classifier;
+  classifier.train(demo::turntable_views(w, parameters, 20));
+  as::task::GrippingTask task(demo::devices(robot), classifier, std::nullopt, demo::operator_selection(robot, parameters),
+                              parameters);
+  int ratings = 0;
+  task.set_training([&]() -> std::optional<int> { return ++ratings * 3; }, 11);
+  const auto& report = task.run(3000);
+  INFO(report.failure);
+  REQUIRE(report.success);
+  CHECK(phases_of(report) == std::vector<Phase>{Phase::select_target, Phase::approach, Phase::classify, Phase::explore,
+                                                Phase::circle, Phase::rate, Phase::approach, Phase::classify,
+                                                Phase::explore, Phase::circle, Phase::rate});
+  REQUIRE(report.training.size() == 2);
+  CHECK(report.training[0].rating == 3.0);
+  CHECK(report.training[1].rating == 6.0);
+  CHECK(ratings == 2);
+}
+
+TEST_CASE("task: a judge that stops the session ends it as done with the trials so far") {
+  as::sim::WorldParameters w;
+  w.robot_start = {-1.5, 0.0, 0.0};
+  as::sim::SimRobot robot(w);
+  auto parameters = demo::task_parameters(w);
+  parameters.training_trials = 5;
+  as::classify::WaveletPoseClassifier classifier;
+  classifier.train(demo::turntable_views(w, parameters, 30));
+  as::task::GrippingTask task(demo::devices(robot), classifier, std::nullopt, demo::operator_selection(robot, parameters),
+                              parameters);
+  task.set_training([]() -> std::optional<int> { return std::nullopt; }, 1);
+  const auto& report = task.run(3000);
+  CHECK(task.phase() == Phase::done);
+  CHECK(report.training.empty());
+  CHECK_FALSE(report.success);
 }

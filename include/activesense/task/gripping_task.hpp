@@ -113,6 +113,7 @@ struct GrippingTaskParameters {
   int classify_search_px = 48;              ///< the classified region is searched +-this (x), +-half (y)
   int recentre_every_frames = 8;            ///< while circling, the tracked point goes back to the front
   double measure_pause_s = 0.0;             ///< > 0: the measure phase (the paper's distance measurement)
+  double locate_tolerance_rad = 0.5;        ///< locate: the pose seen vs the one expected after circling
   int min_template_px = 16;                 ///< the template shrinks to cover template_footprint_m, not below this
 
   GrippingTaskParameters() {
@@ -386,7 +387,7 @@ class GrippingTask {
         }
         const double lateral = std::atan2(in_base.y(), std::max(0.05, surface_x));
         command(devices_.base.command_velocity(
-                    {std::clamp(0.8 * ex, -0.2, 0.2), std::clamp(1.0 * ey, -0.06, 0.06),
+                    {std::clamp(1.6 * ex, -0.2, 0.2), std::clamp(1.2 * ey, -0.06, 0.06),
                      std::clamp(0.5 * lateral, -0.2, 0.2)},
                     t),
                 "base");
@@ -453,15 +454,23 @@ class GrippingTask {
       return;
     }
     // The object's centre is on the viewing ray through the best region's centre, at the
-    // estimate's range: the tracked point goes back to the object's front there.
+    // estimate's range. The classifier's pose is relative to the left camera's line of sight;
+    // the grip policy wants it relative to the base's heading.
     const Eigen::Vector3d c = cameras.left.centre();
     const Eigen::Vector3d seen_axis = c + (axis - c).norm() * cameras.left.viewing_ray(best_centre);
-    tracker_.recentre(frame, devices_.rig.head().geometry(),
-                      seen_axis - parameters_.object_radius_m * horizontal_unit(seen_axis));
-    // The classifier's pose is relative to the left camera's line of sight; the grip policy
-    // wants it relative to the base's heading.
     const double sight = std::atan2(seen_axis.y() - c.y(), seen_axis.x() - c.x());
     const double pose = core::wrap_two_pi(best.best().pose_rad + sight);
+    // After circling, the object must look as the classified pose and the circle predict
+    // (within locate_tolerance_rad); otherwise the best region is not the object, and the
+    // tracking is left as it is.
+    const bool trusted = phase_ == Phase::classify ||
+                         std::abs(core::wrap_pi(pose - (report_.classified_pose_rad - report_.circled_rad))) <=
+                             parameters_.locate_tolerance_rad;
+    if (trusted) {
+      // The tracked point goes back to the object's front there.
+      tracker_.recentre(frame, devices_.rig.head().geometry(),
+                        seen_axis - parameters_.object_radius_m * horizontal_unit(seen_axis));
+    }
     if (phase_ == Phase::locate) {
       report_.located_pose_rad = pose;
       enter(Phase::final_approach, frame.stamp);

@@ -1,0 +1,438 @@
+// grip_experiment: the paper's section 3 repeated in the simulated world. 12 series of at least
+// 10 gripping runs (a new random start position and orientation per series, the robot put back
+// near that start for every run of the series, a random object rotation per run); the first half
+// of the series with a fixed (minimal) zoom, the second half with the zoom planning of eq. (5).
+// A run that loses the target before classification is counted and repeated (the paper's
+// protocol). Ground truth as the paper measured it: the distance during the pause after the robot
+// has turned toward the target, the pose at classification, the grip angle and grip position at
+// the moment the gripper closes. Prints our figures beside the paper's and writes them as JSON.
+//
+//   grip_experiment [--series 12] [--per-series 10] [--seed 1] [--threads N] [--trials 30]
+//                   [--models DIR] [--json FILE] [--out DIR]
+//
+// Runs are independent and seeded from (seed, series, run, attempt): the results are the same
+// whatever the thread count.
+#include <algorithm>
+#include <atomic>
+#include <chrono>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <mutex>
+#include <thread>
+
+#include <CLI/CLI.hpp>
+#include <opencv2/core/persistence.hpp>
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
+
+#include "grip_common.hpp"
+
+namespace as = activesense;
+namespace fs = std::filesystem;
+using as::task::Phase;
+
+namespace {
+
+constexpr double not_measured = std::numeric_limits<double>::quiet_NaN();
+
+// SplitMix64: independent seeds from a tuple of small integers.
+std::uint64_t mix(std::uint64_t x) {
+  x += 0x9e3779b97f4a7c15ULL;
+  x = (x ^ (x >> 30)) * 0xbf58476d1ce4e5b9ULL;
+  x = (x ^ (x >> 27)) * 0x94d049bb133111ebULL;
+  return x ^ (x >> 31);
+}
+
+struct Experiment {
+  int series = 0, run = 0, attempt = 0;
+  bool zoom_planning = false;
+  as::hw::Pose2 start;
+  double object_yaw_rad = 0.0;
+  std::uint64_t seed = 0;
+};
+
+struct Outcome {
+  Experiment experiment;
+  bool success = false, lost = false, early_loss = false, grip_attempted = false;
+  std::string failure;
+  Phase lost_in = Phase::select_target;
+  double true_distance_m = not_measured, measured_distance_m = not_measured;
+  double pose_error_deg = not_measured, planning_error_deg = not_measured, grip_angle_error_deg = not_measured, grip_position_mm = not_measured;
+  double squared_position_error_m2 = 0.0;  // summed over the frames before classification
+  int position_frames = 0, frames = 0;
+};
+
+// The start of series `s`: 2 to 3.5 m from the object, anywhere around it, turned up to 15
+// degrees away from it (the robot first orients itself, the paper's step 2).
+as::hw::Pose2 series_start(std::uint64_t seed, int series) {
+  std::mt19937_64 rng(mix(seed * 1000 + std::uint64_t(series)));
+  std::uniform_real_distribution<double> distance(2.0, 3.5), around(-as::core::pi<double>, as::core::pi<double>),
+      turn(as::core::deg_to_rad(-15.0), as::core::deg_to_rad(15.0));
+  const double d = distance(rng), a = around(rng);
+  return {d * std::cos(a), d * std::sin(a), as::core::wrap_pi(a + as::core::pi<double>) + turn(rng)};
+}
+
+Experiment make_experiment(std::uint64_t seed, int series, int run, int attempt, int series_count) {
+  Experiment e;
+  e.series = series;
+  e.run = run;
+  e.attempt = attempt;
+  e.zoom_planning = series >= series_count / 2;
+  e.seed = mix(mix(seed * 1000 + std::uint64_t(series)) + std::uint64_t(run) * 100 + std::uint64_t(attempt));
+  std::mt19937_64 rng(e.seed);
+  // Put back "approximately" at the series' start: a few centimetres and degrees off.
+  std::normal_distribution<double> position(0.0, 0.03), heading(0.0, as::core::deg_to_rad(2.0));
+  std::uniform_real_distribution<double> yaw(0.0, 2.0 * as::core::pi<double>);
+  const auto s = series_start(seed, series);
+  e.start = {s.x_m + position(rng), s.y_m + position(rng), s.yaw_rad + heading(rng)};
+  e.object_yaw_rad = yaw(rng);
+  return e;
+}
+
+double nearest_grip_error(double pose_rad, const std::vector<double>& grip_poses_rad) {
+  double best = as::core::pi<double>;
+  for (const double g : grip_poses_rad) {
+    const double e = as::core::wrap_pi(pose_rad - g);
+    if (std::abs(e) < std::abs(best)) best = e;
+  }
+  return best;
+}
+
+Outcome run_experiment(const Experiment& e, const as::classify::PoseClassifier& classifier,
+                       const as::grip::GripPolicy<double>& policy) {
+  as::sim::WorldParameters world;
+  world.seed = e.seed;
+  world.robot_start = e.start;
+  world.object_pose = {0.0, 0.0, e.object_yaw_rad};
+  auto parameters = demo::task_parameters(world);
+  parameters.zoom_planning = e.zoom_planning;
+  parameters.fixed_focal_px = world.robot.wide_focal_px;  // the paper's "fixed minimal zoom level"
+  parameters.measure_pause_s = 2.0;
+  as::sim::SimRobot robot(world);
+  as::task::GrippingTask task(demo::devices(robot), classifier, policy, demo::operator_selection(robot, parameters),
+                              parameters);
+  Outcome out;
+  out.experiment = e;
+  const auto& grip_poses = robot.world().parameters().object.grip_poses_rad;
+  Phase previous = Phase::select_target;
+  double measured_true_sum = 0.0;
+  int measured_true_frames = 0;
+  task.on_frame = [&](const as::task::FrameRecord& r, const as::hw::StereoFrame&) {
+    const auto t = robot.world().truth();
+    if (r.phase == Phase::measure) {
+      measured_true_sum += std::hypot(t.object_in_head.x(), t.object_in_head.y());
+      ++measured_true_frames;
+    }
+    // The estimate's axis against the true one while the target is far (before classification).
+    if (as::task::early_phase(r.phase) && r.target == as::task::TargetStatus::stereo) {
+      const double n = std::max(1e-9, std::hypot(r.position.x(), r.position.y()));
+      const Eigen::Vector3d axis =
+          r.position + parameters.object_radius_m * Eigen::Vector3d(r.position.x() / n, r.position.y() / n, 0.0);
+      out.squared_position_error_m2 += (axis - t.object_in_head).squaredNorm();
+      ++out.position_frames;
+    }
+    if (previous == Phase::classify && r.phase != Phase::classify && r.phase != Phase::failed) {
+      const auto& report = task.report();
+      out.pose_error_deg = as::core::rad_to_deg(as::core::wrap_pi(report.classified_pose_rad - t.gripper_pose_rad));
+    }
+    if (r.phase == Phase::grip && previous != Phase::grip) {
+      out.grip_attempted = true;
+      out.grip_angle_error_deg = as::core::rad_to_deg(t.grip_angle_error_rad);
+      out.grip_position_mm = 1000.0 * t.grip_position_m;
+    }
+    previous = r.phase;
+  };
+  const auto& report = task.run(6000);
+  out.success = report.success;
+  out.failure = report.failure;
+  out.lost = report.target_lost;
+  out.lost_in = report.lost_in;
+  // The target too small to be taken at all (the selection found no trackable region or no
+  // stereo match) is the paper's early loss at its extreme: "lost at the beginning of the
+  // experiment, where the target is very small in the camera image".
+  const bool not_taken = !report.success && report.last_phase == Phase::select_target;
+  out.early_loss = (report.target_lost && as::task::early_phase(report.lost_in)) || not_taken;
+  if (not_taken) out.lost_in = Phase::select_target;
+  out.lost = out.lost || not_taken;
+  out.frames = report.frames;
+  out.measured_distance_m = report.measured_distance_m;
+  if (measured_true_frames > 0) out.true_distance_m = measured_true_sum / measured_true_frames;
+  if (std::isfinite(report.classified_pose_rad) && std::isfinite(report.planned_action_rad)) {
+    out.planning_error_deg =
+        as::core::rad_to_deg(nearest_grip_error(report.classified_pose_rad + report.planned_action_rad, grip_poses));
+  }
+  // A late loss still yields the orientation reached (the paper's count of 10).
+  if (!out.grip_attempted && out.lost && !out.early_loss) {
+    out.grip_angle_error_deg = as::core::rad_to_deg(robot.world().truth().grip_angle_error_rad);
+  }
+  return out;
+}
+
+double percentile(std::vector<double> v, double q) {
+  v.erase(std::remove_if(v.begin(), v.end(), [](double x) { return !std::isfinite(x); }), v.end());
+  if (v.empty()) return not_measured;
+  std::sort(v.begin(), v.end());
+  const double at = q * double(v.size() - 1);
+  const std::size_t i = std::size_t(at);
+  return i + 1 < v.size() ? v[i] + (at - double(i)) * (v[i + 1] - v[i]) : v.back();
+}
+
+struct MeanSd {
+  double mean = not_measured, sd = not_measured;
+  int n = 0;
+};
+
+MeanSd mean_sd(const std::vector<double>& v) {
+  MeanSd m;
+  double s = 0.0, s2 = 0.0;
+  for (const double x : v) {
+    if (!std::isfinite(x)) continue;
+    s += x;
+    s2 += x * x;
+    ++m.n;
+  }
+  if (m.n == 0) return m;
+  m.mean = s / m.n;
+  m.sd = m.n > 1 ? std::sqrt(std::max(0.0, (s2 - s * s / m.n) / (m.n - 1))) : 0.0;
+  return m;
+}
+
+std::vector<double> absolute(std::vector<double> v) {
+  for (auto& x : v) x = std::abs(x);
+  return v;
+}
+
+// The paper's Fig. 8: distance estimation error and final grip position against the
+// ground-truth distance.
+cv::Mat figure8(const std::vector<Outcome>& outcomes) {
+  const int w = 900, h = 420, left = 80, right = 20, top = 40, bottom = 50;
+  cv::Mat image(h, w, CV_8UC3, cv::Scalar(255, 255, 255));
+  double d0 = 1e9, d1 = -1e9, v0 = 0.0, v1 = 100.0;
+  for (const auto& o : outcomes) {
+    if (!std::isfinite(o.true_distance_m)) continue;
+    d0 = std::min(d0, 1000 * o.true_distance_m), d1 = std::max(d1, 1000 * o.true_distance_m);
+    for (const double v : {1000 * (o.measured_distance_m - o.true_distance_m), o.grip_position_mm}) {
+      if (std::isfinite(v)) v0 = std::min(v0, v), v1 = std::max(v1, v);
+    }
+  }
+  if (!(d1 > d0)) d0 = 1500, d1 = 3500;
+  const auto px = [&](double d, double v) {
+    return cv::Point(int(left + (d - d0) / (d1 - d0) * (w - left - right)), int(h - bottom - (v - v0) / (v1 - v0) * (h - top - bottom)));
+  };
+  cv::rectangle(image, cv::Point(left, top), cv::Point(w - right, h - bottom), cv::Scalar(0, 0, 0));
+  cv::line(image, px(d0, 0.0), px(d1, 0.0), cv::Scalar(200, 200, 200));
+  cv::line(image, px(d0, 80.0), px(d1, 80.0), cv::Scalar(180, 230, 180));
+  cv::putText(image, "distance estimation error (blue) and final grip position (green, ideal 80 mm), mm",
+              {left, 25}, cv::FONT_HERSHEY_SIMPLEX, 0.5, cv::Scalar(0, 0, 0), 1, cv::LINE_AA);
+  char text[64];
+  for (const double v : {v0, 0.0, 80.0, v1}) {
+    std::snprintf(text, sizeof text, "%.0f", v);
+    cv::putText(image, text, {10, px(d0, v).y + 4}, cv::FONT_HERSHEY_SIMPLEX, 0.4, cv::Scalar(0, 0, 0), 1, cv::LINE_AA);
+  }
+  std::snprintf(text, sizeof text, "ground-truth distance (mm), %.0f .. %.0f", d0, d1);
+  cv::putText(image, text, {w / 2 - 120, h - 15}, cv::FONT_HERSHEY_SIMPLEX, 0.45, cv::Scalar(0, 0, 0), 1, cv::LINE_AA);
+  for (const auto& o : outcomes) {
+    if (!std::isfinite(o.true_distance_m)) continue;
+    const double d = 1000 * o.true_distance_m;
+    if (std::isfinite(o.measured_distance_m)) {
+      cv::circle(image, px(d, 1000 * (o.measured_distance_m - o.true_distance_m)), 4, cv::Scalar(200, 80, 20), cv::FILLED,
+                 cv::LINE_AA);
+    }
+    if (std::isfinite(o.grip_position_mm)) {
+      cv::circle(image, px(d, o.grip_position_mm), 4, cv::Scalar(40, 160, 40), cv::FILLED, cv::LINE_AA);
+    }
+  }
+  return image;
+}
+
+void write_count(cv::FileStorage& fs, const std::string& key, int count, int of) {
+  fs << key << "[" << count << of << "]";
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"The paper's gripping experiments (section 3) repeated in the simulated world"};
+  int series = 12, per_series = 10, threads = int(std::max(1u, std::thread::hardware_concurrency())), trials = 30;
+  int max_attempts = 3;
+  std::uint64_t seed = 1;
+  std::string models, json, out;
+  app.add_option("--series", series, "series of experiments (the first half with fixed zoom)")->check(CLI::Range(2, 100));
+  app.add_option("--per-series", per_series, "experiments per series that get past classification")
+      ->check(CLI::Range(1, 100));
+  app.add_option("--seed", seed, "random seed of everything");
+  app.add_option("--threads", threads, "experiments run in parallel")->check(CLI::Range(1, 64));
+  app.add_option("--trials", trials, "grip-training trials (section 3.1)")->check(CLI::Range(4, 400));
+  app.add_option("--max-attempts", max_attempts, "an experiment lost early is repeated up to this many times in all")
+      ->check(CLI::Range(1, 10));
+  app.add_option("--models", models, "folder to load the trained models from, or to save them to");
+  app.add_option("--json", json, "write the figures as JSON");
+  app.add_option("--out", out, "folder for experiments.csv and figure8.png");
+  CLI11_PARSE(app, argc, argv);
+  const auto wall_start = std::chrono::steady_clock::now();
+
+  // Training (section 3.1), once for all experiments.
+  as::sim::WorldParameters world;
+  world.seed = seed;
+  const auto parameters = demo::task_parameters(world);
+  as::classify::WaveletPoseClassifier classifier;
+  const std::string classifier_file = models.empty() ? "" : models + "/classifier.yml";
+  const std::string samples_file = models.empty() ? "" : models + "/grip_samples.txt";
+  if (!classifier_file.empty() && fs::exists(classifier_file)) {
+    classifier.load(classifier_file);
+  } else {
+    classifier.train(demo::turntable_views(world, parameters));
+    if (!classifier_file.empty()) {
+      fs::create_directories(models);
+      classifier.save(classifier_file);
+    }
+  }
+  as::grip::MonteCarloLearner<double> learner;
+  if (!samples_file.empty() && fs::exists(samples_file)) {
+    learner = as::grip::load_learner<double>(samples_file);
+  } else {
+    learner = demo::train_grip(world, classifier, trials, seed + 100, false);
+    if (!samples_file.empty()) as::grip::save_learner(learner, samples_file);
+  }
+  const auto policy = learner.policy();
+  const double training_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
+  std::printf("training: %zu grip trials, %.1f s\n", learner.episodes().size(), training_s);
+
+  // The experiments: one work item per (series, run); an early loss is repeated within the item.
+  std::vector<std::vector<Outcome>> slots(std::size_t(series * per_series));
+  std::atomic<int> next{0};
+  std::mutex print;
+  const auto worker = [&]() {
+    for (int i = next++; i < int(slots.size()); i = next++) {
+      const int s = i / per_series, r = i % per_series;
+      for (int attempt = 0; attempt < max_attempts; ++attempt) {
+        auto o = run_experiment(make_experiment(seed, s, r, attempt, series), classifier, policy);
+        const bool repeat = o.early_loss;
+        {
+          std::lock_guard<std::mutex> lock(print);
+          std::printf("series %2d run %2d%s %-13s %s  pose err %6.1f  grip err %6.1f deg  grip pos %5.1f mm  (%d frames)\n",
+                      s + 1, r + 1, attempt > 0 ? "'" : " ", o.experiment.zoom_planning ? "zoom planning" : "fixed zoom",
+                      o.success ? "gripped " : (o.early_loss ? "lost early" : "failed  "), o.pose_error_deg,
+                      o.grip_angle_error_deg, o.grip_position_mm, o.frames);
+          if (!o.success) std::printf("    %s\n", o.failure.c_str());
+          std::fflush(stdout);
+        }
+        slots[std::size_t(i)].push_back(std::move(o));
+        if (!repeat) break;
+      }
+    }
+  };
+  std::vector<std::thread> pool;
+  for (int t = 0; t < threads; ++t) pool.emplace_back(worker);
+  for (auto& t : pool) t.join();
+  std::vector<Outcome> all;
+  for (auto& slot : slots) all.insert(all.end(), slot.begin(), slot.end());
+  const double wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
+
+  // The figures.
+  int fixed = 0, planned = 0, early_fixed = 0, early_planned = 0, late = 0, attempts = 0, within = 0, gripped = 0;
+  std::vector<double> pose, planning, grip_angle, grip_position, distance_error;
+  double se_fixed = 0.0, se_planned = 0.0;
+  int n_fixed = 0, n_planned = 0;
+  for (const auto& o : all) {
+    (o.experiment.zoom_planning ? planned : fixed) += 1;
+    if (o.early_loss) (o.experiment.zoom_planning ? early_planned : early_fixed) += 1;
+    if (o.lost && !o.early_loss) ++late;
+    if (o.success) ++gripped;
+    if (o.experiment.zoom_planning) {
+      se_planned += o.squared_position_error_m2, n_planned += o.position_frames;
+    } else {
+      se_fixed += o.squared_position_error_m2, n_fixed += o.position_frames;
+    }
+    if (std::isfinite(o.grip_angle_error_deg)) {
+      ++attempts;
+      if (std::abs(o.grip_angle_error_deg) <= 20.0) ++within;
+    }
+    pose.push_back(o.pose_error_deg);
+    planning.push_back(o.planning_error_deg);
+    grip_angle.push_back(o.grip_angle_error_deg);
+    grip_position.push_back(o.grip_position_mm);
+    distance_error.push_back(1000.0 * (o.measured_distance_m - o.true_distance_m));
+  }
+  const int experiments = int(all.size());
+  const auto planning_stats = mean_sd(planning), position_stats = mean_sd(grip_position),
+             distance_stats = mean_sd(distance_error);
+  const double rms_fixed = n_fixed > 0 ? std::sqrt(se_fixed / n_fixed) : not_measured;
+  const double rms_planned = n_planned > 0 ? std::sqrt(se_planned / n_planned) : not_measured;
+  const auto p = [](const std::vector<double>& v, double q) { return percentile(absolute(v), q); };
+
+  std::printf("\n== %d experiments (%d series x %d, early losses repeated), seed %llu, %d threads, %.0f s ==\n",
+              experiments, series, per_series, static_cast<unsigned long long>(seed), threads, wall_s);
+  std::printf("%-44s %-22s %s\n", "figure", "ours", "paper");
+  std::printf("%-44s %3d of %-15d %s\n", "tracking lost early, fixed zoom", early_fixed, fixed, "11 of 71");
+  std::printf("%-44s %3d of %-15d %s\n", "tracking lost early, zoom planning", early_planned, planned, "2 of 62");
+  std::printf("%-44s %3d of %-15d %s\n", "tracking lost late", late, experiments, "10 of 133");
+  std::printf("%-44s %3d of %-15d %s\n", "final orientation within the grip limits", within, attempts, "105 of 120");
+  std::printf("%-44s %3d of %-15d %s\n", "gripped and placed", gripped, experiments, "-");
+  std::printf("%-44s %4.1f / %4.1f / %-9.1f %s\n", "pose classification error p50/p75/p90, deg", p(pose, 0.5),
+              p(pose, 0.75), p(pose, 0.9), "7 / 12.5 / 18.7");
+  std::printf("%-44s %5.2f / %-13.2f %s\n", "grip planning error mean / sd, deg", planning_stats.mean, planning_stats.sd,
+              "-1.52 / 1.36");
+  std::printf("%-44s %4.1f / %4.1f / %-9.1f %s\n", "final grip angle error p50/p75/p90, deg", p(grip_angle, 0.5),
+              p(grip_angle, 0.75), p(grip_angle, 0.9), "9 / 15 / 23");
+  std::printf("%-44s %5.1f / %-13.1f %s\n", "final grip position mean / sd, mm (ideal 80)", position_stats.mean,
+              position_stats.sd, "Fig. 8: about 80");
+  std::printf("%-44s %5.1f / %-13.1f %s\n", "distance estimation error mean / sd, mm", distance_stats.mean,
+              distance_stats.sd, "Fig. 8: overestimated, grows with distance");
+  std::printf("%-44s %.4f / %-12.4f %s\n", "3-D position RMS before classification, m", rms_fixed, rms_planned,
+              "up to 42 % lower with zoom");
+  std::printf("    (fixed zoom / zoom planning)\n");
+  std::printf("distance estimation error by ground-truth distance:\n");
+  for (double lo = 1.0; lo < 3.5; lo += 0.5) {
+    std::vector<double> bin;
+    for (const auto& o : all) {
+      if (o.true_distance_m >= lo && o.true_distance_m < lo + 0.5) bin.push_back(1000.0 * (o.measured_distance_m - o.true_distance_m));
+    }
+    const auto m = mean_sd(bin);
+    if (m.n > 0) std::printf("  %.1f-%.1f m: %2d runs, error %6.1f mm (sd %.1f)\n", lo, lo + 0.5, m.n, m.mean, m.sd);
+  }
+
+  if (!json.empty()) {
+    cv::FileStorage fs(json, cv::FileStorage::WRITE | cv::FileStorage::FORMAT_JSON);
+    fs << "experiments" << experiments << "seed" << int(seed) << "series" << series << "per_series" << per_series
+       << "threads" << threads;
+    fs << "early_loss" << "{";
+    write_count(fs, "fixed_zoom", early_fixed, fixed);
+    write_count(fs, "zoom_planning", early_planned, planned);
+    fs << "}";
+    write_count(fs, "late_loss", late, experiments);
+    write_count(fs, "grip_within_limits", within, attempts);
+    write_count(fs, "gripped", gripped, experiments);
+    fs << "pose_error_deg" << "{" << "p50" << p(pose, 0.5) << "p75" << p(pose, 0.75) << "p90" << p(pose, 0.9) << "}";
+    fs << "planning_error_deg" << "{" << "mean" << planning_stats.mean << "sd" << planning_stats.sd << "}";
+    fs << "grip_angle_error_deg" << "{" << "p50" << p(grip_angle, 0.5) << "p75" << p(grip_angle, 0.75) << "p90"
+       << p(grip_angle, 0.9) << "}";
+    fs << "grip_position_mm" << "{" << "mean" << position_stats.mean << "sd" << position_stats.sd << "}";
+    fs << "distance_error_mm" << "{" << "mean" << distance_stats.mean << "sd" << distance_stats.sd << "}";
+    fs << "position_rms_m" << "{" << "fixed_zoom" << rms_fixed << "zoom_planning" << rms_planned << "}";
+    fs << "training_s" << training_s << "wall_s" << wall_s;
+    fs.release();
+    std::printf("figures written to %s\n", json.c_str());
+  }
+  if (!out.empty()) {
+    fs::create_directories(out);
+    std::ofstream csv(out + "/experiments.csv");
+    csv << "series,run,attempt,zoom_planning,start_x_m,start_y_m,start_yaw_deg,object_yaw_deg,success,early_loss,"
+           "late_loss,lost_in,true_distance_m,measured_distance_m,pose_error_deg,planning_error_deg,"
+           "grip_angle_error_deg,grip_position_mm,frames,failure\n";
+    for (const auto& o : all) {
+      const auto& e = o.experiment;
+      csv << e.series + 1 << ',' << e.run + 1 << ',' << e.attempt << ',' << int(e.zoom_planning) << ',' << e.start.x_m
+          << ',' << e.start.y_m << ',' << as::core::rad_to_deg(e.start.yaw_rad) << ','
+          << as::core::rad_to_deg(e.object_yaw_rad) << ',' << int(o.success) << ',' << int(o.early_loss) << ','
+          << int(o.lost && !o.early_loss) << ',' << (o.lost ? as::task::to_string(o.lost_in) : "") << ','
+          << o.true_distance_m << ',' << o.measured_distance_m << ',' << o.pose_error_deg << ',' << o.planning_error_deg
+          << ',' << o.grip_angle_error_deg << ',' << o.grip_position_mm << ',' << o.frames << ",\"" << o.failure
+          << "\"\n";
+    }
+    cv::imwrite(out + "/figure8.png", figure8(all));
+    std::printf("experiments.csv and figure8.png written to %s\n", out.c_str());
+  }
+  return 0;
+}
