@@ -394,7 +394,12 @@ int main(int argc, char** argv) {
   }
 
   if (!json.empty()) {
+    if (fs::path(json).has_parent_path()) fs::create_directories(fs::path(json).parent_path());
     cv::FileStorage fs(json, cv::FileStorage::WRITE | cv::FileStorage::FORMAT_JSON);
+    if (!fs.isOpened()) {
+      std::fprintf(stderr, "grip_experiment: cannot write %s\n", json.c_str());
+      return 1;
+    }
     fs << "experiments" << experiments << "seed" << int(seed) << "series" << series << "per_series" << per_series
        << "threads" << threads;
     fs << "early_loss" << "{";
