@@ -3,3 +3,6 @@
 include(ActiveSenseComponents)
 add_subdirectory(sim)
 add_subdirectory(replay)
+add_subdirectory(serial)
+add_subdirectory(ptu)
+add_subdirectory(dynamixel)

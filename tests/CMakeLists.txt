@@ -119,3 +119,8 @@ add_subdirectory(consumer)
 
 add_test(NAME "version: package.xml agrees with version.hpp"
          COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${PROJECT_SOURCE_DIR} -P ${CMAKE_CURRENT_SOURCE_DIR}/check_version.cmake)
+if(TARGET activesense_ptu AND TARGET activesense_dynamixel)
+  # The serial protocols, scripted byte for byte, and end to end over pseudo-terminals.
+  activesense_add_test_module(devices ptu/test_ptu_protocol.cpp dynamixel/test_dynamixel.cpp)
+  target_link_libraries(test_devices PRIVATE activesense_ptu activesense_dynamixel)
+endif()

@@ -1,12 +1,15 @@
 #pragma once
 /// \file
-/// The device interfaces: Camera, Lens, Head, Base, Gripper and the synchronised StereoRig.
+/// The device interfaces: Camera, Lens, Head, Base, Gripper, the synchronised StereoRig, and
+/// a Head put together from three Joints.
 
 #include "activesense/hw/base.hpp"
 #include "activesense/hw/camera.hpp"
 #include "activesense/hw/device.hpp"
 #include "activesense/hw/gripper.hpp"
 #include "activesense/hw/head.hpp"
+#include "activesense/hw/joint.hpp"
+#include "activesense/hw/joint_head.hpp"
 #include "activesense/hw/lens.hpp"
 #include "activesense/hw/status.hpp"
 #include "activesense/hw/stereo_rig.hpp"

@@ -30,6 +30,12 @@ class Stamp {
     return Stamp(static_cast<std::int64_t>(std::llround(seconds * 1e9)));
   }
 
+  /// From a steady-clock time point (CLOCK_MONOTONIC on Linux, the clock V4L2 stamps its
+  /// buffers with): what device adapters stamp readings with.
+  static Stamp from_steady(std::chrono::steady_clock::time_point time) {
+    return Stamp(std::chrono::duration_cast<Duration>(time.time_since_epoch()).count());
+  }
+
   constexpr std::int64_t ns() const { return ns_; }
   constexpr double seconds() const { return double(ns_) * 1e-9; }
 
