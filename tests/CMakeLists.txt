@@ -35,7 +35,8 @@ activesense_add_test_module(geometry
   geometry/test_stereo_cameras.cpp
   geometry/test_stereo_head.cpp
   geometry/test_triangulation.cpp
-  geometry/test_zoom_lens.cpp)
+  geometry/test_zoom_lens.cpp
+  geometry/test_zoom_lens_file.cpp)
 
 activesense_add_test_module(estimation
   estimation/test_consistency.cpp
@@ -51,7 +52,7 @@ activesense_add_test_module(grip
   grip/test_policy.cpp
   grip/test_sample_file.cpp)
 
-activesense_add_test_module(hw hw/test_devices.cpp)
+activesense_add_test_module(hw hw/test_devices.cpp hw/test_joint_head.cpp)
 
 activesense_add_test_module(vision
   vision/test_hierarchical_tracker.cpp
@@ -121,6 +122,7 @@ add_test(NAME "version: package.xml agrees with version.hpp"
          COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${PROJECT_SOURCE_DIR} -P ${CMAKE_CURRENT_SOURCE_DIR}/check_version.cmake)
 if(TARGET activesense_ptu AND TARGET activesense_dynamixel)
   # The serial protocols, scripted byte for byte, and end to end over pseudo-terminals.
-  activesense_add_test_module(devices ptu/test_ptu_protocol.cpp dynamixel/test_dynamixel.cpp)
+  activesense_add_test_module(devices ptu/test_ptu_protocol.cpp dynamixel/test_dynamixel.cpp
+                              serial/test_serial_end_to_end.cpp)
   target_link_libraries(test_devices PRIVATE activesense_ptu activesense_dynamixel)
 endif()

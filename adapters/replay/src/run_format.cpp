@@ -9,6 +9,7 @@
 #include <opencv2/core.hpp>
 
 #include "activesense/core/error.hpp"
+#include "activesense/geometry/zoom_lens_file.hpp"
 #include "activesense/version.hpp"
 
 namespace activesense::replay {
@@ -101,15 +102,9 @@ void write_metadata(const std::filesystem::path& file, const RunMetadata& metada
   fs << "software_version" << metadata.software_version;
   fs << "lenses" << "[";
   for (const auto& [name, lens] : metadata.lenses) {
-    fs << "{" << "device" << name << "width" << lens.width() << "height" << lens.height();
-    const auto rows = lens.table();
-    cv::Mat table(int(rows.size()), 6, CV_64F);
-    for (int i = 0; i < table.rows; ++i) {
-      const auto& r = rows[std::size_t(i)];
-      const double values[6] = {r.motor_position, r.fx, r.fy, r.cx, r.cy, r.sigma_px};
-      for (int j = 0; j < 6; ++j) table.at<double>(i, j) = values[j];
-    }
-    fs << "table_position_fx_fy_cx_cy_sigma" << table << "}";
+    fs << "{" << "device" << name;
+    geometry::write_lens_fields(fs, lens);
+    fs << "}";
   }
   fs << "]" << "heads" << "[";
   for (const auto& [name, head] : metadata.heads) {
@@ -138,22 +133,7 @@ RunMetadata read_metadata(const std::filesystem::path& file) {
     }
     metadata.software_version = std::string(fs["software_version"]);
     for (const auto& node : fs["lenses"]) {
-      cv::Mat table;
-      node["table_position_fx_fy_cx_cy_sigma"] >> table;
-      if (table.cols != 6 || table.rows < 2 || table.type() != CV_64F) {
-        throw core::ParseError(name, 0, "lens table of '" + std::string(node["device"]) + "' must be N x 6, N >= 2");
-      }
-      std::vector<geometry::ZoomCalibrationPoint<double>> rows;
-      for (int i = 0; i < table.rows; ++i) {
-        const double* r = table.ptr<double>(i);
-        rows.push_back({r[0], r[1], r[2], r[3], r[4], r[5]});
-      }
-      try {
-        metadata.lenses.emplace(std::string(node["device"]),
-                                geometry::ZoomLensModel<double>(rows, int(node["width"]), int(node["height"])));
-      } catch (const core::InvalidArgument& e) {
-        throw core::ParseError(name, 0, std::string("lens calibration: ") + e.what());
-      }
+      metadata.lenses.emplace(std::string(node["device"]), geometry::read_lens_fields(node, name));
     }
     for (const auto& node : fs["heads"]) {
       RunMetadata::HeadGeometry head;

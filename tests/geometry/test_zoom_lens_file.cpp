@@ -1,0 +1,64 @@
+#include "activesense/geometry/zoom_lens_file.hpp"
+
+#include <catch2/catch.hpp>
+
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+
+using activesense::core::ParseError;
+using activesense::geometry::load_lens_calibration;
+using activesense::geometry::save_lens_calibration;
+using activesense::geometry::ZoomLensModel;
+
+namespace {
+
+std::string temporary(const std::string& name) {
+  return (std::filesystem::temp_directory_path() / ("activesense_lens_" + name)).string();
+}
+
+void write_text(const std::string& file, const std::string& text) { std::ofstream(file) << text; }
+
+}  // namespace
+
+TEST_CASE("Lens calibration files round-trip exactly, in YAML and JSON", "[geometry][lens]") {
+  const std::vector<activesense::geometry::ZoomCalibrationPoint<double>> rows{
+      {0, 500.5, 501.25, 320.125, 240.5, 0.5}, {120, 900.0, 901.0, 322.0, 238.0, 0.6}, {400, 2400.0, 2398.0, 325.5, 236.0, 0.9}};
+  const ZoomLensModel<double> lens(rows, 640, 480);
+  for (const char* extension : {".yml", ".json"}) {
+    const std::string file = temporary(std::string("roundtrip") + extension);
+    save_lens_calibration(file, lens);
+    const ZoomLensModel<double> loaded = load_lens_calibration(file);
+    CHECK(loaded.width() == 640);
+    CHECK(loaded.height() == 480);
+    const auto table = loaded.table();
+    REQUIRE(table.size() == rows.size());
+    for (std::size_t i = 0; i < rows.size(); ++i) {
+      CHECK(table[i].motor_position == rows[i].motor_position);
+      CHECK(table[i].fx == rows[i].fx);
+      CHECK(table[i].fy == rows[i].fy);
+      CHECK(table[i].cx == rows[i].cx);
+      CHECK(table[i].cy == rows[i].cy);
+      CHECK(table[i].sigma_px == rows[i].sigma_px);
+    }
+    std::remove(file.c_str());
+  }
+}
+
+TEST_CASE("Lens calibration files: missing, foreign, malformed and impossible tables fail clearly",
+          "[geometry][lens]") {
+  CHECK_THROWS_AS(load_lens_calibration(temporary("does_not_exist.yml")), ParseError);
+  const std::string file = temporary("bad.yml");
+  write_text(file, "%YAML:1.0\nformat: something-else\n");
+  CHECK_THROWS_WITH(load_lens_calibration(file), Catch::Contains("not an activesense-lens file"));
+  write_text(file, "%YAML:1.0\nformat: activesense-lens\nformat_version: 1\nwidth: 640\nheight: 480\n");
+  CHECK_THROWS_WITH(load_lens_calibration(file), Catch::Contains("N x 6"));
+  write_text(file,
+             "%YAML:1.0\nformat: activesense-lens\nformat_version: 1\nwidth: 640\nheight: 480\n"
+             "table_position_fx_fy_cx_cy_sigma: !!opencv-matrix\n  rows: 2\n  cols: 6\n  dt: d\n"
+             "  data: [0, 900, 900, 320, 240, 0.5, 100, 500, 500, 320, 240, 0.5]\n");
+  CHECK_THROWS_WITH(load_lens_calibration(file), Catch::Contains("must increase strictly"));
+  write_text(file, "%YAML:1.0\nformat: activesense-lens\nformat_version: 1\n[[[ not yaml");
+  CHECK_THROWS_AS(load_lens_calibration(file), ParseError);
+  std::remove(file.c_str());
+}
