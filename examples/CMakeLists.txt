@@ -24,6 +24,11 @@ if(TARGET activesense_sim)
   target_link_libraries(grip_experiment PRIVATE Threads::Threads)
 endif()
 
+if(TARGET activesense_head)
+  activesense_add_example(head_bringup head_bringup.cpp)
+  target_link_libraries(head_bringup PRIVATE activesense_head)
+endif()
+
 # Smoke tests of the programs: they run, and end with success.
 if(ACTIVESENSE_BUILD_TESTS AND TARGET train_grip)
   add_test(NAME "examples: train_grip runs two rated trials and writes the sample file"

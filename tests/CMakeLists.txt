@@ -120,9 +120,11 @@ add_subdirectory(consumer)
 
 add_test(NAME "version: package.xml agrees with version.hpp"
          COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${PROJECT_SOURCE_DIR} -P ${CMAKE_CURRENT_SOURCE_DIR}/check_version.cmake)
-if(TARGET activesense_ptu AND TARGET activesense_dynamixel)
-  # The serial protocols, scripted byte for byte, and end to end over pseudo-terminals.
+if(TARGET activesense_head)
+  # The serial protocols, scripted byte for byte, and end to end over pseudo-terminals; the head
+  # configuration and the bring-up sweep.
   activesense_add_test_module(devices ptu/test_ptu_protocol.cpp dynamixel/test_dynamixel.cpp
-                              serial/test_serial_end_to_end.cpp)
-  target_link_libraries(test_devices PRIVATE activesense_ptu activesense_dynamixel)
+                              serial/test_serial_end_to_end.cpp head/test_head_config.cpp)
+  target_link_libraries(test_devices PRIVATE activesense_head)
+  target_compile_definitions(test_devices PRIVATE ACTIVESENSE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 endif()
