@@ -9,9 +9,12 @@ endfunction()
 activesense_add_example(stereo_tracking stereo_tracking.cpp)
 activesense_add_example(grip_cost_bias grip_cost_bias.cpp)
 
-find_package(OpenCV 4 REQUIRED COMPONENTS videoio)
-activesense_add_example(track_sequence track_sequence.cpp)
-target_link_libraries(track_sequence PRIVATE opencv_videoio)
+if(TARGET activesense_v4l2)
+  activesense_add_example(track_sequence track_sequence.cpp)
+  target_link_libraries(track_sequence PRIVATE activesense_v4l2)
+  activesense_add_example(calibrate_zoom calibrate_zoom.cpp)
+  target_link_libraries(calibrate_zoom PRIVATE activesense_v4l2)
+endif()
 
 activesense_add_example(eval_pose eval_pose/main.cpp)
 
@@ -42,6 +45,13 @@ if(ACTIVESENSE_BUILD_TESTS AND TARGET grip_experiment)
                    -DOUT=${CMAKE_CURRENT_BINARY_DIR}/smoke_grip_experiment
                    -P ${CMAKE_CURRENT_SOURCE_DIR}/check_grip_experiment.cmake)
   set_tests_properties("${name}" PROPERTIES TIMEOUT 600)
+endif()
+if(ACTIVESENSE_BUILD_TESTS AND TARGET calibrate_zoom AND ACTIVESENSE_DATA_DIR AND
+   EXISTS "${ACTIVESENSE_DATA_DIR}/opencv-stereo")
+  add_test(NAME "examples: calibrate_zoom calibrates one setting from the OpenCV chessboard samples"
+           COMMAND calibrate_zoom --setting "0=${ACTIVESENSE_DATA_DIR}/opencv-stereo/left*.jpg" --board 9x6)
+  set_tests_properties("examples: calibrate_zoom calibrates one setting from the OpenCV chessboard samples"
+                       PROPERTIES PASS_REGULAR_EXPRESSION "13/13 +53[0-9]\\.")
 endif()
 if(ACTIVESENSE_BUILD_TESTS AND ACTIVESENSE_DATA_DIR AND EXISTS "${ACTIVESENSE_DATA_DIR}/coil20")
   add_test(NAME "examples: eval_pose on COIL-20 objects 1-4 writes its JSON"

@@ -14,62 +14,10 @@
 #include <CLI/CLI.hpp>
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
-#include <opencv2/videoio.hpp>
 
+#include "activesense/v4l2/sequence_camera.hpp"
 #include "activesense/vision/hierarchical_tracker.hpp"
 
-namespace {
-
-// The frames of INPUT: a folder (its image files in name order), a glob, or a video file.
-class FrameSource {
- public:
-  explicit FrameSource(const std::string& input) {
-    namespace fs = std::filesystem;
-    if (fs::is_directory(input)) {
-      for (const auto& entry : fs::directory_iterator(input)) {
-        const std::string ext = entry.path().extension().string();
-        if (ext == ".png" || ext == ".jpg" || ext == ".jpeg" || ext == ".pgm" || ext == ".ppm" || ext == ".bmp" ||
-            ext == ".tif" || ext == ".tiff") {
-          files_.push_back(entry.path().string());
-        }
-      }
-      std::sort(files_.begin(), files_.end());
-    } else if (input.find('*') != std::string::npos) {
-      std::vector<cv::String> found;
-      cv::glob(input, found, false);
-      files_.assign(found.begin(), found.end());
-    } else {
-      video_.open(input);
-    }
-  }
-
-  bool ok() const { return !files_.empty() || video_.isOpened(); }
-
-  bool next(cv::Mat& gray) {
-    cv::Mat image;
-    if (!files_.empty()) {
-      if (index_ >= files_.size()) return false;
-      image = cv::imread(files_[index_++], cv::IMREAD_GRAYSCALE);
-      if (image.empty()) return false;
-      gray = image;
-      return true;
-    }
-    if (!video_.read(image) || image.empty()) return false;
-    if (image.channels() == 3) {
-      cv::cvtColor(image, gray, cv::COLOR_BGR2GRAY);
-    } else {
-      gray = image;
-    }
-    return true;
-  }
-
- private:
-  std::vector<std::string> files_;
-  std::size_t index_ = 0;
-  cv::VideoCapture video_;
-};
-
-}  // namespace
 
 int main(int argc, char** argv) {
   CLI::App app{"Track a region through an image sequence with the hierarchical region tracker"};
@@ -87,11 +35,21 @@ int main(int argc, char** argv) {
     std::cerr << "track_sequence: --init must be x,y,w,h, got '" << init << "'\n";
     return 2;
   }
-  FrameSource source(input);
-  if (!source.ok()) {
-    std::cerr << "track_sequence: no frames in '" << input << "'\n";
+  // The frames through the recording camera of the v4l2 component (grey, any folder, glob or video).
+  activesense::v4l2::SequenceCamera source({input});
+  if (activesense::hw::bring_up(source) != activesense::hw::DeviceStatus::ok) {
+    std::cerr << "track_sequence: " << source.last_error() << "\n";
     return 1;
   }
+  activesense::hw::Frame grabbed;
+  const auto next = [&](cv::Mat& image) {
+    const auto status = source.grab(grabbed, std::chrono::seconds(1));
+    if (status == activesense::hw::DeviceStatus::ok) image = grabbed.image;
+    if (status != activesense::hw::DeviceStatus::ok && status != activesense::hw::DeviceStatus::end_of_stream) {
+      std::cerr << "track_sequence: frame " << grabbed.sequence << ": " << source.last_error() << "\n";
+    }
+    return status == activesense::hw::DeviceStatus::ok;
+  };
   std::ofstream file;
   if (!csv.empty()) file.open(csv);
   std::ostream& out = csv.empty() ? std::cout : file;
@@ -101,14 +59,14 @@ int main(int argc, char** argv) {
   parameters.levels = levels;
   activesense::vision::HierarchicalTracker tracker(parameters);
   cv::Mat frame;
-  if (!source.next(frame) || !tracker.initialise(frame, region)) {
+  if (!next(frame) || !tracker.initialise(frame, region)) {
     std::cerr << "track_sequence: cannot initialise on the region " << init << " of the first frame\n";
     return 1;
   }
   out << "frame,x,y,scale,status,zncc,iterations,time_us\n";
   out << "0," << tracker.position().x() << "," << tracker.position().y() << ",1,initialised,1,0,0\n";
   int index = 0, lost = 0;
-  while (source.next(frame)) {
+  while (next(frame)) {
     ++index;
     const auto start = std::chrono::steady_clock::now();
     const auto r = tracker.track(frame);

@@ -9,6 +9,21 @@
 #ifdef CONSUMER_HAS_REPLAY
 #include <activesense/replay/run_format.hpp>
 #endif
+#ifdef CONSUMER_HAS_SERIAL
+#include <activesense/serial/serial_port.hpp>
+#endif
+#ifdef CONSUMER_HAS_PTU
+#include <activesense/ptu/ptu_protocol.hpp>
+#endif
+#ifdef CONSUMER_HAS_DYNAMIXEL
+#include <activesense/dynamixel/packet.hpp>
+#endif
+#ifdef CONSUMER_HAS_HEAD
+#include <activesense/head/head_config.hpp>
+#endif
+#ifdef CONSUMER_HAS_V4L2
+#include <activesense/v4l2/sequence_camera.hpp>
+#endif
 
 int main() {
   const double wrapped = activesense::core::wrap_pi(3.0 * activesense::core::pi<double>);
@@ -24,6 +39,27 @@ int main() {
 #endif
 #ifdef CONSUMER_HAS_REPLAY
   ok = ok && activesense::replay::format_number(0.1) == "0.10000000000000001";
+#endif
+#ifdef CONSUMER_HAS_SERIAL
+  ok = ok && activesense::serial::supported_baud_rate(57600);
+#endif
+#ifdef CONSUMER_HAS_PTU
+  activesense::ptu::PtuReply reply;
+  ok = ok && activesense::ptu::parse_reply_line("* 42", reply) && reply.value == "42";
+#endif
+#ifdef CONSUMER_HAS_DYNAMIXEL
+  const auto ping = activesense::dynamixel::encode_packet(1, activesense::dynamixel::Instruction::ping, {});
+  ok = ok && ping.size() == 10 && ping[8] == 0x19 && ping[9] == 0x4E;  // the e-manual's ping, CRC 0x4E19
+#endif
+#ifdef CONSUMER_HAS_HEAD
+  try {
+    activesense::head::load_head_config("/nonexistent/head.yml");
+    ok = false;
+  } catch (const activesense::core::ParseError&) {
+  }
+#endif
+#ifdef CONSUMER_HAS_V4L2
+  ok = ok && activesense::v4l2::image_files("/nonexistent-folder").empty();
 #endif
   std::printf("ActiveSense %d.%d.%d consumer: %s\n", activesense::version.major,
               activesense::version.minor, activesense::version.patch, ok ? "ok" : "FAILED");

@@ -1,0 +1,85 @@
+// calibrate_zoom: calibrates a zoom lens from chessboard views taken at several zoom settings
+// (docs/bring-up.md): per setting, the focal lengths and principal point by OpenCV's
+// calibrateCamera; together, the lens table (geometry::ZoomLensModel) that the V4L2 lens and
+// the zoom planner use, written as an activesense-lens file.
+//
+//   calibrate_zoom --setting POSITION=VIEWS [--setting POSITION=VIEWS ...] [--board 9x6]
+//                  [--square-m 0.025] [--sigma-px 0.5] [--out lens.yml]
+//
+// VIEWS is a folder of images or a glob; POSITION is the lens' zoom in the device's units (the
+// V4L2 zoom_absolute value at which the views were taken). With one setting it only reports.
+#include <cstdio>
+#include <string>
+#include <vector>
+
+#include <CLI/CLI.hpp>
+#include <opencv2/imgcodecs.hpp>
+
+#include "activesense/core/error.hpp"
+#include "activesense/geometry/zoom_lens_file.hpp"
+#include "activesense/v4l2/lens_calibration.hpp"
+#include "activesense/v4l2/sequence_camera.hpp"
+
+namespace as = activesense;
+
+int main(int argc, char** argv) {
+  CLI::App app{"Calibrate a zoom lens from chessboard views at several zoom settings and write its lens table"};
+  std::vector<std::string> setting_arguments;
+  std::string board_text = "9x6", out;
+  double square_m = 0.025, sigma_px = 0.5;
+  app.add_option("--setting", setting_arguments, "POSITION=VIEWS: zoom position and a folder or glob of views")
+      ->required();
+  app.add_option("--board", board_text, "inner corners of the chessboard, columns x rows");
+  app.add_option("--square-m", square_m, "side of one square, metres")->check(CLI::PositiveNumber);
+  app.add_option("--sigma-px", sigma_px, "tracker pixel noise written into every row")->check(CLI::PositiveNumber);
+  app.add_option("--out", out, "write the lens table here (needs at least two settings)");
+  CLI11_PARSE(app, argc, argv);
+
+  as::v4l2::Chessboard board;
+  board.square_m = square_m;
+  if (std::sscanf(board_text.c_str(), "%dx%d", &board.inner_corners.width, &board.inner_corners.height) != 2) {
+    std::fprintf(stderr, "calibrate_zoom: --board must be COLUMNSxROWS, got '%s'\n", board_text.c_str());
+    return 2;
+  }
+  std::vector<as::v4l2::ZoomSettingCalibration> settings;
+  std::printf("%10s %6s %10s %10s %9s %9s %8s %9s\n", "position", "views", "fx", "fy", "cx", "cy", "rms px", "k1");
+  for (const std::string& argument : setting_arguments) {
+    const auto equals = argument.find('=');
+    char* end = nullptr;
+    const double position = equals == std::string::npos ? 0.0 : std::strtod(argument.c_str(), &end);
+    if (equals == std::string::npos || end != argument.c_str() + equals) {
+      std::fprintf(stderr, "calibrate_zoom: --setting must be POSITION=VIEWS, got '%s'\n", argument.c_str());
+      return 2;
+    }
+    const std::string source = argument.substr(equals + 1);
+    std::vector<cv::Mat> views;
+    for (const std::string& file : as::v4l2::image_files(source)) {
+      cv::Mat view = cv::imread(file, cv::IMREAD_GRAYSCALE);
+      if (view.empty()) {
+        std::fprintf(stderr, "calibrate_zoom: %s cannot be decoded, skipped\n", file.c_str());
+        continue;
+      }
+      views.push_back(view);
+    }
+    try {
+      const auto setting = as::v4l2::calibrate_zoom_setting(position, views, board);
+      std::printf("%10.1f %3d/%-2d %10.2f %10.2f %9.2f %9.2f %8.3f %9.4f\n", position, setting.views_used,
+                  setting.views_given, setting.intrinsics.fx, setting.intrinsics.fy, setting.intrinsics.cx,
+                  setting.intrinsics.cy, setting.rms_px, setting.distortion.at<double>(0));
+      settings.push_back(setting);
+    } catch (const as::core::InvalidArgument& e) {
+      std::fprintf(stderr, "calibrate_zoom: setting %s (%zu views from '%s'): %s\n", argument.substr(0, equals).c_str(),
+                   views.size(), source.c_str(), e.what());
+      return 1;
+    }
+  }
+  if (out.empty()) return 0;
+  try {
+    as::geometry::save_lens_calibration(out, as::v4l2::zoom_lens_model(settings, sigma_px));
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "calibrate_zoom: cannot write the lens table: %s\n", e.what());
+    return 1;
+  }
+  std::printf("lens table with %zu rows written to %s\n", settings.size(), out.c_str());
+  return 0;
+}
