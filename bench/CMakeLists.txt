@@ -18,7 +18,19 @@ activesense_add_benchmark(bench_zoom bench_zoom.cpp)
 
 activesense_add_benchmark(bench_vision bench_vision.cpp)
 target_link_libraries(bench_vision PRIVATE opencv_video)
+target_include_directories(bench_vision PRIVATE "${PROJECT_SOURCE_DIR}/tests")
 target_compile_definitions(bench_vision PRIVATE ACTIVESENSE_DATA_DIR="${ACTIVESENSE_DATA_DIR}")
+# ViSP (GPL-2, Debian's libvisp-dev) is an optional peer of this benchmark only: nothing of it
+# enters the library, its adapters or their install.
+find_package(VISP 3 QUIET COMPONENTS visp_core visp_tt)
+if(VISP_FOUND)
+  target_include_directories(bench_vision SYSTEM PRIVATE ${VISP_INCLUDE_DIRS})
+  target_link_libraries(bench_vision PRIVATE ${VISP_LIBRARIES})
+  target_compile_definitions(bench_vision PRIVATE ACTIVESENSE_HAVE_VISP)
+  message(STATUS "ActiveSense: ViSP ${VISP_VERSION} found, bench_vision runs its template tracker as a peer")
+else()
+  message(STATUS "ActiveSense: ViSP not found, bench_vision runs without its peer")
+endif()
 
 if(TARGET activesense_sim)
   activesense_add_benchmark(bench_sim bench_sim.cpp)

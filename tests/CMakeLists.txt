@@ -14,7 +14,8 @@ function(activesense_add_test_module module)
   target_include_directories(test_${module} PRIVATE "${CMAKE_CURRENT_SOURCE_DIR}")
   target_compile_definitions(test_${module} PRIVATE
     ACTIVESENSE_DATA_DIR="${ACTIVESENSE_DATA_DIR}")
-  catch_discover_tests(test_${module} TEST_PREFIX "${module}: ")
+  # --warn NoTests: a ctest entry whose filter matches no test case fails instead of passing.
+  catch_discover_tests(test_${module} TEST_PREFIX "${module}: " EXTRA_ARGS --warn NoTests)
 endfunction()
 
 activesense_add_test_module(classify

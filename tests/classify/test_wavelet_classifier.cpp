@@ -141,7 +141,7 @@ TEST_CASE("wavelet classifier: bad input gets a status, never a crash") {
   CHECK_THROWS_WITH(as::classify::WaveletPoseClassifier(p), Catch::Contains("scale"));
 }
 
-TEST_CASE("wavelet classifier: a saved model loads back to the same answers; malformed files are rejected") {
+TEST_CASE("wavelet classifier: a saved model loads back to the same answers, malformed files are rejected") {
   const std::string file = "test_wavelet_model.yml";
   trained().save(file);
   as::classify::WaveletPoseClassifier loaded;

@@ -14,7 +14,7 @@ using activesense::core::two_pi;
 using activesense::core::wrap_pi;
 using activesense::core::wrap_two_pi;
 
-TEMPLATE_TEST_CASE("wrap_two_pi maps every finite angle into [0, 2 pi)", "[core][angles]", float,
+TEMPLATE_TEST_CASE("wrap_two_pi maps every finite angle into 0 <= a < 2 pi", "[core][angles]", float,
                    double) {
   using S = TestType;
   const S eps = std::numeric_limits<S>::epsilon() * S(64);
@@ -37,7 +37,7 @@ TEMPLATE_TEST_CASE("wrap_two_pi maps every finite angle into [0, 2 pi)", "[core]
   }
 }
 
-TEMPLATE_TEST_CASE("wrap_pi maps into (-pi, pi], with pi itself kept", "[core][angles]", float,
+TEMPLATE_TEST_CASE("wrap_pi maps into -pi < a <= pi, with pi itself kept", "[core][angles]", float,
                    double) {
   using S = TestType;
   CHECK(wrap_pi(pi<S>) == pi<S>);

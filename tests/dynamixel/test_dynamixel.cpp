@@ -233,7 +233,7 @@ TEST_CASE("Dynamixel bus: servo errors, alerts, silence, wrong lengths, other se
   }
 }
 
-TEST_CASE("Dynamixel servo joint: limits read at prepare bound every command; units converted", "[dynamixel]") {
+TEST_CASE("Dynamixel servo joint: limits read at prepare bound every command, units converted", "[dynamixel]") {
   ScriptedTransport wire;
   dxl::DynamixelBus bus(wire);
   dxl::ServoJoint joint(bus, 5);

@@ -25,17 +25,24 @@ void script_initialisation(ScriptedTransport& unit, bool echo = false) {
   unit.expect("ED ", echo ? "ED *\r\n" : "*\r\n");
   unit.expect("CI ", "*\r\n");
   unit.expect("LE ", "*\r\n");
-  unit.expect("PR ", "* 185.1428\r\n");
-  unit.expect("PN ", "* -3090\r\n");
-  unit.expect("PX ", "* 3090\r\n");
-  unit.expect("PL ", "* 0\r\n");
-  unit.expect("PU ", "* 6000\r\n");
-  unit.expect("TR ", "* 46.2857\r\n");
-  unit.expect("TN ", "* -3630\r\n");
-  unit.expect("TX ", "* 2410\r\n");
-  unit.expect("TL ", "* 0\r\n");
-  unit.expect("TU ", "* 6000\r\n");
+  // Per axis: resolution, minimum and maximum position, lower and upper speed limit.
+  for (const auto& [axis, values] : {std::pair{"P", std::vector<std::string>{"185.1428", "-3090", "3090", "0", "6000"}},
+                                     std::pair{"T", std::vector<std::string>{"46.2857", "-3630", "2410", "0", "6000"}}}) {
+    const char* items = "RNXLU";
+    for (int k = 0; k < 5; ++k) unit.expect(std::string(axis) + items[k] + " ", "* " + values[std::size_t(k)] + "\r\n");
+  }
 }
+
+// A unit initialised from the script above, its writes cleared.
+struct InitialisedPtu {
+  ScriptedTransport unit;
+  PtuProtocol ptu{unit};
+  InitialisedPtu() {
+    script_initialisation(unit);
+    REQUIRE(ptu.initialize() == DeviceStatus::ok);
+    unit.writes.clear();
+  }
+};
 
 }  // namespace
 
@@ -82,13 +89,7 @@ TEST_CASE("PTU initialisation tolerates the echo the unit sends before ED takes 
   CHECK(ptu.initialize() == DeviceStatus::ok);
 }
 
-TEST_CASE("PTU commands are sent as the protocol spells them", "[ptu]") {
-  ScriptedTransport unit;
-  script_initialisation(unit);
-  PtuProtocol ptu(unit);
-  REQUIRE(ptu.initialize() == DeviceStatus::ok);
-  unit.writes.clear();
-
+TEST_CASE_METHOD(InitialisedPtu, "PTU commands are sent as the protocol spells them", "[ptu]") {
   unit.expect("TP-500 ", "*\r\n");
   CHECK(ptu.set_position(PtuAxis::tilt, -500) == DeviceStatus::ok);
   unit.expect("PP3090 ", "*\r\n");
@@ -125,13 +126,8 @@ TEST_CASE("PTU commands are sent as the protocol spells them", "[ptu]") {
   CHECK(unit.unexpected.empty());
 }
 
-TEST_CASE("PTU goals and speeds outside the unit's limits are refused before anything is sent", "[ptu]") {
-  ScriptedTransport unit;
-  script_initialisation(unit);
-  PtuProtocol ptu(unit);
-  REQUIRE(ptu.initialize() == DeviceStatus::ok);
-  unit.writes.clear();
-  CHECK(ptu.set_position(PtuAxis::tilt, 2411) == DeviceStatus::invalid_argument);
+TEST_CASE_METHOD(InitialisedPtu, "PTU goals and speeds outside the unit's limits are refused before anything is sent",
+                 "[ptu]") {  CHECK(ptu.set_position(PtuAxis::tilt, 2411) == DeviceStatus::invalid_argument);
   CHECK(ptu.set_position(PtuAxis::tilt, -3631) == DeviceStatus::invalid_argument);
   CHECK(ptu.set_speed(PtuAxis::pan, 6001) == DeviceStatus::invalid_argument);
   CHECK(ptu.set_speed(PtuAxis::pan, -1) == DeviceStatus::invalid_argument);
@@ -151,12 +147,7 @@ TEST_CASE("PTU commands before initialisation are refused", "[ptu]") {
   CHECK(unit.writes.empty());
 }
 
-TEST_CASE("PTU error replies, limit hits, garbage, partial replies and timeouts", "[ptu]") {
-  ScriptedTransport unit;
-  script_initialisation(unit);
-  PtuProtocol ptu(unit);
-  REQUIRE(ptu.initialize() == DeviceStatus::ok);
-
+TEST_CASE_METHOD(InitialisedPtu, "PTU error replies, limit hits, garbage, partial replies and timeouts", "[ptu]") {
   SECTION("an error reply is a fault with the unit's message") {
     unit.expect("TP100 ", "! Illegal command argument\r\n");
     CHECK(ptu.set_position(PtuAxis::tilt, 100) == DeviceStatus::fault);
@@ -209,12 +200,7 @@ TEST_CASE("PTU error replies, limit hits, garbage, partial replies and timeouts"
   }
 }
 
-TEST_CASE("PTU reconnects after the port broke", "[ptu]") {
-  ScriptedTransport unit;
-  script_initialisation(unit);
-  PtuProtocol ptu(unit);
-  REQUIRE(ptu.initialize() == DeviceStatus::ok);
-  unit.fail_next_write = true;
+TEST_CASE_METHOD(InitialisedPtu, "PTU reconnects after the port broke", "[ptu]") {  unit.fail_next_write = true;
   CHECK(ptu.set_position(PtuAxis::tilt, 10) == DeviceStatus::fault);
   CHECK_FALSE(ptu.initialized());
   CHECK(ptu.set_position(PtuAxis::tilt, 10) == DeviceStatus::not_active);

@@ -36,7 +36,7 @@ TEST_CASE("sim devices: lens and head readings follow the commands") {
   CHECK(robot.left_lens().command_position(-5.0, 10ms) == DeviceStatus::invalid_argument);
 }
 
-TEST_CASE("sim devices: an injected fault reaches the caller; stop() still works") {
+TEST_CASE("sim devices: an injected fault reaches the caller, stop() still works") {
   as::sim::SimRobot robot({});
   as::hw::StereoFrame frame;
   REQUIRE(robot.base().command_velocity({0.2, 0.0, 0.0}, 10ms) == DeviceStatus::ok);

@@ -218,7 +218,7 @@ TEST_CASE("sim: the turntable covers 0..360 degrees and every view differs") {
   CHECK(views[0].at<std::uint8_t>(240, 320) > 0);
 }
 
-TEST_CASE("sim: the base drives a relative motion by odometry; the truth slips") {
+TEST_CASE("sim: the base drives a relative motion by odometry, the truth slips") {
   as::sim::WorldParameters p;
   p.robot.slip_sd = 0.05;
   as::sim::World world(p);

@@ -90,7 +90,7 @@ TEST_CASE("task: a camera fault mid-run fails the run, reports it and stops the 
   CHECK_FALSE(task.step());  // ended for good
 }
 
-TEST_CASE("task: a base that stops answering fails the run; stop() still reaches it") {
+TEST_CASE("task: a base that stops answering fails the run, stop() still reaches it") {
   Setup s;
   as::task::GrippingTask task(s.devices(), s.classifier, small_policy(),
                               truth_selector(s.robot, s.parameters.tracking.template_px), s.parameters);

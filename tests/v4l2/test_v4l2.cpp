@@ -128,7 +128,7 @@ TEST_CASE("Zoom lens: calibrated positions are device zoom units, rounded to the
   CHECK(lens.read_state(state, 10ms) == DeviceStatus::fault);
 }
 
-TEST_CASE("Zoom lens: a settle time keeps it moving after a command; bad devices fail configure", "[v4l2]") {
+TEST_CASE("Zoom lens: a settle time keeps it moving after a command, bad devices fail configure", "[v4l2]") {
   SECTION("settle time") {
     FakeZoomControl control;
     as::v4l2::ZoomLens lens(control, lens_table(), std::chrono::milliseconds(200));
@@ -220,7 +220,7 @@ TEST_CASE("Sequence camera: a folder, a glob and a video file written here, stam
   SECTION("a video file") {
     const std::string video = (folder / "clip.avi").string();
     {
-      cv::VideoWriter writer(video, cv::VideoWriter::fourcc('M', 'J', 'P', 'G'), 20.0, cv::Size(64, 48));
+      cv::VideoWriter writer(video, cv::CAP_FFMPEG, cv::VideoWriter::fourcc('M', 'J', 'P', 'G'), 20.0, cv::Size(64, 48));
       REQUIRE(writer.isOpened());
       for (int i = 0; i < 8; ++i) writer.write(cv::Mat(48, 64, CV_8UC3, cv::Scalar(30 * i, 30 * i, 30 * i)));
     }

@@ -73,7 +73,7 @@ TEST_CASE("criterion: expected gain over two or four cases", "[zoom][criterion]"
   CHECK_FALSE(information_gain(Eigen::Matrix2d(-Eigen::Matrix2d::Identity()), Eigen::Matrix2d(Eigen::Matrix2d::Identity())).ok());
 }
 
-TEST_CASE("criterion: the classifier weight always penalises; the paper's product would reward in SI units",
+TEST_CASE("criterion: the classifier weight always penalises, the paper's product would reward in SI units",
           "[zoom][criterion]") {
   ClassifierWeight<double> w{true, 500.0, 20.0, 1000.0};
   CHECK(w(500.0) == 1.0);

@@ -41,32 +41,25 @@ hw::DeviceStatus ServoGripper::on_deactivate() {
   return jaw != hw::DeviceStatus::ok ? jaw : lift;
 }
 
+hw::DeviceStatus ServoGripper::move(ServoJoint& joint, double goal_rad, bool& flag, bool flag_value,
+                                    std::chrono::nanoseconds timeout) {
+  if (!active()) return hw::DeviceStatus::not_active;
+  const hw::DeviceStatus status = joint.command(goal_rad, 0.0, timeout);
+  if (status == hw::DeviceStatus::ok) flag = flag_value;
+  return status;
+}
+
 hw::DeviceStatus ServoGripper::open(std::chrono::nanoseconds timeout) {
-  if (!active()) return hw::DeviceStatus::not_active;
-  const hw::DeviceStatus status = jaw_.command(settings_.jaw_open_rad, 0.0, timeout);
-  if (status == hw::DeviceStatus::ok) closing_ = false;
-  return status;
+  return move(jaw_, settings_.jaw_open_rad, closing_, false, timeout);
 }
-
 hw::DeviceStatus ServoGripper::close(std::chrono::nanoseconds timeout) {
-  if (!active()) return hw::DeviceStatus::not_active;
-  const hw::DeviceStatus status = jaw_.command(settings_.jaw_closed_rad, 0.0, timeout);
-  if (status == hw::DeviceStatus::ok) closing_ = true;
-  return status;
+  return move(jaw_, settings_.jaw_closed_rad, closing_, true, timeout);
 }
-
 hw::DeviceStatus ServoGripper::lift(std::chrono::nanoseconds timeout) {
-  if (!active()) return hw::DeviceStatus::not_active;
-  const hw::DeviceStatus status = lift_.command(settings_.lift_up_rad, 0.0, timeout);
-  if (status == hw::DeviceStatus::ok) lifting_ = true;
-  return status;
+  return move(lift_, settings_.lift_up_rad, lifting_, true, timeout);
 }
-
 hw::DeviceStatus ServoGripper::lower(std::chrono::nanoseconds timeout) {
-  if (!active()) return hw::DeviceStatus::not_active;
-  const hw::DeviceStatus status = lift_.command(settings_.lift_down_rad, 0.0, timeout);
-  if (status == hw::DeviceStatus::ok) lifting_ = false;
-  return status;
+  return move(lift_, settings_.lift_down_rad, lifting_, false, timeout);
 }
 
 hw::DeviceStatus ServoGripper::read_state(hw::GripperState& state, std::chrono::nanoseconds) {

@@ -210,43 +210,38 @@ hw::DeviceStatus PtuProtocol::initialize() {
   return hw::DeviceStatus::ok;
 }
 
-hw::DeviceStatus PtuProtocol::set_position(PtuAxis axis, long steps) {
+hw::DeviceStatus PtuProtocol::set_item(PtuAxis axis, char item, long value, long min, long max, const char* what) {
   if (!initialized()) return hw::DeviceStatus::not_active;
-  const PtuAxisInfo& info = info_[index(axis)];
-  if (steps < info.min_position || steps > info.max_position) {
-    last_error_ = "position " + std::to_string(steps) + " is outside the unit's limits";
+  if (value < min || value > max) {
+    last_error_ = std::string(what) + " " + std::to_string(value) + " is outside the unit's limits [" +
+                  std::to_string(min) + ", " + std::to_string(max) + "]";
     return hw::DeviceStatus::invalid_argument;
   }
   PtuReply reply;
-  return command(std::string(1, letter(axis)) + "P" + std::to_string(steps), reply, timeouts_.reply);
+  return command(std::string{letter(axis), item} + std::to_string(value), reply, timeouts_.reply);
 }
 
-hw::DeviceStatus PtuProtocol::position(PtuAxis axis, long& steps) {
+hw::DeviceStatus PtuProtocol::query_item(PtuAxis axis, char item, long& value) {
   if (!initialized()) return hw::DeviceStatus::not_active;
-  double value = 0;
-  const hw::DeviceStatus status = query_number(std::string(1, letter(axis)) + "P", value);
-  if (status == hw::DeviceStatus::ok) steps = std::lround(value);
+  double number = 0;
+  const hw::DeviceStatus status = query_number(std::string{letter(axis), item}, number);
+  if (status == hw::DeviceStatus::ok) value = std::lround(number);
   return status;
 }
+
+hw::DeviceStatus PtuProtocol::set_position(PtuAxis axis, long steps) {
+  const PtuAxisInfo& info = info_[index(axis)];
+  return set_item(axis, 'P', steps, info.min_position, info.max_position, "position");
+}
+
+hw::DeviceStatus PtuProtocol::position(PtuAxis axis, long& steps) { return query_item(axis, 'P', steps); }
 
 hw::DeviceStatus PtuProtocol::set_speed(PtuAxis axis, long steps_per_s) {
-  if (!initialized()) return hw::DeviceStatus::not_active;
   const PtuAxisInfo& info = info_[index(axis)];
-  if (steps_per_s < info.min_speed || steps_per_s > info.max_speed) {
-    last_error_ = "speed " + std::to_string(steps_per_s) + " is outside the unit's speed limits";
-    return hw::DeviceStatus::invalid_argument;
-  }
-  PtuReply reply;
-  return command(std::string(1, letter(axis)) + "S" + std::to_string(steps_per_s), reply, timeouts_.reply);
+  return set_item(axis, 'S', steps_per_s, info.min_speed, info.max_speed, "speed");
 }
 
-hw::DeviceStatus PtuProtocol::speed(PtuAxis axis, long& steps_per_s) {
-  if (!initialized()) return hw::DeviceStatus::not_active;
-  double value = 0;
-  const hw::DeviceStatus status = query_number(std::string(1, letter(axis)) + "S", value);
-  if (status == hw::DeviceStatus::ok) steps_per_s = std::lround(value);
-  return status;
-}
+hw::DeviceStatus PtuProtocol::speed(PtuAxis axis, long& steps_per_s) { return query_item(axis, 'S', steps_per_s); }
 
 hw::DeviceStatus PtuProtocol::set_position_rad(PtuAxis axis, double rad) {
   if (!initialized()) return hw::DeviceStatus::not_active;

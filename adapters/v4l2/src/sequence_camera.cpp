@@ -52,7 +52,7 @@ hw::DeviceStatus SequenceCamera::on_configure() {
     last_error_ = settings_.source + ": no image files";
     return hw::DeviceStatus::fault;
   }
-  if (!std::filesystem::is_regular_file(settings_.source) || !video_.open(settings_.source) || !video_.isOpened()) {
+  if (!std::filesystem::is_regular_file(settings_.source) || !video_.open(settings_.source, cv::CAP_FFMPEG) || !video_.isOpened()) {
     last_error_ = settings_.source + ": neither a folder of images, a glob nor a readable video file";
     return hw::DeviceStatus::fault;
   }

@@ -48,6 +48,10 @@ class ServoGripper final : public hw::Gripper {
   hw::DeviceStatus on_deactivate() override;
 
  private:
+  /// Sends `joint` to `goal_rad` and, once accepted, sets `flag` to `flag_value`.
+  hw::DeviceStatus move(ServoJoint& joint, double goal_rad, bool& flag, bool flag_value,
+                        std::chrono::nanoseconds timeout);
+
   DynamixelBus& bus_;
   ServoGripperSettings settings_;
   ServoJoint jaw_, lift_;

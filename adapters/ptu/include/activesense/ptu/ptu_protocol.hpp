@@ -97,6 +97,9 @@ class PtuProtocol {
   static std::size_t index(PtuAxis axis) { return axis == PtuAxis::pan ? 0 : 1; }
   static char letter(PtuAxis axis) { return axis == PtuAxis::pan ? 'P' : 'T'; }
   hw::DeviceStatus query_number(const std::string& text, double& value);
+  /// "<axis><item><value> " after checking value in [min, max]; "<axis><item> " read back.
+  hw::DeviceStatus set_item(PtuAxis axis, char item, long value, long min, long max, const char* what);
+  hw::DeviceStatus query_item(PtuAxis axis, char item, long& value);
   hw::DeviceStatus read_line(std::string& line, std::chrono::steady_clock::time_point deadline);
   void drain_stale_input();
 

@@ -1,7 +1,7 @@
 #pragma once
 /// \file
 /// A recording as a camera: a folder of images (in name order), a glob ("dir/*.png") or a video
-/// file, delivered frame by frame with stamps at a fixed rate (or the video's own), so that
+/// file (read through OpenCV's FFmpeg backend), delivered frame by frame with stamps at a fixed rate (or the video's own), so that
 /// the tracker and the task logic run on a user's recordings (no zoom: pair it with a fixed
 /// lens).
 
