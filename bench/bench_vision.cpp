@@ -54,7 +54,7 @@ const Frames& frames() {
       out.images.push_back(image);
     }
     if (out.images.size() == 200) {
-      out.centre = {160.0, 181.0};  // the top edge of the target's disk
+      out.centre = {200.0, 181.0};  // tracked over all 200 frames at 32x32 and 64x64
       out.source = "visp-mire2 (real)";
       return out;
     }

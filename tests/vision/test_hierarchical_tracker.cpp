@@ -49,11 +49,13 @@ struct SequenceError {
 // direction (turning back at the image's sides), slow scale drift, optional noise and gain/bias
 // ramps; the tracker starts on the anchor region.
 SequenceError run_sequence(int template_px, int levels, double step_px, int frames, bool gain_bias_change,
-                           bool compensate, double noise_sd = 0.0, std::uint64_t seed = 1) {
+                           bool compensate, double noise_sd = 0.0, std::uint64_t seed = 1,
+                           int coarse_search_px = TrackerParameters{}.coarse_search_px) {
   const cv::Mat tex = activesense::test::texture();
   const cv::Size size(640, 480);
   TrackerParameters p;
   p.levels = levels;
+  p.coarse_search_px = coarse_search_px;
   p.region.gain_bias = compensate;
   p.search_margin_px = int(std::ceil(step_px)) + 8;
   HierarchicalTracker tracker(p);
@@ -117,17 +119,21 @@ TEST_CASE("tracker: sub-pixel accuracy on translation + scale sequences", "[visi
   CHECK(e64.mean_scale <= 5e-4);
 }
 
-// Measured on this texture (30 frames, 32x32): 3 levels follow 10 px per frame, a single level
-// loses the target at 6 px. The issue's 15 px is not reached yet (3 levels lose it at 12 px).
-TEST_CASE("tracker: three levels follow 10 px per frame where one level loses the target",
+// Three levels with the coarse search (radius 4 coarse pixels, run when the coarsest level's
+// iterations end below ZNCC 0.9) follow 15 px per frame; without the search they lose the target
+// at 12 px; a single level, search included, loses it at 15 px.
+TEST_CASE("tracker: three levels follow 15 px per frame where one level loses the target",
           "[vision][hierarchical_tracker]") {
-  const auto three = run_sequence(32, 3, 10.0, 30, false, true);
-  const auto one = run_sequence(32, 1, 10.0, 30, false, true);
+  const auto three = run_sequence(32, 3, 15.0, 30, false, true);
+  const auto one = run_sequence(32, 1, 15.0, 30, false, true);
   INFO("3 levels: lost at " << three.lost_at << " (" << to_string(three.lost_status) << "), mean error " << three.mean_position_px << " px; 1 level: lost at "
                             << one.lost_at << ", mean error " << one.mean_position_px);
   CHECK(three.lost_at == -1);
   CHECK(three.mean_position_px < 0.05);
   CHECK((one.lost_at != -1 || one.mean_position_px > 1.0));
+  const auto without_search = run_sequence(32, 3, 15.0, 30, false, true, 0.0, 1, 0);
+  INFO("3 levels without the coarse search: lost at " << without_search.lost_at);
+  CHECK(without_search.lost_at != -1);
 }
 
 TEST_CASE("tracker: gain 0.7-1.3 and bias +-25 are tracked with compensation, not without",
@@ -267,4 +273,10 @@ TEST_CASE("tracker: bad input", "[vision][hierarchical_tracker]") {
   TrackerParameters no_levels;
   no_levels.levels = 0;
   CHECK_THROWS_AS(HierarchicalTracker(no_levels), activesense::core::InvalidArgument);
+  TrackerParameters wide_search;
+  wide_search.coarse_search_px = 9;
+  CHECK_THROWS_AS(HierarchicalTracker(wide_search), activesense::core::InvalidArgument);
+  TrackerParameters no_coarse_stop;
+  no_coarse_stop.region.coarse_stop_px = 0.0f;
+  CHECK_THROWS_AS(HierarchicalTracker(no_coarse_stop), activesense::core::InvalidArgument);
 }

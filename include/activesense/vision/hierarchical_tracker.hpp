@@ -35,11 +35,17 @@ struct TrackerParameters {
   float max_scale = 5.0f;
   float max_scale_capacity = 2.0f;  ///< the pyramid buffers hold regions up to this scale without reallocating
   int min_scale_template_px = 16;   ///< levels whose template is smaller estimate translation only
+  int coarse_search_px = 4;         ///< whole-pixel search radius on the coarsest level (0: none), run
+                                    ///< when its iterations end below coarse_search_below_zncc (not
+                                    ///< with robust weighting)
+  float coarse_search_below_zncc = 0.9f;
 
   void validate() const {
     core::require(levels >= 1 && levels <= 6, "levels", levels, "must lie in [1, 6]");
     region.validate();
     core::require(search_margin_px >= 0, "search_margin_px", search_margin_px, "must not be negative");
+    core::require(coarse_search_px >= 0 && coarse_search_px <= 8, "coarse_search_px", coarse_search_px,
+                  "must lie in [0, 8]");
     core::require_in_range("min_zncc", min_zncc, -1.0f, 1.0f);
     core::require(min_scale > 0.0f && min_scale < max_scale, "min_scale", min_scale, "must lie in (0, max_scale)");
     core::require(max_scale_capacity >= 1.0f, "max_scale_capacity", max_scale_capacity, "must be at least 1");
@@ -169,7 +175,26 @@ class HierarchicalTracker {
     for (int l = k - 1; l >= 0; --l) {
       auto& t = templates_[std::size_t(l)];
       const bool translation_only = l > 0 && std::min(t.width(), t.height()) < parameters_.min_scale_template_px;
-      const LevelResult r = t.track(pyramid_.level(l), pyramid_.origin(l), ux, uy, s, parameters_.region, translation_only);
+      LevelResult r =
+          t.track(pyramid_.level(l), pyramid_.origin(l), ux, uy, s, parameters_.region, translation_only, l > 0);
+      if (l == k - 1 && parameters_.coarse_search_px > 0 && r.finite && parameters_.region.robust == RobustLoss::none) {
+        // A motion beyond the iterations' reach leaves a poor match on the coarsest level: search
+        // around the prediction, iterate again from the best offset, keep the better match. Not
+        // with robust weighting: there a poor match is the expected occlusion, and the search's
+        // unweighted ZNCC would follow the occluder.
+        const float matched = t.zncc(pyramid_.level(l), pyramid_.origin(l), r.ux, r.uy, r.scale);
+        if (!(matched >= parameters_.coarse_search_below_zncc)) {
+          float sx = ux, sy = uy;
+          t.search(pyramid_.level(l), pyramid_.origin(l), sx, sy, s, parameters_.coarse_search_px);
+          LevelResult searched =
+              t.track(pyramid_.level(l), pyramid_.origin(l), sx, sy, s, parameters_.region, translation_only, true);
+          if (searched.finite &&
+              t.zncc(pyramid_.level(l), pyramid_.origin(l), searched.ux, searched.uy, searched.scale) > matched) {
+            searched.iterations += r.iterations;
+            r = searched;
+          }
+        }
+      }
       result.iterations[std::size_t(l)] = r.iterations;
       if (!r.finite) {
         result.status = TrackStatus::lost_diverged;

@@ -32,6 +32,7 @@ enum class RobustLoss { none, huber, tukey };
 struct RegionTrackerParameters {
   int max_iterations = 20;    ///< iteration cap per level
   float stop_px = 0.005f;     ///< stop when the template border moves less (in the level's pixels)
+  float coarse_stop_px = 0.05f;  ///< the same on the coarser levels, whose estimate only starts the next
   bool gain_bias = true;      ///< compensate an affine change of brightness
   RobustLoss robust = RobustLoss::none;
   float huber_k = 1.345f;     ///< Huber's constant, in robust standard deviations of the residuals
@@ -42,6 +43,7 @@ struct RegionTrackerParameters {
   void validate() const {
     core::require(max_iterations >= 1, "max_iterations", max_iterations, "must be at least 1");
     core::require_positive("stop_px", stop_px);
+    core::require_positive("coarse_stop_px", coarse_stop_px);
     core::require_positive("huber_k", huber_k);
     core::require_positive("tukey_c", tukey_c);
   }
@@ -83,6 +85,8 @@ class LevelTemplate {
     col_weight_.resize(std::size_t(w));
     row_index_.resize(std::size_t(h));
     row_weight_.resize(std::size_t(h));
+    // Rows for the horizontal pass of the warp: enough for scales up to 4.
+    horizontal_.resize(std::size_t(4 * h + 4) * std::size_t(w));
     radius_ = std::hypot(offset_x_.back(), offset_y_.back());
   }
 
@@ -130,15 +134,22 @@ class LevelTemplate {
     // Translation only, for the levels where the template is too small to fix the scale.
     const Eigen::Matrix2f normal2 = normal.topLeftCorner<2, 2>();
     translation_update_ = normal2.ldlt().solve(geometric.leftCols<2>().transpose());
+    // b = M I(f(x)) - M T: M T once here (zero up to rounding when M annihilates T).
+    update_of_template_ = update_ * t;
+    translation_update_of_template_ = translation_update_ * t;
+    sum_t_ = double(t.sum());
+    sum_tt_ = double(t.cast<double>().squaredNorm());
     gain_bias_ = gain_bias;
     return true;
   }
 
   /// Iterates from (ux, uy, s) (this level's image pixels) on a level buffer whose pixel (0, 0)
   /// is at image pixel `origin`. With `translation_only` the scale is held (used on the coarse
-  /// levels, whose small templates determine the scale poorly).
+  /// levels, whose small templates determine the scale poorly); `coarse` stops at
+  /// coarse_stop_px instead of stop_px.
   LevelResult track(const cv::Mat& level, cv::Point origin, float ux, float uy, float s,
-                    const RegionTrackerParameters& p, bool translation_only = false) {
+                    const RegionTrackerParameters& p, bool translation_only = false, bool coarse = false) {
+    const float stop_px = coarse ? p.coarse_stop_px : p.stop_px;
     LevelResult result;
     float best_error = std::numeric_limits<float>::infinity();
     float best_ux = ux, best_uy = uy, best_s = s;
@@ -148,7 +159,7 @@ class LevelTemplate {
       result.iterations = iteration + 1;
       bool inside = true;
       warp(level, origin, ux, uy, s, inside);
-      const float error = photometric_residual();
+      const float error = photometric_residual(p.robust != RobustLoss::none);
       if (!std::isfinite(error)) {
         result.finite = false;
         break;
@@ -180,7 +191,7 @@ class LevelTemplate {
       uy = best_uy - best_s * applied(1) / (1.0f + applied(2));
       s = best_s / (1.0f + applied(2));
       const float border_motion = best_s * (std::hypot(applied(0), applied(1)) + std::abs(applied(2)) * radius_);
-      if (border_motion < p.stop_px) {
+      if (border_motion < stop_px) {
         // Converged: accept the last step without another sample.
         best_ux = ux;
         best_uy = uy;
@@ -195,29 +206,50 @@ class LevelTemplate {
     return result;
   }
 
-  /// The zero-mean normalised cross-correlation of the template with the image under (u, s).
+  /// An exhaustive search over whole-pixel translations within `radius` of (ux, uy) at scale s
+  /// for the highest ZNCC (not the brightness-fitted residual, which a flat patch minimises);
+  /// moves (ux, uy) to the best offset. Run on the coarsest level before the iterations, it
+  /// widens their basin of convergence by the search radius.
+  void search(const cv::Mat& level, cv::Point origin, float& ux, float& uy, float s, int radius) {
+    float best = -std::numeric_limits<float>::infinity();
+    int best_dx = 0, best_dy = 0;
+    const auto consider = [&](int dx, int dy) {
+      bool inside = true;
+      warp(level, origin, ux + float(dx), uy + float(dy), s, inside);
+      if (!inside) return;
+      const float score = correlation();
+      if (score > best) {
+        best = score;
+        best_dx = dx;
+        best_dy = dy;
+      }
+    };
+    for (int dy = -radius; dy <= radius; ++dy) {
+      for (int dx = -radius; dx <= radius; ++dx) consider(dx, dy);
+    }
+    ux += float(best_dx);
+    uy += float(best_dy);
+  }
+
+  /// The zero-mean normalised cross-correlation of the template with the image under (u, s),
+  /// from vectorised sums over the warped samples and the template's precomputed ones.
   float zncc(const cv::Mat& level, cv::Point origin, float ux, float uy, float s) {
     bool inside = true;
     warp(level, origin, ux, uy, s, inside);
-    const std::size_t n = values_.size();
-    double mt = 0.0, mi = 0.0;
-    for (std::size_t i = 0; i < n; ++i) {
-      mt += values_[i];
-      mi += warped_[i];
-    }
-    mt /= double(n);
-    mi /= double(n);
-    double st = 0.0, si = 0.0, sti = 0.0;
-    for (std::size_t i = 0; i < n; ++i) {
-      const double dt = values_[i] - mt, di = warped_[i] - mi;
-      st += dt * dt;
-      si += di * di;
-      sti += dt * di;
-    }
-    return st > 0.0 && si > 0.0 ? float(sti / std::sqrt(st * si)) : 0.0f;
+    return correlation();
   }
 
  private:
+  // The ZNCC of the template with the warped samples.
+  float correlation() const {
+    const Eigen::Map<const Eigen::VectorXf> w(warped_.data(), Eigen::Index(warped_.size()));
+    const Eigen::Map<const Eigen::VectorXf> t(values_.data(), Eigen::Index(values_.size()));
+    const double n = double(values_.size());
+    const double si = double(w.sum()), sii = double(w.squaredNorm()), sti = double(w.dot(t));
+    const double st = n * sum_tt_ - sum_t_ * sum_t_, ss = n * sii - si * si;
+    return st > 0.0 && ss > 0.0 ? float((n * sti - sum_t_ * si) / std::sqrt(st * ss)) : 0.0f;
+  }
+
   static float sample(const cv::Mat& image, float x, float y, bool& inside) {
     const int x0 = int(std::floor(x)), y0 = int(std::floor(y));
     if (x0 < 0 || y0 < 0 || x0 + 1 >= image.cols || y0 + 1 >= image.rows) {
@@ -251,6 +283,28 @@ class LevelTemplate {
     };
     axis(offset_x_, ux, float(origin.x), level.cols, col_index_, col_weight_);
     axis(offset_y_, uy, float(origin.y), level.rows, row_index_, row_weight_);
+    // Horizontally first, once per source row the samples need (the columns' indices and
+    // weights are the same for every row), then vertically, contiguous and vectorisable.
+    const int first_row = row_index_.front(), rows = row_index_.back() + 2 - first_row;
+    if (rows > 0 && std::size_t(rows) * std::size_t(w_) <= horizontal_.size()) {
+      for (int y = 0; y < rows; ++y) {
+        const float* src = level.ptr<float>(first_row + y);
+        float* out = &horizontal_[std::size_t(y * w_)];
+        for (int c = 0; c < w_; ++c) {
+          const int x0 = col_index_[std::size_t(c)];
+          out[c] = src[x0] + col_weight_[std::size_t(c)] * (src[x0 + 1] - src[x0]);
+        }
+      }
+      for (int r = 0; r < h_; ++r) {
+        const float ay = row_weight_[std::size_t(r)];
+        const float* top = &horizontal_[std::size_t((row_index_[std::size_t(r)] - first_row) * w_)];
+        const float* bottom = top + w_;
+        float* out = &warped_[std::size_t(r * w_)];
+        for (int c = 0; c < w_; ++c) out[c] = top[c] + ay * (bottom[c] - top[c]);
+      }
+      return;
+    }
+    // A scale beyond the row buffer (or rows out of order): bilinear sample by sample.
     for (int r = 0; r < h_; ++r) {
       const float ay = row_weight_[std::size_t(r)];
       const float* r0 = level.ptr<float>(row_index_[std::size_t(r)]);
@@ -266,42 +320,39 @@ class LevelTemplate {
     }
   }
 
-  // The residual after the best affine brightness fit (when compensating), its sum of squares.
-  float photometric_residual() {
-    const std::size_t n = values_.size();
+  // The sum of squares of the residual after the best affine brightness fit (when compensating),
+  // by vectorised reductions over the warped samples (the template's sums are precomputed); the
+  // residuals themselves are stored only for the robust weights.
+  float photometric_residual(bool store) {
+    const Eigen::Map<const Eigen::VectorXf> w(warped_.data(), Eigen::Index(warped_.size()));
+    const Eigen::Map<const Eigen::VectorXf> t(values_.data(), Eigen::Index(values_.size()));
+    const double n = double(values_.size());
     float gain = 1.0f, bias = 0.0f;
     if (gain_bias_) {
-      double st = 0, stt = 0, si = 0, sti = 0;
-      for (std::size_t i = 0; i < n; ++i) {
-        st += values_[i];
-        stt += double(values_[i]) * values_[i];
-        si += warped_[i];
-        sti += double(values_[i]) * warped_[i];
-      }
-      const double det = double(n) * stt - st * st;
+      const double si = double(w.sum()), sti = double(w.dot(t));
+      const double det = n * sum_tt_ - sum_t_ * sum_t_;
       if (det > 0.0) {
-        gain = float((double(n) * sti - st * si) / det);
-        bias = float((si - double(gain) * st) / double(n));
+        gain = float((n * sti - sum_t_ * si) / det);
+        bias = float((si - double(gain) * sum_t_) / n);
       }
     }
-    float sum = 0.0f;
-    for (std::size_t i = 0; i < n; ++i) {
-      residual_[i] = warped_[i] - gain * values_[i] - bias;
-      sum += residual_[i] * residual_[i];
-    }
-    return sum;
+    if (!store) return ((w - gain * t).array() - bias).square().sum();
+    Eigen::Map<Eigen::VectorXf> residual(residual_.data(), Eigen::Index(residual_.size()));
+    residual = (w - gain * t).array() - bias;
+    return residual.squaredNorm();
   }
 
   // b = M (I(f(x)) - T): M annihilates span{T, 1}, so the gain/bias residual need not be removed.
   Eigen::Vector3f solve_fixed(bool translation_only) {
     const Eigen::Map<const Eigen::VectorXf> warped(warped_.data(), Eigen::Index(warped_.size()));
-    const Eigen::Map<const Eigen::VectorXf> values(values_.data(), Eigen::Index(values_.size()));
+    Eigen::Vector3f b = Eigen::Vector3f::Zero();
     if (translation_only) {
-      Eigen::Vector3f b = Eigen::Vector3f::Zero();
-      b.head<2>().noalias() = translation_update_ * (warped - values);
+      b.head<2>().noalias() = translation_update_ * warped;
+      b.head<2>() -= translation_update_of_template_;
       return b;
     }
-    return update_ * (warped - values);
+    b.noalias() = update_ * warped;
+    return b - update_of_template_;
   }
 
   // IRLS on the 5 parameters with Huber or Tukey weights of the brightness-fitted residuals.
@@ -350,10 +401,16 @@ class LevelTemplate {
   bool gain_bias_ = true;
   std::vector<float> offset_x_, offset_y_, values_, warped_, residual_, weights_, sorted_;
   Eigen::Matrix<float, Eigen::Dynamic, 5> jacobian_;  // [Tx, Ty, Tx x + Ty y, T, 1]
-  Eigen::MatrixXf update_;                            // M, 3 x N
-  Eigen::MatrixXf translation_update_;                // the translation-only M, 2 x N
+  // M (3 x N) and the translation-only M (2 x N), row-major: each row a dot product with the
+  // warped samples.
+  Eigen::Matrix<float, 3, Eigen::Dynamic, Eigen::RowMajor> update_;
+  Eigen::Matrix<float, 2, Eigen::Dynamic, Eigen::RowMajor> translation_update_;
+  Eigen::Vector3f update_of_template_ = Eigen::Vector3f::Zero();
+  Eigen::Vector2f translation_update_of_template_ = Eigen::Vector2f::Zero();
+  double sum_t_ = 0.0, sum_tt_ = 0.0;
   std::vector<int> col_index_, row_index_;
   std::vector<float> col_weight_, row_weight_;
+  std::vector<float> horizontal_;  // the warp's horizontal pass, one row per source row
 };
 
 }  // namespace activesense::vision

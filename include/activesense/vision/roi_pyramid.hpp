@@ -34,7 +34,7 @@ class RoiPyramid {
     buffers_.assign(std::size_t(levels), cv::Mat());
     levels_.assign(std::size_t(levels), cv::Mat());
     for (int l = 0; l < levels; ++l) buffers_[std::size_t(l)].create(size.height >> l, size.width >> l, CV_32F);
-    row_buffer_.create(size.height, size.width / 2 + 1, CV_32F);
+    row_buffer_.create(size.height / 2 + 1, size.width, CV_32F);
   }
 
   /// The largest level-0 region build() accepts.
@@ -95,15 +95,27 @@ class RoiPyramid {
   }
 
   // One pyramid step (the 5-tap binomial filter, even samples kept) from `in` into `out` of size
-  // ((in + 1) / 2), borders replicated, through the preallocated row buffer.
+  // ((in + 1) / 2), borders replicated, through the preallocated row buffer: vertically first,
+  // at the even rows only (contiguous, vectorised), then horizontally at the even columns of
+  // those rows, so that the scalar, strided pass runs over half the rows.
   void reduce(const cv::Mat& in, cv::Mat& out) {
     cv::Mat& rows = row_buffer_;
     const int w = in.cols, h = in.rows, ow = out.cols, oh = out.rows;
-    // Horizontal pass at the even columns, every row: interior columns without clamping.
-    const int interior_end = std::max(1, std::min(ow, (w - 3) / 2 + 1));
-    for (int r = 0; r < h; ++r) {
-      const float* src = in.ptr<float>(r);
+    for (int r = 0; r < oh; ++r) {
+      const int y = 2 * r;
+      const float* m2 = in.ptr<float>(std::clamp(y - 2, 0, h - 1));
+      const float* m1 = in.ptr<float>(std::clamp(y - 1, 0, h - 1));
+      const float* c0 = in.ptr<float>(y);
+      const float* p1 = in.ptr<float>(std::clamp(y + 1, 0, h - 1));
+      const float* p2 = in.ptr<float>(std::clamp(y + 2, 0, h - 1));
       float* dst = rows.ptr<float>(r);
+      for (int c = 0; c < w; ++c) dst[c] = (m2[c] + p2[c] + 4.0f * (m1[c] + p1[c]) + 6.0f * c0[c]) * (1.0f / 16.0f);
+    }
+    // Horizontally at the even columns: interior columns without clamping.
+    const int interior_end = std::max(1, std::min(ow, (w - 3) / 2 + 1));
+    for (int r = 0; r < oh; ++r) {
+      const float* src = rows.ptr<float>(r);
+      float* dst = out.ptr<float>(r);
       const auto clamped = [&](int c) {
         const int x = 2 * c;
         const auto at = [&](int dx) { return src[std::clamp(x + dx, 0, w - 1)]; };
@@ -115,17 +127,6 @@ class RoiPyramid {
         dst[c] = (p[-2] + p[2] + 4.0f * (p[-1] + p[1]) + 6.0f * p[0]) * (1.0f / 16.0f);
       }
       for (int c = interior_end; c < ow; ++c) clamped(c);
-    }
-    // Vertical pass at the even rows.
-    for (int r = 0; r < oh; ++r) {
-      const int y = 2 * r;
-      const float* m2 = rows.ptr<float>(std::clamp(y - 2, 0, h - 1));
-      const float* m1 = rows.ptr<float>(std::clamp(y - 1, 0, h - 1));
-      const float* c0 = rows.ptr<float>(y);
-      const float* p1 = rows.ptr<float>(std::clamp(y + 1, 0, h - 1));
-      const float* p2 = rows.ptr<float>(std::clamp(y + 2, 0, h - 1));
-      float* dst = out.ptr<float>(r);
-      for (int c = 0; c < ow; ++c) dst[c] = (m2[c] + p2[c] + 4.0f * (m1[c] + p1[c]) + 6.0f * c0[c]) * (1.0f / 16.0f);
     }
   }
 
