@@ -72,9 +72,11 @@ float bilinear(const cv::Mat& texture, double x, double y) {
   return (1 - fy) * ((1 - fx) * r0[x0] + fx * r0[x1]) + fy * ((1 - fx) * r1[x0] + fx * r1[x1]);
 }
 
-// floor(x) as an int for |x| < 2^31, without a call into libm (x86-64 has no float floor
-// instruction before SSE4.1).
+// floor(x) as an int, without a call into libm (x86-64 has no float floor instruction before
+// SSE4.1). x is clamped to +-1e9 first (NaN to -1e9), so that a ray that meets nothing (a camera
+// outside the room, t infinite) gives a defined texel instead of an overflowing conversion.
 inline int floor_to_int(float x) {
+  x = std::fmin(std::fmax(x, -1e9f), 1e9f);
   const int i = int(x);
   return i - int(x < float(i));
 }
@@ -273,7 +275,7 @@ void Scene::render_room_row(const Eigen::Vector3d& o, const Eigen::Vector3d& d0,
     } else {
       const float pz = oz + t * dz;
       const float along = t == tx ? py + (dx > 0.0f ? 0.0f : 3.0f) : px + (dy > 0.0f ? 6.0f : 9.0f);
-      const int r = std::clamp(int((top - pz) * float(1.0 / wall_texel_z_m)), 0, wall_height - 1);
+      const int r = std::clamp(floor_to_int((top - pz) * float(1.0 / wall_texel_z_m)), 0, wall_height - 1);
       texel = wall[r * wall_width + (floor_to_int((along * float(1.0 / wall_texel_m))) & (wall_width - 1))];
     }
     row[u] = lit[texel];

@@ -28,6 +28,11 @@ namespace activesense::task {
 
 /// Parameters of the stereo target tracker. Plain value type.
 struct StereoTrackerParameters {
+  /// The trackers' coarse search is off here: the filter predicts the object's image position,
+  /// and a poor coarse match while the robot circles the object is a new view of it, not a large
+  /// motion; searching then jumps to the background (docs/tracker.md).
+  StereoTrackerParameters() { tracker.coarse_search_px = 0; }
+
   vision::TrackerParameters tracker;
   int template_px = 32;                 ///< template size at (re-)initialisation
   double jerk_psd = 0.05;               ///< q of the white-jerk model, m^2/s^5
