@@ -11,6 +11,7 @@
 // fraction of frames reported lost or more than 2 px off.
 #include <algorithm>
 #include <cmath>
+#include <map>
 #include <memory>
 #include <random>
 #include <string>
@@ -152,6 +153,18 @@ void run_sequence(benchmark::State& state, const Frames& f, Tracker& tracker) {
   }
 }
 
+// A sequence's frames converted once (outside the timing) by `convert`, one cache per call site;
+// std::map keeps the returned vectors in place as other sequences are added.
+template <class Image, class Convert>
+const std::vector<Image>& converted_frames(const Frames& f, Convert convert) {
+  static std::map<const Frames*, std::vector<Image>> cache;
+  const auto [entry, inserted] = cache.try_emplace(&f);
+  if (inserted) {
+    for (const cv::Mat& image : f.images) entry->second.push_back(convert(image));
+  }
+  return entry->second;
+}
+
 // The library's tracker, 3 levels (the default parameters).
 struct Ours {
   activesense::vision::HierarchicalTracker tracker;
@@ -198,18 +211,11 @@ struct PyrLK {
 // around the previous estimate (frames converted to float once, outside the timing).
 struct Ecc {
   static const std::vector<cv::Mat>& float_frames(const Frames& f) {
-    static std::vector<std::pair<const Frames*, std::vector<cv::Mat>>> cache;
-    for (const auto& [key, images] : cache) {
-      if (key == &f) return images;
-    }
-    std::vector<cv::Mat> images;
-    for (const cv::Mat& image : f.images) {
+    return converted_frames<cv::Mat>(f, [](const cv::Mat& image) {
       cv::Mat converted;
       image.convertTo(converted, CV_32F);
-      images.push_back(converted);
-    }
-    cache.emplace_back(&f, std::move(images));
-    return cache.back().second;
+      return converted;
+    });
   }
   cv::Mat templ;
   cv::Point2d top_left;
@@ -246,14 +252,11 @@ struct Ecc {
 template <class Warp>
 struct VispSsd {
   static const std::vector<vpImage<unsigned char>>& visp_frames(const Frames& f) {
-    static std::vector<std::pair<const Frames*, std::vector<vpImage<unsigned char>>>> cache;
-    for (const auto& [key, images] : cache) {
-      if (key == &f) return images;
-    }
-    std::vector<vpImage<unsigned char>> images(f.images.size());
-    for (std::size_t k = 0; k < f.images.size(); ++k) vpImageConvert::convert(f.images[k], images[k]);
-    cache.emplace_back(&f, std::move(images));
-    return cache.back().second;
+    return converted_frames<vpImage<unsigned char>>(f, [](const cv::Mat& image) {
+      vpImage<unsigned char> converted;
+      vpImageConvert::convert(image, converted);
+      return converted;
+    });
   }
   Warp warp;
   std::unique_ptr<vpTemplateTrackerSSDInverseCompositional> tracker;

@@ -223,8 +223,8 @@ TEST_CASE("tracker: tracking a frame allocates nothing", "[vision][hierarchical_
 
 TEST_CASE("tracker: robust weighting keeps the target under a partial occlusion", "[vision][hierarchical_tracker]") {
   // A black bar over 10 of the 64 template columns (16 %), the target moved by (2.3, -1.1) px.
-  // Measured on Klimt.pgm: plain least squares 4.5 px off, Huber 0.27 px, Tukey 0.21 px; on the
-  // procedural texture (no data): 2.0, 0.58 and 0.39 px.
+  // Measured on Klimt.pgm: plain least squares 8.9 px off (the coarse search follows the bar),
+  // Huber 0.28 px, Tukey 0.21 px; on the procedural texture (no data): 5.8, 0.58 and 0.30 px.
   const cv::Mat tex = activesense::test::texture();
   const cv::Size size(640, 480);
   cv::Mat frame = activesense::test::render(tex, anchor, {2.3, -1.1}, 1.0, size);

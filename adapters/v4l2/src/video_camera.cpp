@@ -10,6 +10,7 @@
 namespace activesense::v4l2 {
 
 hw::DeviceStatus VideoCamera::on_configure() {
+  streams_.clear();
   capture_.release();
   sequence_ = 0;
   struct stat info {};
@@ -34,12 +35,15 @@ hw::DeviceStatus VideoCamera::on_configure() {
     return hw::DeviceStatus::fault;
   }
   if (settings_.frames_per_s > 0) capture_.set(cv::CAP_PROP_FPS, settings_.frames_per_s);
+  streams_.assign(1, capture_);  // shares the device with capture_, for waitAny
+  ready_.reserve(1);
   size_ = {int(capture_.get(cv::CAP_PROP_FRAME_WIDTH)), int(capture_.get(cv::CAP_PROP_FRAME_HEIGHT))};
   last_error_.clear();
   return hw::DeviceStatus::ok;
 }
 
 hw::DeviceStatus VideoCamera::on_deactivate() {
+  streams_.clear();
   capture_.release();
   return hw::DeviceStatus::ok;
 }
@@ -47,11 +51,10 @@ hw::DeviceStatus VideoCamera::on_deactivate() {
 hw::DeviceStatus VideoCamera::grab(hw::Frame& frame, std::chrono::nanoseconds timeout) {
   if (!active()) return hw::DeviceStatus::not_active;
   if (!capture_.isOpened() && configure() != hw::DeviceStatus::ok) return hw::DeviceStatus::fault;
-  std::vector<int> ready;
-  const std::vector<cv::VideoCapture> streams{capture_};
   try {
-    if (!cv::VideoCapture::waitAny(streams, ready, std::chrono::duration_cast<std::chrono::nanoseconds>(timeout).count()) ||
-        ready.empty()) {
+    if (!cv::VideoCapture::waitAny(streams_, ready_,
+                                   std::chrono::duration_cast<std::chrono::nanoseconds>(timeout).count()) ||
+        ready_.empty()) {
       return hw::DeviceStatus::timeout;
     }
   } catch (const cv::Exception& e) {

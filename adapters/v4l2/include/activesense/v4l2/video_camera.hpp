@@ -5,6 +5,7 @@
 /// stamped with the driver's buffer time (CLOCK_MONOTONIC on UVC) where it gives one.
 
 #include <string>
+#include <vector>
 
 #include <opencv2/videoio.hpp>
 
@@ -40,6 +41,8 @@ class VideoCamera final : public hw::Camera {
  private:
   VideoCameraSettings settings_;
   cv::VideoCapture capture_;
+  std::vector<cv::VideoCapture> streams_;  // capture_ again, as VideoCapture::waitAny takes it
+  std::vector<int> ready_;
   cv::Mat raw_;
   cv::Size size_;
   std::uint64_t sequence_ = 0;
