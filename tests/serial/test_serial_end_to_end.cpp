@@ -107,6 +107,10 @@ TEST_CASE("Head on a PTU's tilt and two Dynamixel vergence servos, over pseudo-t
   } while (state.moving && std::chrono::steady_clock::now() < deadline);
   CHECK(moved);
   CHECK_FALSE(state.moving);
+  // "Not moving" is within a step of the goal (PtuJoint's settled_steps): wait for the unit's
+  // own end of motion ("A") before reading the final position.
+  REQUIRE(ptu.await(2s) == DeviceStatus::ok);
+  REQUIRE(head.read_state(state, 100ms) == DeviceStatus::ok);
   const double tilt_step = 46.2857 * 3.14159265358979 / 648000;
   const double servo_step = 2 * 3.14159265358979 / 4096;
   CHECK(std::fabs(state.joints.tilt_rad - goal.tilt_rad) <= tilt_step);
@@ -116,7 +120,6 @@ TEST_CASE("Head on a PTU's tilt and two Dynamixel vergence servos, over pseudo-t
   CHECK(double(servo_bus.value(2, x::goal_position)) == Approx(2048 + 0.15 / servo_step).margin(0.5));
   const auto sent = ptu_device.commands();
   CHECK(std::find(sent.begin(), sent.end(), "TP" + std::to_string(std::lround(-0.2 / tilt_step))) != sent.end());
-  CHECK(ptu.await(2s) == DeviceStatus::ok);
 
   // Beyond the head's limits, or beyond a device's: refused, nothing moves.
   goal.vergence_left_rad = 2.0;
