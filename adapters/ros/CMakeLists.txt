@@ -1,0 +1,73 @@
+# ROS 1 (component `ros`), built when Debian's ROS 1 development packages are found: the hw/
+# devices on ROS topics, rosbag replay and recording, and two programs, activesense_node (the
+# gripping task as a ROS node) and activesense_sim_bridge (the simulated robot on the same
+# topics), with a launch file that runs both on one machine (docs/ros.md).
+#
+# ROS's CMake configs (catkin) run Python helpers that need Debian's python3 with its ROS
+# modules; a python3 earlier on PATH (pyenv, a virtualenv) lacks them, so point them at it.
+if(EXISTS /usr/bin/python3)
+  set(PYTHON_EXECUTABLE /usr/bin/python3)
+  set(Python3_EXECUTABLE /usr/bin/python3)
+endif()
+# catkin turns BUILD_SHARED_LIBS on in the cache unless it is defined: keep the project's default.
+if(NOT DEFINED CACHE{BUILD_SHARED_LIBS})
+  set(BUILD_SHARED_LIBS OFF CACHE BOOL "Build shared libraries")
+endif()
+
+set(_activesense_ros_packages roscpp rosbag cv_bridge message_filters tf2_ros std_msgs std_srvs sensor_msgs
+    geometry_msgs nav_msgs trajectory_msgs diagnostic_msgs)
+set(_activesense_ros_missing "")
+foreach(package IN LISTS _activesense_ros_packages)
+  find_package(${package} QUIET CONFIG)
+  if(NOT ${package}_FOUND)
+    list(APPEND _activesense_ros_missing ${package})
+  endif()
+endforeach()
+if(_activesense_ros_missing)
+  message(STATUS "ActiveSense: ROS 1 packages not found (${_activesense_ros_missing}), component ros not built")
+  return()
+endif()
+
+# The ROS packages give include folders and libraries (absolute paths and -l flags), which the
+# component exports as they are: a consumer needs no ROS CMake (nor its Python) to link it.
+set(_activesense_ros_includes "")
+set(_activesense_ros_libraries "")
+foreach(package IN LISTS _activesense_ros_packages)
+  list(APPEND _activesense_ros_includes ${${package}_INCLUDE_DIRS})
+  list(APPEND _activesense_ros_libraries ${${package}_LIBRARIES})
+endforeach()
+list(REMOVE_DUPLICATES _activesense_ros_includes)
+list(REMOVE_DUPLICATES _activesense_ros_libraries)
+# cv_bridge lists every OpenCV module; the component needs only these.
+list(FILTER _activesense_ros_libraries EXCLUDE REGEX "^-lopencv_")
+
+find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc imgcodecs)
+activesense_add_component(ros
+  SOURCES src/conversions.cpp src/joint_topics.cpp src/topic_camera.cpp src/topic_head.cpp src/topic_lens.cpp
+          src/topic_base.cpp src/topic_gripper.cpp src/bag_replay.cpp src/bag_recorder.cpp
+  PUBLIC_LINK opencv_core opencv_imgproc opencv_imgcodecs ${_activesense_ros_libraries}
+  DEPENDENCIES "OpenCV 4 COMPONENTS core imgproc imgcodecs")
+# ROS's headers are system headers: their warnings are not ours.
+target_include_directories(activesense_ros SYSTEM PUBLIC ${_activesense_ros_includes})
+
+# The ROS package in the build tree: package.xml, the launch files and the programs in one
+# folder, found by roslaunch through ROS_PACKAGE_PATH=<build>/ros.
+set(ACTIVESENSE_ROS_PACKAGE_DIR "${PROJECT_BINARY_DIR}/ros/activesense" CACHE INTERNAL "")
+configure_file("${PROJECT_SOURCE_DIR}/package.xml" "${ACTIVESENSE_ROS_PACKAGE_DIR}/package.xml" COPYONLY)
+configure_file(launch/sim.launch "${ACTIVESENSE_ROS_PACKAGE_DIR}/launch/sim.launch" COPYONLY)
+
+add_executable(activesense_node nodes/activesense_node.cpp nodes/task_node.cpp)
+target_link_libraries(activesense_node PRIVATE activesense_ros activesense_project_options)
+add_executable(activesense_sim_bridge nodes/sim_bridge.cpp)
+target_link_libraries(activesense_sim_bridge PRIVATE activesense_ros activesense_sim activesense_project_options)
+set_target_properties(activesense_node activesense_sim_bridge PROPERTIES
+  RUNTIME_OUTPUT_DIRECTORY "${ACTIVESENSE_ROS_PACKAGE_DIR}")
+
+if(ACTIVESENSE_INSTALL)
+  # catkin's install layout: share/<package> for package.xml and launch files, lib/<package>
+  # for the programs, and the marker that makes the prefix a workspace roslaunch searches.
+  install(FILES "${PROJECT_SOURCE_DIR}/package.xml" DESTINATION share/activesense)
+  install(FILES launch/sim.launch DESTINATION share/activesense/launch)
+  install(TARGETS activesense_node activesense_sim_bridge RUNTIME DESTINATION lib/activesense)
+  install(FILES marker.catkin DESTINATION . RENAME .catkin)
+endif()

@@ -1,0 +1,57 @@
+#pragma once
+/// \file
+/// A holonomic mobile base (section 3.1) on ROS topics: geometry_msgs/Twist on cmd_vel (base
+/// frame, REP 103) and nav_msgs/Odometry (the base's pose in its odom frame, REP 105). A relative
+/// motion (move_relative) is driven from the odometry: each read_odometry() sends the velocity
+/// that closes the remaining displacement (proportional, within the speed limits) until it is
+/// within tolerance, then stops; odometry reports `moving` meanwhile.
+
+#include <optional>
+#include <string>
+
+#include <ros/callback_queue.h>
+#include <ros/node_handle.h>
+#include <ros/publisher.h>
+#include <ros/subscriber.h>
+
+#include "activesense/hw/base.hpp"
+
+namespace activesense::ros {
+
+/// Topics and the relative-motion controller's parameters.
+struct BaseTopics {
+  std::string cmd_vel = "cmd_vel";
+  std::string odometry = "odom";
+  double max_speed_m_s = 0.2;
+  double max_omega_rad_s = 0.5;
+  double gain_per_s = 1.5;            ///< velocity per remaining displacement
+  double position_tolerance_m = 0.01;
+  double yaw_tolerance_rad = 0.01;
+};
+
+/// A base on ROS topics. Serves its own callback queue in read_odometry(); not thread-safe.
+class TopicBase final : public hw::Base {
+ public:
+  TopicBase(const ::ros::NodeHandle& node, BaseTopics topics = {});
+
+  hw::DeviceStatus command_velocity(const hw::BaseVelocity& velocity, std::chrono::nanoseconds timeout) override;
+  hw::DeviceStatus move_relative(const hw::Pose2& displacement, std::chrono::nanoseconds timeout) override;
+  /// timeout until the first odometry message.
+  hw::DeviceStatus read_odometry(hw::Odometry& odometry, std::chrono::nanoseconds timeout) override;
+  hw::DeviceStatus stop() noexcept override;
+
+ protected:
+  hw::DeviceStatus on_deactivate() override { return stop(); }
+
+ private:
+  hw::DeviceStatus publish(const hw::BaseVelocity& velocity);
+  BaseTopics topics_;
+  ::ros::CallbackQueue queue_;
+  ::ros::NodeHandle node_;
+  ::ros::Publisher cmd_vel_;
+  ::ros::Subscriber odometry_subscriber_;
+  std::optional<hw::Odometry> odometry_;
+  std::optional<hw::Pose2> relative_goal_;  // in the odom frame
+};
+
+}  // namespace activesense::ros

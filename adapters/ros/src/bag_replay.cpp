@@ -1,0 +1,235 @@
+#include "activesense/ros/bag_replay.hpp"
+
+#include <rosbag/bag.h>
+#include <rosbag/view.h>
+#include <sensor_msgs/CameraInfo.h>
+#include <sensor_msgs/CompressedImage.h>
+#include <sensor_msgs/Image.h>
+#include <sensor_msgs/JointState.h>
+
+#include "activesense/core/error.hpp"
+#include "activesense/ros/conversions.hpp"
+#include "activesense/ros/joint_motion.hpp"
+
+namespace activesense::ros {
+
+namespace {
+
+constexpr const char* image_type = "sensor_msgs/Image";
+constexpr const char* compressed_type = "sensor_msgs/CompressedImage";
+constexpr const char* camera_info_type = "sensor_msgs/CameraInfo";
+constexpr const char* joint_state_type = "sensor_msgs/JointState";
+
+// A message's stamp: its header's, or the bag's time when the header has none.
+template <typename Message>
+core::Stamp stamp_of(const Message& message, const rosbag::MessageInstance& instance) {
+  return message.header.stamp.isZero() ? to_stamp(instance.getTime()) : to_stamp(message.header.stamp);
+}
+
+}  // namespace
+
+class BagReader::Impl {
+ public:
+  rosbag::Bag bag;
+};
+
+BagReader::BagReader(const std::filesystem::path& file) : file_(file), impl_(std::make_unique<Impl>()) {
+  if (!std::filesystem::is_regular_file(file)) throw core::ParseError(file.string(), 0, "no such bag file");
+  try {
+    impl_->bag.open(file.string(), rosbag::bagmode::Read);
+    rosbag::View view(impl_->bag);
+    for (const rosbag::ConnectionInfo* connection : view.getConnections()) {
+      const std::string name = global_topic(connection->topic);
+      TopicInfo& info = topics_[name];
+      if (!info.type.empty() && info.type != connection->datatype) {
+        throw core::ParseError(file.string(), 0, "topic " + name + " carries both " + info.type + " and " +
+                                                     connection->datatype);
+      }
+      info.type = connection->datatype;
+      names_in_bag_[name] = connection->topic;
+    }
+    for (auto& [name, info] : topics_) {
+      info.messages = rosbag::View(impl_->bag, rosbag::TopicQuery(names_in_bag_.at(name))).size();
+    }
+  } catch (const rosbag::BagException& error) {
+    throw core::ParseError(file.string(), 0,
+                           std::string("not a readable ROS 1 bag (truncated, unindexed or not a bag): ") + error.what());
+  }
+}
+
+BagReader::~BagReader() = default;
+
+std::optional<std::string> BagReader::find(const std::string& topic) const {
+  const auto found = names_in_bag_.find(global_topic(topic));
+  if (found == names_in_bag_.end()) return std::nullopt;
+  return found->second;
+}
+
+std::string BagReader::require(const std::string& topic, const std::vector<std::string>& types) const {
+  const std::optional<std::string> name = find(topic);
+  std::string expected;
+  for (const auto& type : types) expected += (expected.empty() ? "" : " or ") + type;
+  if (!name) throw core::ParseError(file_.string(), 0, "no topic " + global_topic(topic) + " (" + expected + ")");
+  const std::string& type = topics_.at(global_topic(topic)).type;
+  if (std::find(types.begin(), types.end(), type) == types.end()) {
+    throw core::ParseError(file_.string(), 0,
+                           "topic " + global_topic(topic) + " carries " + type + ", expected " + expected);
+  }
+  return *name;
+}
+
+// ---- camera -------------------------------------------------------------------------------
+
+class BagCamera::Cursor {
+ public:
+  Cursor(rosbag::Bag& bag, const std::string& topic)
+      : view(bag, rosbag::TopicQuery(topic)), next(view.begin()) {}
+  rosbag::View view;
+  rosbag::View::iterator next;
+};
+
+BagCamera::BagCamera(BagReader& bag, const CameraTopics& topics) : bag_(bag) {
+  const std::string image = bag.require(topics.image, {image_type, compressed_type});
+  transport_ = bag.topics().at(global_topic(topics.image)).type == image_type ? ImageTransport::raw
+                                                                              : ImageTransport::compressed;
+  const std::string info = bag.require(topics.camera_info, {camera_info_type});
+  try {
+    for (const rosbag::MessageInstance& m : rosbag::View(bag.impl().bag, rosbag::TopicQuery(info))) {
+      const auto message = m.instantiate<sensor_msgs::CameraInfo>();
+      if (!message) continue;
+      try {
+        calibration_.values.emplace_back(stamp_of(*message, m), to_intrinsics(*message));
+      } catch (const core::InvalidArgument&) {
+        // A malformed camera_info is skipped; none valid at all is an error below.
+      }
+    }
+    cursor_ = std::make_unique<Cursor>(bag.impl().bag, image);
+  } catch (const rosbag::BagException& error) {
+    throw core::ParseError(bag.file().string(), 0, "reading " + global_topic(info) + ": " + error.what());
+  }
+  if (calibration_.values.empty()) {
+    throw core::ParseError(bag.file().string(), 0, "no valid camera_info on " + global_topic(topics.camera_info));
+  }
+  std::stable_sort(calibration_.values.begin(), calibration_.values.end(),
+                   [](const auto& a, const auto& b) { return a.first < b.first; });
+}
+
+BagCamera::~BagCamera() = default;
+
+hw::DeviceStatus BagCamera::grab(hw::Frame& frame, std::chrono::nanoseconds) {
+  if (!active()) return hw::DeviceStatus::not_active;
+  try {
+    if (cursor_->next == cursor_->view.end()) return hw::DeviceStatus::end_of_stream;
+    const rosbag::MessageInstance& m = *cursor_->next;
+    hw::Frame next;
+    if (transport_ == ImageTransport::raw) {
+      const auto message = m.instantiate<sensor_msgs::Image>();
+      next.image = to_image(*message);
+      next.stamp = stamp_of(*message, m);
+    } else {
+      const auto message = m.instantiate<sensor_msgs::CompressedImage>();
+      next.image = to_image(*message);
+      next.stamp = stamp_of(*message, m);
+    }
+    ++cursor_->next;
+    next.sequence = sequence_++;
+    ++messages_;
+    last_stamp_ = next.stamp;
+    bag_.advance_to(next.stamp);
+    frame = std::move(next);
+    return hw::DeviceStatus::ok;
+  } catch (const std::exception& error) {  // rosbag::BagException, core::InvalidArgument
+    last_error_ = bag_.file().string() + ": message " + std::to_string(sequence_) + ": " + error.what();
+    ++cursor_->next;
+    ++sequence_;
+    return hw::DeviceStatus::invalid_reading;
+  }
+}
+
+const geometry::PinholeIntrinsics<double>& BagCamera::intrinsics() const { return calibration_.at(last_stamp_); }
+
+// ---- joints -------------------------------------------------------------------------------
+
+BagJointStates::BagJointStates(BagReader& bag, const std::string& topic, const std::vector<std::string>& joints)
+    : bag_(bag) {
+  const std::string name = bag.require(topic, {joint_state_type});
+  try {
+    for (const rosbag::MessageInstance& m : rosbag::View(bag.impl().bag, rosbag::TopicQuery(name))) {
+      const auto message = m.instantiate<sensor_msgs::JointState>();
+      if (!message || message->position.size() != message->name.size()) continue;
+      const core::Stamp stamp = stamp_of(*message, m);
+      constexpr double nan = std::numeric_limits<double>::quiet_NaN();
+      for (std::size_t i = 0; i < message->name.size(); ++i) {
+        const bool velocity = message->velocity.size() == message->name.size();
+        const bool effort = message->effort.size() == message->name.size();
+        joints_[message->name[i]].values.emplace_back(
+            stamp, JointSample{message->position[i], velocity ? message->velocity[i] : nan,
+                               effort ? message->effort[i] : nan, stamp});
+      }
+    }
+  } catch (const rosbag::BagException& error) {
+    throw core::ParseError(bag.file().string(), 0, "reading " + global_topic(topic) + ": " + error.what());
+  }
+  for (const auto& joint : joints) {
+    if (joints_.count(joint) == 0) {
+      throw core::ParseError(bag.file().string(), 0, "joint '" + joint + "' is never named on " + global_topic(topic));
+    }
+  }
+  for (auto& [joint, series] : joints_) {
+    std::stable_sort(series.values.begin(), series.values.end(),
+                     [](const auto& a, const auto& b) { return a.first < b.first; });
+  }
+}
+
+std::vector<JointSample> BagJointStates::at_cursor(const std::vector<std::string>& joints) const {
+  std::vector<JointSample> samples;
+  for (const auto& joint : joints) samples.push_back(joints_.at(joint).at(bag_.cursor()));
+  return samples;
+}
+
+BagHead::BagHead(BagReader& bag, geometry::StereoHead<double> geometry, const std::string& joint_states,
+                 HeadJointNames names)
+    : geometry_(std::move(geometry)), names_(std::move(names)), joints_(bag, joint_states, names_.all()) {}
+
+hw::DeviceStatus BagHead::command(const geometry::HeadJointState<double>& goal, const hw::HeadSpeeds&,
+                                  std::chrono::nanoseconds) {
+  if (!active()) return hw::DeviceStatus::not_active;
+  if (!goal_allowed(goal)) return hw::DeviceStatus::invalid_argument;
+  ++commands_;
+  return hw::DeviceStatus::ok;
+}
+
+hw::DeviceStatus BagHead::read_state(hw::HeadState& state, std::chrono::nanoseconds) {
+  if (!active()) return hw::DeviceStatus::not_active;
+  const std::vector<JointSample> samples = joints_.at_cursor(names_.all());
+  state.joints = {samples[0].position, samples[1].position, samples[2].position};
+  if (!state.joints.all_finite()) return hw::DeviceStatus::invalid_reading;
+  state.moving = joints_moving(samples, {}, 1e-3, 0.0);
+  state.stamp = std::max({samples[0].stamp, samples[1].stamp, samples[2].stamp});
+  return hw::DeviceStatus::ok;
+}
+
+BagLens::BagLens(BagReader& bag, geometry::ZoomLensModel<double> calibration, const std::string& joint_states,
+                 std::string joint, const BagCamera* camera)
+    : calibration_(std::move(calibration)), joint_(std::move(joint)), joints_(bag, joint_states, {joint_}),
+      camera_(camera) {}
+
+hw::DeviceStatus BagLens::command_position(double position, std::chrono::nanoseconds) {
+  if (!active()) return hw::DeviceStatus::not_active;
+  if (!position_in_range(position)) return hw::DeviceStatus::invalid_argument;
+  ++commands_;
+  return hw::DeviceStatus::ok;
+}
+
+hw::DeviceStatus BagLens::read_state(hw::LensState& state, std::chrono::nanoseconds) {
+  if (!active()) return hw::DeviceStatus::not_active;
+  const JointSample sample = joints_.at_cursor({joint_}).front();
+  if (!std::isfinite(sample.position)) return hw::DeviceStatus::invalid_reading;
+  state.position = sample.position;
+  state.intrinsics = camera_ ? camera_->intrinsics() : calibration_.intrinsics(calibration_.clamp_position(sample.position));
+  state.moving = joints_moving({sample}, {}, 1e-3, 0.0);
+  state.stamp = sample.stamp;
+  return hw::DeviceStatus::ok;
+}
+
+}  // namespace activesense::ros

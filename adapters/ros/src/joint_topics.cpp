@@ -1,0 +1,125 @@
+#include "activesense/ros/joint_topics.hpp"
+
+#include <cmath>
+#include <limits>
+
+#include <ros/ros.h>
+#include <std_msgs/Float64.h>
+#include <trajectory_msgs/JointTrajectory.h>
+
+#include "activesense/core/check.hpp"
+#include "activesense/ros/conversions.hpp"
+
+namespace activesense::ros {
+
+namespace {
+
+double seconds(std::chrono::nanoseconds duration) { return double(duration.count()) * 1e-9; }
+
+}  // namespace
+
+JointStateListener::JointStateListener(const ::ros::NodeHandle& node, const std::string& topic) : node_(node) {
+  node_.setCallbackQueue(&queue_);
+  subscriber_ = node_.subscribe(topic, 10, &JointStateListener::on_message, this);
+  topic_ = subscriber_.getTopic();
+}
+
+void JointStateListener::poll(std::chrono::nanoseconds timeout) {
+  queue_.callAvailable(::ros::WallDuration(seconds(timeout)));
+}
+
+void JointStateListener::on_message(const sensor_msgs::JointState& message) {
+  const std::size_t n = message.name.size();
+  if (message.position.size() != n || (!message.velocity.empty() && message.velocity.size() != n) ||
+      (!message.effort.empty() && message.effort.size() != n)) {
+    ++malformed_;
+    return;
+  }
+  ++messages_;
+  constexpr double nan = std::numeric_limits<double>::quiet_NaN();
+  for (std::size_t i = 0; i < n; ++i) {
+    joints_[message.name[i]] = {message.position[i], message.velocity.empty() ? nan : message.velocity[i],
+                                message.effort.empty() ? nan : message.effort[i], to_stamp(message.header.stamp)};
+  }
+}
+
+hw::DeviceStatus JointStateListener::read(const std::vector<std::string>& names, std::vector<JointSample>& samples,
+                                          std::chrono::nanoseconds timeout) {
+  const auto deadline = std::chrono::steady_clock::now() + timeout;
+  poll();
+  const auto all_heard = [&] {
+    for (const auto& name : names) {
+      if (joints_.count(name) == 0) return false;
+    }
+    return true;
+  };
+  while (!all_heard()) {
+    const auto remaining = deadline - std::chrono::steady_clock::now();
+    if (remaining <= std::chrono::nanoseconds(0) || !::ros::ok()) return hw::DeviceStatus::timeout;
+    poll(std::chrono::duration_cast<std::chrono::nanoseconds>(remaining));
+  }
+  samples.clear();
+  for (const auto& name : names) {
+    samples.push_back(joints_.at(name));
+    if (!std::isfinite(samples.back().position)) return hw::DeviceStatus::invalid_reading;
+  }
+  return hw::DeviceStatus::ok;
+}
+
+JointCommander::JointCommander(const ::ros::NodeHandle& node, JointCommandTopics topics)
+    : node_(node), topics_(std::move(topics)) {
+  if (topics_.mode == JointCommandMode::trajectory) {
+    trajectory_ = node_.advertise<trajectory_msgs::JointTrajectory>(topics_.trajectory_topic, 10);
+  } else {
+    for (const auto& [joint, topic] : topics_.float64_topics) {
+      float64_[joint] = node_.advertise<std_msgs::Float64>(topic, 10);
+    }
+  }
+}
+
+void JointCommander::require_joints(const std::vector<std::string>& names) const {
+  if (topics_.mode == JointCommandMode::trajectory) return;
+  for (const auto& name : names) {
+    core::require(float64_.count(name) == 1, "float64 command topic of joint '" + name + "'", 0, "must be given");
+  }
+}
+
+hw::DeviceStatus JointCommander::send(const std::vector<std::string>& names, const std::vector<double>& positions,
+                                      double duration_s) {
+  if (names.size() != positions.size() || !std::isfinite(duration_s) || duration_s < 0.0) {
+    return hw::DeviceStatus::invalid_argument;
+  }
+  for (const double position : positions) {
+    if (!std::isfinite(position)) return hw::DeviceStatus::invalid_argument;
+  }
+  if (!::ros::ok()) return hw::DeviceStatus::fault;
+  if (topics_.mode == JointCommandMode::trajectory) {
+    trajectory_msgs::JointTrajectory message;
+    message.header.stamp = ::ros::Time(0);  // start now
+    message.joint_names = names;
+    trajectory_msgs::JointTrajectoryPoint point;
+    point.positions = positions;
+    point.time_from_start = ::ros::Duration(duration_s);
+    message.points.push_back(point);
+    trajectory_.publish(message);
+    return hw::DeviceStatus::ok;
+  }
+  for (std::size_t i = 0; i < names.size(); ++i) {
+    if (float64_.count(names[i]) == 0) return hw::DeviceStatus::invalid_argument;
+  }
+  for (std::size_t i = 0; i < names.size(); ++i) {
+    std_msgs::Float64 message;
+    message.data = positions[i];
+    float64_.at(names[i]).publish(message);
+  }
+  return hw::DeviceStatus::ok;
+}
+
+std::size_t JointCommander::subscribers() const {
+  if (topics_.mode == JointCommandMode::trajectory) return trajectory_.getNumSubscribers();
+  std::size_t least = float64_.empty() ? 0 : std::numeric_limits<std::size_t>::max();
+  for (const auto& entry : float64_) least = std::min<std::size_t>(least, entry.second.getNumSubscribers());
+  return least;
+}
+
+}  // namespace activesense::ros

@@ -1,0 +1,103 @@
+#include "activesense/ros/topic_base.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include <geometry_msgs/Twist.h>
+#include <nav_msgs/Odometry.h>
+#include <ros/ros.h>
+
+#include "activesense/core/angles.hpp"
+#include "activesense/ros/conversions.hpp"
+
+namespace activesense::ros {
+
+TopicBase::TopicBase(const ::ros::NodeHandle& node, BaseTopics topics) : topics_(std::move(topics)), node_(node) {
+  node_.setCallbackQueue(&queue_);
+  cmd_vel_ = node_.advertise<geometry_msgs::Twist>(topics_.cmd_vel, 10);
+  odometry_subscriber_ = node_.subscribe<nav_msgs::Odometry>(
+      topics_.odometry, 10, [this](const nav_msgs::OdometryConstPtr& m) {
+        hw::Odometry odometry;
+        odometry.pose = {m->pose.pose.position.x, m->pose.pose.position.y, quaternion_to_yaw(m->pose.pose.orientation)};
+        odometry.velocity = {m->twist.twist.linear.x, m->twist.twist.linear.y, m->twist.twist.angular.z};
+        odometry.stamp = to_stamp(m->header.stamp);
+        if (odometry.pose.all_finite() && odometry.velocity.all_finite()) odometry_ = odometry;
+      });
+}
+
+hw::DeviceStatus TopicBase::publish(const hw::BaseVelocity& velocity) {
+  if (!::ros::ok()) return hw::DeviceStatus::fault;
+  geometry_msgs::Twist twist;
+  twist.linear.x = velocity.vx_m_s;
+  twist.linear.y = velocity.vy_m_s;
+  twist.angular.z = velocity.omega_rad_s;
+  cmd_vel_.publish(twist);
+  return hw::DeviceStatus::ok;
+}
+
+hw::DeviceStatus TopicBase::command_velocity(const hw::BaseVelocity& velocity, std::chrono::nanoseconds) {
+  if (!active()) return hw::DeviceStatus::not_active;
+  if (!velocity.all_finite()) return hw::DeviceStatus::invalid_argument;
+  relative_goal_.reset();
+  return publish(velocity);
+}
+
+hw::DeviceStatus TopicBase::move_relative(const hw::Pose2& displacement, std::chrono::nanoseconds timeout) {
+  if (!active()) return hw::DeviceStatus::not_active;
+  if (!displacement.all_finite()) return hw::DeviceStatus::invalid_argument;
+  hw::Odometry now;
+  const hw::DeviceStatus status = read_odometry(now, timeout);
+  if (status != hw::DeviceStatus::ok) return status;
+  const double c = std::cos(now.pose.yaw_rad), s = std::sin(now.pose.yaw_rad);
+  relative_goal_ = hw::Pose2{now.pose.x_m + c * displacement.x_m - s * displacement.y_m,
+                             now.pose.y_m + s * displacement.x_m + c * displacement.y_m,
+                             core::wrap_pi(now.pose.yaw_rad + displacement.yaw_rad)};
+  hw::Odometry started;
+  return read_odometry(started, timeout);
+}
+
+hw::DeviceStatus TopicBase::read_odometry(hw::Odometry& odometry, std::chrono::nanoseconds timeout) {
+  if (!active()) return hw::DeviceStatus::not_active;
+  const auto deadline = std::chrono::steady_clock::now() + timeout;
+  queue_.callAvailable();
+  while (!odometry_) {
+    const auto remaining = std::chrono::duration<double>(deadline - std::chrono::steady_clock::now()).count();
+    if (remaining <= 0.0 || !::ros::ok()) return hw::DeviceStatus::timeout;
+    queue_.callAvailable(::ros::WallDuration(remaining));
+  }
+  odometry = *odometry_;
+  odometry.moving = false;
+  if (relative_goal_) {
+    // The remaining displacement in the base frame, closed proportionally.
+    const hw::Pose2& pose = odometry.pose;
+    const double dx = relative_goal_->x_m - pose.x_m, dy = relative_goal_->y_m - pose.y_m;
+    const double c = std::cos(pose.yaw_rad), s = std::sin(pose.yaw_rad);
+    const double ex = c * dx + s * dy, ey = -s * dx + c * dy;
+    const double eyaw = core::wrap_pi(relative_goal_->yaw_rad - pose.yaw_rad);
+    if (std::hypot(ex, ey) <= topics_.position_tolerance_m && std::abs(eyaw) <= topics_.yaw_tolerance_rad) {
+      relative_goal_.reset();
+      return publish({});
+    }
+    double vx = topics_.gain_per_s * ex, vy = topics_.gain_per_s * ey;
+    const double speed = std::hypot(vx, vy);
+    if (speed > topics_.max_speed_m_s) {
+      vx *= topics_.max_speed_m_s / speed;
+      vy *= topics_.max_speed_m_s / speed;
+    }
+    const double omega = std::clamp(topics_.gain_per_s * eyaw, -topics_.max_omega_rad_s, topics_.max_omega_rad_s);
+    odometry.moving = true;
+    return publish({vx, vy, omega});
+  }
+  return hw::DeviceStatus::ok;
+}
+
+hw::DeviceStatus TopicBase::stop() noexcept {
+  relative_goal_.reset();
+  try {
+    return publish({});
+  } catch (...) {
+    return hw::DeviceStatus::fault;
+  }
+}
+
+}  // namespace activesense::ros
