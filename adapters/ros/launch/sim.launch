@@ -1,1 +1,25 @@
-<launch/>
+<launch>
+  <!-- The whole ROS graph on one machine, without hardware: the simulated robot on the robot's
+       topics (activesense_sim_bridge) and the gripping task (activesense_node). The models are
+       the ones examples/grip_demo trains and keeps (scripts/demo: build/grip_demo_models).
+       roslaunch activesense sim.launch models:=$PWD/build/grip_demo_models   (docs/ros.md) -->
+  <arg name="models" doc="folder with classifier.yml and grip_samples.txt (grip_demo --models)"/>
+  <arg name="autostart" default="run" doc="'run', 'training', or '' to wait for ~start_run or ~start_training"/>
+  <arg name="seed" default="1" doc="the simulated world's seed"/>
+  <arg name="rate_hz" default="25" doc="simulated frames per wall-clock second at most (0: as fast as it renders)"/>
+  <arg name="record_bag" default="" doc="a bag file to record the run to (empty: no recording)"/>
+
+  <node pkg="activesense" type="activesense_sim_bridge" name="activesense_sim_bridge" output="screen" required="true">
+    <param name="seed" value="$(arg seed)"/>
+    <param name="rate_hz" value="$(arg rate_hz)"/>
+  </node>
+
+  <node pkg="activesense" type="activesense_node" name="activesense_node" output="screen" required="true">
+    <!-- The operator's selection comes from the simulated operator. -->
+    <remap from="target_roi" to="sim/target_roi"/>
+    <param name="classifier_file" value="$(arg models)/classifier.yml"/>
+    <param name="grip_samples_file" value="$(arg models)/grip_samples.txt"/>
+    <param name="autostart" value="$(arg autostart)"/>
+    <param name="record_bag" value="$(arg record_bag)"/>
+  </node>
+</launch>

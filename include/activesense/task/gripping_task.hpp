@@ -206,6 +206,8 @@ class GrippingTask {
 
   Phase phase() const { return phase_; }
   const TaskReport& report() const { return report_; }
+  /// The target's trackers and EKF (its state and covariance, for publishing the estimate).
+  const StereoTargetTracker& tracker() const { return tracker_; }
 
   /// Runs until done or failed (or max_frames); the base is stopped at the end.
   const TaskReport& run(int max_frames = 100000) {

@@ -12,6 +12,7 @@
 #include "activesense/ros/topic_camera.hpp"
 #include "activesense/ros/topic_gripper.hpp"
 #include "activesense/ros/topic_head.hpp"
+#include "activesense/ros/topic_lens.hpp"
 
 namespace activesense::ros {
 
