@@ -138,3 +138,18 @@ if(TARGET activesense_head)
   target_link_libraries(test_devices PRIVATE activesense_head)
   target_compile_definitions(test_devices PRIVATE ACTIVESENSE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 endif()
+
+if(TARGET activesense_ros)
+  # The ROS adapters: conversions and bags without a master; the topic devices and the whole
+  # sim.launch graph on a rosmaster the tests start on a free loopback port.
+  activesense_add_test_module(ros ros/test_conversions.cpp ros/test_bag.cpp ros/test_topic_devices.cpp
+                              ros/test_launch.cpp)
+  target_link_libraries(test_ros PRIVATE activesense_ros activesense_sim)
+  target_include_directories(test_ros PRIVATE ${PROJECT_SOURCE_DIR}/examples)
+  target_compile_definitions(test_ros PRIVATE ACTIVESENSE_ROS_PACKAGE_DIR="${ACTIVESENSE_ROS_PACKAGE_DIR}")
+  add_dependencies(test_ros activesense_node activesense_sim_bridge)
+  if(ACTIVESENSE_DATA_DIR AND EXISTS "${ACTIVESENSE_DATA_DIR}/rosbag-fiducials")
+    activesense_add_test_module(ros_data ros/data_bags.cpp)
+    target_link_libraries(test_ros_data PRIVATE activesense_ros)
+  endif()
+endif()

@@ -151,6 +151,8 @@ class TaskNode {
     cameras_ = std::make_unique<as::ros::StereoTopicCameras>(node, topics_.left_camera, topics_.right_camera, slop,
                                                              std::size_t(param(p, "queue_size", 1)));
     joints_ = std::make_unique<as::ros::JointStateListener>(node, topics_.joint_states);
+    // The head's and lenses' readings are the ones at the stamp of the frame being processed.
+    cameras_->on_frame_stamp = [this](as::core::Stamp stamp) { joints_->set_reference_stamp(stamp); };
     head_commander_ = std::make_unique<as::ros::JointCommander>(node, topics_.head_commands);
     lens_commander_ = std::make_unique<as::ros::JointCommander>(node, topics_.lens_commands);
     gripper_commander_ = std::make_unique<as::ros::JointCommander>(node, topics_.gripper_commands);

@@ -1,6 +1,8 @@
 #include "activesense/ros/joint_topics.hpp"
 
+#include <algorithm>
 #include <cmath>
+#include <iterator>
 #include <limits>
 
 #include <ros/ros.h>
@@ -18,7 +20,9 @@ double seconds(std::chrono::nanoseconds duration) { return double(duration.count
 
 }  // namespace
 
-JointStateListener::JointStateListener(const ::ros::NodeHandle& node, const std::string& topic) : node_(node) {
+JointStateListener::JointStateListener(const ::ros::NodeHandle& node, const std::string& topic, std::size_t history)
+    : node_(node), history_(history) {
+  core::require(history_ >= 1, "history", history_, "must be at least 1");
   node_.setCallbackQueue(&queue_);
   subscriber_ = node_.subscribe(topic, 10, &JointStateListener::on_message, this);
   topic_ = subscriber_.getTopic();
@@ -38,8 +42,15 @@ void JointStateListener::on_message(const sensor_msgs::JointState& message) {
   ++messages_;
   constexpr double nan = std::numeric_limits<double>::quiet_NaN();
   for (std::size_t i = 0; i < n; ++i) {
-    joints_[message.name[i]] = {message.position[i], message.velocity.empty() ? nan : message.velocity[i],
-                                message.effort.empty() ? nan : message.effort[i], to_stamp(message.header.stamp)};
+    auto& samples = joints_[message.name[i]];
+    const JointSample sample{message.position[i], message.velocity.empty() ? nan : message.velocity[i],
+                             message.effort.empty() ? nan : message.effort[i], to_stamp(message.header.stamp)};
+    // Kept in stamp order (publishers may interleave); a sample older than all kept is dropped.
+    if (!samples.empty() && sample.stamp < samples.front().stamp && samples.size() == history_) continue;
+    auto position = samples.end();
+    while (position != samples.begin() && std::prev(position)->stamp > sample.stamp) --position;
+    samples.insert(position, sample);
+    while (samples.size() > history_) samples.pop_front();
   }
 }
 
@@ -47,20 +58,34 @@ hw::DeviceStatus JointStateListener::read(const std::vector<std::string>& names,
                                           std::chrono::nanoseconds timeout) {
   const auto deadline = std::chrono::steady_clock::now() + timeout;
   poll();
-  const auto all_heard = [&] {
+  // Heard at all, and (with a reference) heard at or after the reference.
+  const auto heard = [&](bool up_to_reference) {
     for (const auto& name : names) {
-      if (joints_.count(name) == 0) return false;
+      const auto found = joints_.find(name);
+      if (found == joints_.end()) return false;
+      if (up_to_reference && reference_ && found->second.back().stamp < *reference_) return false;
     }
     return true;
   };
-  while (!all_heard()) {
+  while (!heard(true)) {
     const auto remaining = deadline - std::chrono::steady_clock::now();
-    if (remaining <= std::chrono::nanoseconds(0) || !::ros::ok()) return hw::DeviceStatus::timeout;
+    if (remaining <= std::chrono::nanoseconds(0) || !::ros::ok()) {
+      if (!heard(false)) return hw::DeviceStatus::timeout;
+      break;  // the joints lag the reference: answer with the latest heard
+    }
     poll(std::chrono::duration_cast<std::chrono::nanoseconds>(remaining));
   }
   samples.clear();
   for (const auto& name : names) {
-    samples.push_back(joints_.at(name));
+    const std::deque<JointSample>& kept = joints_.at(name);
+    auto chosen = std::prev(kept.end());
+    if (reference_) {
+      // The last sample at or before the reference (the first kept when all are later).
+      const auto later = std::upper_bound(kept.begin(), kept.end(), *reference_,
+                                          [](core::Stamp t, const JointSample& s) { return t < s.stamp; });
+      chosen = later == kept.begin() ? kept.begin() : std::prev(later);
+    }
+    samples.push_back(*chosen);
     if (!std::isfinite(samples.back().position)) return hw::DeviceStatus::invalid_reading;
   }
   return hw::DeviceStatus::ok;

@@ -63,6 +63,9 @@ void take_calibration(const sensor_msgs::CameraInfo& info, std::optional<CameraC
   }
 }
 
+// Messages roscpp keeps until grab() serves them: the frames kept, and a few for the matching.
+std::uint32_t subscription_depth(std::size_t queue_size) { return std::uint32_t(queue_size + 4); }
+
 template <typename Frames>
 void push_bounded(Frames& frames, hw::Frame frame, std::size_t queue_size, std::size_t& dropped) {
   frames.push_back(std::move(frame));
@@ -100,10 +103,11 @@ hw::DeviceStatus TopicCamera::on_activate() {
   };
   if (topics_.transport == ImageTransport::raw) {
     subscriptions->image = node_.subscribe<sensor_msgs::Image>(
-        topics_.image, 4, [on_frame](const sensor_msgs::ImageConstPtr& m) { on_frame(m); });
+        topics_.image, subscription_depth(queue_size_), [on_frame](const sensor_msgs::ImageConstPtr& m) { on_frame(m); });
   } else {
     subscriptions->image = node_.subscribe<sensor_msgs::CompressedImage>(
-        topics_.image, 4, [on_frame](const sensor_msgs::CompressedImageConstPtr& m) { on_frame(m); });
+        topics_.image, subscription_depth(queue_size_),
+        [on_frame](const sensor_msgs::CompressedImageConstPtr& m) { on_frame(m); });
   }
   subscriptions->info = node_.subscribe<sensor_msgs::CameraInfo>(
       topics_.camera_info, 4,
@@ -155,9 +159,9 @@ class StereoTopicCameras::Impl {
     int index_;
   };
 
-  Impl(const ::ros::NodeHandle& node, std::array<CameraTopics, 2> topics, std::chrono::nanoseconds slop,
-       std::size_t queue_size)
-      : topics_(std::move(topics)), slop_(slop), queue_size_(queue_size), node_(node) {
+  Impl(StereoTopicCameras& owner, const ::ros::NodeHandle& node, std::array<CameraTopics, 2> topics,
+       std::chrono::nanoseconds slop, std::size_t queue_size)
+      : owner_(owner), topics_(std::move(topics)), slop_(slop), queue_size_(queue_size), node_(node) {
     core::require(topics_[0].transport == topics_[1].transport, "transport", 0,
                   "must be the same for both cameras of a stereo pair");
     core::require(slop.count() >= 0, "slop_ns", double(slop.count()), "must not be negative");
@@ -191,6 +195,7 @@ class StereoTopicCameras::Impl {
     if (frames.empty()) return hw::DeviceStatus::invalid_reading;
     frame = std::move(frames.front());
     frames.pop_front();
+    if (index == 0 && owner_.on_frame_stamp) owner_.on_frame_stamp(frame.stamp);
     return hw::DeviceStatus::ok;
   }
 
@@ -209,8 +214,9 @@ class StereoTopicCameras::Impl {
   struct Subscriptions final : SubscriptionsBase {
     using Policy = message_filters::sync_policies::ApproximateTime<Message, Message>;
     explicit Subscriptions(Impl& pair)
-        : left(pair.node_, pair.topics_[0].image, 4), right(pair.node_, pair.topics_[1].image, 4),
-          synchroniser(Policy(10), left, right) {
+        : left(pair.node_, pair.topics_[0].image, subscription_depth(pair.queue_size_)),
+          right(pair.node_, pair.topics_[1].image, subscription_depth(pair.queue_size_)),
+          synchroniser(Policy(std::uint32_t(std::max<std::size_t>(10, pair.queue_size_ + 4))), left, right) {
       synchroniser.getPolicy()->setMaxIntervalDuration(
           ::ros::Duration(double(pair.slop_.count()) * 1e-9));
       synchroniser.registerCallback(
@@ -242,6 +248,7 @@ class StereoTopicCameras::Impl {
     dropped_ += std::max(dropped_left, dropped_right);
   }
 
+  StereoTopicCameras& owner_;
   std::array<CameraTopics, 2> topics_;
   std::chrono::nanoseconds slop_;
   std::size_t queue_size_;
@@ -253,7 +260,7 @@ class StereoTopicCameras::Impl {
 
 StereoTopicCameras::StereoTopicCameras(const ::ros::NodeHandle& node, CameraTopics left, CameraTopics right,
                                        std::chrono::nanoseconds slop, std::size_t queue_size)
-    : impl_(std::make_unique<Impl>(node, std::array<CameraTopics, 2>{std::move(left), std::move(right)}, slop,
+    : impl_(std::make_unique<Impl>(*this, node, std::array<CameraTopics, 2>{std::move(left), std::move(right)}, slop,
                                    queue_size)) {}
 
 StereoTopicCameras::~StereoTopicCameras() = default;

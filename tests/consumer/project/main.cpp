@@ -24,6 +24,10 @@
 #ifdef CONSUMER_HAS_V4L2
 #include <activesense/v4l2/sequence_camera.hpp>
 #endif
+#ifdef CONSUMER_HAS_ROS
+#include <activesense/ros/bag_replay.hpp>
+#include <activesense/ros/conversions.hpp>
+#endif
 
 int main() {
   const double wrapped = activesense::core::wrap_pi(3.0 * activesense::core::pi<double>);
@@ -60,6 +64,14 @@ int main() {
 #endif
 #ifdef CONSUMER_HAS_V4L2
   ok = ok && activesense::v4l2::image_files("/nonexistent-folder").empty();
+#endif
+#ifdef CONSUMER_HAS_ROS
+  ok = ok && activesense::ros::global_topic("camera/image_raw/") == "/camera/image_raw";
+  try {
+    activesense::ros::BagReader bag("/nonexistent/run.bag");
+    ok = false;
+  } catch (const activesense::core::ParseError&) {
+  }
 #endif
   std::printf("ActiveSense %d.%d.%d consumer: %s\n", activesense::version.major,
               activesense::version.minor, activesense::version.patch, ok ? "ok" : "FAILED");

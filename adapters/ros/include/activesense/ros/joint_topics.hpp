@@ -10,8 +10,10 @@
 /// (poll()); no spinner is needed, and none of them is thread-safe.
 
 #include <chrono>
+#include <deque>
 #include <map>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -34,12 +36,16 @@ struct JointSample {
   core::Stamp stamp;
 };
 
-/// Keeps the latest sample of every joint heard on a sensor_msgs/JointState topic (several
-/// publishers may each name some joints, as robots' joint state publishers do).
+/// Keeps the recent samples (the last `history` of them) of every joint heard on a
+/// sensor_msgs/JointState topic (several publishers may each name some joints, as robots' joint
+/// state publishers do). With a reference stamp (the stamp of the frame being processed, set by
+/// the cameras: StereoTopicCameras::on_frame_stamp), read() answers with each joint's sample in
+/// force at that stamp, so that the head's and lenses' readings belong to the images even when
+/// the task runs behind the topics; without one, with the latest sample.
 class JointStateListener {
  public:
   /// Subscribes to `topic` (resolved in `node`'s namespace; a leading slash makes it global).
-  JointStateListener(const ::ros::NodeHandle& node, const std::string& topic);
+  JointStateListener(const ::ros::NodeHandle& node, const std::string& topic, std::size_t history = 100);
   JointStateListener(const JointStateListener&) = delete;
   JointStateListener& operator=(const JointStateListener&) = delete;
 
@@ -47,10 +53,15 @@ class JointStateListener {
   /// is queued.
   void poll(std::chrono::nanoseconds timeout = std::chrono::nanoseconds(0));
 
-  /// The latest samples of `names`, in that order, waiting up to `timeout` until each has been
-  /// heard once. timeout when one was never heard, invalid_reading when a position is not finite.
+  /// The samples of `names` at the reference stamp (or the latest), in that order. Waits up to
+  /// `timeout` until each has been heard once and, with a reference, until each has a sample at
+  /// or after it (then answers with the last at or before it; after the timeout, with the latest
+  /// heard). timeout when one was never heard, invalid_reading when a position is not finite.
   hw::DeviceStatus read(const std::vector<std::string>& names, std::vector<JointSample>& samples,
                         std::chrono::nanoseconds timeout);
+
+  /// The stamp readings refer to (none: the latest samples).
+  void set_reference_stamp(std::optional<core::Stamp> stamp) { reference_ = stamp; }
 
   /// Messages served, and those ignored as malformed (names and positions of different lengths).
   std::size_t messages() const { return messages_; }
@@ -64,7 +75,9 @@ class JointStateListener {
   ::ros::NodeHandle node_;
   ::ros::Subscriber subscriber_;
   std::string topic_;
-  std::map<std::string, JointSample> joints_;
+  std::size_t history_;
+  std::map<std::string, std::deque<JointSample>> joints_;  // oldest first
+  std::optional<core::Stamp> reference_;
   std::size_t messages_ = 0, malformed_ = 0;
 };
 

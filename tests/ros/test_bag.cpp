@@ -1,0 +1,216 @@
+// Bags: a simulated run written by the BagRecorder replays through BagCamera, BagLens and
+// BagHead with bit-identical tracker and EKF estimates; malformed bags, wrong message types and
+// missing camera_info are clear errors.
+#include <catch2/catch.hpp>
+
+#include <filesystem>
+#include <fstream>
+
+#include <unistd.h>
+
+#include <rosbag/bag.h>
+#include <std_msgs/String.h>
+
+#include "activesense/core/error.hpp"
+#include "activesense/ros/bag_recorder.hpp"
+#include "activesense/ros/bag_replay.hpp"
+#include "activesense/ros/conversions.hpp"
+#include "support/tracked_run.hpp"
+
+namespace as = activesense;
+namespace fs = std::filesystem;
+using as::hw::DeviceStatus;
+using Catch::Matchers::Contains;
+using namespace std::chrono_literals;
+
+namespace {
+
+fs::path temp_bag(const std::string& name) {
+  return fs::temp_directory_path() / ("activesense_test_" + name + "_" + std::to_string(::getpid()) + ".bag");
+}
+
+// A simulated run, tracked live while the recorder writes every frame and the odometry.
+struct RecordedRun {
+  fs::path file = temp_bag("run");
+  std::vector<as::test::Estimate> live;
+  std::vector<as::core::Stamp> stamps;
+  RecordedRun() {
+    as::test::Scenario scenario;
+    as::ros::BagRecorder recorder(file);
+    live = as::test::track(scenario.robot.rig(), scenario.robot.head(), scenario.left_region, scenario.right_region,
+                           20, [&](const as::hw::StereoFrame& frame) {
+                             recorder.write(frame);
+                             as::hw::Odometry odometry;
+                             REQUIRE(scenario.robot.base().read_odometry(odometry, 10ms) == DeviceStatus::ok);
+                             recorder.write(odometry);
+                             stamps.push_back(frame.stamp);
+                           });
+    CHECK(recorder.frames() == 21);
+  }
+  ~RecordedRun() { fs::remove(file); }
+};
+
+const RecordedRun& recorded_run() {
+  static const RecordedRun run;
+  return run;
+}
+
+// The replay devices of a recorded run, on RobotTopics' default names.
+struct BagReplay {
+  as::ros::RobotTopics topics;
+  as::ros::BagReader bag;
+  as::ros::BagCamera left, right;
+  as::ros::BagLens left_lens, right_lens;
+  as::ros::BagHead head;
+  as::hw::StereoRig rig{left, right, left_lens, right_lens, head, 1ms};
+  explicit BagReplay(const fs::path& file, const as::sim::World& world)
+      : bag(file), left(bag, topics.left_camera), right(bag, topics.right_camera),
+        left_lens(bag, world.lens_model(), topics.joint_states, topics.zoom_left_joint, &left),
+        right_lens(bag, world.lens_model(), topics.joint_states, topics.zoom_right_joint, &right),
+        head(bag, world.head_model(), topics.joint_states, topics.head_joints) {
+    for (as::hw::Device* d : std::initializer_list<as::hw::Device*>{&left, &right, &left_lens, &right_lens, &head}) {
+      REQUIRE(as::hw::bring_up(*d) == DeviceStatus::ok);
+    }
+  }
+};
+
+// Writes a bag with the given messages on the given topics.
+template <typename Write>
+fs::path write_bag(const std::string& name, Write write) {
+  const fs::path file = temp_bag(name);
+  rosbag::Bag bag(file.string(), rosbag::bagmode::Write);
+  write(bag);
+  bag.close();
+  return file;
+}
+
+}  // namespace
+
+TEST_CASE("ros bag: a recorded sim run replays through the tracker and the EKF bit-identically") {
+  const RecordedRun& run = recorded_run();
+  REQUIRE(run.live.size() == 20);
+  as::test::Scenario scenario;  // the same initial regions (deterministic)
+  BagReplay replay(run.file, scenario.robot.world());
+  const auto& topics = replay.bag.topics();
+  CHECK(topics.at("/stereo/left/image_raw").type == "sensor_msgs/Image");
+  CHECK(topics.at("/stereo/left/image_raw").messages == 21);
+  CHECK(topics.at("/stereo/right/camera_info").messages == 21);
+  CHECK(topics.at("/joint_states").messages == 21);
+  CHECK(topics.at("/odom").type == "nav_msgs/Odometry");
+  CHECK(replay.left.transport() == as::ros::ImageTransport::raw);
+
+  std::vector<as::core::Stamp> stamps;
+  const auto replayed = as::test::track(replay.rig, replay.head, scenario.left_region, scenario.right_region, 20,
+                                        [&](const as::hw::StereoFrame& frame) { stamps.push_back(frame.stamp); });
+  REQUIRE(replayed.size() == run.live.size());
+  for (std::size_t i = 0; i < run.live.size(); ++i) CHECK(replayed[i] == run.live[i]);
+  CHECK(stamps == run.stamps);
+  CHECK(replay.head.commands() == 20);
+  as::hw::StereoFrame frame;
+  CHECK(replay.rig.grab(frame, 10ms) == DeviceStatus::end_of_stream);
+}
+
+TEST_CASE("ros bag: topics are found with and without their leading slash") {
+  const RecordedRun& run = recorded_run();
+  as::ros::BagReader bag(run.file);
+  CHECK(bag.find("stereo/left/image_raw") == std::optional<std::string>("/stereo/left/image_raw"));
+  CHECK(bag.find("/stereo/left/image_raw/") == std::optional<std::string>("/stereo/left/image_raw"));
+  CHECK_FALSE(bag.find("/stereo/middle/image_raw").has_value());
+  as::ros::BagCamera camera(bag, {"stereo/left/image_raw", "stereo/left/camera_info", as::ros::ImageTransport::raw});
+  REQUIRE(as::hw::bring_up(camera) == DeviceStatus::ok);
+  as::hw::Frame frame;
+  REQUIRE(camera.grab(frame, 10ms) == DeviceStatus::ok);
+  CHECK(frame.stamp == run.stamps.front());
+  CHECK(camera.intrinsics().width == 640);
+}
+
+TEST_CASE("ros bag: a missing, empty, truncated or foreign file is a parse error naming it") {
+  CHECK_THROWS_WITH(as::ros::BagReader("/nonexistent/run.bag"), Contains("/nonexistent/run.bag") && Contains("no such"));
+  const fs::path empty = temp_bag("empty");
+  { std::ofstream(empty.string()); }
+  CHECK_THROWS_WITH(as::ros::BagReader(empty), Contains(empty.string()) && Contains("not a readable ROS 1 bag"));
+  const fs::path text = temp_bag("text");
+  { std::ofstream(text.string()) << "#ROSBAG V2.0\nthis is not a bag\n"; }
+  CHECK_THROWS_WITH(as::ros::BagReader(text), Contains("not a readable ROS 1 bag"));
+  // The recorded run cut in half: the index at its end is gone.
+  const fs::path truncated = temp_bag("truncated");
+  fs::copy_file(recorded_run().file, truncated, fs::copy_options::overwrite_existing);
+  fs::resize_file(truncated, fs::file_size(truncated) / 2);
+  CHECK_THROWS_WITH(as::ros::BagReader(truncated), Contains(truncated.string()) && Contains("not a readable ROS 1 bag"));
+  for (const auto& file : {empty, text, truncated}) fs::remove(file);
+}
+
+TEST_CASE("ros bag: another message type on a camera's topic, or no camera_info, is a clear error") {
+  const as::ros::RobotTopics topics;
+  const auto stamp = as::ros::to_ros_time(as::core::Stamp(1000000000));
+  cv::Mat grey(8, 8, CV_8UC1, cv::Scalar(9));
+  const as::geometry::PinholeIntrinsics<double> k;
+
+  const fs::path wrong_type = write_bag("wrong_type", [&](rosbag::Bag& bag) {
+    std_msgs::String text;
+    text.data = "not an image";
+    bag.write(topics.left_camera.image, stamp, text);
+    bag.write(topics.left_camera.camera_info, stamp, as::ros::to_camera_info(k, as::core::Stamp(1), ""));
+  });
+  {
+    as::ros::BagReader bag(wrong_type);
+    CHECK_THROWS_WITH(as::ros::BagCamera(bag, topics.left_camera),
+                      Contains("/stereo/left/image_raw carries std_msgs/String") &&
+                          Contains("expected sensor_msgs/Image or sensor_msgs/CompressedImage"));
+  }
+  const fs::path no_info = write_bag("no_info", [&](rosbag::Bag& bag) {
+    bag.write(topics.left_camera.image, stamp, as::ros::to_image_message(grey, as::core::Stamp(1), ""));
+  });
+  {
+    as::ros::BagReader bag(no_info);
+    CHECK_THROWS_WITH(as::ros::BagCamera(bag, topics.left_camera),
+                      Contains("no topic /stereo/left/camera_info") && Contains(no_info.string()));
+  }
+  const fs::path bad_info = write_bag("bad_info", [&](rosbag::Bag& bag) {
+    bag.write(topics.left_camera.image, stamp, as::ros::to_image_message(grey, as::core::Stamp(1), ""));
+    bag.write(topics.left_camera.camera_info, stamp, sensor_msgs::CameraInfo());  // K all zero: uncalibrated
+  });
+  {
+    as::ros::BagReader bag(bad_info);
+    CHECK_THROWS_WITH(as::ros::BagCamera(bag, topics.left_camera), Contains("no valid camera_info"));
+  }
+  const fs::path wrong_joints = write_bag("wrong_joints", [&](rosbag::Bag& bag) {
+    std_msgs::String text;
+    bag.write(topics.joint_states, stamp, text);
+  });
+  {
+    as::ros::BagReader bag(wrong_joints);
+    CHECK_THROWS_WITH(as::ros::BagHead(bag, as::geometry::StereoHead<double>(0.3), topics.joint_states),
+                      Contains("carries std_msgs/String, expected sensor_msgs/JointState"));
+  }
+  for (const auto& file : {wrong_type, no_info, bad_info, wrong_joints}) fs::remove(file);
+}
+
+TEST_CASE("ros bag: an image that cannot be decoded is an invalid reading, and the replay goes on") {
+  const as::ros::RobotTopics topics;
+  cv::Mat grey(8, 8, CV_8UC1, cv::Scalar(9));
+  const fs::path file = write_bag("bad_image", [&](rosbag::Bag& bag) {
+    auto broken = as::ros::to_image_message(grey, as::core::Stamp(1), "");
+    broken.data.resize(10);
+    bag.write(topics.left_camera.image, ros::Time(1, 0), broken);
+    bag.write(topics.left_camera.image, ros::Time(2, 0), as::ros::to_image_message(grey, as::core::Stamp(2000000000), ""));
+    bag.write(topics.left_camera.camera_info, ros::Time(1, 0),
+              as::ros::to_camera_info({}, as::core::Stamp(1000000000), ""));
+  });
+  as::ros::BagReader bag(file);
+  as::ros::BagCamera camera(bag, topics.left_camera);
+  as::hw::Frame frame;
+  CHECK(camera.grab(frame, 10ms) == DeviceStatus::not_active);
+  REQUIRE(as::hw::bring_up(camera) == DeviceStatus::ok);
+  CHECK(camera.grab(frame, 10ms) == DeviceStatus::invalid_reading);
+  CHECK_THAT(camera.last_error(), Contains("malformed image message"));
+  REQUIRE(camera.grab(frame, 10ms) == DeviceStatus::ok);
+  CHECK(frame.stamp.ns() == 2000000000);
+  CHECK(camera.grab(frame, 10ms) == DeviceStatus::end_of_stream);
+  fs::remove(file);
+}
+
+TEST_CASE("ros bag: the recorder refuses a file it cannot write") {
+  CHECK_THROWS_WITH(as::ros::BagRecorder("/nonexistent/folder/run.bag"),
+                    Contains("/nonexistent/folder/run.bag") && Contains("cannot write"));
+}

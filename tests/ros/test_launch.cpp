@@ -1,0 +1,109 @@
+// The whole graph of sim.launch on the test's own master: roslaunch starts the simulated robot
+// (activesense_sim_bridge) and the gripping task (activesense_node); the node's published
+// estimate of the target must converge on the simulator's ground truth; ~stop and Ctrl-C end
+// everything, and no process of the launch is left behind.
+#include <catch2/catch.hpp>
+
+#include <deque>
+#include <filesystem>
+#include <map>
+
+#include <geometry_msgs/PointStamped.h>
+#include <geometry_msgs/PoseWithCovarianceStamped.h>
+#include <std_msgs/String.h>
+#include <std_srvs/Trigger.h>
+
+#include "activesense/grip/sample_file.hpp"
+#include "grip_common.hpp"
+#include "support/ros_graph.hpp"
+
+namespace as = activesense;
+namespace fs = std::filesystem;
+
+namespace {
+
+// Models for the node: the classifier trained on the turntable every 30 degrees (enough for a
+// run that is stopped before it classifies), and a grip learner of three rated trials.
+fs::path write_models(const fs::path& folder) {
+  fs::create_directories(folder);
+  const as::sim::WorldParameters world;
+  as::classify::WaveletPoseClassifier classifier;
+  classifier.train(demo::turntable_views(world, demo::task_parameters(world), 30));
+  classifier.save((folder / "classifier.yml").string());
+  as::grip::LearnerParameters<double> parameters;
+  as::grip::MonteCarloLearner<double> learner(parameters);
+  for (const double pose_deg : {10.0, 120.0, 250.0}) {
+    learner.add_episode({{1, as::core::deg_to_rad(pose_deg), as::core::deg_to_rad(90.0), 8.0}});
+  }
+  as::grip::save_learner(learner, (folder / "grip_samples.txt").string());
+  return folder;
+}
+
+}  // namespace
+
+TEST_CASE("ros launch: sim.launch runs the task, its estimate converges on the sim's ground truth") {
+  auto& graph = as::test::RosGraph::instance();
+  const fs::path models = write_models(graph.home() / "models");
+  ::setenv("ROS_PACKAGE_PATH", fs::path(ACTIVESENSE_ROS_PACKAGE_DIR).parent_path().c_str(), 1);
+
+  ros::NodeHandle node;
+  std::map<std::int64_t, Eigen::Vector3d> truth;  // by stamp
+  std::deque<std::pair<std::int64_t, Eigen::Vector3d>> estimates;
+  std::deque<double> sd;
+  std::string phase;
+  auto truth_subscriber = node.subscribe<geometry_msgs::PointStamped>(
+      "/sim/ground_truth", 100, [&](const geometry_msgs::PointStampedConstPtr& m) {
+        truth[std::int64_t(m->header.stamp.toNSec())] = {m->point.x, m->point.y, m->point.z};
+      });
+  auto estimate_subscriber = node.subscribe<geometry_msgs::PoseWithCovarianceStamped>(
+      "/activesense_node/target_with_covariance", 100, [&](const geometry_msgs::PoseWithCovarianceStampedConstPtr& m) {
+        const auto& p = m->pose.pose.position;
+        estimates.emplace_back(std::int64_t(m->header.stamp.toNSec()), Eigen::Vector3d(p.x, p.y, p.z));
+        sd.push_back(std::sqrt(m->pose.covariance[0] + m->pose.covariance[7] + m->pose.covariance[14]));
+      });
+  auto phase_subscriber =
+      node.subscribe<std_msgs::String>("/activesense_node/phase", 10, [&](const std_msgs::StringConstPtr& m) { phase = m->data; });
+
+  // At 10 frames per wall second the node keeps up with the simulated cameras even when the
+  // tests beside it take the cores (at 25, with two busy loops beside it on the 2 cores, it
+  // processed every third frame or so and lost the target in the approach, frame 13; at 10 it
+  // passed 3 of 3 so).
+  as::test::ChildProcess launch({"roslaunch", "activesense", "sim.launch", "models:=" + models.string(),
+                                 "autostart:=run", "rate_hz:=10"});
+  // 75 estimates (3 s of the run) matched with the truth of the same frame.
+  std::vector<double> errors;
+  const bool converged = as::test::wait_until(
+      [&] {
+        while (!estimates.empty() && truth.count(estimates.front().first)) {
+          // The tracked point is on the object's surface; the task's nominal radius puts it on
+          // the axis, where the truth is (as the task does for its distances).
+          const Eigen::Vector3d q = estimates.front().second;
+          const Eigen::Vector3d horizontal = Eigen::Vector3d(q.x(), q.y(), 0.0).normalized();
+          const Eigen::Vector3d axis = q + 0.04 * horizontal;
+          errors.push_back((axis - truth.at(estimates.front().first)).norm());
+          estimates.pop_front();
+        }
+        return errors.size() >= 75 || !launch.running() || phase == "failed";
+      },
+      std::chrono::seconds(240));
+  INFO("phase " << phase << ", " << errors.size() << " estimates matched");
+  REQUIRE(converged);
+  REQUIRE(errors.size() >= 75);
+  // The first estimate triangulates the operator's selection; after 3 s of tracking while the
+  // robot approaches, the error left is the tracked surface point's offset from the nominal
+  // radius and the EKF's noise (measured 6.5 mm, docs/ros.md); the filter's uncertainty shrinks.
+  std::vector<double> last(errors.end() - 25, errors.end());
+  std::sort(last.begin(), last.end());
+  const double median = last[12];
+  WARN("axis error: first " << errors.front() << " m, median of the last 25 " << median << " m; position sd first "
+                             << sd.front() << " m, last " << sd.back() << " m");
+  CHECK(median < 0.02);
+  CHECK(sd.back() < 0.5 * sd.front());  // measured 0.34
+  CHECK(phase != "failed");
+
+  std_srvs::Trigger stop;
+  REQUIRE(ros::service::call("/activesense_node/stop", stop));
+  CHECK(stop.response.success);
+  CHECK(launch.stop(std::chrono::seconds(30)));
+  CHECK_FALSE(launch.group_alive(std::chrono::seconds(10)));
+}

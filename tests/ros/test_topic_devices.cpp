@@ -1,0 +1,420 @@
+// The topic devices on a real ROS master (started by the test on a free loopback port): what
+// they publish is what a robot's controllers expect, what they read is what a robot's drivers
+// publish, and silence, bad values and bad messages give statuses, not crashes.
+#include <catch2/catch.hpp>
+
+#include <geometry_msgs/Twist.h>
+#include <nav_msgs/Odometry.h>
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
+#include <sensor_msgs/image_encodings.h>
+#include <std_msgs/Float64.h>
+#include <trajectory_msgs/JointTrajectory.h>
+
+#include "activesense/core/angles.hpp"
+#include "activesense/core/error.hpp"
+#include "activesense/ros/conversions.hpp"
+#include "activesense/ros/robot_topics.hpp"
+#include "support/ros_graph.hpp"
+
+namespace as = activesense;
+using as::hw::DeviceStatus;
+using as::test::wait_until;
+using Catch::Matchers::Contains;
+using namespace std::chrono_literals;
+
+namespace {
+
+// A name of this test's own, so that tests in one process do not hear each other.
+std::string unique(const std::string& name) {
+  static int counter = 0;
+  return "/test" + std::to_string(++counter) + "/" + name;
+}
+
+template <typename Message>
+struct Inbox {
+  std::vector<Message> messages;
+  ros::Subscriber subscriber;
+  Inbox(ros::NodeHandle& node, const std::string& topic)
+      : subscriber(node.subscribe<Message>(topic, 100, [this](const boost::shared_ptr<const Message>& m) {
+          messages.push_back(*m);
+        })) {}
+};
+
+sensor_msgs::JointState joint_state(const std::vector<std::string>& names, const std::vector<double>& positions,
+                                    const std::vector<double>& velocities = {}, const std::vector<double>& efforts = {},
+                                    std::int64_t stamp_ns = 1000) {
+  sensor_msgs::JointState message;
+  message.header.stamp = as::ros::to_ros_time(as::core::Stamp(stamp_ns));
+  message.name = names;
+  message.position = positions;
+  message.velocity = velocities;
+  message.effort = efforts;
+  return message;
+}
+
+// Publishes until the device has heard one message (late-joining subscribers miss the first).
+template <typename Message, typename Heard>
+bool publish_until(ros::Publisher& publisher, const Message& message, Heard heard) {
+  for (int i = 0; i < 100; ++i) {
+    publisher.publish(message);
+    if (heard()) return true;
+    std::this_thread::sleep_for(20ms);
+  }
+  return false;
+}
+
+}  // namespace
+
+TEST_CASE("ros devices: a camera delivers published images with their stamps and its camera_info") {
+  as::test::RosGraph::instance();
+  ros::NodeHandle node;
+  const as::ros::CameraTopics topics{unique("image_raw"), unique("camera_info"), as::ros::ImageTransport::raw};
+  as::ros::TopicCamera camera(node, topics);
+  as::hw::Frame frame;
+  CHECK(camera.grab(frame, 10ms) == DeviceStatus::not_active);
+  REQUIRE(as::hw::bring_up(camera) == DeviceStatus::ok);
+  CHECK(camera.grab(frame, 50ms) == DeviceStatus::timeout);  // nothing published yet
+
+  auto images = node.advertise<sensor_msgs::Image>(topics.image, 10);
+  auto infos = node.advertise<sensor_msgs::CameraInfo>(topics.camera_info, 10);
+  REQUIRE(wait_until([&] { return images.getNumSubscribers() == 1 && infos.getNumSubscribers() == 1; }));
+  cv::Mat grey(60, 80, CV_8UC1);
+  cv::randu(grey, 0, 256);
+  const as::geometry::PinholeIntrinsics<double> k{812.5, 810.25, 40.5, 29.5, 80, 60};
+  infos.publish(as::ros::to_camera_info(k, as::core::Stamp(5), "cam"));
+  images.publish(as::ros::to_image_message(grey, as::core::Stamp(1234567890123), "cam"));
+  REQUIRE(camera.grab(frame, 2s) == DeviceStatus::ok);
+  CHECK(frame.stamp.ns() == 1234567890123);
+  CHECK(cv::norm(frame.image, grey, cv::NORM_INF) == 0.0);
+  REQUIRE(wait_until([&] {
+    camera.grab(frame, 10ms);
+    return camera.calibration().has_value();
+  }));
+  CHECK(camera.calibration()->intrinsics.fx == 812.5);
+  CHECK(camera.calibration()->intrinsics.cy == 29.5);
+
+  // A 16-bit image is an invalid reading with the reason; the camera carries on.
+  auto deep = as::ros::to_image_message(grey, as::core::Stamp(2), "cam");
+  deep.encoding = sensor_msgs::image_encodings::MONO16;
+  deep.step *= 2;
+  deep.data.resize(deep.data.size() * 2);
+  images.publish(deep);
+  CHECK(camera.grab(frame, 2s) == DeviceStatus::invalid_reading);
+  CHECK_THAT(camera.last_error(), Contains("mono16"));
+  images.publish(as::ros::to_image_message(grey, as::core::Stamp(3), "cam"));
+  REQUIRE(camera.grab(frame, 2s) == DeviceStatus::ok);
+  CHECK(frame.stamp.ns() == 3);
+}
+
+TEST_CASE("ros devices: a camera on a CompressedImage topic decodes PNG losslessly") {
+  as::test::RosGraph::instance();
+  ros::NodeHandle node;
+  const as::ros::CameraTopics topics{unique("image_raw/compressed"), unique("camera_info"),
+                                     as::ros::ImageTransport::compressed};
+  as::ros::TopicCamera camera(node, topics);
+  REQUIRE(as::hw::bring_up(camera) == DeviceStatus::ok);
+  auto images = node.advertise<sensor_msgs::CompressedImage>(topics.image, 10);
+  REQUIRE(wait_until([&] { return images.getNumSubscribers() == 1; }));
+  cv::Mat bgr(30, 40, CV_8UC3);
+  cv::randu(bgr, 0, 256);
+  sensor_msgs::CompressedImage message;
+  message.header.stamp = ros::Time(17, 5);
+  message.format = "bgr8; png compressed ";
+  cv::imencode(".png", bgr, message.data);
+  images.publish(message);
+  as::hw::Frame frame;
+  REQUIRE(camera.grab(frame, 2s) == DeviceStatus::ok);
+  CHECK(frame.stamp.ns() == 17000000005);
+  CHECK(cv::norm(frame.image, bgr, cv::NORM_INF) == 0.0);
+}
+
+TEST_CASE("ros devices: a stereo pair is matched by stamp within the slop, unmatched frames dropped") {
+  as::test::RosGraph::instance();
+  ros::NodeHandle node;
+  const as::ros::CameraTopics left{unique("left/image_raw"), unique("left/camera_info"), as::ros::ImageTransport::raw};
+  const as::ros::CameraTopics right{unique("right/image_raw"), unique("right/camera_info"),
+                                    as::ros::ImageTransport::raw};
+  as::ros::StereoTopicCameras pair(node, left, right, 3ms, 10);
+  REQUIRE(as::hw::bring_up(pair.left()) == DeviceStatus::ok);
+  REQUIRE(as::hw::bring_up(pair.right()) == DeviceStatus::ok);
+  auto l = node.advertise<sensor_msgs::Image>(left.image, 20);
+  auto r = node.advertise<sensor_msgs::Image>(right.image, 20);
+  REQUIRE(wait_until([&] { return l.getNumSubscribers() == 1 && r.getNumSubscribers() == 1; }));
+  const cv::Mat grey(8, 8, CV_8UC1, cv::Scalar(1));
+  // 40 ms frames; the right camera lags 1 ms; frame 2's right image is lost; frame 4's arrives
+  // 20 ms late, beyond the slop.
+  const std::int64_t t0 = 1000000000, period = 40000000;
+  for (int i = 0; i < 7; ++i) {
+    const std::int64_t t = t0 + i * period;
+    l.publish(as::ros::to_image_message(grey, as::core::Stamp(t), "l"));
+    if (i == 2) continue;
+    r.publish(as::ros::to_image_message(grey, as::core::Stamp(t + (i == 4 ? 20000000 : 1000000)), "r"));
+    std::this_thread::sleep_for(5ms);
+  }
+  std::vector<std::pair<std::int64_t, std::int64_t>> pairs;
+  as::hw::Frame a, b;
+  while (pair.left().grab(a, 1s) == DeviceStatus::ok) {
+    REQUIRE(pair.right().grab(b, 10ms) == DeviceStatus::ok);
+    pairs.emplace_back(a.stamp.ns() - t0, b.stamp.ns() - t0);
+    CHECK(a.sequence == b.sequence);
+  }
+  // Every pair agrees within the slop; frames 2 and 4 have no partner. (The approximate-time
+  // policy emits a pair once a later message shows it is the best match: the last frame waits.)
+  for (const auto& [tl, tr] : pairs) CHECK(std::abs(tl - tr) <= 3000000);
+  std::vector<std::int64_t> left_stamps;
+  for (const auto& p : pairs) left_stamps.push_back(p.first / period);
+  CHECK(std::find(left_stamps.begin(), left_stamps.end(), 2) == left_stamps.end());
+  CHECK(std::find(left_stamps.begin(), left_stamps.end(), 4) == left_stamps.end());
+  CHECK(pairs.size() >= 4);
+  CHECK_THROWS_AS(as::ros::StereoTopicCameras(node, left, {right.image, right.camera_info,
+                                                           as::ros::ImageTransport::compressed}),
+                  as::core::InvalidArgument);
+}
+
+TEST_CASE("ros devices: the head sends JointTrajectory goals timed by the speeds and reads JointState") {
+  as::test::RosGraph::instance();
+  ros::NodeHandle node;
+  const std::string states = unique("joint_states"), command = unique("head_controller/command");
+  as::ros::JointStateListener listener(node, states);
+  as::ros::JointCommander commander(node, {as::ros::JointCommandMode::trajectory, command, {}});
+  as::ros::TopicHead head(as::geometry::StereoHead<double>(0.3), listener, commander);
+  Inbox<trajectory_msgs::JointTrajectory> sent(node, command);
+  auto publisher = node.advertise<sensor_msgs::JointState>(states, 10);
+  REQUIRE(as::hw::bring_up(head) == DeviceStatus::ok);
+  as::hw::HeadState state;
+  CHECK(head.read_state(state, 50ms) == DeviceStatus::timeout);  // never heard
+
+  const auto names = as::ros::HeadJointNames().all();
+  REQUIRE(publish_until(publisher, joint_state(names, {0.1, 0.2, -0.2}, {0.0, 0.0, 0.0}, {}, 77),
+                        [&] { return head.read_state(state, 20ms) == DeviceStatus::ok; }));
+  CHECK(state.joints.tilt_rad == 0.1);
+  CHECK(state.joints.vergence_left_rad == 0.2);
+  CHECK(state.joints.vergence_right_rad == -0.2);
+  CHECK(state.stamp.ns() == 77);
+  CHECK_FALSE(state.moving);
+
+  REQUIRE(wait_until([&] { return commander.subscribers() == 1; }));
+  REQUIRE(head.command({0.3, 0.1, -0.1}, {0.5, 0.2}, 1s) == DeviceStatus::ok);
+  REQUIRE(wait_until([&] { return sent.messages.size() == 1; }));
+  const auto& goal = sent.messages.front();
+  CHECK(goal.joint_names == names);
+  REQUIRE(goal.points.size() == 1);
+  CHECK(goal.points[0].positions == std::vector<double>{0.3, 0.1, -0.1});
+  // The longest motion: a vergence, 0.1 rad at 0.2 rad/s (the tilt takes 0.2 rad at 0.5 rad/s: 0.4 s).
+  CHECK(goal.points[0].time_from_start.toSec() == Approx(0.5).epsilon(1e-9));
+  // Outside the limits or non-finite: nothing is sent.
+  CHECK(head.command({as::core::deg_to_rad(80.0), 0.0, 0.0}, {}, 1s) == DeviceStatus::invalid_argument);
+  CHECK(head.command({std::nan(""), 0.0, 0.0}, {}, 1s) == DeviceStatus::invalid_argument);
+  CHECK(head.command({0.0, 0.0, 0.0}, {-1.0, 0.0}, 1s) == DeviceStatus::invalid_argument);
+  std::this_thread::sleep_for(100ms);
+  wait_until([] { return false; }, 100ms);
+  CHECK(sent.messages.size() == 1);
+  // A joint still moving, and a malformed message (names and positions disagree) ignored.
+  publisher.publish(joint_state(names, {0.2, 0.1, -0.1}, {0.4, 0.0, 0.0}, {}, 78));
+  REQUIRE(wait_until([&] { return head.read_state(state, 10ms) == DeviceStatus::ok && state.stamp.ns() == 78; }));
+  CHECK(state.moving);
+  publisher.publish(joint_state(names, {0.2, 0.1}, {}, {}, 79));
+  REQUIRE(wait_until([&] { listener.poll(); return listener.malformed() == 1; }));
+  REQUIRE(head.read_state(state, 10ms) == DeviceStatus::ok);
+  CHECK(state.stamp.ns() == 78);
+  // A non-finite reading.
+  publisher.publish(joint_state(names, {std::nan(""), 0.1, -0.1}, {}, {}, 80));
+  REQUIRE(wait_until([&] { return head.read_state(state, 10ms) == DeviceStatus::invalid_reading; }));
+}
+
+TEST_CASE("ros devices: with a reference stamp, joint readings are the ones in force at that stamp") {
+  as::test::RosGraph::instance();
+  ros::NodeHandle node;
+  const std::string states = unique("joint_states");
+  as::ros::JointStateListener listener(node, states, 3);
+  auto publisher = node.advertise<sensor_msgs::JointState>(states, 10);
+  REQUIRE(wait_until([&] { return publisher.getNumSubscribers() == 1; }));
+  for (const std::int64_t stamp : {100, 300, 200, 400}) {  // 300 and 200 out of order
+    publisher.publish(joint_state({"a"}, {double(stamp)}, {}, {}, stamp));
+  }
+  std::vector<as::ros::JointSample> samples;
+  REQUIRE(wait_until([&] { listener.poll(); return listener.messages() == 4; }));
+  REQUIRE(listener.read({"a"}, samples, 10ms) == DeviceStatus::ok);
+  CHECK(samples[0].position == 400.0);  // no reference: the latest
+  listener.set_reference_stamp(as::core::Stamp(250));
+  REQUIRE(listener.read({"a"}, samples, 10ms) == DeviceStatus::ok);
+  CHECK(samples[0].position == 200.0);
+  listener.set_reference_stamp(as::core::Stamp(100));  // older than the 3 kept: the oldest kept
+  REQUIRE(listener.read({"a"}, samples, 10ms) == DeviceStatus::ok);
+  CHECK(samples[0].position == 200.0);
+  // A reference the joints have not reached: it waits, then answers with the latest.
+  listener.set_reference_stamp(as::core::Stamp(500));
+  const auto start = std::chrono::steady_clock::now();
+  REQUIRE(listener.read({"a"}, samples, 100ms) == DeviceStatus::ok);
+  CHECK(std::chrono::steady_clock::now() - start >= 100ms);
+  CHECK(samples[0].position == 400.0);
+  publisher.publish(joint_state({"a"}, {500.0}, {}, {}, 500));
+  REQUIRE(listener.read({"a"}, samples, 2s) == DeviceStatus::ok);
+  CHECK(samples[0].position == 500.0);
+  CHECK(listener.read({"b"}, samples, 10ms) == DeviceStatus::timeout);
+}
+
+TEST_CASE("ros devices: Float64 commands go to one topic per joint, a joint without one is refused") {
+  as::test::RosGraph::instance();
+  ros::NodeHandle node;
+  const std::string states = unique("joint_states");
+  const as::ros::HeadJointNames names;
+  std::map<std::string, std::string> topics;
+  for (const auto& joint : names.all()) topics[joint] = unique(joint + "_position_controller/command");
+  as::ros::JointStateListener listener(node, states);
+  as::ros::JointCommander commander(node, {as::ros::JointCommandMode::float64, "", topics});
+  as::ros::TopicHead head(as::geometry::StereoHead<double>(0.3), listener, commander);
+  Inbox<std_msgs::Float64> tilt(node, topics.at(names.tilt)), right(node, topics.at(names.vergence_right));
+  REQUIRE(as::hw::bring_up(head) == DeviceStatus::ok);
+  REQUIRE(wait_until([&] { return tilt.subscriber.getNumPublishers() == 1 && right.subscriber.getNumPublishers() == 1; }));
+  REQUIRE(head.command({0.25, 0.05, -0.125}, {}, 50ms) == DeviceStatus::ok);
+  REQUIRE(wait_until([&] { return tilt.messages.size() == 1 && right.messages.size() == 1; }));
+  CHECK(tilt.messages[0].data == 0.25);
+  CHECK(right.messages[0].data == -0.125);
+
+  topics.erase(names.vergence_left);
+  as::ros::JointCommander partial(node, {as::ros::JointCommandMode::float64, "", topics});
+  CHECK_THROWS_WITH(as::ros::TopicHead(as::geometry::StereoHead<double>(0.3), listener, partial),
+                    Contains("head_vergence_left"));
+}
+
+TEST_CASE("ros devices: a lens reads its zoom joint through its calibration and refuses what it cannot do") {
+  as::test::RosGraph::instance();
+  ros::NodeHandle node;
+  const std::string states = unique("joint_states"), command = unique("zoom_controller/command");
+  as::ros::JointStateListener listener(node, states);
+  as::ros::JointCommander commander(node, {as::ros::JointCommandMode::trajectory, command, {}});
+  const auto calibration = as::geometry::ZoomLensModel<double>::parametric({}, 10.0, 1000.0);
+  as::ros::TopicLens lens(calibration, listener, commander, "zoom_left");
+  Inbox<trajectory_msgs::JointTrajectory> sent(node, command);
+  auto publisher = node.advertise<sensor_msgs::JointState>(states, 10);
+  REQUIRE(as::hw::bring_up(lens) == DeviceStatus::ok);
+  as::hw::LensState state;
+  REQUIRE(publish_until(publisher, joint_state({"zoom_left", "zoom_right"}, {250.0, 900.0}),
+                        [&] { return lens.read_state(state, 20ms) == DeviceStatus::ok; }));
+  CHECK(state.position == 250.0);
+  CHECK(state.intrinsics.fx == calibration.intrinsics(250.0).fx);
+  CHECK_FALSE(state.moving);  // no goal yet, no velocity published
+
+  REQUIRE(wait_until([&] { return commander.subscribers() == 1; }));
+  REQUIRE(lens.command_focal_length(1000.0, 50ms) == DeviceStatus::ok);
+  REQUIRE(wait_until([&] { return sent.messages.size() == 1; }));
+  CHECK(sent.messages[0].joint_names == std::vector<std::string>{"zoom_left"});
+  CHECK(sent.messages[0].points[0].positions[0] == Approx(calibration.focal_to_position(1000.0)));
+  REQUIRE(lens.read_state(state, 20ms) == DeviceStatus::ok);
+  CHECK(state.moving);  // far from the goal, and no velocity says otherwise
+  CHECK(lens.command_position(1200.0, 50ms) == DeviceStatus::invalid_argument);
+  CHECK(lens.command_focal_length(100.0, 50ms) == DeviceStatus::invalid_argument);
+  // A position the calibration does not cover (another unit?) is not silently clamped.
+  publisher.publish(joint_state({"zoom_left"}, {4000.0}, {}, {}, 2000));
+  REQUIRE(wait_until([&] { return lens.read_state(state, 10ms) == DeviceStatus::invalid_reading; }));
+}
+
+TEST_CASE("ros devices: the gripper commands its jaw and lift and reads holding from the jaw's effort") {
+  as::test::RosGraph::instance();
+  ros::NodeHandle node;
+  const std::string states = unique("joint_states"), command = unique("gripper_controller/command");
+  as::ros::JointStateListener listener(node, states);
+  as::ros::JointCommander commander(node, {as::ros::JointCommandMode::trajectory, command, {}});
+  const as::ros::GripperJoints c;
+  as::ros::TopicGripper gripper(listener, commander, c);
+  Inbox<trajectory_msgs::JointTrajectory> sent(node, command);
+  auto publisher = node.advertise<sensor_msgs::JointState>(states, 10);
+  REQUIRE(as::hw::bring_up(gripper) == DeviceStatus::ok);
+  REQUIRE(wait_until([&] { return commander.subscribers() == 1; }));
+  as::hw::GripperState state;
+  std::int64_t stamp = 1000;  // after the first message's
+  const auto reads = [&](double jaw, double jaw_velocity, double effort, double lift) {
+    ++stamp;
+    publisher.publish(joint_state({c.jaw, c.lift}, {jaw, lift}, {jaw_velocity, 0.0}, {effort, 0.0}, stamp));
+    REQUIRE(wait_until([&] { return gripper.read_state(state, 10ms) == DeviceStatus::ok && state.stamp.ns() == stamp; }));
+  };
+  REQUIRE(publish_until(publisher, joint_state({c.jaw, c.lift}, {c.jaw_open, c.lift_down}, {0.0, 0.0}, {0.0, 0.0}),
+                        [&] { return gripper.read_state(state, 20ms) == DeviceStatus::ok; }));
+  CHECK_FALSE(state.closed);
+  CHECK_FALSE(state.holding);
+  CHECK(std::isnan(state.grip_position_m));
+
+  REQUIRE(gripper.close(50ms) == DeviceStatus::ok);
+  REQUIRE(wait_until([&] { return sent.messages.size() == 1; }));
+  CHECK(sent.messages[0].joint_names == std::vector<std::string>{c.jaw});
+  CHECK(sent.messages[0].points[0].positions[0] == c.jaw_closed);
+  reads(0.07, -0.1, 0.3, c.lift_down);  // closing
+  CHECK(state.busy);
+  CHECK_FALSE(state.closed);
+  reads(0.06, 0.0, 2.0 * c.holding_effort, c.lift_down);  // stalled on the object, pressing
+  CHECK_FALSE(state.busy);
+  CHECK(state.closed);
+  CHECK(state.holding);
+  reads(c.jaw_closed, 0.0, 0.0, c.lift_down);  // closed on nothing
+  CHECK(state.closed);
+  CHECK_FALSE(state.holding);
+
+  REQUIRE(gripper.lift(50ms) == DeviceStatus::ok);
+  REQUIRE(wait_until([&] { return sent.messages.size() == 2; }));
+  CHECK(sent.messages[1].joint_names == std::vector<std::string>{c.lift});
+  CHECK(sent.messages[1].points[0].positions[0] == c.lift_up);
+  reads(0.06, 0.0, 2.0, c.lift_up);
+  CHECK(state.lifted);
+  CHECK(state.holding);
+}
+
+TEST_CASE("ros devices: the base sends cmd_vel, reads odom, and drives a relative motion from odometry") {
+  as::test::RosGraph::instance();
+  ros::NodeHandle node;
+  as::ros::BaseTopics topics;
+  topics.cmd_vel = unique("cmd_vel");
+  topics.odometry = unique("odom");
+  as::ros::TopicBase base(node, topics);
+  Inbox<geometry_msgs::Twist> sent(node, topics.cmd_vel);
+  auto odom = node.advertise<nav_msgs::Odometry>(topics.odometry, 10);
+  REQUIRE(as::hw::bring_up(base) == DeviceStatus::ok);
+  as::hw::Odometry odometry;
+  CHECK(base.read_odometry(odometry, 50ms) == DeviceStatus::timeout);
+  REQUIRE(wait_until([&] { return sent.subscriber.getNumPublishers() == 1; }));
+  REQUIRE(base.command_velocity({0.1, -0.05, 0.2}, 50ms) == DeviceStatus::ok);
+  REQUIRE(wait_until([&] { return sent.messages.size() == 1; }));
+  CHECK(sent.messages[0].linear.x == 0.1);
+  CHECK(sent.messages[0].linear.y == -0.05);
+  CHECK(sent.messages[0].angular.z == 0.2);
+  CHECK(base.command_velocity({std::nan(""), 0.0, 0.0}, 50ms) == DeviceStatus::invalid_argument);
+
+  // A simulated base in the test: integrates the last cmd_vel and publishes odometry at 50 Hz.
+  as::hw::Pose2 pose{1.0, 2.0, as::core::deg_to_rad(90.0)};
+  std::int64_t stamp = 1000000;
+  const auto publish_pose = [&] {
+    nav_msgs::Odometry message;
+    message.header.stamp = as::ros::to_ros_time(as::core::Stamp(stamp));
+    message.pose.pose.position.x = pose.x_m;
+    message.pose.pose.position.y = pose.y_m;
+    message.pose.pose.orientation = as::ros::yaw_to_quaternion(pose.yaw_rad);
+    odom.publish(message);
+  };
+  REQUIRE(publish_until(odom, nav_msgs::Odometry(), [&] { return base.read_odometry(odometry, 10ms) == DeviceStatus::ok; }));
+  publish_pose();
+  REQUIRE(wait_until([&] { return base.read_odometry(odometry, 10ms) == DeviceStatus::ok && odometry.stamp.ns() == stamp; }));
+  CHECK(odometry.pose.yaw_rad == Approx(as::core::deg_to_rad(90.0)));
+  // Back off 0.3 m: in the odom frame, along -y (the base faces +y).
+  REQUIRE(base.move_relative({-0.3, 0.0, 0.0}, 1s) == DeviceStatus::ok);
+  bool moving = true;
+  for (int i = 0; i < 500 && moving; ++i) {
+    ros::getGlobalCallbackQueue()->callAvailable(ros::WallDuration(0.02));
+    if (!sent.messages.empty()) {
+      const auto& v = sent.messages.back();
+      const double c = std::cos(pose.yaw_rad), s = std::sin(pose.yaw_rad);
+      pose.x_m += 0.02 * (c * v.linear.x - s * v.linear.y);
+      pose.y_m += 0.02 * (s * v.linear.x + c * v.linear.y);
+      pose.yaw_rad += 0.02 * v.angular.z;
+    }
+    stamp += 20000000;
+    publish_pose();
+    REQUIRE(wait_until([&] { return base.read_odometry(odometry, 10ms) == DeviceStatus::ok && odometry.stamp.ns() == stamp; }));
+    moving = odometry.moving;
+  }
+  CHECK_FALSE(moving);
+  CHECK(pose.x_m == Approx(1.0).margin(0.011));
+  CHECK(pose.y_m == Approx(1.7).margin(0.011));
+  REQUIRE(wait_until([&] { return sent.messages.back().linear.x == 0.0 && sent.messages.back().linear.y == 0.0; }));
+  CHECK(base.stop() == DeviceStatus::ok);
+}

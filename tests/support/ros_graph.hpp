@@ -1,0 +1,161 @@
+#pragma once
+// A ROS graph of the test's own: a rosmaster on a free loopback port, started on first use
+// (test discovery lists the tests without starting anything), this process's roscpp on it, and
+// child processes (roslaunch, nodes) in process groups of their own that the test stops and
+// checks for leftovers. The master is stopped and reaped when the process exits.
+
+#include <arpa/inet.h>
+#include <netinet/in.h>
+#include <signal.h>
+#include <sys/socket.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <cstdlib>
+#include <filesystem>
+#include <stdexcept>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include <ros/callback_queue.h>
+#include <ros/ros.h>
+
+namespace activesense::test {
+
+/// A child process in its own process group.
+class ChildProcess {
+ public:
+  explicit ChildProcess(const std::vector<std::string>& arguments) {
+    pid_ = ::fork();
+    if (pid_ < 0) throw std::runtime_error("fork failed");
+    if (pid_ == 0) {
+      ::setpgid(0, 0);
+      std::vector<char*> argv;
+      for (const auto& argument : arguments) argv.push_back(const_cast<char*>(argument.c_str()));
+      argv.push_back(nullptr);
+      ::execvp(argv[0], argv.data());
+      ::_exit(127);
+    }
+    ::setpgid(pid_, pid_);
+  }
+  ChildProcess(const ChildProcess&) = delete;
+  ChildProcess& operator=(const ChildProcess&) = delete;
+  ~ChildProcess() { stop(std::chrono::seconds(5)); }
+
+  /// SIGINT to the group (what Ctrl-C does), SIGKILL after `grace`; returns whether the process
+  /// ended by itself within the grace period.
+  bool stop(std::chrono::seconds grace) {
+    if (pid_ <= 0) return true;
+    ::kill(-pid_, SIGINT);
+    const auto deadline = std::chrono::steady_clock::now() + grace;
+    bool ended = false;
+    while (std::chrono::steady_clock::now() < deadline) {
+      if (::waitpid(pid_, &status_, WNOHANG) == pid_) {
+        ended = true;
+        break;
+      }
+      std::this_thread::sleep_for(std::chrono::milliseconds(50));
+    }
+    if (!ended) {
+      ::kill(-pid_, SIGKILL);
+      ::waitpid(pid_, &status_, 0);
+    }
+    group_ = pid_;
+    pid_ = -1;
+    return ended;
+  }
+
+  /// After stop(): whether any process of the group is still alive (waits up to `grace`).
+  bool group_alive(std::chrono::seconds grace) const {
+    const auto deadline = std::chrono::steady_clock::now() + grace;
+    while (::kill(-group_, 0) == 0) {
+      if (std::chrono::steady_clock::now() > deadline) return true;
+      std::this_thread::sleep_for(std::chrono::milliseconds(50));
+    }
+    return false;
+  }
+
+  bool running() { return pid_ > 0 && ::waitpid(pid_, &status_, WNOHANG) == 0; }
+
+ private:
+  pid_t pid_ = -1;
+  pid_t group_ = -1;
+  int status_ = 0;
+};
+
+/// The test's ROS master and this process's roscpp node.
+class RosGraph {
+ public:
+  static RosGraph& instance() {
+    static RosGraph* graph = new RosGraph();  // lives until exit; stopped by the atexit handler
+    return *graph;
+  }
+  const std::string& master_uri() const { return uri_; }
+  const std::filesystem::path& home() const { return home_; }
+
+ private:
+  RosGraph() {
+    home_ = std::filesystem::temp_directory_path() / ("activesense_ros_" + std::to_string(::getpid()));
+    std::filesystem::create_directories(home_ / "log");
+    const int port = free_port();
+    uri_ = "http://127.0.0.1:" + std::to_string(port);
+    ::setenv("ROS_MASTER_URI", uri_.c_str(), 1);
+    ::setenv("ROS_IP", "127.0.0.1", 1);
+    ::unsetenv("ROS_HOSTNAME");
+    ::setenv("ROS_HOME", home_.c_str(), 1);
+    ::setenv("ROS_LOG_DIR", (home_ / "log").c_str(), 1);
+    // ROS's Python tools need Debian's python3 (a pyenv or virtualenv one lacks their modules).
+    const char* path = std::getenv("PATH");
+    ::setenv("PATH", ("/usr/bin:/bin:" + std::string(path ? path : "")).c_str(), 1);
+    master_ = new ChildProcess({"rosmaster", "--core", "-p", std::to_string(port), "-w", "2"});
+    int argc = 0;
+    ::ros::init(argc, nullptr, "activesense_test", ::ros::init_options::NoSigintHandler | ::ros::init_options::AnonymousName);
+    const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(20);
+    while (!::ros::master::check()) {
+      if (std::chrono::steady_clock::now() > deadline) throw std::runtime_error("rosmaster did not start on " + uri_);
+      std::this_thread::sleep_for(std::chrono::milliseconds(100));
+    }
+    ::ros::start();
+    std::atexit([] {
+      ::ros::shutdown();
+      RosGraph& graph = instance();
+      delete graph.master_;
+      std::filesystem::remove_all(graph.home_);
+    });
+  }
+
+  static int free_port() {
+    const int fd = ::socket(AF_INET, SOCK_STREAM, 0);
+    sockaddr_in address{};
+    address.sin_family = AF_INET;
+    address.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
+    address.sin_port = 0;
+    socklen_t length = sizeof(address);
+    if (::bind(fd, reinterpret_cast<sockaddr*>(&address), sizeof(address)) != 0 ||
+        ::getsockname(fd, reinterpret_cast<sockaddr*>(&address), &length) != 0) {
+      ::close(fd);
+      throw std::runtime_error("no free loopback port");
+    }
+    ::close(fd);
+    return ntohs(address.sin_port);
+  }
+
+  std::string uri_;
+  std::filesystem::path home_;
+  ChildProcess* master_ = nullptr;
+};
+
+/// Waits until `condition()` holds, for up to `timeout`; serves the global callback queue.
+template <typename Condition>
+bool wait_until(Condition condition, std::chrono::milliseconds timeout = std::chrono::milliseconds(5000)) {
+  const auto deadline = std::chrono::steady_clock::now() + timeout;
+  while (!condition()) {
+    if (std::chrono::steady_clock::now() > deadline) return false;
+    ::ros::getGlobalCallbackQueue()->callAvailable(::ros::WallDuration(0.01));
+  }
+  return true;
+}
+
+}  // namespace activesense::test
