@@ -123,3 +123,22 @@ TEST_CASE("ros conversions: yaw and quaternion agree over the circle") {
     CHECK(as::ros::quaternion_to_yaw(as::ros::yaw_to_quaternion(yaw)) == Approx(yaw).margin(1e-12));
   }
 }
+
+TEST_CASE("ros conversions: odometry and translations fill the REP 105 frames") {
+  const as::hw::Odometry odometry{{1.5, -0.25, as::core::deg_to_rad(30.0)}, {0.2, 0.05, -0.1}, false, {}};
+  const auto message = as::ros::to_odometry_message(odometry, as::core::Stamp(99), "odom", "base_link");
+  CHECK(message.header.stamp.toNSec() == 99);
+  CHECK(message.header.frame_id == "odom");
+  CHECK(message.child_frame_id == "base_link");
+  CHECK(message.pose.pose.position.x == 1.5);
+  CHECK(message.pose.pose.position.y == -0.25);
+  CHECK(as::ros::quaternion_to_yaw(message.pose.pose.orientation) == Approx(as::core::deg_to_rad(30.0)));
+  CHECK(message.twist.twist.linear.x == 0.2);
+  CHECK(message.twist.twist.linear.y == 0.05);
+  CHECK(message.twist.twist.angular.z == -0.1);
+  const auto transform = as::ros::translation_transform({0.1, 0.0, 0.8}, as::core::Stamp(5), "base_link", "head");
+  CHECK(transform.header.frame_id == "base_link");
+  CHECK(transform.child_frame_id == "head");
+  CHECK(transform.transform.translation.z == 0.8);
+  CHECK(transform.transform.rotation.w == 1.0);
+}

@@ -64,10 +64,9 @@ TEST_CASE("ros launch: sim.launch runs the task, its estimate converges on the s
   auto phase_subscriber =
       node.subscribe<std_msgs::String>("/activesense_node/phase", 10, [&](const std_msgs::StringConstPtr& m) { phase = m->data; });
 
-  // At 10 frames per wall second the node keeps up with the simulated cameras even when the
-  // tests beside it take the cores (at 25, with two busy loops beside it on the 2 cores, it
-  // processed every third frame or so and lost the target in the approach, frame 13; at 10 it
-  // passed 3 of 3 so).
+  // 10 frames per wall second, not the launch file's 25: the tests beside this one take the
+  // cores. (With two busy loops beside it on the 2 cores, the run passed 4 of 4 at 25 and at 10;
+  // before the readings were aligned with the frames' stamps it lost the target at both.)
   as::test::ChildProcess launch({"roslaunch", "activesense", "sim.launch", "models:=" + models.string(),
                                  "autostart:=run", "rate_hz:=10"});
   // 75 estimates (3 s of the run) matched with the truth of the same frame.

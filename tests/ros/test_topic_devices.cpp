@@ -417,4 +417,15 @@ TEST_CASE("ros devices: the base sends cmd_vel, reads odom, and drives a relativ
   CHECK(pose.y_m == Approx(1.7).margin(0.011));
   REQUIRE(wait_until([&] { return sent.messages.back().linear.x == 0.0 && sent.messages.back().linear.y == 0.0; }));
   CHECK(base.stop() == DeviceStatus::ok);
+
+  // With a reference stamp (the frame being processed), the odometry in force at that stamp.
+  const std::int64_t reached = stamp;
+  pose.x_m = 5.0;
+  stamp += 20000000;
+  publish_pose();
+  REQUIRE(wait_until([&] { return base.read_odometry(odometry, 10ms) == DeviceStatus::ok && odometry.stamp.ns() == stamp; }));
+  base.set_reference_stamp(as::core::Stamp(reached + 10000000));
+  REQUIRE(base.read_odometry(odometry, 10ms) == DeviceStatus::ok);
+  CHECK(odometry.stamp.ns() == reached);
+  CHECK(odometry.pose.x_m == Approx(1.0).margin(0.011));
 }

@@ -151,8 +151,7 @@ class TaskNode {
     cameras_ = std::make_unique<as::ros::StereoTopicCameras>(node, topics_.left_camera, topics_.right_camera, slop,
                                                              std::size_t(param(p, "queue_size", 1)));
     joints_ = std::make_unique<as::ros::JointStateListener>(node, topics_.joint_states);
-    // The head's and lenses' readings are the ones at the stamp of the frame being processed.
-    cameras_->on_frame_stamp = [this](as::core::Stamp stamp) { joints_->set_reference_stamp(stamp); };
+
     head_commander_ = std::make_unique<as::ros::JointCommander>(node, topics_.head_commands);
     lens_commander_ = std::make_unique<as::ros::JointCommander>(node, topics_.lens_commands);
     gripper_commander_ = std::make_unique<as::ros::JointCommander>(node, topics_.gripper_commands);
@@ -162,6 +161,12 @@ class TaskNode {
     right_lens_ = std::make_unique<as::ros::TopicLens>(lens_model(p, "right"), *joints_, *lens_commander_,
                                                        topics_.zoom_right_joint);
     base_ = std::make_unique<as::ros::TopicBase>(node, topics_.base);
+    // The head's, lenses' and base's readings are the ones at the stamp of the frame being
+    // processed: the task may run behind the topics.
+    cameras_->on_frame_stamp = [this](as::core::Stamp stamp) {
+      joints_->set_reference_stamp(stamp);
+      base_->set_reference_stamp(stamp);
+    };
     gripper_ = std::make_unique<as::ros::TopicGripper>(*joints_, *gripper_commander_, topics_.gripper);
     rig_ = std::make_unique<as::hw::StereoRig>(cameras_->left(), cameras_->right(), *left_lens_, *right_lens_, *head_,
                                                std::max(slop, std::chrono::nanoseconds(1)));
@@ -186,15 +191,9 @@ class TaskNode {
     subscriptions_.push_back(node.subscribe("target_roi", 2, &TaskNode::on_roi, this));
     subscriptions_.push_back(p.subscribe("rate_trial", 2, &TaskNode::on_rating, this));
 
-    geometry_msgs::TransformStamped head;
-    head.header.stamp = ros::Time::now();
-    head.header.frame_id = base_frame_;
-    head.child_frame_id = head_frame_;
-    head.transform.translation.x = parameters_.head_in_base_m.x();
-    head.transform.translation.y = parameters_.head_in_base_m.y();
-    head.transform.translation.z = parameters_.head_in_base_m.z();
-    head.transform.rotation.w = 1.0;
-    static_tf_.sendTransform(head);
+    static_tf_.sendTransform(as::ros::translation_transform(parameters_.head_in_base_m,
+                                                            as::ros::to_stamp(ros::Time::now()), base_frame_,
+                                                            head_frame_));
     publish_phase("idle");
 
     const std::string autostart = param<std::string>(p, "autostart", "");
@@ -316,14 +315,7 @@ class TaskNode {
       }
       for (int i = 3; i < 6; ++i) pose.pose.covariance[std::size_t(7 * i)] = 1e6;
       target_covariance_.publish(pose);
-      geometry_msgs::TransformStamped transform;
-      transform.header = point.header;
-      transform.child_frame_id = target_frame_;
-      transform.transform.translation.x = point.point.x;
-      transform.transform.translation.y = point.point.y;
-      transform.transform.translation.z = point.point.z;
-      transform.transform.rotation.w = 1.0;
-      tf_.sendTransform(transform);
+      tf_.sendTransform(as::ros::translation_transform(record.position, record.stamp, head_frame_, target_frame_));
     }
     diagnostic_msgs::DiagnosticArray diagnostics;
     diagnostics.header.stamp = stamp;

@@ -86,15 +86,9 @@ class SimBridge {
     subscriptions_.push_back(node.subscribe(t.base.cmd_vel, 10, &SimBridge::on_cmd_vel, this));
 
     // The head frame on the base (REP 105: base_link; the head frame of StereoHead, REP 103).
-    geometry_msgs::TransformStamped head;
-    head.header.stamp = ros::Time::now();
-    head.header.frame_id = prefix_ + "base_link";
-    head.child_frame_id = prefix_ + "activesense_head";
-    head.transform.translation.x = world.robot.head_in_base_m.x();
-    head.transform.translation.y = world.robot.head_in_base_m.y();
-    head.transform.translation.z = world.robot.head_in_base_m.z();
-    head.transform.rotation.w = 1.0;
-    static_tf_.sendTransform(head);
+    static_tf_.sendTransform(as::ros::translation_transform(world.robot.head_in_base_m,
+                                                            as::ros::to_stamp(ros::Time::now()), prefix_ + "base_link",
+                                                            prefix_ + "activesense_head"));
 
     selector_ = demo::operator_selection(robot_, task_parameters_);
     epoch_ = as::core::Stamp(std::int64_t(ros::Time::now().toNSec())) - (robot_.world().now() - as::core::Stamp(0));
@@ -134,16 +128,8 @@ class SimBridge {
 
     as::hw::Odometry odometry;
     robot_.base().read_odometry(odometry, 10ms);
-    nav_msgs::Odometry odom;
-    odom.header.stamp = as::ros::to_ros_time(stamp);
-    odom.header.frame_id = prefix_ + "odom";
-    odom.child_frame_id = prefix_ + "base_link";
-    odom.pose.pose.position.x = odometry.pose.x_m;
-    odom.pose.pose.position.y = odometry.pose.y_m;
-    odom.pose.pose.orientation = as::ros::yaw_to_quaternion(odometry.pose.yaw_rad);
-    odom.twist.twist.linear.x = odometry.velocity.vx_m_s;
-    odom.twist.twist.linear.y = odometry.velocity.vy_m_s;
-    odom.twist.twist.angular.z = odometry.velocity.omega_rad_s;
+    const nav_msgs::Odometry odom =
+        as::ros::to_odometry_message(odometry, stamp, prefix_ + "odom", prefix_ + "base_link");
     odometry_.publish(odom);
     geometry_msgs::TransformStamped base;
     base.header = odom.header;

@@ -1,6 +1,5 @@
 #include "activesense/ros/bag_recorder.hpp"
 
-#include <nav_msgs/Odometry.h>
 #include <rosbag/bag.h>
 #include <sensor_msgs/JointState.h>
 
@@ -71,17 +70,9 @@ void BagRecorder::write(const hw::StereoFrame& frame) {
 }
 
 void BagRecorder::write(const hw::Odometry& odometry) {
-  nav_msgs::Odometry message;
-  message.header.stamp = to_ros_time(odometry.stamp);
-  message.header.frame_id = impl_->frame_prefix + "odom";
-  message.child_frame_id = impl_->frame_prefix + "base_link";
-  message.pose.pose.position.x = odometry.pose.x_m;
-  message.pose.pose.position.y = odometry.pose.y_m;
-  message.pose.pose.orientation = yaw_to_quaternion(odometry.pose.yaw_rad);
-  message.twist.twist.linear.x = odometry.velocity.vx_m_s;
-  message.twist.twist.linear.y = odometry.velocity.vy_m_s;
-  message.twist.twist.angular.z = odometry.velocity.omega_rad_s;
-  impl_->write(impl_->topics.base.odometry, odometry.stamp, message);
+  impl_->write(impl_->topics.base.odometry, odometry.stamp,
+               to_odometry_message(odometry, odometry.stamp, impl_->frame_prefix + "odom",
+                                   impl_->frame_prefix + "base_link"));
 }
 
 }  // namespace activesense::ros

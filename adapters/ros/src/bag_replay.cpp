@@ -98,7 +98,7 @@ BagCamera::BagCamera(BagReader& bag, const CameraTopics& topics) : bag_(bag) {
       const auto message = m.instantiate<sensor_msgs::CameraInfo>();
       if (!message) continue;
       try {
-        calibration_.values.emplace_back(stamp_of(*message, m), to_intrinsics(*message));
+        calibration_.insert(stamp_of(*message, m), to_intrinsics(*message));
       } catch (const core::InvalidArgument&) {
         // A malformed camera_info is skipped; none valid at all is an error below.
       }
@@ -107,11 +107,9 @@ BagCamera::BagCamera(BagReader& bag, const CameraTopics& topics) : bag_(bag) {
   } catch (const rosbag::BagException& error) {
     throw core::ParseError(bag.file().string(), 0, "reading " + global_topic(info) + ": " + error.what());
   }
-  if (calibration_.values.empty()) {
+  if (calibration_.empty()) {
     throw core::ParseError(bag.file().string(), 0, "no valid camera_info on " + global_topic(topics.camera_info));
   }
-  std::stable_sort(calibration_.values.begin(), calibration_.values.end(),
-                   [](const auto& a, const auto& b) { return a.first < b.first; });
 }
 
 BagCamera::~BagCamera() = default;
@@ -162,7 +160,7 @@ BagJointStates::BagJointStates(BagReader& bag, const std::string& topic, const s
       for (std::size_t i = 0; i < message->name.size(); ++i) {
         const bool velocity = message->velocity.size() == message->name.size();
         const bool effort = message->effort.size() == message->name.size();
-        joints_[message->name[i]].values.emplace_back(
+        joints_[message->name[i]].insert(
             stamp, JointSample{message->position[i], velocity ? message->velocity[i] : nan,
                                effort ? message->effort[i] : nan, stamp});
       }
@@ -174,10 +172,6 @@ BagJointStates::BagJointStates(BagReader& bag, const std::string& topic, const s
     if (joints_.count(joint) == 0) {
       throw core::ParseError(bag.file().string(), 0, "joint '" + joint + "' is never named on " + global_topic(topic));
     }
-  }
-  for (auto& [joint, series] : joints_) {
-    std::stable_sort(series.values.begin(), series.values.end(),
-                     [](const auto& a, const auto& b) { return a.first < b.first; });
   }
 }
 

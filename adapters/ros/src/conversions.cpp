@@ -122,6 +122,34 @@ sensor_msgs::Image to_image_message(const cv::Mat& image, core::Stamp stamp, con
   return message;
 }
 
+nav_msgs::Odometry to_odometry_message(const hw::Odometry& odometry, core::Stamp stamp, const std::string& odom_frame,
+                                       const std::string& base_frame) {
+  nav_msgs::Odometry message;
+  message.header.stamp = to_ros_time(stamp);
+  message.header.frame_id = odom_frame;
+  message.child_frame_id = base_frame;
+  message.pose.pose.position.x = odometry.pose.x_m;
+  message.pose.pose.position.y = odometry.pose.y_m;
+  message.pose.pose.orientation = yaw_to_quaternion(odometry.pose.yaw_rad);
+  message.twist.twist.linear.x = odometry.velocity.vx_m_s;
+  message.twist.twist.linear.y = odometry.velocity.vy_m_s;
+  message.twist.twist.angular.z = odometry.velocity.omega_rad_s;
+  return message;
+}
+
+geometry_msgs::TransformStamped translation_transform(const Eigen::Vector3d& translation_m, core::Stamp stamp,
+                                                      const std::string& parent, const std::string& child) {
+  geometry_msgs::TransformStamped transform;
+  transform.header.stamp = to_ros_time(stamp);
+  transform.header.frame_id = parent;
+  transform.child_frame_id = child;
+  transform.transform.translation.x = translation_m.x();
+  transform.transform.translation.y = translation_m.y();
+  transform.transform.translation.z = translation_m.z();
+  transform.transform.rotation.w = 1.0;
+  return transform;
+}
+
 geometry_msgs::Quaternion yaw_to_quaternion(double yaw_rad) {
   geometry_msgs::Quaternion q;
   q.x = 0.0;

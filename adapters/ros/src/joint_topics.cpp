@@ -42,15 +42,9 @@ void JointStateListener::on_message(const sensor_msgs::JointState& message) {
   ++messages_;
   constexpr double nan = std::numeric_limits<double>::quiet_NaN();
   for (std::size_t i = 0; i < n; ++i) {
-    auto& samples = joints_[message.name[i]];
     const JointSample sample{message.position[i], message.velocity.empty() ? nan : message.velocity[i],
                              message.effort.empty() ? nan : message.effort[i], to_stamp(message.header.stamp)};
-    // Kept in stamp order (publishers may interleave); a sample older than all kept is dropped.
-    if (!samples.empty() && sample.stamp < samples.front().stamp && samples.size() == history_) continue;
-    auto position = samples.end();
-    while (position != samples.begin() && std::prev(position)->stamp > sample.stamp) --position;
-    samples.insert(position, sample);
-    while (samples.size() > history_) samples.pop_front();
+    joints_.try_emplace(message.name[i], history_).first->second.insert(sample.stamp, sample);
   }
 }
 
@@ -63,7 +57,7 @@ hw::DeviceStatus JointStateListener::read(const std::vector<std::string>& names,
     for (const auto& name : names) {
       const auto found = joints_.find(name);
       if (found == joints_.end()) return false;
-      if (up_to_reference && reference_ && found->second.back().stamp < *reference_) return false;
+      if (up_to_reference && reference_ && found->second.latest_stamp() < *reference_) return false;
     }
     return true;
   };
@@ -77,15 +71,8 @@ hw::DeviceStatus JointStateListener::read(const std::vector<std::string>& names,
   }
   samples.clear();
   for (const auto& name : names) {
-    const std::deque<JointSample>& kept = joints_.at(name);
-    auto chosen = std::prev(kept.end());
-    if (reference_) {
-      // The last sample at or before the reference (the first kept when all are later).
-      const auto later = std::upper_bound(kept.begin(), kept.end(), *reference_,
-                                          [](core::Stamp t, const JointSample& s) { return t < s.stamp; });
-      chosen = later == kept.begin() ? kept.begin() : std::prev(later);
-    }
-    samples.push_back(*chosen);
+    const StampedHistory<JointSample>& kept = joints_.at(name);
+    samples.push_back(reference_ ? kept.at(*reference_) : kept.latest());
     if (!std::isfinite(samples.back().position)) return hw::DeviceStatus::invalid_reading;
   }
   return hw::DeviceStatus::ok;

@@ -21,7 +21,7 @@ TopicBase::TopicBase(const ::ros::NodeHandle& node, BaseTopics topics) : topics_
         odometry.pose = {m->pose.pose.position.x, m->pose.pose.position.y, quaternion_to_yaw(m->pose.pose.orientation)};
         odometry.velocity = {m->twist.twist.linear.x, m->twist.twist.linear.y, m->twist.twist.angular.z};
         odometry.stamp = to_stamp(m->header.stamp);
-        if (odometry.pose.all_finite() && odometry.velocity.all_finite()) odometry_ = odometry;
+        if (odometry.pose.all_finite() && odometry.velocity.all_finite()) odometry_.insert(odometry.stamp, odometry);
       });
 }
 
@@ -45,9 +45,10 @@ hw::DeviceStatus TopicBase::command_velocity(const hw::BaseVelocity& velocity, s
 hw::DeviceStatus TopicBase::move_relative(const hw::Pose2& displacement, std::chrono::nanoseconds timeout) {
   if (!active()) return hw::DeviceStatus::not_active;
   if (!displacement.all_finite()) return hw::DeviceStatus::invalid_argument;
-  hw::Odometry now;
-  const hw::DeviceStatus status = read_odometry(now, timeout);
+  hw::Odometry heard;
+  const hw::DeviceStatus status = read_odometry(heard, timeout);
   if (status != hw::DeviceStatus::ok) return status;
+  const hw::Odometry& now = odometry_.latest();  // the displacement starts from where the base is
   const double c = std::cos(now.pose.yaw_rad), s = std::sin(now.pose.yaw_rad);
   relative_goal_ = hw::Pose2{now.pose.x_m + c * displacement.x_m - s * displacement.y_m,
                              now.pose.y_m + s * displacement.x_m + c * displacement.y_m,
@@ -60,16 +61,20 @@ hw::DeviceStatus TopicBase::read_odometry(hw::Odometry& odometry, std::chrono::n
   if (!active()) return hw::DeviceStatus::not_active;
   const auto deadline = std::chrono::steady_clock::now() + timeout;
   queue_.callAvailable();
-  while (!odometry_) {
+  // Heard at all and, with a reference, up to it (after the timeout, the latest will do).
+  while (odometry_.empty() || (reference_ && odometry_.latest_stamp() < *reference_)) {
     const auto remaining = std::chrono::duration<double>(deadline - std::chrono::steady_clock::now()).count();
-    if (remaining <= 0.0 || !::ros::ok()) return hw::DeviceStatus::timeout;
+    if (remaining <= 0.0 || !::ros::ok()) {
+      if (odometry_.empty()) return hw::DeviceStatus::timeout;
+      break;
+    }
     queue_.callAvailable(::ros::WallDuration(remaining));
   }
-  odometry = *odometry_;
+  odometry = reference_ ? odometry_.at(*reference_) : odometry_.latest();
   odometry.moving = false;
   if (relative_goal_) {
-    // The remaining displacement in the base frame, closed proportionally.
-    const hw::Pose2& pose = odometry.pose;
+    // The remaining displacement in the base frame (by the latest odometry), closed proportionally.
+    const hw::Pose2& pose = odometry_.latest().pose;
     const double dx = relative_goal_->x_m - pose.x_m, dy = relative_goal_->y_m - pose.y_m;
     const double c = std::cos(pose.yaw_rad), s = std::sin(pose.yaw_rad);
     const double ex = c * dx + s * dy, ey = -s * dx + c * dy;

@@ -27,6 +27,7 @@
 #include "activesense/hw/head.hpp"
 #include "activesense/hw/lens.hpp"
 #include "activesense/ros/joint_topics.hpp"
+#include "activesense/ros/stamped_history.hpp"
 #include "activesense/ros/topic_camera.hpp"
 #include "activesense/ros/topic_head.hpp"
 
@@ -68,18 +69,6 @@ class BagReader {
   core::Stamp cursor_{std::numeric_limits<std::int64_t>::min()};
 };
 
-/// Time-ordered values of one kind read from a bag, looked up at the cursor.
-template <typename Value>
-struct StampedSeries {
-  std::vector<std::pair<core::Stamp, Value>> values;
-  /// The last value at or before `stamp`, or the first when all are later. Requires values.
-  const Value& at(core::Stamp stamp) const {
-    const auto later = std::upper_bound(values.begin(), values.end(), stamp,
-                                        [](core::Stamp t, const auto& entry) { return t < entry.first; });
-    return later == values.begin() ? values.front().second : std::prev(later)->second;
-  }
-};
-
 /// A camera in a bag: its image topic (the type, raw or compressed, is the bag's) and its
 /// camera_info topic.
 class BagCamera final : public hw::Camera {
@@ -103,7 +92,7 @@ class BagCamera final : public hw::Camera {
   class Cursor;
   BagReader& bag_;
   ImageTransport transport_ = ImageTransport::raw;
-  StampedSeries<geometry::PinholeIntrinsics<double>> calibration_;
+  StampedHistory<geometry::PinholeIntrinsics<double>> calibration_;
   std::unique_ptr<Cursor> cursor_;
   std::size_t messages_ = 0;
   std::uint64_t sequence_ = 0;
@@ -121,7 +110,7 @@ class BagJointStates {
 
  private:
   BagReader& bag_;
-  std::map<std::string, StampedSeries<JointSample>> joints_;
+  std::map<std::string, StampedHistory<JointSample>> joints_;
 };
 
 /// The head as recorded: joint angles at the cursor; goals are checked and counted.

@@ -3,11 +3,14 @@
 /// Between ROS 1 messages and the library's types: stamps (ros::Time <-> core::Stamp, both
 /// nanoseconds), topic names (with or without the leading slash), camera intrinsics
 /// (sensor_msgs/CameraInfo's K), images (sensor_msgs/Image and CompressedImage through
-/// cv_bridge), planar poses (REP 103: yaw about z) and the EKF's estimate.
+/// cv_bridge), planar poses (REP 103: yaw about z) and odometry.
 
 #include <string>
 
+#include <Eigen/Core>
 #include <geometry_msgs/Quaternion.h>
+#include <geometry_msgs/TransformStamped.h>
+#include <nav_msgs/Odometry.h>
 #include <opencv2/core.hpp>
 #include <ros/time.h>
 #include <sensor_msgs/CameraInfo.h>
@@ -16,6 +19,7 @@
 
 #include "activesense/core/time.hpp"
 #include "activesense/geometry/intrinsics.hpp"
+#include "activesense/hw/base.hpp"
 
 namespace activesense::ros {
 
@@ -47,6 +51,16 @@ cv::Mat to_image(const sensor_msgs::CompressedImage& message);
 /// An 8-bit grey or BGR image as a mono8 or bgr8 message; throws core::InvalidArgument for other
 /// types.
 sensor_msgs::Image to_image_message(const cv::Mat& image, core::Stamp stamp, const std::string& frame_id);
+
+/// Odometry as nav_msgs/Odometry at `stamp`: the pose in `odom_frame`, the velocity in
+/// `base_frame` (REP 105).
+nav_msgs::Odometry to_odometry_message(const hw::Odometry& odometry, core::Stamp stamp, const std::string& odom_frame,
+                                       const std::string& base_frame);
+
+/// A pure translation from `parent` to `child` (e.g. base_link -> the head frame, the head frame
+/// -> the target) as a TF transform.
+geometry_msgs::TransformStamped translation_transform(const Eigen::Vector3d& translation_m, core::Stamp stamp,
+                                                      const std::string& parent, const std::string& child);
 
 /// The rotation about z by `yaw_rad` (REP 103), and back (the yaw of any quaternion's heading).
 geometry_msgs::Quaternion yaw_to_quaternion(double yaw_rad);

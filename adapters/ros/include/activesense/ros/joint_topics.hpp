@@ -10,7 +10,6 @@
 /// (poll()); no spinner is needed, and none of them is thread-safe.
 
 #include <chrono>
-#include <deque>
 #include <map>
 #include <memory>
 #include <optional>
@@ -25,6 +24,7 @@
 
 #include "activesense/core/time.hpp"
 #include "activesense/hw/status.hpp"
+#include "activesense/ros/stamped_history.hpp"
 
 namespace activesense::ros {
 
@@ -76,7 +76,7 @@ class JointStateListener {
   ::ros::Subscriber subscriber_;
   std::string topic_;
   std::size_t history_;
-  std::map<std::string, std::deque<JointSample>> joints_;  // oldest first
+  std::map<std::string, StampedHistory<JointSample>> joints_;
   std::optional<core::Stamp> reference_;
   std::size_t messages_ = 0, malformed_ = 0;
 };

@@ -4,7 +4,10 @@
 /// frame, REP 103) and nav_msgs/Odometry (the base's pose in its odom frame, REP 105). A relative
 /// motion (move_relative) is driven from the odometry: each read_odometry() sends the velocity
 /// that closes the remaining displacement (proportional, within the speed limits) until it is
-/// within tolerance, then stops; odometry reports `moving` meanwhile.
+/// within tolerance, then stops; odometry reports `moving` meanwhile. With a reference stamp (the
+/// frame being processed, as for JointStateListener), read_odometry() answers with the odometry
+/// in force at that stamp, so that the ego-motion the task applies belongs to the images; the
+/// relative motion is closed on the latest odometry.
 
 #include <optional>
 #include <string>
@@ -15,6 +18,7 @@
 #include <ros/subscriber.h>
 
 #include "activesense/hw/base.hpp"
+#include "activesense/ros/stamped_history.hpp"
 
 namespace activesense::ros {
 
@@ -40,6 +44,9 @@ class TopicBase final : public hw::Base {
   hw::DeviceStatus read_odometry(hw::Odometry& odometry, std::chrono::nanoseconds timeout) override;
   hw::DeviceStatus stop() noexcept override;
 
+  /// The stamp readings refer to (none: the latest odometry).
+  void set_reference_stamp(std::optional<core::Stamp> stamp) { reference_ = stamp; }
+
  protected:
   hw::DeviceStatus on_deactivate() override { return stop(); }
 
@@ -50,7 +57,8 @@ class TopicBase final : public hw::Base {
   ::ros::NodeHandle node_;
   ::ros::Publisher cmd_vel_;
   ::ros::Subscriber odometry_subscriber_;
-  std::optional<hw::Odometry> odometry_;
+  StampedHistory<hw::Odometry> odometry_{100};
+  std::optional<core::Stamp> reference_;
   std::optional<hw::Pose2> relative_goal_;  // in the odom frame
 };
 
