@@ -16,17 +16,14 @@ endif()
 
 set(_activesense_ros_packages roscpp rosbag cv_bridge message_filters tf2_ros std_msgs std_srvs sensor_msgs
     geometry_msgs nav_msgs trajectory_msgs diagnostic_msgs)
-set(_activesense_ros_missing "")
+# roscpp first: the others' configs require it. The first one missing ends the search.
 foreach(package IN LISTS _activesense_ros_packages)
   find_package(${package} QUIET CONFIG)
   if(NOT ${package}_FOUND)
-    list(APPEND _activesense_ros_missing ${package})
+    message(STATUS "ActiveSense: ROS 1 package ${package} not found, component ros not built")
+    return()
   endif()
 endforeach()
-if(_activesense_ros_missing)
-  message(STATUS "ActiveSense: ROS 1 packages not found (${_activesense_ros_missing}), component ros not built")
-  return()
-endif()
 
 # The ROS packages give include folders and libraries (absolute paths and -l flags), which the
 # component exports as they are: a consumer needs no ROS CMake (nor its Python) to link it.

@@ -14,6 +14,8 @@
 #include <std_srvs/Trigger.h>
 
 #include "activesense/grip/sample_file.hpp"
+#include "activesense/ros/bag_replay.hpp"
+#include "activesense/ros/robot_topics.hpp"
 #include "grip_common.hpp"
 #include "support/ros_graph.hpp"
 
@@ -67,8 +69,9 @@ TEST_CASE("ros launch: sim.launch runs the task, its estimate converges on the s
   // 10 frames per wall second, not the launch file's 25: the tests beside this one take the
   // cores. (With two busy loops beside it on the 2 cores, the run passed 4 of 4 at 25 and at 10;
   // before the readings were aligned with the frames' stamps it lost the target at both.)
+  const fs::path bag_file = graph.home() / "run.bag";
   as::test::ChildProcess launch({"roslaunch", "activesense", "sim.launch", "models:=" + models.string(),
-                                 "autostart:=run", "rate_hz:=10"});
+                                 "autostart:=run", "rate_hz:=10", "record_bag:=" + bag_file.string()});
   // 75 estimates (3 s of the run) matched with the truth of the same frame.
   std::vector<double> errors;
   const bool converged = as::test::wait_until(
@@ -105,4 +108,19 @@ TEST_CASE("ros launch: sim.launch runs the task, its estimate converges on the s
   CHECK(stop.response.success);
   CHECK(launch.stop(std::chrono::seconds(30)));
   CHECK_FALSE(launch.group_alive(std::chrono::seconds(10)));
+
+  // The node recorded the run (~record_bag) on the robot's topics: it replays.
+  as::ros::BagReader bag(bag_file);
+  const as::ros::RobotTopics topics;
+  const std::size_t frames = bag.topics().at("/stereo/left/image_raw").messages;
+  CHECK(frames >= 75);
+  CHECK(bag.topics().at("/joint_states").messages == frames);
+  CHECK(bag.topics().at("/odom").messages == frames);
+  as::ros::BagCamera camera(bag, topics.left_camera);
+  REQUIRE(as::hw::bring_up(camera) == as::hw::DeviceStatus::ok);
+  as::hw::Frame frame;
+  std::size_t replayed = 0;
+  while (camera.grab(frame, std::chrono::milliseconds(10)) == as::hw::DeviceStatus::ok) ++replayed;
+  CHECK(replayed == frames);
+  CHECK(frame.image.cols == 640);
 }
