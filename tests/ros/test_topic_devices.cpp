@@ -105,6 +105,17 @@ TEST_CASE("ros devices: a camera delivers published images with their stamps and
   images.publish(as::ros::to_image_message(grey, as::core::Stamp(3), "cam"));
   REQUIRE(camera.grab(frame, 2s) == DeviceStatus::ok);
   CHECK(frame.stamp.ns() == 3);
+  // An uncalibrated camera_info (K all zero) is counted and ignored; frames still come.
+  const std::size_t errors = camera.errors();
+  infos.publish(sensor_msgs::CameraInfo());
+  images.publish(as::ros::to_image_message(grey, as::core::Stamp(4), "cam"));
+  REQUIRE(camera.grab(frame, 2s) == DeviceStatus::ok);
+  CHECK(frame.stamp.ns() == 4);
+  REQUIRE(wait_until([&] { camera.grab(frame, 10ms); return camera.errors() == errors + 1; }));
+  CHECK(camera.calibration()->intrinsics.fx == 812.5);
+  // Deactivated, the camera unsubscribes.
+  REQUIRE(camera.deactivate() == DeviceStatus::ok);
+  CHECK(wait_until([&] { return images.getNumSubscribers() == 0; }));
 }
 
 TEST_CASE("ros devices: a camera on a CompressedImage topic decodes PNG losslessly") {
@@ -167,6 +178,12 @@ TEST_CASE("ros devices: a stereo pair is matched by stamp within the slop, unmat
   CHECK(std::find(left_stamps.begin(), left_stamps.end(), 2) == left_stamps.end());
   CHECK(std::find(left_stamps.begin(), left_stamps.end(), 4) == left_stamps.end());
   CHECK(pairs.size() >= 4);
+  // The pair unsubscribes once both cameras are deactivated, not before.
+  REQUIRE(pair.left().deactivate() == DeviceStatus::ok);
+  wait_until([] { return false; }, 200ms);
+  CHECK(l.getNumSubscribers() == 1);
+  REQUIRE(pair.right().deactivate() == DeviceStatus::ok);
+  CHECK(wait_until([&] { return l.getNumSubscribers() == 0 && r.getNumSubscribers() == 0; }));
   CHECK_THROWS_AS(as::ros::StereoTopicCameras(node, left, {right.image, right.camera_info,
                                                            as::ros::ImageTransport::compressed}),
                   as::core::InvalidArgument);

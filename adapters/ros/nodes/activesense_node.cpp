@@ -197,6 +197,9 @@ class TaskNode {
     publish_phase("idle");
 
     const std::string autostart = param<std::string>(p, "autostart", "");
+    if (autostart == "run" && !learner_) {
+      throw as::core::InvalidArgument("~autostart 'run' needs a grip planner: ~grip_samples_file must name one");
+    }
     if (autostart == "run" || autostart == "training") {
       pending_ = autostart;
     } else if (!autostart.empty()) {
@@ -216,7 +219,13 @@ class TaskNode {
         pending_.clear();
         busy_ = true;
       }
-      run(request == "training");
+      try {
+        run(request == "training");
+      } catch (const std::exception& error) {  // a task that cannot start, a bag that cannot be written
+        base_->stop();
+        publish_report(std::string("failed: ") + error.what());
+        publish_phase("failed");
+      }
       std::lock_guard<std::mutex> lock(mutex_);
       busy_ = false;
     }
@@ -252,8 +261,13 @@ class TaskNode {
     task.on_frame = [&](const as::task::FrameRecord& record, const as::hw::StereoFrame& frame) {
       publish(task, record, frame);
       if (recorder) {
-        recorder->write(frame);
-        recorder->write(as::hw::Odometry{record.odometry, {}, false, record.stamp});
+        try {
+          recorder->write(frame);
+          recorder->write(as::hw::Odometry{record.odometry, {}, false, record.stamp});
+        } catch (const std::exception& error) {  // the run goes on; the recording stops
+          ROS_ERROR("activesense_node: recording stopped: %s", error.what());
+          recorder.reset();
+        }
       }
     };
     ROS_INFO("activesense_node: %s started", training ? "grip training" : "gripping run");
@@ -272,10 +286,14 @@ class TaskNode {
       if (!samples_file_.empty()) as::grip::save_learner(learner, samples_file_);
       summary += "; " + std::to_string(report.training.size()) + " trials learnt";
     }
+    publish_report(summary);
+    publish_phase(report.success ? "done" : "failed");
+  }
+
+  void publish_report(const std::string& summary) {
     std_msgs::String message;
     message.data = summary;
     report_.publish(message);
-    publish_phase(report.success ? "done" : "failed");
     ROS_INFO("activesense_node: %s", summary.c_str());
   }
 

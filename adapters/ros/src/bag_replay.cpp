@@ -138,8 +138,12 @@ hw::DeviceStatus BagCamera::grab(hw::Frame& frame, std::chrono::nanoseconds) {
     return hw::DeviceStatus::ok;
   } catch (const std::exception& error) {  // rosbag::BagException, core::InvalidArgument
     last_error_ = bag_.file().string() + ": message " + std::to_string(sequence_) + ": " + error.what();
-    ++cursor_->next;
     ++sequence_;
+    try {
+      ++cursor_->next;
+    } catch (const std::exception&) {
+      cursor_->next = cursor_->view.end();  // the bag cannot be read past this message
+    }
     return hw::DeviceStatus::invalid_reading;
   }
 }

@@ -61,13 +61,17 @@ hw::DeviceStatus JointStateListener::read(const std::vector<std::string>& names,
     }
     return true;
   };
+  const auto reference_deadline = std::chrono::steady_clock::now() + std::min(timeout, reference_wait);
   while (!heard(true)) {
-    const auto remaining = deadline - std::chrono::steady_clock::now();
-    if (remaining <= std::chrono::nanoseconds(0) || !::ros::ok()) {
+    const auto now = std::chrono::steady_clock::now();
+    // Joints that lag the reference (or a clock that differs) get reference_wait, then the
+    // latest heard will do.
+    if (now >= reference_deadline && heard(false)) break;
+    if (now >= deadline || !::ros::ok()) {
       if (!heard(false)) return hw::DeviceStatus::timeout;
-      break;  // the joints lag the reference: answer with the latest heard
+      break;
     }
-    poll(std::chrono::duration_cast<std::chrono::nanoseconds>(remaining));
+    poll(std::chrono::duration_cast<std::chrono::nanoseconds>((heard(false) ? reference_deadline : deadline) - now));
   }
   samples.clear();
   for (const auto& name : names) {

@@ -61,14 +61,17 @@ hw::DeviceStatus TopicBase::read_odometry(hw::Odometry& odometry, std::chrono::n
   if (!active()) return hw::DeviceStatus::not_active;
   const auto deadline = std::chrono::steady_clock::now() + timeout;
   queue_.callAvailable();
-  // Heard at all and, with a reference, up to it (after the timeout, the latest will do).
+  // Heard at all and, with a reference, up to it (after reference_wait, the latest will do).
+  const auto reference_deadline = std::chrono::steady_clock::now() + std::min(timeout, reference_wait);
   while (odometry_.empty() || (reference_ && odometry_.latest_stamp() < *reference_)) {
-    const auto remaining = std::chrono::duration<double>(deadline - std::chrono::steady_clock::now()).count();
-    if (remaining <= 0.0 || !::ros::ok()) {
+    const auto now = std::chrono::steady_clock::now();
+    if (!odometry_.empty() && now >= reference_deadline) break;
+    if (now >= deadline || !::ros::ok()) {
       if (odometry_.empty()) return hw::DeviceStatus::timeout;
       break;
     }
-    queue_.callAvailable(::ros::WallDuration(remaining));
+    const auto until = odometry_.empty() ? deadline : reference_deadline;
+    queue_.callAvailable(::ros::WallDuration(std::chrono::duration<double>(until - now).count()));
   }
   odometry = reference_ ? odometry_.at(*reference_) : odometry_.latest();
   odometry.moving = false;

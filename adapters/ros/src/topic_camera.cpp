@@ -97,6 +97,7 @@ hw::DeviceStatus TopicCamera::on_activate() {
     std::optional<hw::Frame> frame = decode(*message, sequence_++, last_error_);
     if (!frame) {
       ++errors_;
+      ++image_errors_;
       return;
     }
     push_bounded(frames_, std::move(*frame), queue_size_, dropped_);
@@ -124,9 +125,9 @@ hw::DeviceStatus TopicCamera::on_deactivate() {
 
 hw::DeviceStatus TopicCamera::grab(hw::Frame& frame, std::chrono::nanoseconds timeout) {
   if (!active()) return hw::DeviceStatus::not_active;
-  const std::size_t errors_before = errors_;
+  const std::size_t errors_before = image_errors_;
   const hw::DeviceStatus status =
-      wait_for(queue_, timeout, [&] { return !frames_.empty() || errors_ != errors_before; });
+      wait_for(queue_, timeout, [&] { return !frames_.empty() || image_errors_ != errors_before; });
   if (status != hw::DeviceStatus::ok) return status;
   if (frames_.empty()) return hw::DeviceStatus::invalid_reading;
   frame = std::move(frames_.front());
@@ -150,7 +151,7 @@ class StereoTopicCameras::Impl {
    protected:
     hw::DeviceStatus on_activate() override { return pair_.start(); }
     hw::DeviceStatus on_deactivate() override {
-      pair_.stop_unless_active();
+      pair_.stop_unless_active(1 - index_);
       return hw::DeviceStatus::ok;
     }
 
@@ -179,18 +180,19 @@ class StereoTopicCameras::Impl {
     return hw::DeviceStatus::ok;
   }
 
-  void stop_unless_active() {
-    if (sides_[0].active() || sides_[1].active()) return;
+  // Called while one side deactivates: the subscriptions end unless the other side is active.
+  void stop_unless_active(int other) {
+    if (sides_[std::size_t(other)].active()) return;
     subscriptions_.reset();
     frames_[0].clear();
     frames_[1].clear();
   }
 
   hw::DeviceStatus grab(int index, hw::Frame& frame, std::chrono::nanoseconds timeout) {
-    const std::size_t errors_before = errors_;
+    const std::size_t errors_before = image_errors_;
     auto& frames = frames_[std::size_t(index)];
     const hw::DeviceStatus status =
-        wait_for(queue_, timeout, [&] { return !frames.empty() || errors_ != errors_before; });
+        wait_for(queue_, timeout, [&] { return !frames.empty() || image_errors_ != errors_before; });
     if (status != hw::DeviceStatus::ok) return status;
     if (frames.empty()) return hw::DeviceStatus::invalid_reading;
     frame = std::move(frames.front());
@@ -201,7 +203,7 @@ class StereoTopicCameras::Impl {
 
   std::array<Side, 2> sides_{{Side(*this, 0), Side(*this, 1)}};
   std::array<std::optional<CameraCalibration>, 2> calibrations_;
-  std::size_t pairs_ = 0, dropped_ = 0, errors_ = 0;
+  std::size_t pairs_ = 0, dropped_ = 0, errors_ = 0, image_errors_ = 0;
   std::string last_error_;
 
  private:
@@ -239,6 +241,7 @@ class StereoTopicCameras::Impl {
     std::optional<hw::Frame> r = decode(*right, pairs_, last_error_);
     if (!l || !r) {
       ++errors_;
+      ++image_errors_;
       return;
     }
     ++pairs_;

@@ -54,14 +54,17 @@ class JointStateListener {
   void poll(std::chrono::nanoseconds timeout = std::chrono::nanoseconds(0));
 
   /// The samples of `names` at the reference stamp (or the latest), in that order. Waits up to
-  /// `timeout` until each has been heard once and, with a reference, until each has a sample at
-  /// or after it (then answers with the last at or before it; after the timeout, with the latest
-  /// heard). timeout when one was never heard, invalid_reading when a position is not finite.
+  /// `timeout` until each has been heard once and, with a reference, up to reference_wait until
+  /// each has a sample at or after it (then answers with the last at or before it; after that,
+  /// with the latest heard). timeout when one was never heard, invalid_reading when a position
+  /// is not finite.
   hw::DeviceStatus read(const std::vector<std::string>& names, std::vector<JointSample>& samples,
                         std::chrono::nanoseconds timeout);
 
   /// The stamp readings refer to (none: the latest samples).
   void set_reference_stamp(std::optional<core::Stamp> stamp) { reference_ = stamp; }
+  /// How long a read waits for the joints to reach the reference stamp.
+  std::chrono::nanoseconds reference_wait = std::chrono::milliseconds(100);
 
   /// Messages served, and those ignored as malformed (names and positions of different lengths).
   std::size_t messages() const { return messages_; }

@@ -46,6 +46,8 @@ class TopicBase final : public hw::Base {
 
   /// The stamp readings refer to (none: the latest odometry).
   void set_reference_stamp(std::optional<core::Stamp> stamp) { reference_ = stamp; }
+  /// How long a read waits for the odometry to reach the reference stamp.
+  std::chrono::nanoseconds reference_wait = std::chrono::milliseconds(100);
 
  protected:
   hw::DeviceStatus on_deactivate() override { return stop(); }

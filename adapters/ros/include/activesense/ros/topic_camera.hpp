@@ -52,7 +52,7 @@ class TopicCamera final : public hw::Camera {
   TopicCamera(const ::ros::NodeHandle& node, CameraTopics topics, std::size_t queue_size = 2);
   ~TopicCamera() override;
 
-  /// timeout when no frame arrived in time; invalid_reading for a message that cannot be
+  /// timeout when no frame arrived in time; invalid_reading for an image message that cannot be
   /// decoded (last_error() says why); not_active unless active.
   hw::DeviceStatus grab(hw::Frame& frame, std::chrono::nanoseconds timeout) override;
 
@@ -76,7 +76,7 @@ class TopicCamera final : public hw::Camera {
   std::deque<hw::Frame> frames_;
   std::optional<CameraCalibration> calibration_;
   std::uint64_t sequence_ = 0;
-  std::size_t dropped_ = 0, errors_ = 0;
+  std::size_t dropped_ = 0, errors_ = 0, image_errors_ = 0;
   std::string last_error_;
 };
 
