@@ -12,6 +12,8 @@
 #include <regex>
 #include <sstream>
 
+#include <unistd.h>
+
 #include "support/fake_dynamixel.hpp"
 #include "support/fake_ptu.hpp"
 #include "support/pseudo_terminal.hpp"
@@ -33,8 +35,10 @@ std::string read_text(const std::string& file) {
 }
 
 // The example file with one line replaced (by regex), written to a temporary file.
+// One file per process: ctest runs the test cases of this file in parallel processes.
 std::string variant(const std::string& pattern, const std::string& replacement) {
-  const std::string file = (std::filesystem::temp_directory_path() / "activesense_head_variant.yml").string();
+  const std::string file = (std::filesystem::temp_directory_path() /
+                            ("activesense_head_variant_" + std::to_string(::getpid()) + ".yml")).string();
   std::ofstream(file) << std::regex_replace(read_text(example), std::regex(pattern), replacement);
   return file;
 }
