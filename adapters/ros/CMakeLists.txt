@@ -3,6 +3,12 @@
 # gripping task as a ROS node) and activesense_sim_bridge (the simulated robot on the same
 # topics), with a launch file that runs both on one machine (docs/ros.md).
 #
+option(ACTIVESENSE_BUILD_ROS "Build the ros component when ROS 1 is found" ON)
+if(NOT ACTIVESENSE_BUILD_ROS)
+  message(STATUS "ActiveSense: component ros not built (ACTIVESENSE_BUILD_ROS is OFF)")
+  return()
+endif()
+
 # ROS's CMake configs (catkin) run Python helpers that need Debian's python3 with its ROS
 # modules; a python3 earlier on PATH (pyenv, a virtualenv) lacks them, so point them at it.
 if(EXISTS /usr/bin/python3)
