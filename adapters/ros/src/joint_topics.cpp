@@ -10,15 +10,10 @@
 #include <trajectory_msgs/JointTrajectory.h>
 
 #include "activesense/core/check.hpp"
+#include "activesense/ros/callback_wait.hpp"
 #include "activesense/ros/conversions.hpp"
 
 namespace activesense::ros {
-
-namespace {
-
-double seconds(std::chrono::nanoseconds duration) { return double(duration.count()) * 1e-9; }
-
-}  // namespace
 
 JointStateListener::JointStateListener(const ::ros::NodeHandle& node, const std::string& topic, std::size_t history)
     : node_(node), history_(history) {
@@ -29,7 +24,7 @@ JointStateListener::JointStateListener(const ::ros::NodeHandle& node, const std:
 }
 
 void JointStateListener::poll(std::chrono::nanoseconds timeout) {
-  queue_.callAvailable(::ros::WallDuration(seconds(timeout)));
+  queue_.callAvailable(::ros::WallDuration(std::chrono::duration<double>(timeout).count()));
 }
 
 void JointStateListener::on_message(const sensor_msgs::JointState& message) {
@@ -50,8 +45,7 @@ void JointStateListener::on_message(const sensor_msgs::JointState& message) {
 
 hw::DeviceStatus JointStateListener::read(const std::vector<std::string>& names, std::vector<JointSample>& samples,
                                           std::chrono::nanoseconds timeout) {
-  const auto deadline = std::chrono::steady_clock::now() + timeout;
-  poll();
+  const auto start = std::chrono::steady_clock::now();
   // Heard at all, and (with a reference) heard at or after the reference.
   const auto heard = [&](bool up_to_reference) {
     for (const auto& name : names) {
@@ -61,18 +55,10 @@ hw::DeviceStatus JointStateListener::read(const std::vector<std::string>& names,
     }
     return true;
   };
-  const auto reference_deadline = std::chrono::steady_clock::now() + std::min(timeout, reference_wait);
-  while (!heard(true)) {
-    const auto now = std::chrono::steady_clock::now();
-    // Joints that lag the reference (or a clock that differs) get reference_wait, then the
-    // latest heard will do.
-    if (now >= reference_deadline && heard(false)) break;
-    if (now >= deadline || !::ros::ok()) {
-      if (!heard(false)) return hw::DeviceStatus::timeout;
-      break;
-    }
-    poll(std::chrono::duration_cast<std::chrono::nanoseconds>((heard(false) ? reference_deadline : deadline) - now));
-  }
+  // Joints that lag the reference (or a clock that differs) get reference_wait, then the latest
+  // heard will do.
+  serve_until(queue_, start + std::min(timeout, reference_wait), [&] { return heard(true); });
+  if (!serve_until(queue_, start + timeout, [&] { return heard(false); })) return hw::DeviceStatus::timeout;
   samples.clear();
   for (const auto& name : names) {
     const StampedHistory<JointSample>& kept = joints_.at(name);

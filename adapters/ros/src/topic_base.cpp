@@ -8,6 +8,7 @@
 #include <ros/ros.h>
 
 #include "activesense/core/angles.hpp"
+#include "activesense/ros/callback_wait.hpp"
 #include "activesense/ros/conversions.hpp"
 
 namespace activesense::ros {
@@ -59,20 +60,11 @@ hw::DeviceStatus TopicBase::move_relative(const hw::Pose2& displacement, std::ch
 
 hw::DeviceStatus TopicBase::read_odometry(hw::Odometry& odometry, std::chrono::nanoseconds timeout) {
   if (!active()) return hw::DeviceStatus::not_active;
-  const auto deadline = std::chrono::steady_clock::now() + timeout;
-  queue_.callAvailable();
+  const auto start = std::chrono::steady_clock::now();
   // Heard at all and, with a reference, up to it (after reference_wait, the latest will do).
-  const auto reference_deadline = std::chrono::steady_clock::now() + std::min(timeout, reference_wait);
-  while (odometry_.empty() || (reference_ && odometry_.latest_stamp() < *reference_)) {
-    const auto now = std::chrono::steady_clock::now();
-    if (!odometry_.empty() && now >= reference_deadline) break;
-    if (now >= deadline || !::ros::ok()) {
-      if (odometry_.empty()) return hw::DeviceStatus::timeout;
-      break;
-    }
-    const auto until = odometry_.empty() ? deadline : reference_deadline;
-    queue_.callAvailable(::ros::WallDuration(std::chrono::duration<double>(until - now).count()));
-  }
+  serve_until(queue_, start + std::min(timeout, reference_wait),
+              [&] { return !odometry_.empty() && !(reference_ && odometry_.latest_stamp() < *reference_); });
+  if (!serve_until(queue_, start + timeout, [&] { return !odometry_.empty(); })) return hw::DeviceStatus::timeout;
   odometry = reference_ ? odometry_.at(*reference_) : odometry_.latest();
   odometry.moving = false;
   if (relative_goal_) {

@@ -14,28 +14,12 @@
 
 #include "activesense/core/check.hpp"
 #include "activesense/core/error.hpp"
+#include "activesense/ros/callback_wait.hpp"
 #include "activesense/ros/conversions.hpp"
 
 namespace activesense::ros {
 
 namespace {
-
-::ros::WallDuration wall(std::chrono::nanoseconds duration) {
-  return ::ros::WallDuration(double(std::max<std::int64_t>(0, duration.count())) * 1e-9);
-}
-
-// Serves `queue` until `ready()` or the deadline.
-template <typename Ready>
-hw::DeviceStatus wait_for(::ros::CallbackQueue& queue, std::chrono::nanoseconds timeout, Ready ready) {
-  const auto deadline = std::chrono::steady_clock::now() + timeout;
-  queue.callAvailable();
-  while (!ready()) {
-    const auto remaining = deadline - std::chrono::steady_clock::now();
-    if (remaining <= std::chrono::nanoseconds(0) || !::ros::ok()) return hw::DeviceStatus::timeout;
-    queue.callAvailable(wall(std::chrono::duration_cast<std::chrono::nanoseconds>(remaining)));
-  }
-  return hw::DeviceStatus::ok;
-}
 
 // A decoded frame, or the reason it could not be decoded.
 template <typename Message>
@@ -126,9 +110,10 @@ hw::DeviceStatus TopicCamera::on_deactivate() {
 hw::DeviceStatus TopicCamera::grab(hw::Frame& frame, std::chrono::nanoseconds timeout) {
   if (!active()) return hw::DeviceStatus::not_active;
   const std::size_t errors_before = image_errors_;
-  const hw::DeviceStatus status =
-      wait_for(queue_, timeout, [&] { return !frames_.empty() || image_errors_ != errors_before; });
-  if (status != hw::DeviceStatus::ok) return status;
+  if (!serve_until(queue_, std::chrono::steady_clock::now() + timeout,
+                   [&] { return !frames_.empty() || image_errors_ != errors_before; })) {
+    return hw::DeviceStatus::timeout;
+  }
   if (frames_.empty()) return hw::DeviceStatus::invalid_reading;
   frame = std::move(frames_.front());
   frames_.pop_front();
@@ -191,9 +176,10 @@ class StereoTopicCameras::Impl {
   hw::DeviceStatus grab(int index, hw::Frame& frame, std::chrono::nanoseconds timeout) {
     const std::size_t errors_before = image_errors_;
     auto& frames = frames_[std::size_t(index)];
-    const hw::DeviceStatus status =
-        wait_for(queue_, timeout, [&] { return !frames.empty() || image_errors_ != errors_before; });
-    if (status != hw::DeviceStatus::ok) return status;
+    if (!serve_until(queue_, std::chrono::steady_clock::now() + timeout,
+                     [&] { return !frames.empty() || image_errors_ != errors_before; })) {
+      return hw::DeviceStatus::timeout;
+    }
     if (frames.empty()) return hw::DeviceStatus::invalid_reading;
     frame = std::move(frames.front());
     frames.pop_front();
