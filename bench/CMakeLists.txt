@@ -38,5 +38,5 @@ if(TARGET activesense_sim)
 endif()
 
 activesense_add_benchmark(bench_classify bench_classify.cpp)
-target_include_directories(bench_classify PRIVATE "${PROJECT_SOURCE_DIR}/examples" "${PROJECT_SOURCE_DIR}/tests")
+target_include_directories(bench_classify PRIVATE "${PROJECT_SOURCE_DIR}/tests")
 target_compile_definitions(bench_classify PRIVATE ACTIVESENSE_DATA_DIR="${ACTIVESENSE_DATA_DIR}")

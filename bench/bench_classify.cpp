@@ -8,7 +8,7 @@
 #include <opencv2/imgcodecs.hpp>
 
 #include "activesense/classify/wavelet_classifier.hpp"
-#include "eval_pose/eigenspace.hpp"
+#include "activesense/classify/parametric_eigenspace.hpp"
 #include "support/turntable.hpp"
 
 namespace as = activesense;
@@ -64,7 +64,7 @@ void BM_Classify_Coil20(benchmark::State& state) {
 BENCHMARK(BM_Classify_Coil20)->Unit(benchmark::kMillisecond);
 
 void BM_Peer_Eigenspace_Coil20(benchmark::State& state) {
-  eval::ParametricEigenspace classifier;
+  activesense::classify::ParametricEigenspace classifier;
   classify_all(state, classifier);
 }
 BENCHMARK(BM_Peer_Eigenspace_Coil20)->Unit(benchmark::kMillisecond);

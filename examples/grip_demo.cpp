@@ -44,7 +44,7 @@ int main(int argc, char** argv) {
   world.robot_start = {start[0], start[1], as::core::deg_to_rad(start[2])};
   world.object_pose = {0.0, 0.0, as::core::deg_to_rad(object_yaw_deg)};
   auto parameters = demo::task_parameters(world);
-  parameters.zoom_planning = !fixed_zoom;
+  parameters.vision.zoom_planning = !fixed_zoom;
   fs::create_directories(out);
 
   // 1. The pose classifier, trained on the turntable (the paper's section 3.1).

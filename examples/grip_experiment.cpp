@@ -106,8 +106,8 @@ Outcome run_experiment(const Experiment& e, const as::classify::PoseClassifier& 
   world.robot_start = e.start;
   world.object_pose = {0.0, 0.0, e.object_yaw_rad};
   auto parameters = demo::task_parameters(world);
-  parameters.zoom_planning = e.zoom_planning;
-  parameters.fixed_focal_px = world.robot.wide_focal_px;  // the paper's "fixed minimal zoom level"
+  parameters.vision.zoom_planning = e.zoom_planning;
+  parameters.vision.fixed_focal_px = world.robot.wide_focal_px;  // the paper's "fixed minimal zoom level"
   parameters.measure_pause_s = 2.0;
   as::sim::SimRobot robot(world);
   as::task::GrippingTask task(demo::devices(robot), classifier, policy, demo::operator_selection(robot, parameters),
@@ -126,9 +126,7 @@ Outcome run_experiment(const Experiment& e, const as::classify::PoseClassifier& 
     }
     // The estimate's axis against the true one while the target is far (before classification).
     if (as::task::early_phase(r.phase) && r.target == as::task::TargetStatus::stereo) {
-      const double n = std::max(1e-9, std::hypot(r.position.x(), r.position.y()));
-      const Eigen::Vector3d axis =
-          r.position + parameters.object_radius_m * Eigen::Vector3d(r.position.x() / n, r.position.y() / n, 0.0);
+      const Eigen::Vector3d axis = as::task::axis_behind(r.position, parameters.object_radius_m);
       out.squared_position_error_m2 += (axis - t.object_in_head).squaredNorm();
       ++out.position_frames;
     }
@@ -145,14 +143,14 @@ Outcome run_experiment(const Experiment& e, const as::classify::PoseClassifier& 
   };
   const auto& report = task.run(6000);
   out.success = report.success;
-  out.failure = report.failure;
-  out.lost = report.target_lost;
-  out.lost_in = report.lost_in;
+  out.failure = report.failure_message();
+  out.lost = report.target_lost();
+  out.lost_in = out.lost ? report.failure->phase : Phase::select_target;
   // The target too small to be taken at all (the selection found no trackable region or no
   // stereo match) is the paper's early loss at its extreme: "lost at the beginning of the
   // experiment, where the target is very small in the camera image".
   const bool not_taken = !report.success && report.last_phase == Phase::select_target;
-  out.early_loss = (report.target_lost && as::task::early_phase(report.lost_in)) || not_taken;
+  out.early_loss = (out.lost && as::task::early_phase(out.lost_in)) || not_taken;
   if (not_taken) out.lost_in = Phase::select_target;
   out.lost = out.lost || not_taken;
   out.frames = report.frames;

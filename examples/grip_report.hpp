@@ -200,7 +200,7 @@ class RunRecorder {
     }
     cv::putText(image, "grey: odometry; green arrows: grippable directions", {10, size - 30}, cv::FONT_HERSHEY_SIMPLEX, 0.45,
                 cv::Scalar(0, 0, 0), 1, cv::LINE_AA);
-    cv::putText(image, report.success ? "gripped" : ("failed: " + report.failure), {10, size - 10}, cv::FONT_HERSHEY_SIMPLEX,
+    cv::putText(image, report.success ? "gripped" : ("failed: " + report.failure_message()), {10, size - 10}, cv::FONT_HERSHEY_SIMPLEX,
                 0.5, report.success ? cv::Scalar(40, 160, 40) : cv::Scalar(20, 20, 200), 1, cv::LINE_AA);
     return image;
   }
@@ -215,15 +215,15 @@ class RunRecorder {
 inline void print_summary(const as::task::TaskReport& report, const as::sim::GroundTruth& truth,
                           const RunRecorder& recorder, double wall_s) {
   std::printf("\n== summary ==\n%s after %d frames (%.1f s simulated, %.1f s wall)\n",
-              report.success ? "SUCCESS: the object was gripped and placed" : ("FAILED: " + report.failure).c_str(),
+              report.success ? "SUCCESS: the object was gripped and placed" : ("FAILED: " + report.failure_message()).c_str(),
               report.frames, recorder.rows().empty() ? 0.0 : recorder.rows().back().record.stamp.seconds(), wall_s);
   std::printf("%-16s %10s\n", "phase", "duration_s");
   for (const auto& span : report.phases) {
     std::printf("%-16s %10.2f\n", as::task::to_string(span.phase), as::core::seconds_between(span.start, span.end));
   }
-  if (report.target_lost) {
-    std::printf("target lost in phase %s (%s)\n", as::task::to_string(report.lost_in),
-                as::task::early_phase(report.lost_in) ? "early" : "late");
+  if (report.target_lost()) {
+    std::printf("target lost in phase %s (%s)\n", as::task::to_string(report.failure->phase),
+                as::task::early_phase(report.failure->phase) ? "early" : "late");
   } else {
     std::printf("target not lost\n");
   }

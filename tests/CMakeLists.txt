@@ -51,14 +51,16 @@ activesense_add_test_module(grip
   grip/test_monte_carlo.cpp
   grip/test_movement_cost.cpp
   grip/test_policy.cpp
-  grip/test_sample_file.cpp)
+  grip/test_sample_file.cpp
+  grip/test_trial_learning.cpp)
 
 activesense_add_test_module(hw hw/test_devices.cpp hw/test_joint_head.cpp)
 
 activesense_add_test_module(vision
   vision/test_hierarchical_tracker.cpp
   vision/test_region_tracker.cpp
-  vision/test_roi_pyramid.cpp)
+  vision/test_roi_pyramid.cpp
+  vision/test_stereo_match.cpp)
 
 activesense_add_test_module(zoom
   zoom/test_bivariate_normal.cpp
@@ -67,14 +69,23 @@ activesense_add_test_module(zoom
   zoom/test_visibility.cpp)
 
 if(TARGET activesense_sim)
-  activesense_add_test_module(sim sim/test_devices.cpp sim/test_world.cpp)
+  activesense_add_test_module(sim sim/test_devices.cpp sim/test_operator.cpp sim/test_turntable_training.cpp
+                              sim/test_world.cpp)
   target_link_libraries(test_sim PRIVATE activesense_sim)
 endif()
 if(TARGET activesense_sim)
-  activesense_add_test_module(task task/test_gripping_task.cpp)
+  activesense_add_test_module(task
+    task/test_active_vision.cpp
+    task/test_base_controllers.cpp
+    task/test_ego_motion.cpp
+    task/test_gaze_controller.cpp
+    task/test_gripping_task.cpp
+    task/test_pose_search.cpp
+    task/test_stereo_target_tracker.cpp
+    task/test_target_geometry.cpp
+    task/test_task_failure.cpp
+    task/test_training_session.cpp)
   target_link_libraries(test_task PRIVATE activesense_sim)
-  # The whole-run tests share the examples' turntable training and operator selection.
-  target_include_directories(test_task PRIVATE ${PROJECT_SOURCE_DIR}/examples)
 endif()
 if(TARGET activesense_sim AND TARGET activesense_replay)
   activesense_add_test_module(replay replay/test_replay.cpp)
@@ -93,7 +104,6 @@ if(ACTIVESENSE_DATA_DIR AND EXISTS "${ACTIVESENSE_DATA_DIR}/opencv-stereo")
   target_link_libraries(test_geometry_data PRIVATE opencv_calib3d)
   activesense_add_test_module(vision_data vision/data_real_sequences.cpp)
   activesense_add_test_module(classify_data classify/data_coil.cpp)
-  target_include_directories(test_classify_data PRIVATE "${PROJECT_SOURCE_DIR}/examples")
   if(TARGET activesense_v4l2)
     activesense_add_test_module(v4l2_data v4l2/data_v4l2.cpp)
     target_link_libraries(test_v4l2_data PRIVATE activesense_v4l2)
@@ -145,7 +155,6 @@ if(TARGET activesense_ros)
   activesense_add_test_module(ros ros/test_conversions.cpp ros/test_bag.cpp ros/test_topic_devices.cpp
                               ros/test_launch.cpp)
   target_link_libraries(test_ros PRIVATE activesense_ros activesense_sim)
-  target_include_directories(test_ros PRIVATE ${PROJECT_SOURCE_DIR}/examples)
   target_compile_definitions(test_ros PRIVATE ACTIVESENSE_ROS_PACKAGE_DIR="${ACTIVESENSE_ROS_PACKAGE_DIR}")
   add_dependencies(test_ros activesense_node activesense_sim_bridge)
   if(ACTIVESENSE_DATA_DIR AND EXISTS "${ACTIVESENSE_DATA_DIR}/rosbag-fiducials")

@@ -63,8 +63,6 @@ add_executable(activesense_node nodes/activesense_node.cpp)
 target_link_libraries(activesense_node PRIVATE activesense_ros activesense_project_options)
 add_executable(activesense_sim_bridge nodes/sim_bridge.cpp)
 target_link_libraries(activesense_sim_bridge PRIVATE activesense_ros activesense_sim activesense_project_options)
-# The simulated operator who points the head at the object and selects it (as in grip_demo).
-target_include_directories(activesense_sim_bridge PRIVATE "${PROJECT_SOURCE_DIR}/examples")
 set_target_properties(activesense_node activesense_sim_bridge PROPERTIES
   RUNTIME_OUTPUT_DIRECTORY "${ACTIVESENSE_ROS_PACKAGE_DIR}")
 

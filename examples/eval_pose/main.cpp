@@ -21,7 +21,7 @@
 #include <opencv2/imgproc.hpp>
 
 #include "activesense/classify.hpp"
-#include "eigenspace.hpp"
+#include "activesense/classify/parametric_eigenspace.hpp"
 
 namespace as = activesense;
 namespace fs = std::filesystem;
@@ -216,7 +216,7 @@ int main(int argc, char** argv) {
     print(results.back());
   }
   if (method != "wavelet") {
-    eval::ParametricEigenspace eigenspace;
+    as::classify::ParametricEigenspace eigenspace;
     results.push_back(evaluate(eigenspace, "eigenspace", views, step, symmetric));
     print(results.back());
   }

@@ -10,3 +10,4 @@
 #include "activesense/grip/movement_cost.hpp"
 #include "activesense/grip/policy.hpp"
 #include "activesense/grip/sample_file.hpp"
+#include "activesense/grip/trial_learning.hpp"

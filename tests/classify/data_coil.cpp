@@ -11,7 +11,7 @@
 #include <opencv2/imgcodecs.hpp>
 
 #include "activesense/classify/wavelet_classifier.hpp"
-#include "eval_pose/eigenspace.hpp"
+#include "activesense/classify/parametric_eigenspace.hpp"
 
 namespace as = activesense;
 
@@ -65,7 +65,7 @@ double percentile(const std::vector<double>& sorted, double p) {
 TEST_CASE("coil-20: class accuracy and pose error reach the targets and the eigenspace peer") {
   const Split split = coil20();
   as::classify::WaveletPoseClassifier wavelet;
-  eval::ParametricEigenspace eigenspace;
+  activesense::classify::ParametricEigenspace eigenspace;
   const Result w = evaluate(wavelet, split), e = evaluate(eigenspace, split);
   INFO("wavelet accuracy " << w.accuracy << " p50 " << percentile(w.errors, 50) << " p90 " << percentile(w.errors, 90));
   INFO("eigenspace accuracy " << e.accuracy << " p50 " << percentile(e.errors, 50) << " p90 " << percentile(e.errors, 90));

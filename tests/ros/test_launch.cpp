@@ -13,10 +13,11 @@
 #include <std_msgs/String.h>
 #include <std_srvs/Trigger.h>
 
+#include "activesense/classify/wavelet_classifier.hpp"
 #include "activesense/grip/sample_file.hpp"
 #include "activesense/ros/bag_replay.hpp"
 #include "activesense/ros/robot_topics.hpp"
-#include "grip_common.hpp"
+#include "activesense/sim/turntable_training.hpp"
 #include "support/ros_graph.hpp"
 
 namespace as = activesense;
@@ -30,7 +31,9 @@ fs::path write_models(const fs::path& folder) {
   fs::create_directories(folder);
   const as::sim::WorldParameters world;
   as::classify::WaveletPoseClassifier classifier;
-  classifier.train(demo::turntable_views(world, demo::task_parameters(world), 30));
+  as::sim::TurntableTraining training;
+  training.step_deg = 30;
+  classifier.train(as::sim::turntable_views(world, training));
   classifier.save((folder / "classifier.yml").string());
   as::grip::LearnerParameters<double> parameters;
   as::grip::MonteCarloLearner<double> learner(parameters);

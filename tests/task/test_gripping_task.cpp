@@ -6,8 +6,9 @@
 
 #include "activesense/classify/wavelet_classifier.hpp"
 #include "activesense/sim/devices.hpp"
+#include "activesense/sim/operator.hpp"
+#include "activesense/sim/turntable_training.hpp"
 #include "activesense/task/gripping_task.hpp"
-#include "grip_common.hpp"  // examples/: the turntable training views and the operator's selection
 
 namespace as = activesense;
 using as::hw::DeviceStatus;
@@ -25,29 +26,41 @@ as::grip::GripPolicy<double> small_policy() {
   return learner.policy();
 }
 
-// The operator's selection from the ground truth (examples/grip_common.hpp does the same).
+// The operator's selection from the ground truth, at 1200 px, a square of `template_px`.
 as::task::TargetSelector truth_selector(as::sim::SimRobot& robot, int template_px) {
-  auto& world = robot.world();
-  robot.head().command(world.head_model().fixate(world.truth().object_in_head).joints, {}, 10ms);
-  robot.left_lens().command_focal_length(1200.0, 10ms);
-  robot.right_lens().command_focal_length(1200.0, 10ms);
-  as::hw::Frame frame;
-  for (int i = 0; i < 60; ++i) robot.left_camera().grab(frame, 10ms);
-  return [&robot, template_px](const as::hw::StereoFrame& f) -> std::optional<cv::Rect2d> {
-    const auto t = robot.world().truth();
-    auto k = f.left_lens.intrinsics;
-    k.fx = k.fy = t.focal_px[0];
-    const auto p = as::geometry::project(robot.world().head_model().cameras(t.joints, k, k).left, t.object_in_head);
-    const double s = template_px;
-    return cv::Rect2d(p.pixel.x() - 0.5 * (s - 1.0), p.pixel.y() - 0.5 * (s - 1.0), s, s);
-  };
+  as::sim::OperatorParameters o;
+  o.focal_px = 1200.0;
+  o.settle_frames = 60;
+  o.min_region_px = o.max_region_px = template_px;
+  return as::sim::operator_selection(robot, o);
+}
+
+// The task's parameters on the simulated robot, and its operator and turntable as the task is set.
+as::task::GrippingTaskParameters task_parameters(const as::sim::WorldParameters& w) {
+  as::task::GrippingTaskParameters p;
+  p.head_in_base_m = w.robot.head_in_base_m;
+  return p;
+}
+
+as::task::TargetSelector operator_selection(as::sim::SimRobot& robot, const as::task::GrippingTaskParameters& p) {
+  as::sim::OperatorParameters o;
+  o.template_footprint_m = p.vision.template_footprint_m;
+  o.min_region_px = p.vision.min_template_px;
+  o.max_region_px = p.vision.tracking.template_px;
+  return as::sim::operator_selection(robot, o);
+}
+
+std::vector<as::classify::TrainingView> turntable_views(const as::sim::WorldParameters& w, int step_deg) {
+  as::sim::TurntableTraining training;
+  training.step_deg = step_deg;
+  return as::sim::turntable_views(w, training);
 }
 
 struct Setup {
   as::sim::SimRobot robot;
   as::classify::WaveletPoseClassifier classifier;
   as::task::GrippingTaskParameters parameters;
-  explicit Setup(as::sim::WorldParameters w = {}) : robot(w) { parameters.head_in_base_m = w.robot.head_in_base_m; }
+  explicit Setup(as::sim::WorldParameters w = {}) : robot(w), parameters(task_parameters(w)) {}
   as::task::TaskDevices devices() { return {robot.rig(), robot.base(), robot.gripper()}; }
 };
 
@@ -56,7 +69,7 @@ struct Setup {
 TEST_CASE("task: during the approach the estimate follows the object, the base drives toward it") {
   Setup s;
   as::task::GrippingTask task(s.devices(), s.classifier, small_policy(),
-                              truth_selector(s.robot, s.parameters.tracking.template_px), s.parameters);
+                              truth_selector(s.robot, s.parameters.vision.tracking.template_px), s.parameters);
   std::vector<double> errors;
   task.on_frame = [&](const as::task::FrameRecord& r, const as::hw::StereoFrame&) {
     if (r.phase != Phase::approach || r.target == as::task::TargetStatus::not_initialised) return;  // the selection frame
@@ -76,13 +89,18 @@ TEST_CASE("task: during the approach the estimate follows the object, the base d
 TEST_CASE("task: a camera fault mid-run fails the run, reports it and stops the base") {
   Setup s;
   as::task::GrippingTask task(s.devices(), s.classifier, small_policy(),
-                              truth_selector(s.robot, s.parameters.tracking.template_px), s.parameters);
+                              truth_selector(s.robot, s.parameters.vision.tracking.template_px), s.parameters);
   s.robot.left_camera().inject_fault(DeviceStatus::fault, s.robot.world().now() + std::chrono::seconds(1));
   const auto& report = task.run(2000);
   CHECK_FALSE(report.success);
   CHECK(task.phase() == Phase::failed);
   CHECK(report.last_phase == Phase::approach);
-  CHECK_THAT(report.failure, Catch::Contains("camera: fault"));
+  REQUIRE(report.failure);
+  CHECK(report.failure->cause == as::task::FailureCause::device);
+  CHECK(report.failure->call == as::task::DeviceCall::camera);
+  CHECK(report.failure->status == DeviceStatus::fault);
+  CHECK(report.failure->phase == Phase::approach);
+  CHECK(report.failure_message() == "camera: fault");
   CHECK(report.frames < 40);
   const auto odometry = s.robot.world().odometry();
   CHECK(odometry.velocity.vx_m_s == 0.0);
@@ -93,11 +111,14 @@ TEST_CASE("task: a camera fault mid-run fails the run, reports it and stops the 
 TEST_CASE("task: a base that stops answering fails the run, stop() still reaches it") {
   Setup s;
   as::task::GrippingTask task(s.devices(), s.classifier, small_policy(),
-                              truth_selector(s.robot, s.parameters.tracking.template_px), s.parameters);
+                              truth_selector(s.robot, s.parameters.vision.tracking.template_px), s.parameters);
   for (int i = 0; i < 10; ++i) task.step();
   s.robot.base().inject_fault(DeviceStatus::timeout);
   const auto& report = task.run(2000);
-  CHECK_THAT(report.failure, Catch::Contains("base odometry: timeout"));
+  REQUIRE(report.failure);
+  CHECK(report.failure->call == as::task::DeviceCall::base_odometry);
+  CHECK(report.failure->status == DeviceStatus::timeout);
+  CHECK(report.failure_message() == "base odometry: timeout");
   CHECK(s.robot.world().odometry().velocity.vx_m_s == 0.0);
 }
 
@@ -108,7 +129,8 @@ TEST_CASE("task: without a target selection the run fails at once") {
   const auto& report = task.run(100);
   CHECK(report.frames == 1);
   CHECK(report.last_phase == Phase::select_target);
-  CHECK_THAT(report.failure, Catch::Contains("no target"));
+  REQUIRE(report.failure);
+  CHECK(report.failure->cause == as::task::FailureCause::no_target);
 }
 
 TEST_CASE("task: a region without texture cannot be selected") {
@@ -116,35 +138,9 @@ TEST_CASE("task: a region without texture cannot be selected") {
   as::task::GrippingTask task(s.devices(), s.classifier, small_policy(),
                               [](const as::hw::StereoFrame&) { return std::optional<cv::Rect2d>(cv::Rect2d(-50, -50, 32, 32)); },
                               s.parameters);
-  CHECK_THAT(task.run(100).failure, Catch::Contains("no target"));
-}
-
-TEST_CASE("task: the stereo tracker reports a target that vanished as lost after its frame count") {
-  as::sim::SimRobot robot({});
-  auto selector = truth_selector(robot, 32);
-  as::hw::StereoFrame frame;
-  REQUIRE(robot.rig().grab(frame, 100ms) == DeviceStatus::ok);
-  as::task::StereoTargetTracker tracker;
-  const auto left = selector(frame);
-  REQUIRE(left);
-  // The right region from the same truth: the head fixates the object, so it is near the centre.
-  const auto t = robot.world().truth();
-  auto k = frame.right_lens.intrinsics;
-  k.fx = k.fy = t.focal_px[1];
-  const auto p = as::geometry::project(robot.world().head_model().cameras(t.joints, k, k).right, t.object_in_head);
-  REQUIRE(tracker.initialise(frame, robot.head().geometry(), *left, cv::Rect2d(p.pixel.x() - 15.5, p.pixel.y() - 15.5, 32, 32)));
-  // Blank frames: nothing to track.
-  as::hw::StereoFrame blank = frame;
-  int lost_at = -1;
-  for (int i = 1; i <= 20 && lost_at < 0; ++i) {
-    blank.left = cv::Mat(480, 640, CV_8U, cv::Scalar(128));
-    blank.right = cv::Mat(480, 640, CV_8U, cv::Scalar(128));
-    blank.stamp = frame.stamp + std::chrono::milliseconds(40 * i);
-    const auto o = tracker.update(blank, robot.head().geometry());
-    CHECK(o.position.allFinite());
-    if (o.status == as::task::TargetStatus::lost) lost_at = i;
-  }
-  CHECK(lost_at == tracker.parameters().lost_after_frames);
+  const auto& report = task.run(100);
+  REQUIRE(report.failure);
+  CHECK(report.failure->cause == as::task::FailureCause::no_target);
 }
 
 // ---------------------------------------------------------------- whole runs, phase by phase
@@ -182,21 +178,21 @@ TEST_CASE("task: a whole run in the sim passes the phases of Fig. 6 in order and
   w.robot_start = {-2.2, 0.3, as::core::deg_to_rad(-8.0)};
   w.object_pose = {0.0, 0.0, as::core::deg_to_rad(200.0)};
   as::sim::SimRobot robot(w);
-  auto parameters = demo::task_parameters(w);
+  auto parameters = task_parameters(w);
   parameters.measure_pause_s = 1.0;
   as::classify::WaveletPoseClassifier classifier;
-  classifier.train(demo::turntable_views(w, parameters, 20));
-  as::task::GrippingTask task(demo::devices(robot), classifier, knowing_policy(), demo::operator_selection(robot, parameters),
+  classifier.train(turntable_views(w, 20));
+  as::task::GrippingTask task({robot.rig(), robot.base(), robot.gripper()}, classifier, knowing_policy(), operator_selection(robot, parameters),
                               parameters);
   const auto& report = task.run(3000);
-  INFO(report.failure);
+  INFO(report.failure_message());
   REQUIRE(report.success);
   CHECK(task.phase() == Phase::done);
   CHECK(phases_of(report) == std::vector<Phase>{Phase::select_target, Phase::approach, Phase::measure, Phase::approach,
                                                 Phase::classify, Phase::plan_grip, Phase::circle, Phase::locate,
                                                 Phase::final_approach, Phase::grip, Phase::lift, Phase::back_off,
                                                 Phase::place});
-  CHECK_FALSE(report.target_lost);
+  CHECK_FALSE(report.target_lost());
   // The measure phase averaged about 1 s of frames at 25 Hz.
   CHECK(report.measured_frames >= 24);
   CHECK(report.measured_frames <= 27);
@@ -220,16 +216,15 @@ TEST_CASE("task: the training session goes approach, classify, explore, circle, 
   w.seed = 6;
   w.robot_start = {-1.5, 0.0, 0.0};
   as::sim::SimRobot robot(w);
-  auto parameters = demo::task_parameters(w);
-  parameters.training_trials = 2;
+  auto parameters = task_parameters(w);
   as::classify::WaveletPoseClassifier classifier;
-  classifier.train(demo::turntable_views(w, parameters, 20));
-  as::task::GrippingTask task(demo::devices(robot), classifier, std::nullopt, demo::operator_selection(robot, parameters),
-                              parameters);
+  classifier.train(turntable_views(w, 20));
   int ratings = 0;
-  task.set_training([&]() -> std::optional<int> { return ++ratings * 3; }, 11);
+  as::task::GrippingTask task({robot.rig(), robot.base(), robot.gripper()}, classifier,
+                              as::task::TrainingSession(2, [&]() -> std::optional<int> { return ++ratings * 3; }, 11),
+                              operator_selection(robot, parameters), parameters);
   const auto& report = task.run(3000);
-  INFO(report.failure);
+  INFO(report.failure_message());
   REQUIRE(report.success);
   CHECK(phases_of(report) == std::vector<Phase>{Phase::select_target, Phase::approach, Phase::classify, Phase::explore,
                                                 Phase::circle, Phase::rate, Phase::approach, Phase::classify,
@@ -244,15 +239,80 @@ TEST_CASE("task: a judge that stops the session ends it as done with the trials 
   as::sim::WorldParameters w;
   w.robot_start = {-1.5, 0.0, 0.0};
   as::sim::SimRobot robot(w);
-  auto parameters = demo::task_parameters(w);
-  parameters.training_trials = 5;
+  auto parameters = task_parameters(w);
   as::classify::WaveletPoseClassifier classifier;
-  classifier.train(demo::turntable_views(w, parameters, 30));
-  as::task::GrippingTask task(demo::devices(robot), classifier, std::nullopt, demo::operator_selection(robot, parameters),
-                              parameters);
-  task.set_training([]() -> std::optional<int> { return std::nullopt; }, 1);
+  classifier.train(turntable_views(w, 30));
+  as::task::GrippingTask task({robot.rig(), robot.base(), robot.gripper()}, classifier,
+                              as::task::TrainingSession(5, []() -> std::optional<int> { return std::nullopt; }, 1),
+                              operator_selection(robot, parameters), parameters);
   const auto& report = task.run(3000);
   CHECK(task.phase() == Phase::done);
   CHECK(report.training.empty());
   CHECK_FALSE(report.success);
+}
+
+// ---------------------------------------------------------------- the task's parameters
+
+TEST_CASE("task: without zoom planning both lenses go to fixed_focal_px") {
+  Setup s;
+  s.parameters.vision.zoom_planning = false;
+  s.parameters.vision.fixed_focal_px = 800.0;
+  as::task::GrippingTask task(s.devices(), s.classifier, small_policy(),
+                              truth_selector(s.robot, s.parameters.vision.tracking.template_px), s.parameters);
+  as::task::FrameRecord last;
+  task.on_frame = [&](const as::task::FrameRecord& r, const as::hw::StereoFrame&) { last = r; };
+  for (int i = 0; i < 60 && task.phase() != Phase::failed; ++i) task.step();
+  REQUIRE(task.phase() == Phase::approach);
+  CHECK(last.focal_left_px == Approx(800.0).epsilon(0.005));
+  CHECK(last.focal_right_px == Approx(800.0).epsilon(0.005));
+}
+
+TEST_CASE("task: a phase longer than phase_timeout_s fails the run in that phase") {
+  Setup s;
+  s.parameters.phase_timeout_s = 0.5;
+  as::task::GrippingTask task(s.devices(), s.classifier, small_policy(),
+                              truth_selector(s.robot, s.parameters.vision.tracking.template_px), s.parameters);
+  const auto& report = task.run(200);
+  REQUIRE(report.failure);
+  CHECK(report.failure->cause == as::task::FailureCause::phase_timeout);
+  CHECK(report.failure->phase == Phase::approach);
+  CHECK(report.failure_message() == "phase approach timed out");
+  // The approach started on the first frame; at 25 Hz its 0.5 s end at frame 14.
+  CHECK(report.frames == 14);
+}
+
+TEST_CASE("task: a policy without an action for the classified object fails the run at plan_grip") {
+  as::sim::WorldParameters w;
+  w.robot_start = {-1.5, 0.0, 0.0};
+  as::sim::SimRobot robot(w);
+  const auto parameters = task_parameters(w);
+  as::classify::WaveletPoseClassifier classifier;
+  classifier.train(turntable_views(w, 30));
+  // Trained on class 5 only; the sim's object is class 1.
+  as::grip::MonteCarloLearner<double> learner;
+  learner.add_episode({{5, 0.0, 1.0, 10.0}});
+  as::task::GrippingTask task({robot.rig(), robot.base(), robot.gripper()}, classifier, learner.policy(),
+                              operator_selection(robot, parameters), parameters);
+  const auto& report = task.run(1500);
+  REQUIRE(report.failure);
+  CHECK(report.failure->cause == as::task::FailureCause::no_grip_action);
+  CHECK(report.failure->phase == Phase::plan_grip);
+  CHECK(report.object_class == 1);
+  CHECK(std::isfinite(report.classified_pose_rad));
+  CHECK(robot.world().odometry().velocity.vx_m_s == 0.0);
+}
+
+TEST_CASE("task: bad parameters are refused with the parameter named") {
+  Setup s;
+  auto p = s.parameters;
+  p.recentre_every_frames = 0;
+  CHECK_THROWS_WITH(as::task::GrippingTask(s.devices(), s.classifier, small_policy(), {}, p),
+                    Catch::Contains("recentre_every_frames"));
+  p = s.parameters;
+  p.circle.speed_gain_per_s = -1.0;
+  CHECK_THROWS_WITH(as::task::GrippingTask(s.devices(), s.classifier, small_policy(), {}, p),
+                    Catch::Contains("circle.speed_gain_per_s"));
+  p = s.parameters;
+  p.vision.tracking.template_px = 4;
+  CHECK_THROWS_AS(as::task::GrippingTask(s.devices(), s.classifier, small_policy(), {}, p), as::core::InvalidArgument);
 }

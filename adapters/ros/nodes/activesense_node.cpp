@@ -107,11 +107,12 @@ as::task::GrippingTaskParameters task_parameters(const ros::NodeHandle& p) {
   t.object_radius_m = param(p, "object_radius_m", t.object_radius_m);
   t.classification_distance_m = param(p, "classification_distance_m", t.classification_distance_m);
   t.classifier_focal_px = param(p, "classifier_focal_px", t.classifier_focal_px);
-  t.grip_surface_x_m = param(p, "grip_surface_x_m", t.grip_surface_x_m);
-  t.zoom_planning = param(p, "zoom_planning", t.zoom_planning);
-  t.fixed_focal_px = param(p, "fixed_focal_px", t.fixed_focal_px);
-  t.max_speed_m_s = param(p, "max_speed_m_s", t.max_speed_m_s);
-  t.max_omega_rad_s = as::core::deg_to_rad(param(p, "max_omega_deg_s", as::core::rad_to_deg(t.max_omega_rad_s)));
+  t.final_approach.grip_surface_x_m = param(p, "grip_surface_x_m", t.final_approach.grip_surface_x_m);
+  t.vision.zoom_planning = param(p, "zoom_planning", t.vision.zoom_planning);
+  t.vision.fixed_focal_px = param(p, "fixed_focal_px", t.vision.fixed_focal_px);
+  t.approach.max_speed_m_s = t.circle.max_speed_m_s = param(p, "max_speed_m_s", t.approach.max_speed_m_s);
+  t.approach.max_omega_rad_s = t.circle.max_omega_rad_s =
+      as::core::deg_to_rad(param(p, "max_omega_deg_s", as::core::rad_to_deg(t.approach.max_omega_rad_s)));
   t.phase_timeout_s = param(p, "phase_timeout_s", t.phase_timeout_s);
   t.measure_pause_s = param(p, "measure_pause_s", t.measure_pause_s);
   t.device_timeout = std::chrono::nanoseconds(std::llround(param(p, "device_timeout_s", 1.0) * 1e9));
@@ -240,22 +241,22 @@ class TaskNode {
 
   void run(bool training) {
     stop_requested_ = false;
-    auto parameters = parameters_;
-    if (training) parameters.training_trials = training_trials_;
-    std::optional<as::grip::GripPolicy<double>> policy;
-    if (!training) policy = learner_->policy();
     cv::Rect2d roi;
     {
       std::lock_guard<std::mutex> lock(mutex_);
       roi = *roi_;
     }
     const as::task::TaskDevices devices{*rig_, *base_, *gripper_};
-    as::task::GrippingTask task(devices, classifier_, policy,
-                                [roi](const as::hw::StereoFrame&) -> std::optional<cv::Rect2d> { return roi; },
-                                parameters);
-    if (training) {
-      task.set_training([this, &task] { return judge(task); }, std::uint64_t(param(private_, "seed", 1)));
-    }
+    const as::task::TargetSelector selector = [roi](const as::hw::StereoFrame&) -> std::optional<cv::Rect2d> {
+      return roi;
+    };
+    int trial = 0;
+    as::task::GrippingTask task =
+        training ? as::task::GrippingTask(devices, classifier_,
+                                          as::task::TrainingSession(training_trials_, [this, &trial] { return judge(++trial); },
+                                                                    std::uint64_t(param(private_, "seed", 1))),
+                                          selector, parameters_)
+                 : as::task::GrippingTask(devices, classifier_, learner_->policy(), selector, parameters_);
     std::unique_ptr<as::ros::BagRecorder> recorder;
     if (!record_bag_.empty()) recorder = std::make_unique<as::ros::BagRecorder>(record_bag_, topics_);
     task.on_frame = [&](const as::task::FrameRecord& record, const as::hw::StereoFrame& frame) {
@@ -275,13 +276,11 @@ class TaskNode {
     }
     base_->stop();
     const auto& report = task.report();
-    std::string summary = report.success ? "success" : "failed: " + (stop_requested_ ? std::string("stopped") : report.failure);
+    std::string summary =
+        report.success ? "success" : "failed: " + (stop_requested_ ? std::string("stopped") : report.failure_message());
     summary += "; frames " + std::to_string(report.frames) + ", last phase " + as::task::to_string(report.last_phase);
     if (training && !report.training.empty()) {
-      as::grip::LearnerParameters<double> lp;
-      lp.cost.weight = 0.1;
-      as::grip::MonteCarloLearner<double> learner(lp);
-      for (const auto& step : report.training) learner.add_episode({step});
+      const auto learner = as::grip::learn_from_trials(report.training);
       learner_ = learner;
       if (!samples_file_.empty()) as::grip::save_learner(learner, samples_file_);
       summary += "; " + std::to_string(report.training.size()) + " trials learnt";
@@ -298,9 +297,9 @@ class TaskNode {
   }
 
   // The paper's human judge: waits for a rating on ~rate_trial.
-  std::optional<int> judge(const as::task::GrippingTask& task) {
-    ROS_INFO("activesense_node: trial %zu done; rate it 0..10: rostopic pub -1 %s std_msgs/Int32 <rating>",
-             task.report().training.size() + 1, subscriptions_.back().getTopic().c_str());
+  std::optional<int> judge(int trial) {
+    ROS_INFO("activesense_node: trial %d done; rate it 0..10: rostopic pub -1 %s std_msgs/Int32 <rating>", trial,
+             subscriptions_.back().getTopic().c_str());
     std::unique_lock<std::mutex> lock(mutex_);
     rating_.reset();
     wake_.wait(lock, [this] { return rating_.has_value() || stop_requested_ || !ros::ok(); });

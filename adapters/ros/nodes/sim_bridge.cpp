@@ -14,7 +14,8 @@
 //   ~robot_start_yaw_deg (0), ~object_yaw_deg (0), ~rate_hz (25: frames per wall second at most;
 //   0 runs as fast as it can), ~frame_prefix ("").
 // Before the first frame, the simulated operator points the head at the object and zooms in
-// (examples/grip_common.hpp), as the task's users do before they select a target.
+// (sim::operator_selection, with the task's default template sizes), as the task's users do
+// before they select a target.
 
 #include <chrono>
 #include <cmath>
@@ -37,7 +38,7 @@
 
 #include "activesense/ros/conversions.hpp"
 #include "activesense/ros/robot_topics.hpp"
-#include "grip_common.hpp"
+#include "activesense/sim/operator.hpp"
 
 namespace as = activesense;
 using namespace std::chrono_literals;
@@ -69,7 +70,7 @@ double speed_for(double from, double to, double duration_s) {
 class SimBridge {
  public:
   SimBridge(ros::NodeHandle& node, ros::NodeHandle& private_node, const as::sim::WorldParameters& world)
-      : robot_(world), task_parameters_(demo::task_parameters(world)) {
+      : robot_(world) {
     private_node.param<std::string>("frame_prefix", prefix_, "");
     const as::ros::RobotTopics& t = topics_;
     left_image_ = node.advertise<sensor_msgs::Image>(t.left_camera.image, 2);
@@ -90,7 +91,7 @@ class SimBridge {
                                                             as::ros::to_stamp(ros::Time::now()), prefix_ + "base_link",
                                                             prefix_ + "activesense_head"));
 
-    selector_ = demo::operator_selection(robot_, task_parameters_);
+    selector_ = as::sim::operator_selection(robot_);
     epoch_ = as::core::Stamp(std::int64_t(ros::Time::now().toNSec())) - (robot_.world().now() - as::core::Stamp(0));
   }
 
@@ -220,10 +221,9 @@ class SimBridge {
   }
 
   as::sim::SimRobot robot_;
-  as::task::GrippingTaskParameters task_parameters_;
   as::ros::RobotTopics topics_;
   std::string prefix_;
-  as::task::TargetSelector selector_;
+  as::sim::RegionSelector selector_;
   as::core::Stamp epoch_;
   std::mutex mutex_;
   ros::Publisher left_image_, right_image_, left_info_, right_info_, joint_states_, odometry_, roi_, truth_;

@@ -23,6 +23,7 @@
 #include "activesense/geometry/triangulation.hpp"
 #include "activesense/hw/stereo_rig.hpp"
 #include "activesense/vision/hierarchical_tracker.hpp"
+#include "activesense/vision/stereo_match.hpp"
 
 namespace activesense::task {
 
@@ -45,6 +46,7 @@ struct StereoTrackerParameters {
   float refresh_zncc = 0.85f;           ///< a template that matches worse is taken again (appearance change)
   int lost_after_frames = 8;            ///< frames without any update before the target is lost
   int match_reach_px = 40;              ///< recentre(): the right match is searched +-this along the rows
+  double recentre_min_zncc = 0.7;       ///< recentre(): a right match must correlate at least this well
 
   void validate() const {
     tracker.validate();
@@ -57,6 +59,8 @@ struct StereoTrackerParameters {
                   "min_template_scale", min_template_scale, "and max_template_scale must bracket 1");
     core::require(lost_after_frames >= 1, "lost_after_frames", lost_after_frames, "must be at least 1");
     core::require(match_reach_px >= 0, "match_reach_px", match_reach_px, "must not be negative");
+    core::require(recentre_min_zncc > -1.0 && recentre_min_zncc <= 1.0, "recentre_min_zncc", recentre_min_zncc,
+                  "must be in (-1, 1]");
   }
 };
 
@@ -144,7 +148,7 @@ class StereoTargetTracker {
   /// the patch scaled by the focal-length ratio, +-match_reach_px along the rows), and the
   /// filter's position is set to the triangulation of the two (velocity, acceleration and
   /// covariance are kept). A point whose depth is wrong is so corrected by the match; without a
-  /// match (below 0.7) the right template is taken at the projection. Returns false, changing
+  /// match (below recentre_min_zncc) the right template is taken at the projection. Returns false, changing
   /// nothing, when a projection is outside the image or without texture.
   bool recentre(const hw::StereoFrame& frame, const geometry::StereoHead<double>& head, const Eigen::Vector3d& point) {
     if (!initialised_ || !point.allFinite()) return false;
@@ -173,10 +177,12 @@ class StereoTargetTracker {
   }
 
   /// The filter predicted to `stamp` without changing it: the belief the zoom planner needs.
+  /// A stamp not after the last frame's, or a prediction that is not finite, gives the belief
+  /// as it is.
   estimation::TargetFilter<double> predicted(core::Stamp stamp) const {
     estimation::TargetFilter<double> f = filter_;
     const double dt = core::seconds_between(stamp_, stamp);
-    if (dt > 0.0) model_.predict(f, dt);
+    if (dt > 0.0 && model_.predict(f, dt) != estimation::PredictStatus::ok) return filter_;
     return f;
   }
 
@@ -185,8 +191,11 @@ class StereoTargetTracker {
     TargetObservation out;
     if (!initialised_) return out;
     const double dt = core::seconds_between(stamp_, frame.stamp);
-    if (dt > 0.0) model_.predict(filter_, dt);
     stamp_ = frame.stamp;
+    if (dt > 0.0 && model_.predict(filter_, dt) != estimation::PredictStatus::ok) {
+      // A belief whose prediction is not finite takes no measurement: the frame coasts.
+      return coast(frame, out);
+    }
     const auto cameras = frame.cameras(head);
     const std::array<const cv::Mat*, 2> images{&frame.left, &frame.right};
     const std::array<const hw::LensState*, 2> lenses{&frame.left_lens, &frame.right_lens};
@@ -237,20 +246,31 @@ class StereoTargetTracker {
       ++out.reinitialised;
       frames_mono_ = 0;
     }
-    frames_without_update_ = updated ? 0 : frames_without_update_ + 1;
-    if (!updated) out.status = TargetStatus::coasting;
-    if (frames_without_update_ >= parameters_.lost_after_frames) out.status = TargetStatus::lost;
+    if (!updated) return coast(frame, out);
+    frames_without_update_ = 0;
     // Templates that have grown or shrunk too far, or whose target has turned so that they match
     // worse, are taken again at the nominal size where they are (after an accepted update: the
     // position is consistent with the other camera's).
     for (int i = 0; i < 2; ++i) {
       const auto& t = out.tracks[std::size_t(i)];
-      if (updated && t.status == vision::TrackStatus::tracking &&
+      if (t.status == vision::TrackStatus::tracking &&
           (t.scale > parameters_.max_template_scale || t.scale < parameters_.min_template_scale ||
            t.zncc < parameters_.refresh_zncc)) {
         if (trackers_[std::size_t(i)].initialise(*images[std::size_t(i)], region_at(t.position))) ++out.reinitialised;
       }
     }
+    return finish(frame, out);
+  }
+
+ private:
+  // A frame without an update: coasting, or lost after lost_after_frames of them.
+  TargetObservation coast(const hw::StereoFrame& frame, TargetObservation& out) {
+    ++frames_without_update_;
+    out.status = frames_without_update_ >= parameters_.lost_after_frames ? TargetStatus::lost : TargetStatus::coasting;
+    return finish(frame, out);
+  }
+
+  TargetObservation finish(const hw::StereoFrame& frame, TargetObservation& out) {
     out.position = filter_.state().head<3>();
     out.covariance = filter_.covariance().topLeftCorner<3, 3>();
     out.frames_without_update = frames_without_update_;
@@ -258,36 +278,26 @@ class StereoTargetTracker {
     return out;
   }
 
- private:
   static int index(geometry::Side side) { return side == geometry::Side::left ? 0 : 1; }
   static geometry::Side side(int i) { return i == 0 ? geometry::Side::left : geometry::Side::right; }
 
   // Where the left image's patch around `left_px` is seen in the right image, searched around
-  // `right_guess`; none when nothing correlates to 0.7.
+  // `right_guess`; none when nothing correlates to recentre_min_zncc.
   std::optional<Eigen::Vector2d> match_in_right(const hw::StereoFrame& frame, const Eigen::Vector2d& left_px,
                                                 const Eigen::Vector2d& right_guess) const {
-    const cv::Rect image(0, 0, frame.left.cols, frame.left.rows);
-    const cv::Rect patch_box = cv::Rect(region_at(left_px)) & image;
-    if (patch_box.width < 8 || patch_box.height < 8) return std::nullopt;
+    const cv::Rect patch_box = cv::Rect(region_at(left_px)) & cv::Rect(0, 0, frame.left.cols, frame.left.rows);
     const double scale = frame.right_lens.intrinsics.fx / frame.left_lens.intrinsics.fx;
-    cv::Mat patch;
-    cv::resize(frame.left(patch_box), patch, cv::Size(), scale, scale, cv::INTER_AREA);
-    if (patch.cols < 8 || patch.rows < 8) return std::nullopt;
     const int reach_x = parameters_.match_reach_px, reach_y = std::max(2, reach_x / 6);
-    const cv::Rect window = cv::Rect(int(std::lround(right_guess.x() - 0.5 * patch.cols)) - reach_x,
-                                     int(std::lround(right_guess.y() - 0.5 * patch.rows)) - reach_y,
-                                     patch.cols + 2 * reach_x, patch.rows + 2 * reach_y) &
-                            cv::Rect(0, 0, frame.right.cols, frame.right.rows);
-    if (window.width < patch.cols || window.height < patch.rows) return std::nullopt;
-    cv::Mat score;
-    cv::matchTemplate(frame.right(window), patch, score, cv::TM_CCOEFF_NORMED);
-    double best = 0.0;
-    cv::Point at;
-    cv::minMaxLoc(score, nullptr, &best, nullptr, &at);
-    if (!(best >= 0.7)) return std::nullopt;
+    const double width = std::round(patch_box.width * scale), height = std::round(patch_box.height * scale);
+    const cv::Rect window(int(std::lround(right_guess.x() - 0.5 * width)) - reach_x,
+                          int(std::lround(right_guess.y() - 0.5 * height)) - reach_y, int(width) + 2 * reach_x,
+                          int(height) + 2 * reach_y);
+    const auto match =
+        vision::match_patch(frame.left, patch_box, scale, frame.right, window, parameters_.recentre_min_zncc);
+    if (!match) return std::nullopt;
     // The patch's centre relative to its box, scaled, at the best place.
-    const Eigen::Vector2d offset = scale * (left_px - Eigen::Vector2d(patch_box.x, patch_box.y));
-    return Eigen::Vector2d(window.x + at.x, window.y + at.y) + offset;
+    return Eigen::Vector2d(match->top_left.x, match->top_left.y) +
+           scale * (left_px - Eigen::Vector2d(patch_box.x, patch_box.y));
   }
 
   cv::Rect2d region_at(const Eigen::Vector2d& centre) const {

@@ -1,10 +1,12 @@
 #pragma once
-// The peer of the wavelet classifier on turntable data: the parametric eigenspace of Murase and
-// Nayar (1995). Every view is resized to 64 x 64 and normalised to unit length (brightness
-// normalisation), the universal eigenspace is cv::PCA's first `dimensions` components; a region
-// is classified by the nearest training view in the eigenspace, and its pose refined on the
-// manifold: the nearest point on the two segments from that view to its neighbouring poses.
-// It lives beside the evaluation (examples/eval_pose), not in the library.
+/// \file
+/// A second pose classifier behind the PoseClassifier interface, and the wavelet classifier's
+/// peer on turntable data (docs/classify.md): the parametric eigenspace of Murase and Nayar
+/// (1995). Every view is resized to 64 x 64 and normalised to unit length (brightness
+/// normalisation); the universal eigenspace is cv::PCA's first `dimensions` components; a region
+/// is classified by the nearest training view in the eigenspace, and its pose refined on the
+/// manifold: the nearest point on the two segments from that view to its neighbouring poses.
+/// Not persistent (train it from the views).
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -17,22 +19,23 @@
 #include "activesense/core/angles.hpp"
 #include "activesense/core/check.hpp"
 
-namespace eval {
+namespace activesense::classify {
 
-class ParametricEigenspace final : public activesense::classify::PoseClassifier {
+/// The parametric eigenspace classifier. Not thread-safe while training; classify() is const.
+class ParametricEigenspace final : public PoseClassifier {
  public:
   explicit ParametricEigenspace(int dimensions = 20, cv::Size region = {128, 128})
       : dimensions_(dimensions), region_(region) {}
 
   cv::Size region_size() const override { return region_; }
 
-  void train(const std::vector<activesense::classify::TrainingView>& views) override {
-    activesense::core::require(!views.empty(), "views", 0, "must not be empty");
+  void train(const std::vector<TrainingView>& views) override {
+    core::require(!views.empty(), "views", 0, "must not be empty");
     cv::Mat data(int(views.size()), side * side, CV_32F);
     entries_.clear();
     for (std::size_t i = 0; i < views.size(); ++i) {
       normalised(views[i].image).copyTo(data.row(int(i)));
-      entries_.push_back({views[i].object_class, activesense::core::wrap_two_pi(views[i].pose_rad), {}});
+      entries_.push_back({views[i].object_class, core::wrap_two_pi(views[i].pose_rad), {}});
     }
     pca_ = cv::PCA(data, cv::noArray(), cv::PCA::DATA_AS_ROW, std::min(dimensions_, data.rows));
     for (std::size_t i = 0; i < views.size(); ++i) entries_[i].point = pca_.project(data.row(int(i)));
@@ -44,9 +47,8 @@ class ParametricEigenspace final : public activesense::classify::PoseClassifier 
     }
   }
 
-  activesense::classify::Classification classify(const cv::Mat& region) const override {
-    using activesense::classify::ClassifyStatus;
-    activesense::classify::Classification result;
+  Classification classify(const cv::Mat& region) const override {
+    Classification result;
     if (entries_.empty()) return result;
     if (region.empty() || region.channels() != 1) {
       result.status = ClassifyStatus::invalid_image;
@@ -76,8 +78,8 @@ class ParametricEigenspace final : public activesense::classify::PoseClassifier 
       const double d = cv::norm(point, cv::Mat(a + t * ab), cv::NORM_L2SQR);
       if (d < distance) {
         distance = d;
-        const double span = activesense::core::circular_difference(entries_[neighbour].pose, entries_[best].pose);
-        pose = activesense::core::wrap_two_pi(entries_[best].pose + t * span);
+        const double span = core::circular_difference(entries_[neighbour].pose, entries_[best].pose);
+        pose = core::wrap_two_pi(entries_[best].pose + t * span);
       }
     }
     result.status = ClassifyStatus::ok;
@@ -107,4 +109,4 @@ class ParametricEigenspace final : public activesense::classify::PoseClassifier 
   std::map<int, std::vector<std::size_t>> by_class_;
 };
 
-}  // namespace eval
+}  // namespace activesense::classify

@@ -1,0 +1,110 @@
+// The stereo target tracker on the simulated robot: initialisation on the true regions, the
+// loss count, re-centring on a point, the ego-motion's and the prediction's refusals.
+#include <catch2/catch.hpp>
+
+#include "activesense/sim/devices.hpp"
+#include "activesense/sim/operator.hpp"
+#include "activesense/task/stereo_target_tracker.hpp"
+
+namespace as = activesense;
+using as::hw::DeviceStatus;
+using namespace std::chrono_literals;
+
+namespace {
+
+// The object's projection in one camera of the frame, by the ground truth.
+Eigen::Vector2d true_pixel(as::sim::SimRobot& robot, const as::hw::StereoFrame& frame, as::geometry::Side side,
+                           const Eigen::Vector3d& point) {
+  const auto t = robot.world().truth();
+  auto k = frame.left_lens.intrinsics;
+  k.fx = k.fy = t.focal_px[side == as::geometry::Side::left ? 0 : 1];
+  const auto cameras = robot.world().head_model().cameras(t.joints, k, k);
+  return as::geometry::project(side == as::geometry::Side::left ? cameras.left : cameras.right, point).pixel;
+}
+
+cv::Rect2d square_at(const Eigen::Vector2d& c, double s) { return {c.x() - 0.5 * (s - 1.0), c.y() - 0.5 * (s - 1.0), s, s}; }
+
+// A tracker started on the object's true regions after the operator pointed the head at it.
+struct Tracked {
+  as::sim::SimRobot robot{as::sim::WorldParameters{}};
+  as::task::StereoTargetTracker tracker;
+  as::hw::StereoFrame frame;
+  Tracked() {
+    as::sim::OperatorParameters o;
+    o.focal_px = 1200.0;
+    o.settle_frames = 60;
+    as::sim::operator_selection(robot, o);
+    REQUIRE(robot.rig().grab(frame, 100ms) == DeviceStatus::ok);
+    const Eigen::Vector3d object = robot.world().truth().object_in_head;
+    REQUIRE(tracker.initialise(frame, robot.head().geometry(),
+                               square_at(true_pixel(robot, frame, as::geometry::Side::left, object), 32),
+                               square_at(true_pixel(robot, frame, as::geometry::Side::right, object), 32)));
+  }
+};
+
+}  // namespace
+
+TEST_CASE("stereo target tracker: a target that vanished is lost after its frame count") {
+  Tracked s;
+  auto& tracker = s.tracker;
+  auto& robot = s.robot;
+  const auto& frame = s.frame;
+  // Blank frames: nothing to track.
+  as::hw::StereoFrame blank = frame;
+  int lost_at = -1;
+  for (int i = 1; i <= 20 && lost_at < 0; ++i) {
+    blank.left = cv::Mat(480, 640, CV_8U, cv::Scalar(128));
+    blank.right = cv::Mat(480, 640, CV_8U, cv::Scalar(128));
+    blank.stamp = frame.stamp + std::chrono::milliseconds(40 * i);
+    const auto o = tracker.update(blank, robot.head().geometry());
+    CHECK(o.position.allFinite());
+    if (o.status == as::task::TargetStatus::lost) lost_at = i;
+  }
+  CHECK(lost_at == tracker.parameters().lost_after_frames);
+}
+
+TEST_CASE("stereo target tracker: re-centring moves the tracked point to the one given, matched in depth") {
+  Tracked s;
+  const Eigen::Vector3d before = s.tracker.filter().state().head<3>();
+  const Eigen::Vector3d object = s.robot.world().truth().object_in_head;
+  // The estimate starts at the object's centre (the regions were centred on its projection);
+  // asked: 1 cm up from there and 5 cm further along the line of sight. The right match finds
+  // the patch where it is: on the object's visible surface, between its semi-axes (3 and
+  // 4.5 cm) in front of the centre.
+  const Eigen::Vector3d up = before + Eigen::Vector3d(0.0, 0.0, 0.01);
+  const Eigen::Vector3d asked = up + 0.05 * up.normalized();
+  REQUIRE(s.tracker.recentre(s.frame, s.robot.head().geometry(), asked));
+  const Eigen::Vector3d after = s.tracker.filter().state().head<3>();
+  INFO("after " << after.transpose() << " up " << up.transpose() << " asked " << asked.transpose());
+  CHECK(object.norm() - after.norm() > 0.02);
+  CHECK(object.norm() - after.norm() < 0.05);
+  CHECK((after - object).norm() < 0.06);
+  // The left template was taken at the point's projection.
+  const auto cameras = s.frame.cameras(s.robot.head().geometry());
+  CHECK((s.tracker.tracker(as::geometry::Side::left).position() - as::geometry::project(cameras.left, asked).pixel)
+            .norm() < 1e-6);
+}
+
+TEST_CASE("stereo target tracker: re-centring on a point that does not project, or NaN, changes nothing") {
+  Tracked s;
+  const Eigen::Matrix<double, 9, 1> x = s.tracker.filter().state();
+  CHECK_FALSE(s.tracker.recentre(s.frame, s.robot.head().geometry(), Eigen::Vector3d(-1.0, 0.0, 0.0)));
+  CHECK_FALSE(s.tracker.recentre(s.frame, s.robot.head().geometry(), Eigen::Vector3d(std::nan(""), 0.0, 1.0)));
+  CHECK(s.tracker.filter().state() == x);
+}
+
+TEST_CASE("stereo target tracker: a non-finite ego-motion is refused and a past stamp predicts nothing") {
+  Tracked s;
+  const Eigen::Matrix<double, 9, 1> x = s.tracker.filter().state();
+  Eigen::Isometry3d bad = Eigen::Isometry3d::Identity();
+  bad.translation().x() = std::nan("");
+  CHECK_FALSE(s.tracker.apply_ego_motion(bad));
+  CHECK(s.tracker.filter().state() == x);
+  CHECK(s.tracker.predicted(s.frame.stamp - std::chrono::milliseconds(40)).state() == x);
+  // (At rest the state stays; the covariance grows.)
+  CHECK(s.tracker.predicted(s.frame.stamp + std::chrono::milliseconds(40)).covariance().trace() >
+        s.tracker.filter().covariance().trace());
+  as::task::StereoTargetTracker idle;
+  CHECK_FALSE(idle.apply_ego_motion(Eigen::Isometry3d::Identity()));
+  CHECK(idle.update(s.frame, s.robot.head().geometry()).status == as::task::TargetStatus::not_initialised);
+}
