@@ -47,7 +47,8 @@ list(FILTER _activesense_ros_libraries EXCLUDE REGEX "^-lopencv_")
 find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc imgcodecs)
 activesense_add_component(ros
   SOURCES src/conversions.cpp src/joint_topics.cpp src/topic_camera.cpp src/topic_head.cpp src/topic_lens.cpp
-          src/topic_base.cpp src/topic_gripper.cpp src/bag_replay.cpp src/bag_recorder.cpp
+          src/topic_base.cpp src/topic_gripper.cpp src/bag_replay.cpp src/bag_recorder.cpp src/topic_robot.cpp
+          src/task_publisher.cpp src/node_parameters.cpp
   PUBLIC_LINK opencv_core opencv_imgproc opencv_imgcodecs ${_activesense_ros_libraries}
   DEPENDENCIES "OpenCV 4 COMPONENTS core imgproc imgcodecs")
 # ROS's headers are system headers: their warnings are not ours.

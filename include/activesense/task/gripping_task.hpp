@@ -30,7 +30,8 @@
 ///   grip           close the gripper; holding -> lift, not holding -> failed
 ///   explore, rate  (training) a random action, then the judge's rating -> approach, or done after
 ///                  the session's trials
-///   lift, back_off, place   lift, back off, lower to the floor, open -> done
+///   lift, back_off, place   lift, back off (a relative move by odometry), lower to the floor,
+///                  open -> done
 /// Losing the target (no tracker update for tracking.lost_after_frames frames) before grip fails
 /// the run. A device fault fails the run; the base is always stopped at the end. A failure is a
 /// TaskFailure value in the report.
@@ -71,6 +72,7 @@ struct GrippingTaskParameters {
   ApproachParameters approach;
   CircleParameters circle;
   FinalApproachParameters final_approach;
+  RelativeMoveParameters back_off;          ///< the motion back with the object
   PoseSearchParameters pose_search;
   Eigen::Vector3d head_in_base_m = Eigen::Vector3d(0.10, 0.0, 0.80);  ///< the head frame's origin on the base
   double object_radius_m = 0.04;            ///< from the tracked surface to the object's axis, nominal
@@ -80,7 +82,6 @@ struct GrippingTaskParameters {
   double locate_tolerance_rad = 0.5;        ///< locate: the pose seen vs the one expected after circling
   int recentre_every_frames = 8;            ///< while circling, the tracked point goes back to the front
   double back_off_m = 0.5;                  ///< backing off with the object, straight back
-  double back_off_settle_s = 0.2;           ///< the back-off ends no earlier than this after it started
   double measure_pause_s = 0.0;             ///< > 0: the measure phase (the paper's distance measurement)
   double phase_timeout_s = 60.0;            ///< a phase that takes longer fails the run
   std::chrono::nanoseconds device_timeout = std::chrono::milliseconds(200);
@@ -90,6 +91,7 @@ struct GrippingTaskParameters {
     approach.validate();
     circle.validate();
     final_approach.validate();
+    back_off.validate();
     pose_search.validate();
     core::require(head_in_base_m.allFinite(), "head_in_base_m", head_in_base_m.x(), "must be finite");
     core::require(object_radius_m >= 0.0, "object_radius_m", object_radius_m, "must not be negative");
@@ -99,7 +101,6 @@ struct GrippingTaskParameters {
     core::require_positive("locate_tolerance_rad", locate_tolerance_rad);
     core::require(recentre_every_frames >= 1, "recentre_every_frames", recentre_every_frames, "must be at least 1");
     core::require(back_off_m >= 0.0, "back_off_m", back_off_m, "must not be negative");
-    core::require(back_off_settle_s >= 0.0, "back_off_settle_s", back_off_settle_s, "must not be negative");
     core::require(measure_pause_s >= 0.0, "measure_pause_s", measure_pause_s, "must not be negative");
     core::require_positive("phase_timeout_s", phase_timeout_s);
     core::require(device_timeout.count() > 0, "device_timeout", double(device_timeout.count()), "must be positive");
@@ -273,14 +274,18 @@ class GrippingTask {
       }
       case Phase::grip:
       case Phase::lift:
-      case Phase::place: gripper_step(frame); break;
-      case Phase::back_off:
-        if (!odometry.moving && core::seconds_between(phase_start_, frame.stamp) > parameters_.back_off_settle_s) {
+      case Phase::place: gripper_step(frame, odometry); break;
+      case Phase::back_off: {
+        const BaseCommand b = back_off_->step(odometry.pose);
+        if (b.done) {
+          stop_and_enter(Phase::place, frame.stamp);
           check(devices_.gripper.lower(parameters_.device_timeout), DeviceCall::gripper);
-          enter(Phase::place, frame.stamp);
           place_opened_ = false;
+        } else {
+          drive(b.velocity);
         }
         break;
+      }
       default: break;
     }
   }
@@ -348,7 +353,7 @@ class GrippingTask {
     drive(c.velocity);
   }
 
-  void gripper_step(const hw::StereoFrame& frame) {
+  void gripper_step(const hw::StereoFrame& frame, const hw::Odometry& odometry) {
     hw::GripperState state;
     const auto t = parameters_.device_timeout;
     if (!check(devices_.gripper.read_state(state, t), DeviceCall::gripper) || state.busy) return;
@@ -363,7 +368,7 @@ class GrippingTask {
         enter(Phase::lift, frame.stamp);
         break;
       case Phase::lift:
-        check(devices_.base.move_relative({-parameters_.back_off_m, 0.0, 0.0}, t), DeviceCall::base);
+        back_off_.emplace(parameters_.back_off, odometry.pose, hw::Pose2{-parameters_.back_off_m, 0.0, 0.0});
         enter(Phase::back_off, frame.stamp);
         break;
       case Phase::place:
@@ -466,6 +471,7 @@ class GrippingTask {
   core::Stamp phase_start_;
   bool phase_started_ = false;
   std::optional<CircleController> circle_;
+  std::optional<RelativeMove> back_off_;
   int circle_frames_ = 0;
   bool measured_ = false;
   double measured_sum_m_ = 0.0;
