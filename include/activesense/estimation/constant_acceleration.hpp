@@ -19,14 +19,8 @@
 
 namespace activesense::estimation {
 
-/// Offsets of the blocks of the 9-D state.
-namespace state_block {
-inline constexpr int position = 0;
-inline constexpr int velocity = 3;
-inline constexpr int acceleration = 6;
-}  // namespace state_block
-
-/// The 9-state filter of the paper.
+/// The 9-state filter of the paper, state ordered as above: x.head<3>() is the position,
+/// x.segment<3>(3) the velocity, x.tail<3>() the acceleration.
 template <typename Scalar>
 using TargetFilter = ExtendedKalmanFilter<Scalar, 9>;
 

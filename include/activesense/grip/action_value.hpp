@@ -48,7 +48,7 @@ class ActionValueFunction {
 
   /// Q^(s, a), with the regression's truncation bound and status.
   Estimate<Scalar> operator()(const GripState<Scalar>& s, Scalar action_rad) const {
-    Estimate<Scalar> e = regression_.evaluate(s.object_class, s.pose_rad + action_rad);
+    Estimate<Scalar> e = regression_.evaluate(s.object_class, resulting_pose(s, action_rad));
     if (e.ok() && handling_ == CostHandling::decoupled) e.value -= cost_(action_rad);
     return e;
   }

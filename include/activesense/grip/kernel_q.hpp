@@ -114,9 +114,6 @@ class KernelRegression {
 
   const KernelParameters<Scalar>& parameters() const { return parameters_; }
 
-  /// True when there are samples of this class.
-  bool has_class(int object_class) const { return classes_.count(object_class) != 0; }
-
   /// The classes that have samples, ascending.
   std::vector<int> classes() const {
     std::vector<int> ids;

@@ -179,7 +179,7 @@ class MonteCarloLearner {
       const auto [object_class, pose, action] = key;
       Scalar value = stats.sum / Scalar(stats.count);
       if (parameters_.cost_handling == CostHandling::decoupled) value += parameters_.cost(action);
-      samples.push_back({object_class, pose + action, value});
+      samples.push_back({object_class, resulting_pose(GripState<Scalar>{object_class, pose}, action), value});
     }
     return samples;
   }

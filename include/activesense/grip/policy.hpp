@@ -133,7 +133,7 @@ class GripPolicy {
   // Q^(s, a) between grid nodes: cubic Hermite interpolation of the numerator and denominator
   // sums, then their ratio, plus the action term. -infinity where a node lacks support.
   Scalar interpolated(const std::vector<KernelSums<Scalar>>& table, const GripState<Scalar>& s, Scalar action) const {
-    const Scalar u = core::wrap_two_pi(s.pose_rad + action) / step_;
+    const Scalar u = resulting_pose(s, action) / step_;
     const int j = std::min(int(u), parameters_.grid_points - 1);
     const Scalar t = u - Scalar(j);
     const auto& k0 = table[std::size_t(j)];
