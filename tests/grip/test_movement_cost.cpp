@@ -1,5 +1,10 @@
 #include "activesense/grip/movement_cost.hpp"
 
+// Every member compiles for both scalars, also those no test calls; instantiated right after
+// the header, so that the header alone must provide what they use.
+template struct activesense::grip::MovementCost<float>;
+template struct activesense::grip::MovementCost<double>;
+
 #include <catch2/catch.hpp>
 
 using activesense::core::deg_to_rad;
