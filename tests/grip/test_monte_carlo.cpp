@@ -13,6 +13,7 @@ template struct activesense::grip::BandwidthScore<double>;
 template class activesense::grip::MonteCarloLearner<float>;
 template class activesense::grip::MonteCarloLearner<double>;
 
+#include <algorithm>
 #include <cmath>
 #include <random>
 #include <vector>
@@ -141,14 +142,41 @@ TEST_CASE("monte carlo: leave-one-out cross-validation picks a width that fits",
   for (int i = 0; i < 1500; ++i) learner.add_episode({world.trial(angle(rng), rng)});
   const std::vector<double> candidates{deg_to_rad(0.5), deg_to_rad(2.0), deg_to_rad(5.0), deg_to_rad(10.0),
                                        deg_to_rad(40.0), deg_to_rad(90.0)};
+  const auto pairs = learner.state_action_values();
   const auto scores = learner.choose_width_by_cross_validation(candidates);
   REQUIRE(scores.size() == candidates.size());
-  double best = 1e300;
-  for (const auto& s : scores) best = std::min(best, s.mean_squared_error);
-  const double chosen = learner.parameters().kernel.width_rad;
-  for (const auto& s : scores) {
-    if (s.width_rad == chosen) CHECK(s.mean_squared_error == best);
+  // Each score is the leave-one-out error computed by brute force: every pair predicted from all
+  // the others, by the kernel truncated where its weight falls below the floor (every pair within
+  // D sqrt(-ln eps)), scored where the others' weight exceeds 1e-6.
+  const double reach = std::sqrt(-std::log(learner.parameters().kernel.weight_floor));
+  for (std::size_t c = 0; c < candidates.size(); ++c) {
+    INFO("width " << activesense::core::rad_to_deg(candidates[c]) << " degrees");
+    REQUIRE(scores[c].width_rad == candidates[c]);
+    double squared = 0.0;
+    std::size_t scored = 0;
+    for (std::size_t i = 0; i < pairs.size(); ++i) {
+      double weighted = 0.0, weight = 0.0;
+      for (std::size_t j = 0; j < pairs.size(); ++j) {
+        const double x = activesense::core::circular_difference(pairs[i].pose_rad + pairs[i].action_rad,
+                                                                pairs[j].pose_rad + pairs[j].action_rad) / candidates[c];
+        if (j == i || std::abs(x) > reach) continue;
+        weighted += std::exp(-x * x) * pairs[j].mean_return;
+        weight += std::exp(-x * x);
+      }
+      if (!(weight > 1e-6)) continue;
+      squared += (weighted / weight - pairs[i].mean_return) * (weighted / weight - pairs[i].mean_return);
+      ++scored;
+    }
+    REQUIRE(scored > 0);
+    CHECK(scores[c].scored == scored);
+    CHECK(scores[c].mean_squared_error == Approx(squared / double(scored)).epsilon(1e-9));
   }
+  // The learner keeps the width of the smallest error.
+  const double chosen = learner.parameters().kernel.width_rad;
+  const auto best = std::min_element(scores.begin(), scores.end(), [](const auto& a, const auto& b) {
+    return a.mean_squared_error < b.mean_squared_error;
+  });
+  CHECK(chosen == best->width_rad);
   // Far too narrow (noise) and far too wide (the two grip peaks blur into one) both lose.
   CHECK(chosen > deg_to_rad(0.5));
   CHECK(chosen < deg_to_rad(40.0));

@@ -93,15 +93,34 @@ TEST_CASE("criterion: the classifier weight always penalises, the paper's produc
   CHECK(w(530.0) == 1000.0);
   w.pending = false;
   CHECK(w(900.0) == 1.0);
-  w.pending = true;
-  // Two actions: A at the classifier's level (gain 4), B away from it (gain 6).
-  const double prior = -60.0;  // log|P-| of a 9-state covariance in SI units: negative
-  const double gain_a = 4.0, gain_b = 6.0;
-  // Ours: maximise gain / w_c: A wins.
-  CHECK(activesense::zoom::zoom_score(gain_a, w(500.0)) > activesense::zoom::zoom_score(gain_b, w(800.0)));
-  // The paper's eq. (16) taken literally: minimise (w1 log|P+| + w2 log|P-|) w_c, here with
-  // w1 = 1: B's criterion (-66 * 1000) is far below A's (-64): the penalty rewards B.
-  const double paper_a = (prior - gain_a) * w(500.0), paper_b = (prior - gain_b) * w(800.0);
-  CHECK(paper_b < paper_a);
+  // The numbers of docs/zoom.md: the tests' head fixating the target, position sd 3 cm, the
+  // classifier wanting the left lens at 300. A at the classifier's level, B zoomed in further.
+  const activesense::test::ZoomScene scene;
+  auto in = scene.input(Eigen::Vector3d(3.0, 0.1, -0.3), 0.03);
+  in.classifier = {true, 300.0, 10.0, 1000.0};
+  const auto planner = scene.planner();
+  const auto a = planner.evaluate(in, 300.0, 1000.0), b = planner.evaluate(in, 1000.0, 1000.0);
+  INFO("A: E[g] " << a.expected_gain << ", score " << a.score << "; B: E[g] " << b.expected_gain << ", score "
+                  << b.score);
+  CHECK(b.expected_gain > a.expected_gain + 1.0);  // B brings more information: only w_c speaks for A
+  // Ours: maximise E[g] / w_c: A wins.
+  CHECK(a.score > b.score);
+  CHECK(planner.plan(in).left_position == Approx(300.0).margin(10.0));
+  // The paper's eq. (16) taken literally: minimise w_c (w1 log|P+| + w2 log|P-|) = w_c (log|P-| -
+  // E[g]), with the prior of the 9-state filter (velocity and acceleration sd 0.1). In metres
+  // log|P-| is negative and the product rewards the penalised B; in millimetres (the paper's
+  // units) it is positive and A wins.
+  for (const double unit : {1.0, 1000.0}) {
+    Eigen::Matrix<double, 9, 1> sd;
+    sd << 0.03, 0.03, 0.03, 0.1, 0.1, 0.1, 0.1, 0.1, 0.1;
+    const Eigen::Matrix<double, 9, 9> prior = (sd * unit).array().square().matrix().asDiagonal();
+    const auto log_prior = activesense::core::log_det_spd(prior);
+    REQUIRE(log_prior.ok());
+    const double paper_a = (log_prior.value - a.expected_gain) * in.classifier(a.left_position);
+    const double paper_b = (log_prior.value - b.expected_gain) * in.classifier(b.left_position);
+    INFO("unit " << unit << ": log|P-| " << log_prior.value << ", paper's product A " << paper_a << ", B " << paper_b);
+    CHECK((log_prior.value < 0.0) == (unit == 1.0));
+    CHECK((paper_b < paper_a) == (unit == 1.0));
+  }
   CHECK_THROWS_AS((ClassifierWeight<double>{true, 0.0, -1.0, 1000.0}.validate()), activesense::core::InvalidArgument);
 }

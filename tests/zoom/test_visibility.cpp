@@ -160,8 +160,13 @@ TEST_CASE("visibility: common random numbers, nonlinear Monte Carlo, bad input",
   std::mt19937_64 rng(5);
   const VisibilityEstimator<double> estimator(20000, rng);
   const auto a = estimator.monte_carlo(c.prediction, c.left, c.right);
-  const auto b = estimator.monte_carlo(c.prediction, c.left, c.right);
-  CHECK(a.both == b.both);  // the same samples every time
+  CHECK(estimator.monte_carlo(c.prediction, c.left, c.right).both == a.both);
+  // Common random numbers make candidates compare without jitter: a mean moved by 1e-3 px changes
+  // the estimate only by the samples that cross a window edge (0.04 expected: the u density at
+  // the edges is 1e-3 per px), where fresh samples would scatter it by sqrt(2 p (1 - p) / n) = 5e-3.
+  ObservationPrediction<double> nudged = c.prediction;
+  nudged.mean(0) += 1e-3;
+  CHECK(std::abs(estimator.monte_carlo(nudged, c.left, c.right).both - a.both) <= 2.0 / estimator.samples());
   const auto paired = paired_visibility(c.prediction, c.left, c.right);
   CHECK(std::abs(a.both - paired.both) < 0.015);  // sd 3.5e-3 at 20,000 samples
 
