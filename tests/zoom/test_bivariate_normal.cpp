@@ -1,8 +1,10 @@
 #include "activesense/zoom/bivariate_normal.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <random>
+#include <type_traits>
 
 #include <catch2/catch.hpp>
 
@@ -39,6 +41,31 @@ TEST_CASE("bivariate normal: closed forms", "[zoom][bivariate_normal]") {
   CHECK(bivariate_normal_cdf(-std::numeric_limits<double>::infinity(), 1.0, 0.5) == 0.0);
   CHECK(bivariate_normal_cdf(std::numeric_limits<double>::infinity(), 1.0, 0.5) == Approx(normal_cdf(1.0)));
   CHECK(std::isnan(bivariate_normal_cdf(std::nan(""), 1.0, 0.5)));
+}
+
+TEMPLATE_TEST_CASE("bivariate normal: perfect correlation, also where the bounds are equal", "[zoom][bivariate_normal]",
+                   float, double) {
+  using S = TestType;
+  // X = Y (rho = 1) or X = -Y (rho = -1): closed forms, finite at h = k (the quadrature for
+  // |rho| < 1 divides by 1 - rho^2).
+  const double tolerance = std::is_same_v<S, float> ? 1e-6 : 1e-15;
+  for (const S h : {S(-1.2), S(0), S(0.5)}) {
+    for (const S k : {h, S(-0.5), S(1)}) {
+      INFO("h " << h << ", k " << k);
+      CHECK(double(bivariate_normal_cdf(h, k, S(1))) == Approx(std::min(normal_cdf(double(h)), normal_cdf(double(k)))).margin(tolerance));
+      CHECK(double(bivariate_normal_cdf(h, k, S(-1))) ==
+            Approx(std::max(0.0, normal_cdf(double(h)) + normal_cdf(double(k)) - 1.0)).margin(tolerance));
+    }
+  }
+  CHECK(double(bivariate_normal_rectangle(S(-1), S(0.5), S(-2), S(1), S(-1))) ==
+        Approx(bivariate_normal_rectangle(-1.0, 0.5, -2.0, 1.0, -1.0)).margin(tolerance));
+  // In float, the largest correlation below 1 (1 - 6e-8) stays on the quadrature, as accurate as
+  // in double (it differs from the degenerate min(Phi(h), Phi(k)) by 5e-5 here).
+  if (std::is_same_v<S, float>) {
+    const S near_one = std::nextafter(S(1), S(0));
+    CHECK(double(bivariate_normal_cdf(S(0.3), S(0.3), near_one)) ==
+          Approx(bivariate_normal_cdf(0.3, 0.3, double(near_one))).margin(1e-6));
+  }
 }
 
 TEST_CASE("bivariate normal: matches quadrature at any correlation, up to 0.9998", "[zoom][bivariate_normal]") {

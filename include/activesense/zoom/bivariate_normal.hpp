@@ -88,9 +88,10 @@ Scalar bivariate_normal_cdf(Scalar h, Scalar k, Scalar rho) {
   if (h > far) return normal_cdf(k);
   if (k > far) return normal_cdf(h);
   rho = std::clamp(rho, Scalar(-1), Scalar(1));
-  // Degenerate correlations: X = Y or X = -Y.
-  if (rho > Scalar(1) - Scalar(1e-15)) return std::min(normal_cdf(h), normal_cdf(k));
-  if (rho < Scalar(-1) + Scalar(1e-15)) return std::max(Scalar(0), normal_cdf(h) + normal_cdf(k) - Scalar(1));
+  // Degenerate correlations: X = Y or X = -Y. Inclusive: in float 1 - 1e-15 is 1, and rho = +-1
+  // must not reach the quadrature below, which divides by 1 - rho^2 (NaN where h = k).
+  if (rho >= Scalar(1) - Scalar(1e-15)) return std::min(normal_cdf(h), normal_cdf(k));
+  if (rho <= Scalar(-1) + Scalar(1e-15)) return std::max(Scalar(0), normal_cdf(h) + normal_cdf(k) - Scalar(1));
   Scalar p;
   if (std::abs(rho) < Scalar(0.925)) {
     const Scalar hk = h * k, hh_kk = (h * h + k * k) / Scalar(2);
