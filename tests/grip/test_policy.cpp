@@ -13,9 +13,12 @@ template struct activesense::grip::Decision<double>;
 template class activesense::grip::GripPolicy<float>;
 template class activesense::grip::GripPolicy<double>;
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <random>
+#include <type_traits>
+#include <utility>
 #include <vector>
 
 #include <catch2/catch.hpp>
@@ -107,21 +110,26 @@ TEST_CASE("policy: rotating every pose by a constant rotates nothing else", "[gr
   }
 }
 
-TEST_CASE("policy: ties go to the smaller movement", "[grip][policy]") {
-  // Two equal, symmetric peaks, reached by moves of 50 and of 70 degrees (the latter the other
-  // way round): ratings sampled every degree, symmetric about 50 and 290 degrees.
-  std::vector<activesense::grip::ThetaSample<double>> samples;
+TEMPLATE_TEST_CASE("policy: ties go to the smaller movement", "[grip][policy]", float, double) {
+  using S = TestType;
+  // Two equal, symmetric peaks of the pose value, at 50 and 290 degrees: ratings sampled every
+  // degree. From pose 0 they are moves of 50 and of 70 degrees (the latter the other way round);
+  // from pose 123 of 73 (the other way) and of 167. In float the two peaks' values differ by
+  // rounding (about 1e-6), which the tie tolerance must cover.
+  std::vector<activesense::grip::ThetaSample<S>> samples;
   for (int i = 0; i < 360; ++i) {
     const double d = std::min(std::abs(i - 50), std::abs(i - 290));
-    samples.push_back({0, deg_to_rad(double(i)), 5.0 * std::exp(-d * d / 200.0)});
+    samples.push_back({0, deg_to_rad(S(i)), S(5.0 * std::exp(-d * d / 200.0))});
   }
-  const KernelRegression<double> regression(samples, {});
-  const GripPolicy<double> policy(ActionValueFunction<double>(regression, MovementCost<double>{0.0, 10.0},
-                                                              CostHandling::in_returns));
-  const auto d = policy.decide({0, 0.0});
-  REQUIRE(d.ok());
-  CHECK(rad_to_deg(d.action_rad) == Approx(50.0).margin(1e-3));
-  CHECK(d.value == Approx(regression.evaluate(0, deg_to_rad(50.0)).value));
+  const KernelRegression<S> regression(samples, {});
+  const GripPolicy<S> policy(ActionValueFunction<S>(regression, MovementCost<S>{S(0), S(10)}, CostHandling::in_returns));
+  for (const auto& [pose_deg, action_deg] : {std::pair{0.0, 50.0}, std::pair{123.0, 287.0}}) {
+    INFO("pose " << pose_deg << " degrees");
+    const auto d = policy.decide({0, deg_to_rad(S(pose_deg))});
+    REQUIRE(d.ok());
+    CHECK(double(rad_to_deg(d.action_rad)) == Approx(action_deg).margin(std::is_same_v<S, float> ? 1e-2 : 1e-3));
+    CHECK(d.value == Approx(regression.evaluate(0, deg_to_rad(S(50))).value));
+  }
 }
 
 TEST_CASE("policy: unknown classes, unsupported states and NaN are statuses", "[grip][policy]") {

@@ -29,7 +29,9 @@ template <typename Scalar>
 struct PolicyParameters {
   int grid_points = 720;        ///< theta grid over [0, 2 pi): 720 is 0.5 degree; at least 360
   int refined_candidates = 2;   ///< local grid maxima refined by Brent
-  Scalar tie_tolerance = Scalar(1e-9);  ///< values closer than this (absolute) are ties
+  /// Values closer than this (absolute) are ties: 1e-9 in double; in float, whose values of a
+  /// few rating units are resolved to about 1e-6, 100 epsilon (1.2e-5).
+  Scalar tie_tolerance = std::max(Scalar(1e-9), Scalar(100) * std::numeric_limits<Scalar>::epsilon());
 
   void validate() const {
     core::require(grid_points >= 360, "grid_points", grid_points, "must be at least 360 (1 degree)");
