@@ -182,3 +182,31 @@ TEST_CASE("monte carlo: leave-one-out cross-validation picks a width that fits",
   CHECK(chosen < deg_to_rad(40.0));
   CHECK_THROWS_AS(learner.choose_width_by_cross_validation({}), activesense::core::InvalidArgument);
 }
+
+TEST_CASE("monte carlo: cross-validation scores a float learner as a double one", "[grip][monte_carlo]") {
+  // A sparse log (50 pairs), where a narrow kernel gives each pair little weight from the others:
+  // removing the pair's own weight by W - 1 in float would leave few digits (6 % off at 0.5
+  // degrees). The same float-representable trials for both learners.
+  std::mt19937_64 rng(2);
+  std::uniform_real_distribution<double> angle(0.0, activesense::core::two_pi<double>);
+  std::normal_distribution<double> noise(0.0, 1.0);
+  MonteCarloLearner<float> in_float;
+  MonteCarloLearner<double> in_double;
+  for (int i = 0; i < 50; ++i) {
+    const float pose = float(angle(rng)), action = float(angle(rng));
+    const float rating = float(std::clamp(5.0 + 4.0 * std::cos(2.0 * (double(pose) + action)) + noise(rng), 0.0, 10.0));
+    in_float.add_episode({{0, pose, action, rating}});
+    in_double.add_episode({{0, double(pose), double(action), double(rating)}});
+  }
+  const std::vector<double> widths{deg_to_rad(0.3), deg_to_rad(0.5), deg_to_rad(1.0), deg_to_rad(2.0), deg_to_rad(5.0)};
+  const auto a = in_float.choose_width_by_cross_validation(std::vector<float>(widths.begin(), widths.end()));
+  const auto b = in_double.choose_width_by_cross_validation(widths);
+  for (std::size_t i = 0; i < widths.size(); ++i) {
+    INFO("width " << activesense::core::rad_to_deg(widths[i]) << " degrees: float " << a[i].mean_squared_error
+                  << " (" << a[i].scored << " scored), double " << b[i].mean_squared_error << " (" << b[i].scored
+                  << ")");
+    CHECK(a[i].scored == b[i].scored);
+    // The float learner's resulting poses are rounded to float (3e-7 rad): 1e-3 relative.
+    CHECK(double(a[i].mean_squared_error) == Approx(b[i].mean_squared_error).epsilon(1e-3));
+  }
+}

@@ -131,29 +131,33 @@ class MonteCarloLearner {
   /// Leave-one-out cross-validation of the kernel width: for each candidate D, the mean squared
   /// error of predicting each pair's value from all the others (pairs left without support are
   /// not scored). Sets the learner's width to the best candidate and returns every score.
-  /// Throws core::InvalidArgument for an empty candidate list or an invalid width.
+  /// Throws core::InvalidArgument for an empty candidate list or an invalid width. Computed in
+  /// double whatever Scalar is: a pair's own weight is removed by subtraction, W - 1, which in
+  /// float keeps few digits where the others weigh little (scores 6 % off on 50 pairs at 0.5
+  /// degrees).
   std::vector<BandwidthScore<Scalar>> choose_width_by_cross_validation(const std::vector<Scalar>& candidates_rad) {
     core::require(!candidates_rad.empty(), "candidates_rad", candidates_rad.size(), "must not be empty");
-    const auto samples = regression_samples();
+    std::vector<ThetaSample<double>> samples;
+    for (const auto& s : regression_samples()) samples.push_back({s.object_class, double(s.theta_rad), double(s.value)});
     std::vector<BandwidthScore<Scalar>> scores;
     for (Scalar width : candidates_rad) {
       KernelParameters<Scalar> kernel = parameters_.kernel;
       kernel.width_rad = width;
       kernel.validate();
-      const KernelRegression<Scalar> regression(samples, kernel);
-      BandwidthScore<Scalar> score{width, Scalar(0), 0};
+      const KernelRegression<double> regression(samples, {double(width), double(kernel.weight_floor)});
+      double squared = 0.0;
+      std::size_t scored = 0;
       for (const auto& sample : samples) {
         const auto e = regression.evaluate(sample.object_class, sample.theta_rad);
         // Remove the sample's own contribution (kernel weight exp(0) = 1).
-        const Scalar others = e.weight_sum - Scalar(1);
-        if (!e.ok() || !(others > Scalar(1e-6))) continue;
-        const Scalar prediction = (e.value * e.weight_sum - sample.value) / others;
-        score.mean_squared_error += (prediction - sample.value) * (prediction - sample.value);
-        ++score.scored;
+        const double others = e.weight_sum - 1.0;
+        if (!e.ok() || !(others > 1e-6)) continue;
+        const double prediction = (e.value * e.weight_sum - sample.value) / others;
+        squared += (prediction - sample.value) * (prediction - sample.value);
+        ++scored;
       }
-      score.mean_squared_error = score.scored ? score.mean_squared_error / Scalar(score.scored)
-                                              : std::numeric_limits<Scalar>::infinity();
-      scores.push_back(score);
+      scores.push_back({width, scored ? Scalar(squared / double(scored)) : std::numeric_limits<Scalar>::infinity(),
+                        scored});
     }
     const BandwidthScore<Scalar>* best = &scores.front();
     for (const auto& score : scores) {
