@@ -12,6 +12,7 @@
 /// right vergence. On each vergence link the camera's optical frame (z forward, x right, y down)
 /// looks along the link's x axis, after the optional mounting transform.
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 
@@ -191,7 +192,8 @@ class StereoHead {
       q.tilt_rad += step(0);
       q.vergence_left_rad += step(1);
       q.vergence_right_rad += step(2);
-      if (step.norm() < Scalar(1e-12)) return;
+      // 1e-12 rad in double; in float, whose angles are resolved to about 1e-7, 16 epsilon.
+      if (step.norm() < std::max(Scalar(1e-12), Scalar(16) * std::numeric_limits<Scalar>::epsilon())) return;
     }
   }
 
