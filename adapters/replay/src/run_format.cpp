@@ -32,7 +32,8 @@ std::string format_record(const Record& record) {
 std::optional<DeviceStatus> parse_status(const std::string& text) {
   for (const DeviceStatus s : {DeviceStatus::ok, DeviceStatus::timeout, DeviceStatus::fault, DeviceStatus::not_active,
                                DeviceStatus::invalid_argument, DeviceStatus::invalid_reading,
-                               DeviceStatus::end_of_stream, DeviceStatus::unsupported}) {
+                               DeviceStatus::end_of_stream, DeviceStatus::unsupported, DeviceStatus::too_old,
+                               DeviceStatus::not_yet}) {
     if (text == hw::to_string(s)) return s;
   }
   return std::nullopt;

@@ -17,6 +17,8 @@ enum class DeviceStatus {
   invalid_reading,   ///< the device answered with a non-finite or malformed value
   end_of_stream,     ///< a recording or file source has no more data
   unsupported,       ///< this device cannot do that (e.g. a fixed-focus camera asked to zoom)
+  too_old,           ///< the device keeps no reading as old as the stamp asked for (hw::ReadingTime)
+  not_yet,           ///< no reading at or after the stamp asked for arrived within the timeout
 };
 
 /// A short lower-case name for logs and reports.
@@ -30,6 +32,8 @@ inline const char* to_string(DeviceStatus status) {
     case DeviceStatus::invalid_reading: return "invalid_reading";
     case DeviceStatus::end_of_stream: return "end_of_stream";
     case DeviceStatus::unsupported: return "unsupported";
+    case DeviceStatus::too_old: return "too_old";
+    case DeviceStatus::not_yet: return "not_yet";
   }
   return "unknown";
 }
