@@ -299,10 +299,18 @@ TEST_CASE("Dynamixel gripper: current-limited closing, holding detected from the
               status_packet(1, 0, {}));
   REQUIRE(gripper.close(std::chrono::milliseconds(10)) == DeviceStatus::ok);
   activesense::hw::GripperState state;
+  const auto latest = activesense::hw::ReadingTime::latest();
+  SECTION("a stamp older than the reading tolerance: too_old, and nothing is read") {
+    const auto now = activesense::core::Stamp::from_steady(std::chrono::steady_clock::now());
+    const auto stale = now - gripper.reading_tolerance - std::chrono::milliseconds(50);
+    CHECK(gripper.read_state(state, activesense::hw::ReadingTime::at(stale), std::chrono::milliseconds(10)) ==
+          DeviceStatus::too_old);
+    CHECK(wire.script_done());
+  }
   SECTION("stalled short of closed with a high current: holding") {
     wire.expect(read_packet(1, 122, 14), status_packet(1, 0, feedback(false, -80, steps(0.1))));  // 215 mA
     wire.expect(read_packet(2, 122, 14), status_packet(2, 0, feedback(false, 0, steps(0.0))));
-    REQUIRE(gripper.read_state(state, std::chrono::milliseconds(10)) == DeviceStatus::ok);
+    REQUIRE(gripper.read_state(state, latest, std::chrono::milliseconds(10)) == DeviceStatus::ok);
     CHECK(state.closed);
     CHECK(state.holding);
     CHECK_FALSE(state.busy);
@@ -311,13 +319,13 @@ TEST_CASE("Dynamixel gripper: current-limited closing, holding detected from the
   SECTION("closed all the way: nothing between the jaws") {
     wire.expect(read_packet(1, 122, 14), status_packet(1, 0, feedback(false, -80, steps(settings.jaw_closed_rad))));
     wire.expect(read_packet(2, 122, 14), status_packet(2, 0, feedback(false, 0, steps(0.0))));
-    REQUIRE(gripper.read_state(state, std::chrono::milliseconds(10)) == DeviceStatus::ok);
+    REQUIRE(gripper.read_state(state, latest, std::chrono::milliseconds(10)) == DeviceStatus::ok);
     CHECK_FALSE(state.holding);
   }
   SECTION("still closing: busy, not holding") {
     wire.expect(read_packet(1, 122, 14), status_packet(1, 0, feedback(true, -20, steps(0.4))));
     wire.expect(read_packet(2, 122, 14), status_packet(2, 0, feedback(false, 0, steps(0.0))));
-    REQUIRE(gripper.read_state(state, std::chrono::milliseconds(10)) == DeviceStatus::ok);
+    REQUIRE(gripper.read_state(state, latest, std::chrono::milliseconds(10)) == DeviceStatus::ok);
     CHECK(state.busy);
     CHECK_FALSE(state.holding);
   }

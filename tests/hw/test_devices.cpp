@@ -45,7 +45,7 @@ class FakeLens final : public as::hw::Lens {
     commanded = position;
     return DeviceStatus::ok;
   }
-  DeviceStatus read_state(as::hw::LensState& state, std::chrono::nanoseconds) override {
+  DeviceStatus read_state(as::hw::LensState& state, as::hw::ReadingTime, std::chrono::nanoseconds) override {
     if (!active()) return DeviceStatus::not_active;
     state.intrinsics = model.intrinsics(0.0);
     state.intrinsics.fx = reported_fx;
@@ -63,7 +63,7 @@ class FakeHead final : public as::hw::Head {
                        std::chrono::nanoseconds) override {
     return goal_allowed(goal) ? DeviceStatus::ok : DeviceStatus::invalid_argument;
   }
-  DeviceStatus read_state(as::hw::HeadState& state, std::chrono::nanoseconds) override {
+  DeviceStatus read_state(as::hw::HeadState& state, as::hw::ReadingTime, std::chrono::nanoseconds) override {
     if (read_status != DeviceStatus::ok) return read_status;
     state.joints.tilt_rad = tilt;
     return DeviceStatus::ok;

@@ -79,7 +79,7 @@ TEST_CASE("JointHead maps goals onto its joints and readings back", "[hw][joint_
   rig.left.moving = true;
   rig.right.stamp_ns = 42;
   as::hw::HeadState state;
-  REQUIRE(head.read_state(state, 10ms) == DeviceStatus::ok);
+  REQUIRE(head.read_state(state, as::hw::ReadingTime::latest(), 10ms) == DeviceStatus::ok);
   CHECK(state.joints.tilt_rad == Approx(0.3));
   CHECK(state.joints.vergence_left_rad == Approx(0.2));
   CHECK(state.joints.vergence_right_rad == Approx(0.25));
@@ -117,10 +117,10 @@ TEST_CASE("JointHead passes device failures through", "[hw][joint_head]") {
   CHECK(rig.right.commands == 0);
   rig.tilt.read_status = DeviceStatus::timeout;
   as::hw::HeadState state;
-  CHECK(head.read_state(state, 10ms) == DeviceStatus::timeout);
+  CHECK(head.read_state(state, as::hw::ReadingTime::latest(), 10ms) == DeviceStatus::timeout);
   rig.tilt.read_status = DeviceStatus::ok;
   rig.left.angle = std::numeric_limits<double>::infinity();
-  CHECK(head.read_state(state, 10ms) == DeviceStatus::invalid_reading);
+  CHECK(head.read_state(state, as::hw::ReadingTime::latest(), 10ms) == DeviceStatus::invalid_reading);
 }
 
 TEST_CASE("JointHead needs three joints and mappings of sign +-1", "[hw][joint_head]") {

@@ -117,7 +117,7 @@ TEST_CASE("replay: a recorded sim run replays through the tracker and the EKF bi
   replay.run.verify_frames();
 }
 
-TEST_CASE("replay: readings come back with their original stamps, in order") {
+TEST_CASE("replay: readings come back with their original stamps, in order or at a stamp") {
   Replay replay(recorded_run());
   as::hw::Frame a, b;
   REQUIRE(replay.left.grab(a, 10ms) == DeviceStatus::ok);
@@ -125,8 +125,14 @@ TEST_CASE("replay: readings come back with their original stamps, in order") {
   CHECK((b.stamp - a.stamp) == 40ms);
   CHECK(b.sequence == a.sequence + 1);
   as::hw::LensState lens;
-  REQUIRE(replay.left_lens.read_state(lens, 10ms) == DeviceStatus::ok);
+  // latest(): the lens' readings in the order the run read them.
+  REQUIRE(replay.left_lens.read_state(lens, as::hw::ReadingTime::latest(), 10ms) == DeviceStatus::ok);
   CHECK(lens.position == 500.0);
+  CHECK(lens.stamp == a.stamp);
+  // At a stamp, whatever was read before: the reading recorded at that frame.
+  REQUIRE(replay.left_lens.read_state(lens, as::hw::ReadingTime::at(b.stamp), 10ms) == DeviceStatus::ok);
+  CHECK(lens.stamp == b.stamp);
+  REQUIRE(replay.left_lens.read_state(lens, as::hw::ReadingTime::at(a.stamp), 10ms) == DeviceStatus::ok);
   CHECK(lens.stamp == a.stamp);
   // A different command than recorded is counted, with where it differs.
   replay.head.command({0.0, 0.0, 0.0}, {}, 10ms);

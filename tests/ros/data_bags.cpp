@@ -51,7 +51,7 @@ TEST_CASE("ros data: the fiducials bags' compressed images, stamps and intrinsic
     CHECK(frame.image.rows == e.height);
     CHECK(frame.image.type() == CV_8UC3);
     CHECK(frame.stamp.ns() == e.stamp_ns);
-    const auto& k = camera.intrinsics();
+    const auto& k = camera.intrinsics(frame.stamp);
     CHECK(k.fx == e.fx);
     CHECK(k.fy == e.fy);
     CHECK(k.cx == e.cx);

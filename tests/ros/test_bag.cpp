@@ -41,7 +41,8 @@ struct RecordedRun {
                            20, [&](const as::hw::StereoFrame& frame) {
                              recorder.write(frame);
                              as::hw::Odometry odometry;
-                             REQUIRE(scenario.robot.base().read_odometry(odometry, 10ms) == DeviceStatus::ok);
+                             const auto at_frame = as::hw::ReadingTime::at(frame.stamp);
+                             REQUIRE(scenario.robot.base().read_odometry(odometry, at_frame, 10ms) == DeviceStatus::ok);
                              recorder.write(odometry);
                              stamps.push_back(frame.stamp);
                            });
@@ -121,7 +122,7 @@ TEST_CASE("ros bag: topics are found with and without their leading slash") {
   as::hw::Frame frame;
   REQUIRE(camera.grab(frame, 10ms) == DeviceStatus::ok);
   CHECK(frame.stamp == run.stamps.front());
-  CHECK(camera.intrinsics().width == 640);
+  CHECK(camera.intrinsics(frame.stamp).width == 640);
 }
 
 TEST_CASE("ros bag: a missing, empty, truncated or foreign file is a parse error naming it") {

@@ -25,6 +25,8 @@ using namespace std::chrono_literals;
 
 namespace {
 
+const auto latest = as::hw::ReadingTime::latest();
+
 // A name of this test's own, so that tests in one process do not hear each other.
 std::string unique(const std::string& name) {
   static int counter = 0;
@@ -200,11 +202,11 @@ TEST_CASE("ros devices: the head sends JointTrajectory goals timed by the speeds
   auto publisher = node.advertise<sensor_msgs::JointState>(states, 10);
   REQUIRE(as::hw::bring_up(head) == DeviceStatus::ok);
   as::hw::HeadState state;
-  CHECK(head.read_state(state, 50ms) == DeviceStatus::timeout);  // never heard
+  CHECK(head.read_state(state, latest, 50ms) == DeviceStatus::timeout);  // never heard
 
   const auto names = as::ros::HeadJointNames().all();
   REQUIRE(publish_until(publisher, joint_state(names, {0.1, 0.2, -0.2}, {0.0, 0.0, 0.0}, {}, 77),
-                        [&] { return head.read_state(state, 20ms) == DeviceStatus::ok; }));
+                        [&] { return head.read_state(state, latest, 20ms) == DeviceStatus::ok; }));
   CHECK(state.joints.tilt_rad == 0.1);
   CHECK(state.joints.vergence_left_rad == 0.2);
   CHECK(state.joints.vergence_right_rad == -0.2);
@@ -229,18 +231,18 @@ TEST_CASE("ros devices: the head sends JointTrajectory goals timed by the speeds
   CHECK(sent.messages.size() == 1);
   // A joint still moving, and a malformed message (names and positions disagree) ignored.
   publisher.publish(joint_state(names, {0.2, 0.1, -0.1}, {0.4, 0.0, 0.0}, {}, 78));
-  REQUIRE(wait_until([&] { return head.read_state(state, 10ms) == DeviceStatus::ok && state.stamp.ns() == 78; }));
+  REQUIRE(wait_until([&] { return head.read_state(state, latest, 10ms) == DeviceStatus::ok && state.stamp.ns() == 78; }));
   CHECK(state.moving);
   publisher.publish(joint_state(names, {0.2, 0.1}, {}, {}, 79));
   REQUIRE(wait_until([&] { listener.poll(); return listener.malformed() == 1; }));
-  REQUIRE(head.read_state(state, 10ms) == DeviceStatus::ok);
+  REQUIRE(head.read_state(state, latest, 10ms) == DeviceStatus::ok);
   CHECK(state.stamp.ns() == 78);
   // A non-finite reading.
   publisher.publish(joint_state(names, {std::nan(""), 0.1, -0.1}, {}, {}, 80));
-  REQUIRE(wait_until([&] { return head.read_state(state, 10ms) == DeviceStatus::invalid_reading; }));
+  REQUIRE(wait_until([&] { return head.read_state(state, latest, 10ms) == DeviceStatus::invalid_reading; }));
 }
 
-TEST_CASE("ros devices: with a reference stamp, joint readings are the ones in force at that stamp") {
+TEST_CASE("ros devices: joint readings at a stamp are interpolated from the samples kept, too old, or not yet") {
   as::test::RosGraph::instance();
   ros::NodeHandle node;
   const std::string states = unique("joint_states");
@@ -251,25 +253,25 @@ TEST_CASE("ros devices: with a reference stamp, joint readings are the ones in f
     publisher.publish(joint_state({"a"}, {double(stamp)}, {}, {}, stamp));
   }
   std::vector<as::ros::JointSample> samples;
+  const auto at = [](std::int64_t stamp_ns) { return as::hw::ReadingTime::at(as::core::Stamp(stamp_ns)); };
   REQUIRE(wait_until([&] { listener.poll(); return listener.messages() == 4; }));
-  REQUIRE(listener.read({"a"}, samples, 10ms) == DeviceStatus::ok);
-  CHECK(samples[0].position == 400.0);  // no reference: the latest
-  listener.set_reference_stamp(as::core::Stamp(250));
-  REQUIRE(listener.read({"a"}, samples, 10ms) == DeviceStatus::ok);
-  CHECK(samples[0].position == 200.0);
-  listener.set_reference_stamp(as::core::Stamp(100));  // older than the 3 kept: the oldest kept
-  REQUIRE(listener.read({"a"}, samples, 10ms) == DeviceStatus::ok);
-  CHECK(samples[0].position == 200.0);
-  // A reference the joints have not reached: it waits, then answers with the latest.
-  listener.set_reference_stamp(as::core::Stamp(500));
-  const auto start = std::chrono::steady_clock::now();
-  REQUIRE(listener.read({"a"}, samples, 100ms) == DeviceStatus::ok);
-  CHECK(std::chrono::steady_clock::now() - start >= 100ms);
+  REQUIRE(listener.read({"a"}, samples, latest, 10ms) == DeviceStatus::ok);
   CHECK(samples[0].position == 400.0);
+  REQUIRE(listener.read({"a"}, samples, at(250), 10ms) == DeviceStatus::ok);
+  CHECK(samples[0].position == 250.0);  // halfway from 200 to 300
+  CHECK(samples[0].stamp.ns() == 250);
+  REQUIRE(listener.read({"a"}, samples, at(300), 10ms) == DeviceStatus::ok);
+  CHECK(samples[0].position == 300.0);
+  CHECK(listener.read({"a"}, samples, at(150), 10ms) == DeviceStatus::too_old);  // 100 is no longer kept
+  // A stamp the joints have not reached: not_yet after the timeout, or the sample once it comes.
+  const auto start = std::chrono::steady_clock::now();
+  CHECK(listener.read({"a"}, samples, at(500), 100ms) == DeviceStatus::not_yet);
+  CHECK(std::chrono::steady_clock::now() - start >= 100ms);
   publisher.publish(joint_state({"a"}, {500.0}, {}, {}, 500));
-  REQUIRE(listener.read({"a"}, samples, 2s) == DeviceStatus::ok);
+  REQUIRE(listener.read({"a"}, samples, at(500), 2s) == DeviceStatus::ok);
   CHECK(samples[0].position == 500.0);
-  CHECK(listener.read({"b"}, samples, 10ms) == DeviceStatus::timeout);
+  CHECK(listener.read({"b"}, samples, latest, 10ms) == DeviceStatus::timeout);
+  CHECK(listener.read({"b"}, samples, at(500), 10ms) == DeviceStatus::not_yet);
 }
 
 TEST_CASE("ros devices: Float64 commands go to one topic per joint, a joint without one is refused") {
@@ -309,7 +311,7 @@ TEST_CASE("ros devices: a lens reads its zoom joint through its calibration and 
   REQUIRE(as::hw::bring_up(lens) == DeviceStatus::ok);
   as::hw::LensState state;
   REQUIRE(publish_until(publisher, joint_state({"zoom_left", "zoom_right"}, {250.0, 900.0}),
-                        [&] { return lens.read_state(state, 20ms) == DeviceStatus::ok; }));
+                        [&] { return lens.read_state(state, latest, 20ms) == DeviceStatus::ok; }));
   CHECK(state.position == 250.0);
   CHECK(state.intrinsics.fx == calibration.intrinsics(250.0).fx);
   CHECK_FALSE(state.moving);  // no goal yet, no velocity published
@@ -319,13 +321,13 @@ TEST_CASE("ros devices: a lens reads its zoom joint through its calibration and 
   REQUIRE(wait_until([&] { return sent.messages.size() == 1; }));
   CHECK(sent.messages[0].joint_names == std::vector<std::string>{"zoom_left"});
   CHECK(sent.messages[0].points[0].positions[0] == Approx(calibration.focal_to_position(1000.0)));
-  REQUIRE(lens.read_state(state, 20ms) == DeviceStatus::ok);
+  REQUIRE(lens.read_state(state, latest, 20ms) == DeviceStatus::ok);
   CHECK(state.moving);  // far from the goal, and no velocity says otherwise
   CHECK(lens.command_position(1200.0, 50ms) == DeviceStatus::invalid_argument);
   CHECK(lens.command_focal_length(100.0, 50ms) == DeviceStatus::invalid_argument);
   // A position the calibration does not cover (another unit?) is not silently clamped.
   publisher.publish(joint_state({"zoom_left"}, {4000.0}, {}, {}, 2000));
-  REQUIRE(wait_until([&] { return lens.read_state(state, 10ms) == DeviceStatus::invalid_reading; }));
+  REQUIRE(wait_until([&] { return lens.read_state(state, latest, 10ms) == DeviceStatus::invalid_reading; }));
 }
 
 TEST_CASE("ros devices: the gripper commands its jaw and lift and reads holding from the jaw's effort") {
@@ -345,10 +347,10 @@ TEST_CASE("ros devices: the gripper commands its jaw and lift and reads holding 
   const auto reads = [&](double jaw, double jaw_velocity, double effort, double lift) {
     ++stamp;
     publisher.publish(joint_state({c.jaw, c.lift}, {jaw, lift}, {jaw_velocity, 0.0}, {effort, 0.0}, stamp));
-    REQUIRE(wait_until([&] { return gripper.read_state(state, 10ms) == DeviceStatus::ok && state.stamp.ns() == stamp; }));
+    REQUIRE(wait_until([&] { return gripper.read_state(state, latest, 10ms) == DeviceStatus::ok && state.stamp.ns() == stamp; }));
   };
   REQUIRE(publish_until(publisher, joint_state({c.jaw, c.lift}, {c.jaw_open, c.lift_down}, {0.0, 0.0}, {0.0, 0.0}),
-                        [&] { return gripper.read_state(state, 20ms) == DeviceStatus::ok; }));
+                        [&] { return gripper.read_state(state, latest, 20ms) == DeviceStatus::ok; }));
   CHECK_FALSE(state.closed);
   CHECK_FALSE(state.holding);
   CHECK(std::isnan(state.grip_position_m));
@@ -388,7 +390,7 @@ TEST_CASE("ros devices: the base sends cmd_vel, reads odom, and drives a relativ
   auto odom = node.advertise<nav_msgs::Odometry>(topics.odometry, 10);
   REQUIRE(as::hw::bring_up(base) == DeviceStatus::ok);
   as::hw::Odometry odometry;
-  CHECK(base.read_odometry(odometry, 50ms) == DeviceStatus::timeout);
+  CHECK(base.read_odometry(odometry, latest, 50ms) == DeviceStatus::timeout);
   REQUIRE(wait_until([&] { return sent.subscriber.getNumPublishers() == 1; }));
   REQUIRE(base.command_velocity({0.1, -0.05, 0.2}, 50ms) == DeviceStatus::ok);
   REQUIRE(wait_until([&] { return sent.messages.size() == 1; }));
@@ -408,9 +410,9 @@ TEST_CASE("ros devices: the base sends cmd_vel, reads odom, and drives a relativ
     message.pose.pose.orientation = as::ros::yaw_to_quaternion(pose.yaw_rad);
     odom.publish(message);
   };
-  REQUIRE(publish_until(odom, nav_msgs::Odometry(), [&] { return base.read_odometry(odometry, 10ms) == DeviceStatus::ok; }));
+  REQUIRE(publish_until(odom, nav_msgs::Odometry(), [&] { return base.read_odometry(odometry, latest, 10ms) == DeviceStatus::ok; }));
   publish_pose();
-  REQUIRE(wait_until([&] { return base.read_odometry(odometry, 10ms) == DeviceStatus::ok && odometry.stamp.ns() == stamp; }));
+  REQUIRE(wait_until([&] { return base.read_odometry(odometry, latest, 10ms) == DeviceStatus::ok && odometry.stamp.ns() == stamp; }));
   CHECK(odometry.pose.yaw_rad == Approx(as::core::deg_to_rad(90.0)));
   // Back off 0.3 m: in the odom frame, along -y (the base faces +y).
   REQUIRE(base.move_relative({-0.3, 0.0, 0.0}, 1s) == DeviceStatus::ok);
@@ -426,7 +428,7 @@ TEST_CASE("ros devices: the base sends cmd_vel, reads odom, and drives a relativ
     }
     stamp += 20000000;
     publish_pose();
-    REQUIRE(wait_until([&] { return base.read_odometry(odometry, 10ms) == DeviceStatus::ok && odometry.stamp.ns() == stamp; }));
+    REQUIRE(wait_until([&] { return base.read_odometry(odometry, latest, 10ms) == DeviceStatus::ok && odometry.stamp.ns() == stamp; }));
     moving = odometry.moving;
   }
   CHECK_FALSE(moving);
@@ -435,14 +437,15 @@ TEST_CASE("ros devices: the base sends cmd_vel, reads odom, and drives a relativ
   REQUIRE(wait_until([&] { return sent.messages.back().linear.x == 0.0 && sent.messages.back().linear.y == 0.0; }));
   CHECK(base.stop() == DeviceStatus::ok);
 
-  // With a reference stamp (the frame being processed), the odometry in force at that stamp.
+  // At a stamp (a frame's), the odometry interpolated between the messages around it.
   const std::int64_t reached = stamp;
+  const double reached_x = pose.x_m;
   pose.x_m = 5.0;
   stamp += 20000000;
   publish_pose();
-  REQUIRE(wait_until([&] { return base.read_odometry(odometry, 10ms) == DeviceStatus::ok && odometry.stamp.ns() == stamp; }));
-  base.set_reference_stamp(as::core::Stamp(reached + 10000000));
-  REQUIRE(base.read_odometry(odometry, 10ms) == DeviceStatus::ok);
-  CHECK(odometry.stamp.ns() == reached);
-  CHECK(odometry.pose.x_m == Approx(1.0).margin(0.011));
+  REQUIRE(wait_until([&] { return base.read_odometry(odometry, latest, 10ms) == DeviceStatus::ok && odometry.stamp.ns() == stamp; }));
+  const auto halfway = as::hw::ReadingTime::at(as::core::Stamp(reached + 10000000));
+  REQUIRE(base.read_odometry(odometry, halfway, 10ms) == DeviceStatus::ok);
+  CHECK(odometry.stamp.ns() == reached + 10000000);
+  CHECK(odometry.pose.x_m == Approx(0.5 * (reached_x + 5.0)));
 }

@@ -101,7 +101,7 @@ TEST_CASE("Head on a PTU's tilt and two Dynamixel vergence servos, over pseudo-t
   const auto deadline = std::chrono::steady_clock::now() + 5s;
   bool moved = false;
   do {
-    REQUIRE(head.read_state(state, 100ms) == DeviceStatus::ok);
+    REQUIRE(head.read_state(state, activesense::hw::ReadingTime::latest(), 100ms) == DeviceStatus::ok);
     moved = moved || state.moving;
     std::this_thread::sleep_for(10ms);
   } while (state.moving && std::chrono::steady_clock::now() < deadline);
@@ -110,7 +110,7 @@ TEST_CASE("Head on a PTU's tilt and two Dynamixel vergence servos, over pseudo-t
   // "Not moving" is within a step of the goal (PtuJoint's settled_steps): wait for the unit's
   // own end of motion ("A") before reading the final position.
   REQUIRE(ptu.await(2s) == DeviceStatus::ok);
-  REQUIRE(head.read_state(state, 100ms) == DeviceStatus::ok);
+  REQUIRE(head.read_state(state, activesense::hw::ReadingTime::latest(), 100ms) == DeviceStatus::ok);
   const double tilt_step = 46.2857 * 3.14159265358979 / 648000;
   const double servo_step = 2 * 3.14159265358979 / 4096;
   CHECK(std::fabs(state.joints.tilt_rad - goal.tilt_rad) <= tilt_step);

@@ -48,7 +48,7 @@ TEST_CASE("sim devices: an injected fault reaches the caller, stop() still works
   CHECK(status == DeviceStatus::timeout);
   CHECK(ok == 5);
   as::hw::Odometry odometry;
-  CHECK(robot.base().read_odometry(odometry, 10ms) == DeviceStatus::fault);
+  CHECK(robot.base().read_odometry(odometry, as::hw::ReadingTime::latest(), 10ms) == DeviceStatus::fault);
   CHECK(robot.base().stop() == DeviceStatus::ok);
   CHECK(robot.world().odometry().velocity.vx_m_s == 0.0);
   robot.base().inject_fault(DeviceStatus::ok);
@@ -61,11 +61,11 @@ TEST_CASE("sim devices: the gripper reports busy until its motion is done") {
   as::sim::SimRobot robot({});
   as::hw::GripperState state;
   REQUIRE(robot.gripper().close(10ms) == DeviceStatus::ok);
-  REQUIRE(robot.gripper().read_state(state, 10ms) == DeviceStatus::ok);
+  REQUIRE(robot.gripper().read_state(state, as::hw::ReadingTime::latest(), 10ms) == DeviceStatus::ok);
   CHECK(state.busy);
   as::hw::Frame frame;
   for (int i = 0; i < 20; ++i) robot.left_camera().grab(frame, 10ms);
-  REQUIRE(robot.gripper().read_state(state, 10ms) == DeviceStatus::ok);
+  REQUIRE(robot.gripper().read_state(state, as::hw::ReadingTime::latest(), 10ms) == DeviceStatus::ok);
   CHECK_FALSE(state.busy);
   CHECK(state.closed);
   CHECK_FALSE(state.holding);  // nothing in the jaws at the start pose

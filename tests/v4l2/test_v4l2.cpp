@@ -113,19 +113,19 @@ TEST_CASE("Zoom lens: calibrated positions are device zoom units, rounded to the
 
   as::hw::LensState state;
   control.current = 260;  // on its way from 100 to 300
-  REQUIRE(lens.read_state(state, 10ms) == DeviceStatus::ok);
+  REQUIRE(lens.read_state(state, as::hw::ReadingTime::latest(), 10ms) == DeviceStatus::ok);
   CHECK(state.moving);
   CHECK(state.position == 260);
   CHECK(state.intrinsics.fx == Approx(lens.calibration().intrinsics(260).fx));
   control.current = 300;
-  REQUIRE(lens.read_state(state, 10ms) == DeviceStatus::ok);
+  REQUIRE(lens.read_state(state, as::hw::ReadingTime::latest(), 10ms) == DeviceStatus::ok);
   CHECK_FALSE(state.moving);
   CHECK(state.intrinsics.fx == Approx(1200));
   CHECK(state.intrinsics.cx == Approx(322));
   control.current = 9999;  // outside the device's own range
-  CHECK(lens.read_state(state, 10ms) == DeviceStatus::invalid_reading);
+  CHECK(lens.read_state(state, as::hw::ReadingTime::latest(), 10ms) == DeviceStatus::invalid_reading);
   control.get_status = DeviceStatus::fault;
-  CHECK(lens.read_state(state, 10ms) == DeviceStatus::fault);
+  CHECK(lens.read_state(state, as::hw::ReadingTime::latest(), 10ms) == DeviceStatus::fault);
 }
 
 TEST_CASE("Zoom lens: a settle time keeps it moving after a command, bad devices fail configure", "[v4l2]") {
@@ -136,7 +136,7 @@ TEST_CASE("Zoom lens: a settle time keeps it moving after a command, bad devices
     REQUIRE(lens.command_position(300, 10ms) == DeviceStatus::ok);
     control.current = 300;  // a driver that reports the goal at once
     as::hw::LensState state;
-    REQUIRE(lens.read_state(state, 10ms) == DeviceStatus::ok);
+    REQUIRE(lens.read_state(state, as::hw::ReadingTime::latest(), 10ms) == DeviceStatus::ok);
     CHECK(state.moving);
   }
   SECTION("a calibration beyond the device's zoom range") {

@@ -62,25 +62,28 @@ hw::DeviceStatus ServoGripper::lower(std::chrono::nanoseconds timeout) {
   return move(lift_, settings_.lift_down_rad, lifting_, false, timeout);
 }
 
-hw::DeviceStatus ServoGripper::read_state(hw::GripperState& state, std::chrono::nanoseconds) {
+hw::DeviceStatus ServoGripper::read_state(hw::GripperState& state, hw::ReadingTime when,
+                                          std::chrono::nanoseconds timeout) {
   if (!active()) return hw::DeviceStatus::not_active;
-  ServoFeedback jaw, lift;
-  hw::DeviceStatus status = read_feedback(bus_, settings_.jaw_id, jaw);
-  if (status == hw::DeviceStatus::ok) status = read_feedback(bus_, settings_.lift_id, lift);
-  if (status != hw::DeviceStatus::ok) return status;
-  const auto& units = settings_.units;
-  const double jaw_rad = units.to_rad(jaw.position);
-  const double lift_rad = units.to_rad(lift.position);
-  const double current_ma = std::fabs(double(jaw.current) * units.current_ma_per_unit);
-  const bool jaw_at_closed = std::fabs(jaw_rad - settings_.jaw_closed_rad) <= settings_.position_tolerance_rad;
-  state.closed = closing_;
-  state.holding = closing_ && !jaw.moving && !jaw_at_closed && current_ma >= settings_.holding_current_ma;
-  state.lifted = lifting_ && std::fabs(lift_rad - settings_.lift_up_rad) <= settings_.position_tolerance_rad;
-  // A jaw stalled on the object no longer moves: that motion is over too.
-  state.busy = (jaw.moving && !state.holding) || lift.moving;
-  state.grip_position_m = std::numeric_limits<double>::quiet_NaN();
-  state.stamp = core::Stamp::from_steady(std::chrono::steady_clock::now());
-  return hw::DeviceStatus::ok;
+  return hw::read_on_request(when, timeout, reading_tolerance, [&](std::chrono::nanoseconds) {
+    ServoFeedback jaw, lift;
+    hw::DeviceStatus status = read_feedback(bus_, settings_.jaw_id, jaw);
+    if (status == hw::DeviceStatus::ok) status = read_feedback(bus_, settings_.lift_id, lift);
+    if (status != hw::DeviceStatus::ok) return status;
+    const auto& units = settings_.units;
+    const double jaw_rad = units.to_rad(jaw.position);
+    const double lift_rad = units.to_rad(lift.position);
+    const double current_ma = std::fabs(double(jaw.current) * units.current_ma_per_unit);
+    const bool jaw_at_closed = std::fabs(jaw_rad - settings_.jaw_closed_rad) <= settings_.position_tolerance_rad;
+    state.closed = closing_;
+    state.holding = closing_ && !jaw.moving && !jaw_at_closed && current_ma >= settings_.holding_current_ma;
+    state.lifted = lifting_ && std::fabs(lift_rad - settings_.lift_up_rad) <= settings_.position_tolerance_rad;
+    // A jaw stalled on the object no longer moves: that motion is over too.
+    state.busy = (jaw.moving && !state.holding) || lift.moving;
+    state.grip_position_m = std::numeric_limits<double>::quiet_NaN();
+    state.stamp = core::Stamp::from_steady(std::chrono::steady_clock::now());
+    return hw::DeviceStatus::ok;
+  });
 }
 
 }  // namespace activesense::dynamixel

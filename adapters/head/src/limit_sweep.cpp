@@ -28,7 +28,7 @@ hw::DeviceStatus sweep_limits(hw::Head& head, const SweepSettings& settings,
     // A device may report "not moving" before it started: wait one period first.
     do {
       std::this_thread::sleep_for(settings.poll_period);
-      status = head.read_state(state, settings.settle_timeout);
+      status = head.read_state(state, hw::ReadingTime::latest(), settings.settle_timeout);
       if (status != hw::DeviceStatus::ok) return status;
       if (std::chrono::steady_clock::now() - start > settings.settle_timeout) return hw::DeviceStatus::timeout;
     } while (state.moving);

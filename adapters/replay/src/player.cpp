@@ -1,5 +1,6 @@
 #include "activesense/replay/player.hpp"
 
+#include <algorithm>
 #include <fstream>
 
 #include <opencv2/imgcodecs.hpp>
@@ -93,10 +94,17 @@ RunReader::RunReader(const fs::path& folder) : folder_(folder) {
       if (!fs::is_regular_file(frame)) throw core::ParseError(file, line, "frame file " + r.fields[1] + " is missing");
       frames_.push_back(r);
     }
+    if ((r.kind == "state" || r.kind == "odometry") && r.status == DeviceStatus::ok) {
+      readings_[{r.device, r.kind}].push_back(r);
+    }
     queues_[{r.device, r.kind}].push_back(std::move(r));
     ++record_count_;
   }
   if (line == 0) throw core::ParseError(file, 0, "is empty");
+  for (auto& [key, records] : readings_) {
+    std::stable_sort(records.begin(), records.end(),
+                     [](const Record& a, const Record& b) { return a.stamp_ns < b.stamp_ns; });
+  }
 }
 
 std::optional<Record> RunReader::next(const std::string& device, const std::string& kind) {
@@ -105,6 +113,26 @@ std::optional<Record> RunReader::next(const std::string& device, const std::stri
   Record r = std::move(it->second.front());
   it->second.pop_front();
   return r;
+}
+
+DeviceStatus RunReader::reading(const std::string& device, const std::string& kind, hw::ReadingTime when,
+                                Record& record) {
+  if (!when.stamp()) {
+    auto next_record = next(device, kind);
+    if (!next_record) return DeviceStatus::end_of_stream;
+    record = std::move(*next_record);
+    return record.status;
+  }
+  const std::int64_t stamp = when.stamp()->ns();
+  const auto found = readings_.find({device, kind});
+  if (found == readings_.end()) return DeviceStatus::not_yet;
+  const auto& records = found->second;
+  const auto after = std::lower_bound(records.begin(), records.end(), stamp,
+                                      [](const Record& r, std::int64_t s) { return r.stamp_ns < s; });
+  if (after == records.end()) return DeviceStatus::not_yet;
+  if (after->stamp_ns - stamp > reading_tolerance.count()) return DeviceStatus::too_old;
+  record = *after;
+  return DeviceStatus::ok;
 }
 
 DeviceStatus RunReader::compare_command(const std::string& device, const std::string& kind,
@@ -187,17 +215,17 @@ DeviceStatus ReplayLens::command_position(double position, std::chrono::nanoseco
   return run_.compare_command(device_, "command", {format_number(position)});
 }
 
-DeviceStatus ReplayLens::read_state(hw::LensState& state, std::chrono::nanoseconds) {
+DeviceStatus ReplayLens::read_state(hw::LensState& state, hw::ReadingTime when, std::chrono::nanoseconds) {
   if (!active()) return DeviceStatus::not_active;
-  const auto r = run_.next(device_, "state");
-  if (!r) return DeviceStatus::end_of_stream;
-  if (r->status != DeviceStatus::ok) return r->status;
-  if (r->fields.size() != 8) return DeviceStatus::invalid_reading;
-  state.position = number(run_, *r, 0);
-  state.intrinsics = {number(run_, *r, 1), number(run_, *r, 2), number(run_, *r, 3),
-                      number(run_, *r, 4), int(number(run_, *r, 5)), int(number(run_, *r, 6))};
-  state.moving = number(run_, *r, 7) != 0.0;
-  state.stamp = core::Stamp(r->stamp_ns);
+  Record r;
+  const DeviceStatus status = run_.reading(device_, "state", when, r);
+  if (status != DeviceStatus::ok) return status;
+  if (r.fields.size() != 8) return DeviceStatus::invalid_reading;
+  state.position = number(run_, r, 0);
+  state.intrinsics = {number(run_, r, 1), number(run_, r, 2), number(run_, r, 3),
+                      number(run_, r, 4), int(number(run_, r, 5)), int(number(run_, r, 6))};
+  state.moving = number(run_, r, 7) != 0.0;
+  state.stamp = core::Stamp(r.stamp_ns);
   return DeviceStatus::ok;
 }
 
@@ -213,15 +241,15 @@ DeviceStatus ReplayHead::command(const geometry::HeadJointState<double>& goal, c
                                format_number(speeds.vergence_rad_s)});
 }
 
-DeviceStatus ReplayHead::read_state(hw::HeadState& state, std::chrono::nanoseconds) {
+DeviceStatus ReplayHead::read_state(hw::HeadState& state, hw::ReadingTime when, std::chrono::nanoseconds) {
   if (!active()) return DeviceStatus::not_active;
-  const auto r = run_.next(device_, "state");
-  if (!r) return DeviceStatus::end_of_stream;
-  if (r->status != DeviceStatus::ok) return r->status;
-  if (r->fields.size() != 4) return DeviceStatus::invalid_reading;
-  state.joints = {number(run_, *r, 0), number(run_, *r, 1), number(run_, *r, 2)};
-  state.moving = number(run_, *r, 3) != 0.0;
-  state.stamp = core::Stamp(r->stamp_ns);
+  Record r;
+  const DeviceStatus status = run_.reading(device_, "state", when, r);
+  if (status != DeviceStatus::ok) return status;
+  if (r.fields.size() != 4) return DeviceStatus::invalid_reading;
+  state.joints = {number(run_, r, 0), number(run_, r, 1), number(run_, r, 2)};
+  state.moving = number(run_, r, 3) != 0.0;
+  state.stamp = core::Stamp(r.stamp_ns);
   return DeviceStatus::ok;
 }
 
@@ -236,15 +264,15 @@ DeviceStatus ReplayBase::move_relative(const hw::Pose2& d, std::chrono::nanoseco
   return run_.compare_command(device_, "move", {format_number(d.x_m), format_number(d.y_m), format_number(d.yaw_rad)});
 }
 
-DeviceStatus ReplayBase::read_odometry(hw::Odometry& odometry, std::chrono::nanoseconds) {
+DeviceStatus ReplayBase::read_odometry(hw::Odometry& odometry, hw::ReadingTime when, std::chrono::nanoseconds) {
   if (!active()) return DeviceStatus::not_active;
-  const auto r = run_.next(device_, "odometry");
-  if (!r) return DeviceStatus::end_of_stream;
-  if (r->status != DeviceStatus::ok) return r->status;
-  odometry.pose = {number(run_, *r, 0), number(run_, *r, 1), number(run_, *r, 2)};
-  odometry.velocity = {number(run_, *r, 3), number(run_, *r, 4), number(run_, *r, 5)};
-  odometry.moving = number(run_, *r, 6) != 0.0;
-  odometry.stamp = core::Stamp(r->stamp_ns);
+  Record r;
+  const DeviceStatus status = run_.reading(device_, "odometry", when, r);
+  if (status != DeviceStatus::ok) return status;
+  odometry.pose = {number(run_, r, 0), number(run_, r, 1), number(run_, r, 2)};
+  odometry.velocity = {number(run_, r, 3), number(run_, r, 4), number(run_, r, 5)};
+  odometry.moving = number(run_, r, 6) != 0.0;
+  odometry.stamp = core::Stamp(r.stamp_ns);
   return DeviceStatus::ok;
 }
 
@@ -269,18 +297,18 @@ DeviceStatus ReplayGripper::lower(std::chrono::nanoseconds) {
   return active() ? run_.compare_command(device_, "lower", {}) : DeviceStatus::not_active;
 }
 
-DeviceStatus ReplayGripper::read_state(hw::GripperState& state, std::chrono::nanoseconds) {
+DeviceStatus ReplayGripper::read_state(hw::GripperState& state, hw::ReadingTime when, std::chrono::nanoseconds) {
   if (!active()) return DeviceStatus::not_active;
-  const auto r = run_.next(device_, "state");
-  if (!r) return DeviceStatus::end_of_stream;
-  if (r->status != DeviceStatus::ok) return r->status;
-  if (r->fields.size() != 5) return DeviceStatus::invalid_reading;
-  state.closed = number(run_, *r, 0) != 0.0;
-  state.lifted = number(run_, *r, 1) != 0.0;
-  state.holding = number(run_, *r, 2) != 0.0;
-  state.busy = number(run_, *r, 3) != 0.0;
-  state.grip_position_m = r->fields[4] == "nan" ? std::numeric_limits<double>::quiet_NaN() : number(run_, *r, 4);
-  state.stamp = core::Stamp(r->stamp_ns);
+  Record r;
+  const DeviceStatus status = run_.reading(device_, "state", when, r);
+  if (status != DeviceStatus::ok) return status;
+  if (r.fields.size() != 5) return DeviceStatus::invalid_reading;
+  state.closed = number(run_, r, 0) != 0.0;
+  state.lifted = number(run_, r, 1) != 0.0;
+  state.holding = number(run_, r, 2) != 0.0;
+  state.busy = number(run_, r, 3) != 0.0;
+  state.grip_position_m = r.fields[4] == "nan" ? std::numeric_limits<double>::quiet_NaN() : number(run_, r, 4);
+  state.stamp = core::Stamp(r.stamp_ns);
   return DeviceStatus::ok;
 }
 

@@ -22,6 +22,20 @@ void require_device_name(const std::string& device) {
                 int(device.size()), "must be non-empty without whitespace");
 }
 
+// Records a read: the reading's stamp and fields() when ok; a failed read at the stamp asked
+// at (latest(): the latest stamp seen, -1).
+template <typename Fields>
+DeviceStatus record_reading(RunWriter& writer, const std::string& device, hw::ReadingTime when,
+                            DeviceStatus status, core::Stamp stamp, const char* kind, Fields fields) {
+  Record r{when.stamp() ? when.stamp()->ns() : -1, device, kind, status, {}, 0};
+  if (status == DeviceStatus::ok) {
+    r.stamp_ns = stamp.ns();
+    r.fields = fields();
+  }
+  writer.write(std::move(r));
+  return status;
+}
+
 // A device that is already active (brought up before it was wrapped) stays as it is.
 DeviceStatus configure_inner(hw::Device& inner) {
   return inner.lifecycle_state() == hw::LifecycleState::unconfigured ? inner.configure() : DeviceStatus::ok;
@@ -112,19 +126,15 @@ DeviceStatus RecordingLens::command_position(double position, std::chrono::nanos
   return status;
 }
 
-DeviceStatus RecordingLens::read_state(hw::LensState& state, std::chrono::nanoseconds timeout) {
+DeviceStatus RecordingLens::read_state(hw::LensState& state, hw::ReadingTime when, std::chrono::nanoseconds timeout) {
   if (!active()) return DeviceStatus::not_active;
-  const DeviceStatus status = inner_.read_state(state, timeout);
-  Record r{-1, device_, "state", status, {}, 0};
-  if (status == DeviceStatus::ok) {
+  const DeviceStatus status = inner_.read_state(state, when, timeout);
+  return record_reading(writer_, device_, when, status, state.stamp, "state", [&] {
     const auto& k = state.intrinsics;
-    r.stamp_ns = state.stamp.ns();
-    r.fields = {format_number(state.position), format_number(k.fx),   format_number(k.fy),
-                format_number(k.cx),          format_number(k.cy),   std::to_string(k.width),
-                std::to_string(k.height),     flag(state.moving)};
-  }
-  writer_.write(std::move(r));
-  return status;
+    return std::vector<std::string>{format_number(state.position), format_number(k.fx),   format_number(k.fy),
+                                    format_number(k.cx),          format_number(k.cy),   std::to_string(k.width),
+                                    std::to_string(k.height),     flag(state.moving)};
+  });
 }
 
 // ---------------------------------------------------------------- head
@@ -149,17 +159,13 @@ DeviceStatus RecordingHead::command(const geometry::HeadJointState<double>& goal
   return status;
 }
 
-DeviceStatus RecordingHead::read_state(hw::HeadState& state, std::chrono::nanoseconds timeout) {
+DeviceStatus RecordingHead::read_state(hw::HeadState& state, hw::ReadingTime when, std::chrono::nanoseconds timeout) {
   if (!active()) return DeviceStatus::not_active;
-  const DeviceStatus status = inner_.read_state(state, timeout);
-  Record r{-1, device_, "state", status, {}, 0};
-  if (status == DeviceStatus::ok) {
-    r.stamp_ns = state.stamp.ns();
-    r.fields = {format_number(state.joints.tilt_rad), format_number(state.joints.vergence_left_rad),
-                format_number(state.joints.vergence_right_rad), flag(state.moving)};
-  }
-  writer_.write(std::move(r));
-  return status;
+  const DeviceStatus status = inner_.read_state(state, when, timeout);
+  return record_reading(writer_, device_, when, status, state.stamp, "state", [&] {
+    return std::vector<std::string>{format_number(state.joints.tilt_rad), format_number(state.joints.vergence_left_rad),
+                                    format_number(state.joints.vergence_right_rad), flag(state.moving)};
+  });
 }
 
 // ---------------------------------------------------------------- base
@@ -186,20 +192,17 @@ DeviceStatus RecordingBase::move_relative(const hw::Pose2& d, std::chrono::nanos
   return status;
 }
 
-DeviceStatus RecordingBase::read_odometry(hw::Odometry& odometry, std::chrono::nanoseconds timeout) {
+DeviceStatus RecordingBase::read_odometry(hw::Odometry& odometry, hw::ReadingTime when,
+                                          std::chrono::nanoseconds timeout) {
   if (!active()) return DeviceStatus::not_active;
-  const DeviceStatus status = inner_.read_odometry(odometry, timeout);
-  Record r{-1, device_, "odometry", status, {}, 0};
-  if (status == DeviceStatus::ok) {
+  const DeviceStatus status = inner_.read_odometry(odometry, when, timeout);
+  return record_reading(writer_, device_, when, status, odometry.stamp, "odometry", [&] {
     const auto& p = odometry.pose;
     const auto& v = odometry.velocity;
-    r.stamp_ns = odometry.stamp.ns();
-    r.fields = {format_number(p.x_m),    format_number(p.y_m),    format_number(p.yaw_rad),
-                format_number(v.vx_m_s), format_number(v.vy_m_s), format_number(v.omega_rad_s),
-                flag(odometry.moving)};
-  }
-  writer_.write(std::move(r));
-  return status;
+    return std::vector<std::string>{format_number(p.x_m),    format_number(p.y_m),    format_number(p.yaw_rad),
+                                    format_number(v.vx_m_s), format_number(v.vy_m_s), format_number(v.omega_rad_s),
+                                    flag(odometry.moving)};
+  });
 }
 
 DeviceStatus RecordingBase::stop() noexcept {
@@ -239,17 +242,15 @@ DeviceStatus RecordingGripper::lower(std::chrono::nanoseconds t) {
   return active() ? record("lower", inner_.lower(t)) : DeviceStatus::not_active;
 }
 
-DeviceStatus RecordingGripper::read_state(hw::GripperState& state, std::chrono::nanoseconds timeout) {
+DeviceStatus RecordingGripper::read_state(hw::GripperState& state, hw::ReadingTime when,
+                                          std::chrono::nanoseconds timeout) {
   if (!active()) return DeviceStatus::not_active;
-  const DeviceStatus status = inner_.read_state(state, timeout);
-  Record r{-1, device_, "state", status, {}, 0};
-  if (status == DeviceStatus::ok) {
-    r.stamp_ns = state.stamp.ns();
-    r.fields = {flag(state.closed), flag(state.lifted), flag(state.holding), flag(state.busy),
-                std::isfinite(state.grip_position_m) ? format_number(state.grip_position_m) : "nan"};
-  }
-  writer_.write(std::move(r));
-  return status;
+  const DeviceStatus status = inner_.read_state(state, when, timeout);
+  return record_reading(writer_, device_, when, status, state.stamp, "state", [&] {
+    return std::vector<std::string>{flag(state.closed), flag(state.lifted), flag(state.holding), flag(state.busy),
+                                    std::isfinite(state.grip_position_m) ? format_number(state.grip_position_m)
+                                                                         : "nan"};
+  });
 }
 
 }  // namespace activesense::replay

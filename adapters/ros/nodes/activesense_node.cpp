@@ -161,12 +161,6 @@ class TaskNode {
     right_lens_ = std::make_unique<as::ros::TopicLens>(lens_model(p, "right"), *joints_, *lens_commander_,
                                                        topics_.zoom_right_joint);
     base_ = std::make_unique<as::ros::TopicBase>(node, topics_.base);
-    // The head's, lenses' and base's readings are the ones at the stamp of the frame being
-    // processed: the task may run behind the topics.
-    cameras_->on_frame_stamp = [this](as::core::Stamp stamp) {
-      joints_->set_reference_stamp(stamp);
-      base_->set_reference_stamp(stamp);
-    };
     gripper_ = std::make_unique<as::ros::TopicGripper>(*joints_, *gripper_commander_, topics_.gripper);
     rig_ = std::make_unique<as::hw::StereoRig>(cameras_->left(), cameras_->right(), *left_lens_, *right_lens_, *head_,
                                                std::max(slop, std::chrono::nanoseconds(1)));

@@ -107,14 +107,15 @@ class SimBridge {
     right_info_.publish(as::ros::to_camera_info(frame.right_lens.intrinsics, stamp, prefix_ + "right_camera"));
 
     as::hw::GripperState gripper;
-    robot_.gripper().read_state(gripper, 10ms);
+    const auto at_frame = as::hw::ReadingTime::at(frame.stamp);
+    robot_.gripper().read_state(gripper, at_frame, 10ms);
     const auto& g = t.gripper;
     sensor_msgs::JointState joints;
     joints.header.stamp = as::ros::to_ros_time(stamp);
     joints.name = {t.head_joints.tilt, t.head_joints.vergence_left, t.head_joints.vergence_right, t.zoom_left_joint,
                    t.zoom_right_joint, g.jaw, g.lift};
     as::hw::HeadState head;
-    robot_.head().read_state(head, 10ms);
+    robot_.head().read_state(head, at_frame, 10ms);
     const double jaw = gripper.closed ? (gripper.holding ? 2.0 * robot_.world().parameters().object.semi_axis_x_m : g.jaw_closed)
                                       : g.jaw_open;
     joints.position = {frame.joints.tilt_rad, frame.joints.vergence_left_rad, frame.joints.vergence_right_rad,
@@ -127,7 +128,7 @@ class SimBridge {
     joint_states_.publish(joints);
 
     as::hw::Odometry odometry;
-    robot_.base().read_odometry(odometry, 10ms);
+    robot_.base().read_odometry(odometry, at_frame, 10ms);
     const nav_msgs::Odometry odom =
         as::ros::to_odometry_message(odometry, stamp, prefix_ + "odom", prefix_ + "base_link");
     odometry_.publish(odom);
@@ -172,7 +173,7 @@ class SimBridge {
       return;
     }
     as::hw::HeadState now;
-    robot_.head().read_state(now, 10ms);
+    robot_.head().read_state(now, as::hw::ReadingTime::latest(), 10ms);
     const as::geometry::HeadJointState<double> target{goal->positions.at(names.tilt),
                                                       goal->positions.at(names.vergence_left),
                                                       goal->positions.at(names.vergence_right)};

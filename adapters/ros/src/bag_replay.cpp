@@ -1,5 +1,8 @@
 #include "activesense/ros/bag_replay.hpp"
 
+#include <algorithm>
+#include <limits>
+
 #include <rosbag/bag.h>
 #include <rosbag/view.h>
 #include <sensor_msgs/CameraInfo.h>
@@ -132,8 +135,6 @@ hw::DeviceStatus BagCamera::grab(hw::Frame& frame, std::chrono::nanoseconds) {
     ++cursor_->next;
     next.sequence = sequence_++;
     ++messages_;
-    last_stamp_ = next.stamp;
-    bag_.advance_to(next.stamp);
     frame = std::move(next);
     return hw::DeviceStatus::ok;
   } catch (const std::exception& error) {  // rosbag::BagException, core::InvalidArgument
@@ -148,12 +149,13 @@ hw::DeviceStatus BagCamera::grab(hw::Frame& frame, std::chrono::nanoseconds) {
   }
 }
 
-const geometry::PinholeIntrinsics<double>& BagCamera::intrinsics() const { return calibration_.at(last_stamp_); }
+const geometry::PinholeIntrinsics<double>& BagCamera::intrinsics(core::Stamp stamp) const {
+  return calibration_.in_force(stamp);
+}
 
 // ---- joints -------------------------------------------------------------------------------
 
-BagJointStates::BagJointStates(BagReader& bag, const std::string& topic, const std::vector<std::string>& joints)
-    : bag_(bag) {
+BagJointStates::BagJointStates(BagReader& bag, const std::string& topic, const std::vector<std::string>& joints) {
   const std::string name = bag.require(topic, {joint_state_type});
   try {
     for (const rosbag::MessageInstance& m : rosbag::View(bag.impl().bag, rosbag::TopicQuery(name))) {
@@ -179,10 +181,9 @@ BagJointStates::BagJointStates(BagReader& bag, const std::string& topic, const s
   }
 }
 
-std::vector<JointSample> BagJointStates::at_cursor(const std::vector<std::string>& joints) const {
-  std::vector<JointSample> samples;
-  for (const auto& joint : joints) samples.push_back(joints_.at(joint).at(bag_.cursor()));
-  return samples;
+hw::DeviceStatus BagJointStates::read(const std::vector<std::string>& joints, hw::ReadingTime when,
+                                      std::vector<JointSample>& samples) const {
+  return joint_samples(joints_, joints, when, samples);
 }
 
 BagHead::BagHead(BagReader& bag, geometry::StereoHead<double> geometry, const std::string& joint_states,
@@ -197,11 +198,12 @@ hw::DeviceStatus BagHead::command(const geometry::HeadJointState<double>& goal, 
   return hw::DeviceStatus::ok;
 }
 
-hw::DeviceStatus BagHead::read_state(hw::HeadState& state, std::chrono::nanoseconds) {
+hw::DeviceStatus BagHead::read_state(hw::HeadState& state, hw::ReadingTime when, std::chrono::nanoseconds) {
   if (!active()) return hw::DeviceStatus::not_active;
-  const std::vector<JointSample> samples = joints_.at_cursor(names_.all());
+  std::vector<JointSample> samples;
+  const hw::DeviceStatus status = joints_.read(names_.all(), when, samples);
+  if (status != hw::DeviceStatus::ok) return status;
   state.joints = {samples[0].position, samples[1].position, samples[2].position};
-  if (!state.joints.all_finite()) return hw::DeviceStatus::invalid_reading;
   state.moving = joints_moving(samples, {}, 1e-3, 0.0);
   state.stamp = std::max({samples[0].stamp, samples[1].stamp, samples[2].stamp});
   return hw::DeviceStatus::ok;
@@ -219,12 +221,15 @@ hw::DeviceStatus BagLens::command_position(double position, std::chrono::nanosec
   return hw::DeviceStatus::ok;
 }
 
-hw::DeviceStatus BagLens::read_state(hw::LensState& state, std::chrono::nanoseconds) {
+hw::DeviceStatus BagLens::read_state(hw::LensState& state, hw::ReadingTime when, std::chrono::nanoseconds) {
   if (!active()) return hw::DeviceStatus::not_active;
-  const JointSample sample = joints_.at_cursor({joint_}).front();
-  if (!std::isfinite(sample.position)) return hw::DeviceStatus::invalid_reading;
+  std::vector<JointSample> samples;
+  const hw::DeviceStatus status = joints_.read({joint_}, when, samples);
+  if (status != hw::DeviceStatus::ok) return status;
+  const JointSample& sample = samples.front();
   state.position = sample.position;
-  state.intrinsics = camera_ ? camera_->intrinsics() : calibration_.intrinsics(calibration_.clamp_position(sample.position));
+  state.intrinsics = camera_ ? camera_->intrinsics(sample.stamp)
+                             : calibration_.intrinsics(calibration_.clamp_position(sample.position));
   state.moving = joints_moving({sample}, {}, 1e-3, 0.0);
   state.stamp = sample.stamp;
   return hw::DeviceStatus::ok;

@@ -43,29 +43,40 @@ void JointStateListener::on_message(const sensor_msgs::JointState& message) {
   }
 }
 
+hw::DeviceStatus joint_samples(const JointHistories& joints, const std::vector<std::string>& names,
+                               hw::ReadingTime when, std::vector<JointSample>& samples) {
+  const auto interpolate = [](const JointSample& a, const JointSample& b, double f, core::Stamp stamp) {
+    return JointSample{a.position + f * (b.position - a.position), a.velocity + f * (b.velocity - a.velocity),
+                       a.effort + f * (b.effort - a.effort), stamp};
+  };
+  samples.clear();
+  for (const auto& name : names) {
+    const StampedHistory<JointSample>& kept = joints.at(name);
+    JointSample sample = kept.latest();
+    if (when.stamp()) {
+      const hw::DeviceStatus status = kept.at(*when.stamp(), sample, interpolate);
+      if (status != hw::DeviceStatus::ok) return status;
+    }
+    if (!std::isfinite(sample.position)) return hw::DeviceStatus::invalid_reading;
+    samples.push_back(sample);
+  }
+  return hw::DeviceStatus::ok;
+}
+
 hw::DeviceStatus JointStateListener::read(const std::vector<std::string>& names, std::vector<JointSample>& samples,
-                                          std::chrono::nanoseconds timeout) {
-  const auto start = std::chrono::steady_clock::now();
-  // Heard at all, and (with a reference) heard at or after the reference.
-  const auto heard = [&](bool up_to_reference) {
+                                          hw::ReadingTime when, std::chrono::nanoseconds timeout) {
+  // Every joint heard and, for a stamp, heard at or after it.
+  const auto heard = [&] {
     for (const auto& name : names) {
       const auto found = joints_.find(name);
-      if (found == joints_.end()) return false;
-      if (up_to_reference && reference_ && found->second.latest_stamp() < *reference_) return false;
+      if (found == joints_.end() || (when.stamp() && found->second.latest_stamp() < *when.stamp())) return false;
     }
     return true;
   };
-  // Joints that lag the reference (or a clock that differs) get reference_wait, then the latest
-  // heard will do.
-  serve_until(queue_, start + std::min(timeout, reference_wait), [&] { return heard(true); });
-  if (!serve_until(queue_, start + timeout, [&] { return heard(false); })) return hw::DeviceStatus::timeout;
-  samples.clear();
-  for (const auto& name : names) {
-    const StampedHistory<JointSample>& kept = joints_.at(name);
-    samples.push_back(reference_ ? kept.at(*reference_) : kept.latest());
-    if (!std::isfinite(samples.back().position)) return hw::DeviceStatus::invalid_reading;
+  if (!serve_until(queue_, std::chrono::steady_clock::now() + timeout, heard)) {
+    return when.stamp() ? hw::DeviceStatus::not_yet : hw::DeviceStatus::timeout;
   }
-  return hw::DeviceStatus::ok;
+  return joint_samples(joints_, names, when, samples);
 }
 
 JointCommander::JointCommander(const ::ros::NodeHandle& node, JointCommandTopics topics)

@@ -13,6 +13,22 @@
 
 namespace activesense::ros {
 
+namespace {
+
+// The odometry a fraction f of the way from a to b, stamped `stamp`.
+hw::Odometry interpolate(const hw::Odometry& a, const hw::Odometry& b, double f, core::Stamp stamp) {
+  const auto mix = [f](double x, double y) { return x + f * (y - x); };
+  hw::Odometry odometry;
+  odometry.pose = {mix(a.pose.x_m, b.pose.x_m), mix(a.pose.y_m, b.pose.y_m),
+                   core::wrap_pi(a.pose.yaw_rad + f * core::circular_difference(b.pose.yaw_rad, a.pose.yaw_rad))};
+  odometry.velocity = {mix(a.velocity.vx_m_s, b.velocity.vx_m_s), mix(a.velocity.vy_m_s, b.velocity.vy_m_s),
+                       mix(a.velocity.omega_rad_s, b.velocity.omega_rad_s)};
+  odometry.stamp = stamp;
+  return odometry;
+}
+
+}  // namespace
+
 TopicBase::TopicBase(const ::ros::NodeHandle& node, BaseTopics topics) : topics_(std::move(topics)), node_(node) {
   node_.setCallbackQueue(&queue_);
   cmd_vel_ = node_.advertise<geometry_msgs::Twist>(topics_.cmd_vel, 10);
@@ -47,7 +63,7 @@ hw::DeviceStatus TopicBase::move_relative(const hw::Pose2& displacement, std::ch
   if (!active()) return hw::DeviceStatus::not_active;
   if (!displacement.all_finite()) return hw::DeviceStatus::invalid_argument;
   hw::Odometry heard;
-  const hw::DeviceStatus status = read_odometry(heard, timeout);
+  const hw::DeviceStatus status = read_odometry(heard, hw::ReadingTime::latest(), timeout);
   if (status != hw::DeviceStatus::ok) return status;
   const hw::Odometry& now = odometry_.latest();  // the displacement starts from where the base is
   const double c = std::cos(now.pose.yaw_rad), s = std::sin(now.pose.yaw_rad);
@@ -55,17 +71,24 @@ hw::DeviceStatus TopicBase::move_relative(const hw::Pose2& displacement, std::ch
                              now.pose.y_m + s * displacement.x_m + c * displacement.y_m,
                              core::wrap_pi(now.pose.yaw_rad + displacement.yaw_rad)};
   hw::Odometry started;
-  return read_odometry(started, timeout);
+  return read_odometry(started, hw::ReadingTime::latest(), timeout);
 }
 
-hw::DeviceStatus TopicBase::read_odometry(hw::Odometry& odometry, std::chrono::nanoseconds timeout) {
+hw::DeviceStatus TopicBase::read_odometry(hw::Odometry& odometry, hw::ReadingTime when,
+                                          std::chrono::nanoseconds timeout) {
   if (!active()) return hw::DeviceStatus::not_active;
-  const auto start = std::chrono::steady_clock::now();
-  // Heard at all and, with a reference, up to it (after reference_wait, the latest will do).
-  serve_until(queue_, start + std::min(timeout, reference_wait),
-              [&] { return !odometry_.empty() && !(reference_ && odometry_.latest_stamp() < *reference_); });
-  if (!serve_until(queue_, start + timeout, [&] { return !odometry_.empty(); })) return hw::DeviceStatus::timeout;
-  odometry = reference_ ? odometry_.at(*reference_) : odometry_.latest();
+  const auto& stamp = when.stamp();
+  // Heard at all and, for a stamp, heard at or after it.
+  if (!serve_until(queue_, std::chrono::steady_clock::now() + timeout,
+                   [&] { return !odometry_.empty() && !(stamp && odometry_.latest_stamp() < *stamp); })) {
+    return stamp ? hw::DeviceStatus::not_yet : hw::DeviceStatus::timeout;
+  }
+  hw::Odometry answer = odometry_.latest();
+  if (stamp) {
+    const hw::DeviceStatus status = odometry_.at(*stamp, answer, interpolate);
+    if (status != hw::DeviceStatus::ok) return status;
+  }
+  odometry = answer;
   odometry.moving = false;
   if (relative_goal_) {
     // The remaining displacement in the base frame (by the latest odometry), closed proportionally.

@@ -145,9 +145,9 @@ class StereoTopicCameras::Impl {
     int index_;
   };
 
-  Impl(StereoTopicCameras& owner, const ::ros::NodeHandle& node, std::array<CameraTopics, 2> topics,
-       std::chrono::nanoseconds slop, std::size_t queue_size)
-      : owner_(owner), topics_(std::move(topics)), slop_(slop), queue_size_(queue_size), node_(node) {
+  Impl(const ::ros::NodeHandle& node, std::array<CameraTopics, 2> topics, std::chrono::nanoseconds slop,
+       std::size_t queue_size)
+      : topics_(std::move(topics)), slop_(slop), queue_size_(queue_size), node_(node) {
     core::require(topics_[0].transport == topics_[1].transport, "transport", 0,
                   "must be the same for both cameras of a stereo pair");
     core::require(slop.count() >= 0, "slop_ns", double(slop.count()), "must not be negative");
@@ -183,7 +183,6 @@ class StereoTopicCameras::Impl {
     if (frames.empty()) return hw::DeviceStatus::invalid_reading;
     frame = std::move(frames.front());
     frames.pop_front();
-    if (index == 0 && owner_.on_frame_stamp) owner_.on_frame_stamp(frame.stamp);
     return hw::DeviceStatus::ok;
   }
 
@@ -237,7 +236,6 @@ class StereoTopicCameras::Impl {
     dropped_ += std::max(dropped_left, dropped_right);
   }
 
-  StereoTopicCameras& owner_;
   std::array<CameraTopics, 2> topics_;
   std::chrono::nanoseconds slop_;
   std::size_t queue_size_;
@@ -249,7 +247,7 @@ class StereoTopicCameras::Impl {
 
 StereoTopicCameras::StereoTopicCameras(const ::ros::NodeHandle& node, CameraTopics left, CameraTopics right,
                                        std::chrono::nanoseconds slop, std::size_t queue_size)
-    : impl_(std::make_unique<Impl>(*this, node, std::array<CameraTopics, 2>{std::move(left), std::move(right)}, slop,
+    : impl_(std::make_unique<Impl>(node, std::array<CameraTopics, 2>{std::move(left), std::move(right)}, slop,
                                    queue_size)) {}
 
 StereoTopicCameras::~StereoTopicCameras() = default;

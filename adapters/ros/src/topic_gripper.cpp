@@ -35,11 +35,12 @@ hw::DeviceStatus TopicGripper::lower(std::chrono::nanoseconds) {
   return send(configuration_.lift, configuration_.lift_down, lift_goal_);
 }
 
-hw::DeviceStatus TopicGripper::read_state(hw::GripperState& state, std::chrono::nanoseconds timeout) {
+hw::DeviceStatus TopicGripper::read_state(hw::GripperState& state, hw::ReadingTime when,
+                                          std::chrono::nanoseconds timeout) {
   if (!active()) return hw::DeviceStatus::not_active;
   const GripperJoints& c = configuration_;
   std::vector<JointSample> samples;
-  const hw::DeviceStatus status = joints_.read({c.jaw, c.lift}, samples, timeout);
+  const hw::DeviceStatus status = joints_.read({c.jaw, c.lift}, samples, when, timeout);
   if (status != hw::DeviceStatus::ok) return status;
   const JointSample& jaw = samples[0];
   const JointSample& lift = samples[1];

@@ -22,7 +22,7 @@ hw::DeviceStatus TopicHead::command(const geometry::HeadJointState<double>& goal
   }
   double duration_s = 0.0;
   hw::HeadState now;
-  if (read_state(now, timeout) == hw::DeviceStatus::ok) {
+  if (read_state(now, hw::ReadingTime::latest(), timeout) == hw::DeviceStatus::ok) {
     duration_s = std::max({motion_duration_s(now.joints.tilt_rad, goal.tilt_rad, speeds.tilt_rad_s),
                            motion_duration_s(now.joints.vergence_left_rad, goal.vergence_left_rad, speeds.vergence_rad_s),
                            motion_duration_s(now.joints.vergence_right_rad, goal.vergence_right_rad,
@@ -34,10 +34,10 @@ hw::DeviceStatus TopicHead::command(const geometry::HeadJointState<double>& goal
   return status;
 }
 
-hw::DeviceStatus TopicHead::read_state(hw::HeadState& state, std::chrono::nanoseconds timeout) {
+hw::DeviceStatus TopicHead::read_state(hw::HeadState& state, hw::ReadingTime when, std::chrono::nanoseconds timeout) {
   if (!active()) return hw::DeviceStatus::not_active;
   std::vector<JointSample> samples;
-  const hw::DeviceStatus status = joints_.read(names_.all(), samples, timeout);
+  const hw::DeviceStatus status = joints_.read(names_.all(), samples, when, timeout);
   if (status != hw::DeviceStatus::ok) return status;
   state.joints = {samples[0].position, samples[1].position, samples[2].position};
   const std::vector<double> goal =

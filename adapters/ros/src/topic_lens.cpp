@@ -18,10 +18,10 @@ hw::DeviceStatus TopicLens::command_position(double position, std::chrono::nanos
   return status;
 }
 
-hw::DeviceStatus TopicLens::read_state(hw::LensState& state, std::chrono::nanoseconds timeout) {
+hw::DeviceStatus TopicLens::read_state(hw::LensState& state, hw::ReadingTime when, std::chrono::nanoseconds timeout) {
   if (!active()) return hw::DeviceStatus::not_active;
   std::vector<JointSample> samples;
-  const hw::DeviceStatus status = joints_.read({joint_}, samples, timeout);
+  const hw::DeviceStatus status = joints_.read({joint_}, samples, when, timeout);
   if (status != hw::DeviceStatus::ok) return status;
   const double position = samples[0].position;
   const double slack = 1e-9 * (calibration_.max_position() - calibration_.min_position());

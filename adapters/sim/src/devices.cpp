@@ -1,5 +1,7 @@
 #include "activesense/sim/devices.hpp"
 
+#include "activesense/hw/on_request.hpp"
+
 namespace activesense::sim {
 
 using hw::DeviceStatus;
@@ -8,6 +10,19 @@ using hw::DeviceStatus;
 #define ACTIVESENSE_SIM_GUARD()                          \
   if (!active()) return DeviceStatus::not_active;        \
   if (const DeviceStatus f = fault(world_); f != DeviceStatus::ok) return f
+
+namespace {
+
+// A reading of the world at `when`, taken by `read` (the world's time is the only clock).
+template <typename Read>
+DeviceStatus read_world(const World& world, hw::ReadingTime when, std::chrono::nanoseconds timeout, Read read) {
+  return hw::read_on_request(when, timeout, hw::on_request_tolerance, [&](std::chrono::nanoseconds) {
+    read();
+    return DeviceStatus::ok;
+  }, [&] { return world.now(); });
+}
+
+}  // namespace
 
 DeviceStatus SimCamera::grab(hw::Frame& frame, std::chrono::nanoseconds) {
   ACTIVESENSE_SIM_GUARD();
@@ -26,13 +41,14 @@ DeviceStatus SimLens::command_position(double position, std::chrono::nanoseconds
   return DeviceStatus::ok;
 }
 
-DeviceStatus SimLens::read_state(hw::LensState& state, std::chrono::nanoseconds) {
+DeviceStatus SimLens::read_state(hw::LensState& state, hw::ReadingTime when, std::chrono::nanoseconds timeout) {
   ACTIVESENSE_SIM_GUARD();
-  state.position = world_.lens_position(side_);
-  state.intrinsics = calibration().intrinsics(state.position);
-  state.moving = world_.lens_moving(side_);
-  state.stamp = world_.now();
-  return DeviceStatus::ok;
+  return read_world(world_, when, timeout, [&] {
+    state.position = world_.lens_position(side_);
+    state.intrinsics = calibration().intrinsics(state.position);
+    state.moving = world_.lens_moving(side_);
+    state.stamp = world_.now();
+  });
 }
 
 DeviceStatus SimHead::command(const geometry::HeadJointState<double>& goal, const hw::HeadSpeeds& speeds,
@@ -45,10 +61,9 @@ DeviceStatus SimHead::command(const geometry::HeadJointState<double>& goal, cons
   return DeviceStatus::ok;
 }
 
-DeviceStatus SimHead::read_state(hw::HeadState& state, std::chrono::nanoseconds) {
+DeviceStatus SimHead::read_state(hw::HeadState& state, hw::ReadingTime when, std::chrono::nanoseconds timeout) {
   ACTIVESENSE_SIM_GUARD();
-  state = world_.head_reading();
-  return DeviceStatus::ok;
+  return read_world(world_, when, timeout, [&] { state = world_.head_reading(); });
 }
 
 DeviceStatus SimBase::command_velocity(const hw::BaseVelocity& velocity, std::chrono::nanoseconds) {
@@ -65,10 +80,9 @@ DeviceStatus SimBase::move_relative(const hw::Pose2& displacement, std::chrono::
   return DeviceStatus::ok;
 }
 
-DeviceStatus SimBase::read_odometry(hw::Odometry& odometry, std::chrono::nanoseconds) {
+DeviceStatus SimBase::read_odometry(hw::Odometry& odometry, hw::ReadingTime when, std::chrono::nanoseconds timeout) {
   ACTIVESENSE_SIM_GUARD();
-  odometry = world_.odometry();
-  return DeviceStatus::ok;
+  return read_world(world_, when, timeout, [&] { odometry = world_.odometry(); });
 }
 
 DeviceStatus SimBase::stop() noexcept {
@@ -88,10 +102,9 @@ DeviceStatus SimGripper::close(std::chrono::nanoseconds) { return act(World::Gri
 DeviceStatus SimGripper::lift(std::chrono::nanoseconds) { return act(World::GripperAction::lift); }
 DeviceStatus SimGripper::lower(std::chrono::nanoseconds) { return act(World::GripperAction::lower); }
 
-DeviceStatus SimGripper::read_state(hw::GripperState& state, std::chrono::nanoseconds) {
+DeviceStatus SimGripper::read_state(hw::GripperState& state, hw::ReadingTime when, std::chrono::nanoseconds timeout) {
   ACTIVESENSE_SIM_GUARD();
-  state = world_.gripper_state();
-  return DeviceStatus::ok;
+  return read_world(world_, when, timeout, [&] { state = world_.gripper_state(); });
 }
 
 #undef ACTIVESENSE_SIM_GUARD

@@ -28,18 +28,20 @@ hw::DeviceStatus ZoomLens::command_position(double position, std::chrono::nanose
   return status;
 }
 
-hw::DeviceStatus ZoomLens::read_state(hw::LensState& state, std::chrono::nanoseconds) {
+hw::DeviceStatus ZoomLens::read_state(hw::LensState& state, hw::ReadingTime when, std::chrono::nanoseconds timeout) {
   if (!active()) return hw::DeviceStatus::not_active;
-  std::int32_t value = 0;
-  const hw::DeviceStatus status = control_.get(value);
-  if (status != hw::DeviceStatus::ok) return status;
-  if (value < range_.minimum || value > range_.maximum) return hw::DeviceStatus::invalid_reading;
-  const auto now = std::chrono::steady_clock::now();
-  state.position = calibration_.clamp_position(double(value));
-  state.intrinsics = calibration_.intrinsics(state.position);
-  state.moving = has_command_ && (value != commanded_ || now - commanded_at_ < settle_time_);
-  state.stamp = core::Stamp::from_steady(now);
-  return hw::DeviceStatus::ok;
+  return hw::read_on_request(when, timeout, reading_tolerance, [&](std::chrono::nanoseconds) {
+    std::int32_t value = 0;
+    const hw::DeviceStatus status = control_.get(value);
+    if (status != hw::DeviceStatus::ok) return status;
+    if (value < range_.minimum || value > range_.maximum) return hw::DeviceStatus::invalid_reading;
+    const auto now = std::chrono::steady_clock::now();
+    state.position = calibration_.clamp_position(double(value));
+    state.intrinsics = calibration_.intrinsics(state.position);
+    state.moving = has_command_ && (value != commanded_ || now - commanded_at_ < settle_time_);
+    state.stamp = core::Stamp::from_steady(now);
+    return hw::DeviceStatus::ok;
+  });
 }
 
 }  // namespace activesense::v4l2

@@ -9,6 +9,7 @@
 
 #include "activesense/core/time.hpp"
 #include "activesense/hw/device.hpp"
+#include "activesense/hw/reading_time.hpp"
 
 namespace activesense::hw {
 
@@ -45,7 +46,9 @@ class Base : public Device {
  public:
   virtual DeviceStatus command_velocity(const BaseVelocity& velocity, std::chrono::nanoseconds timeout) = 0;
   virtual DeviceStatus move_relative(const Pose2& displacement, std::chrono::nanoseconds timeout) = 0;
-  virtual DeviceStatus read_odometry(Odometry& odometry, std::chrono::nanoseconds timeout) = 0;
+  /// The odometry at `when` (the ReadingTime contract, hw/reading_time.hpp): ok with the pose
+  /// that held then, its `stamp` when it was taken; too_old, not_yet, or the device's failure.
+  virtual DeviceStatus read_odometry(Odometry& odometry, ReadingTime when, std::chrono::nanoseconds timeout) = 0;
   /// Stops all motion now; safe to call in any state, from error paths, and repeatedly.
   virtual DeviceStatus stop() noexcept = 0;
 };

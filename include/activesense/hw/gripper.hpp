@@ -8,6 +8,7 @@
 
 #include "activesense/core/time.hpp"
 #include "activesense/hw/device.hpp"
+#include "activesense/hw/reading_time.hpp"
 
 namespace activesense::hw {
 
@@ -30,7 +31,9 @@ class Gripper : public Device {
   virtual DeviceStatus close(std::chrono::nanoseconds timeout) = 0;
   virtual DeviceStatus lift(std::chrono::nanoseconds timeout) = 0;
   virtual DeviceStatus lower(std::chrono::nanoseconds timeout) = 0;
-  virtual DeviceStatus read_state(GripperState& state, std::chrono::nanoseconds timeout) = 0;
+  /// The gripper at `when` (the ReadingTime contract, hw/reading_time.hpp): ok with the state
+  /// that held then, its `stamp` when it was taken; too_old, not_yet, or the device's failure.
+  virtual DeviceStatus read_state(GripperState& state, ReadingTime when, std::chrono::nanoseconds timeout) = 0;
 };
 
 }  // namespace activesense::hw

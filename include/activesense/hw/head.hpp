@@ -8,6 +8,7 @@
 #include "activesense/core/time.hpp"
 #include "activesense/geometry/stereo_head.hpp"
 #include "activesense/hw/device.hpp"
+#include "activesense/hw/reading_time.hpp"
 
 namespace activesense::hw {
 
@@ -33,7 +34,9 @@ class Head : public Device {
 
   virtual DeviceStatus command(const geometry::HeadJointState<double>& goal, const HeadSpeeds& speeds,
                                std::chrono::nanoseconds timeout) = 0;
-  virtual DeviceStatus read_state(HeadState& state, std::chrono::nanoseconds timeout) = 0;
+  /// The joints at `when` (the ReadingTime contract, hw/reading_time.hpp): ok with the state
+  /// that held then, its `stamp` when it was taken; too_old, not_yet, or the device's failure.
+  virtual DeviceStatus read_state(HeadState& state, ReadingTime when, std::chrono::nanoseconds timeout) = 0;
 
   const geometry::HeadJointLimits<double>& limits() const { return geometry().limits(); }
 

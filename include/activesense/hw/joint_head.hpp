@@ -13,6 +13,7 @@
 #include "activesense/core/time.hpp"
 #include "activesense/hw/head.hpp"
 #include "activesense/hw/joint.hpp"
+#include "activesense/hw/on_request.hpp"
 
 namespace activesense::hw {
 
@@ -35,7 +36,9 @@ struct HeadJoints {
 
 /// A head on three joints. Goals are checked against the head's limits (geometry()) and, mapped,
 /// against each device's limits before anything is sent. The head is moving while any joint is;
-/// its stamp is the latest joint reading's. The joints must outlive the head.
+/// its stamp is the latest joint reading's. Joints sample on request (a pan-tilt unit, servos)
+/// and stamp their readings with the steady clock: read_state() answers ReadingTime::at(s) by
+/// hw::read_on_request on that clock, within reading_tolerance. The joints must outlive the head.
 class JointHead final : public Head {
  public:
   /// Throws core::InvalidArgument for a missing joint or a sign other than +-1.
@@ -72,21 +75,27 @@ class JointHead final : public Head {
     return status;
   }
 
-  DeviceStatus read_state(HeadState& state, std::chrono::nanoseconds timeout) override {
+  DeviceStatus read_state(HeadState& state, ReadingTime when, std::chrono::nanoseconds timeout) override {
     if (!active()) return DeviceStatus::not_active;
-    JointReading tilt, left, right;
-    DeviceStatus status = joints_.tilt->read(tilt, timeout);
-    if (status == DeviceStatus::ok) status = joints_.vergence_left->read(left, timeout);
-    if (status == DeviceStatus::ok) status = joints_.vergence_right->read(right, timeout);
-    if (status != DeviceStatus::ok) return status;
-    state.joints.tilt_rad = joints_.tilt_mapping.to_head(tilt.angle_rad);
-    state.joints.vergence_left_rad = joints_.vergence_left_mapping.to_head(left.angle_rad);
-    state.joints.vergence_right_rad = joints_.vergence_right_mapping.to_head(right.angle_rad);
-    if (!state.joints.all_finite()) return DeviceStatus::invalid_reading;
-    state.moving = tilt.moving || left.moving || right.moving;
-    state.stamp = std::max({tilt.stamp, left.stamp, right.stamp});
-    return DeviceStatus::ok;
+    return read_on_request(when, timeout, reading_tolerance, [&](std::chrono::nanoseconds left_time) {
+      JointReading tilt, left, right;
+      DeviceStatus status = joints_.tilt->read(tilt, left_time);
+      if (status == DeviceStatus::ok) status = joints_.vergence_left->read(left, left_time);
+      if (status == DeviceStatus::ok) status = joints_.vergence_right->read(right, left_time);
+      if (status != DeviceStatus::ok) return status;
+      state.joints.tilt_rad = joints_.tilt_mapping.to_head(tilt.angle_rad);
+      state.joints.vergence_left_rad = joints_.vergence_left_mapping.to_head(left.angle_rad);
+      state.joints.vergence_right_rad = joints_.vergence_right_mapping.to_head(right.angle_rad);
+      if (!state.joints.all_finite()) return DeviceStatus::invalid_reading;
+      state.moving = tilt.moving || left.moving || right.moving;
+      state.stamp = std::max({tilt.stamp, left.stamp, right.stamp});
+      return DeviceStatus::ok;
+    });
   }
+
+  /// How far in the past a stamp may lie for read_state() to answer it with the joints' current
+  /// readings (hw::read_on_request).
+  std::chrono::nanoseconds reading_tolerance = on_request_tolerance;
 
  protected:
   DeviceStatus on_configure() override {

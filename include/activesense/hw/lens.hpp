@@ -9,6 +9,7 @@
 #include "activesense/core/time.hpp"
 #include "activesense/geometry/zoom_lens.hpp"
 #include "activesense/hw/device.hpp"
+#include "activesense/hw/reading_time.hpp"
 
 namespace activesense::hw {
 
@@ -28,7 +29,9 @@ class Lens : public Device {
   virtual const geometry::ZoomLensModel<double>& calibration() const = 0;
 
   virtual DeviceStatus command_position(double position, std::chrono::nanoseconds timeout) = 0;
-  virtual DeviceStatus read_state(LensState& state, std::chrono::nanoseconds timeout) = 0;
+  /// The lens at `when` (the ReadingTime contract, hw/reading_time.hpp): ok with the state that
+  /// held then, its `stamp` when it was taken; too_old, not_yet, or the device's failure.
+  virtual DeviceStatus read_state(LensState& state, ReadingTime when, std::chrono::nanoseconds timeout) = 0;
 
   /// Commands the motor position that gives focal length `fx_px` by the calibration.
   DeviceStatus command_focal_length(double fx_px, std::chrono::nanoseconds timeout) {

@@ -30,7 +30,8 @@ struct StereoFrame {
 };
 
 /// Grabs both cameras until their stamps agree within `max_skew`, then reads the head and both
-/// lenses. Holds references: the devices must outlive the rig. Not thread-safe.
+/// lenses at the left frame's stamp (ReadingTime::at). Holds references: the devices must
+/// outlive the rig. Not thread-safe.
 class StereoRig {
  public:
   StereoRig(Camera& left, Camera& right, Lens& left_lens, Lens& right_lens, Head& head,
@@ -45,7 +46,9 @@ class StereoRig {
   Head& head() { return head_; }
 
   /// The next synchronised frame. On any status but ok, `frame` is left as it was. A camera
-  /// that lags is grabbed again (its older frame dropped) until the pair agrees or the timeout.
+  /// that lags is grabbed again (its older frame dropped) until the pair agrees or the timeout
+  /// (timeout). A device that cannot give its reading at the frame's stamp returns too_old or
+  /// not_yet, which reach the caller as they are.
   DeviceStatus grab(StereoFrame& frame, std::chrono::nanoseconds timeout) {
     const auto deadline = std::chrono::steady_clock::now() + timeout;
     const auto remaining = [&] {
@@ -63,9 +66,10 @@ class StereoRig {
     }
     HeadState head;
     LensState left_lens, right_lens;
-    if ((status = head_.read_state(head, remaining())) != DeviceStatus::ok) return status;
-    if ((status = left_lens_.read_state(left_lens, remaining())) != DeviceStatus::ok) return status;
-    if ((status = right_lens_.read_state(right_lens, remaining())) != DeviceStatus::ok) return status;
+    const ReadingTime capture = ReadingTime::at(l.stamp);
+    if ((status = head_.read_state(head, capture, remaining())) != DeviceStatus::ok) return status;
+    if ((status = left_lens_.read_state(left_lens, capture, remaining())) != DeviceStatus::ok) return status;
+    if ((status = right_lens_.read_state(right_lens, capture, remaining())) != DeviceStatus::ok) return status;
     if (!head.joints.all_finite() || !std::isfinite(left_lens.intrinsics.fx) ||
         !std::isfinite(right_lens.intrinsics.fx)) {
       return DeviceStatus::invalid_reading;

@@ -225,7 +225,7 @@ class GrippingTask {
     if (grabbed != hw::DeviceStatus::ok) return fail(std::string("camera: ") + hw::to_string(grabbed));
     ++report_.frames;
     hw::Odometry odometry;
-    const hw::DeviceStatus read = devices_.base.read_odometry(odometry, parameters_.device_timeout);
+    const hw::DeviceStatus read = devices_.base.read_odometry(odometry, hw::ReadingTime::at(frame.stamp), parameters_.device_timeout);
     if (read != hw::DeviceStatus::ok) return fail(std::string("base odometry: ") + hw::to_string(read));
     if (!phase_started_) {
       phase_start_ = frame.stamp;
@@ -528,7 +528,7 @@ class GrippingTask {
   void gripper_step(const hw::StereoFrame& frame) {
     hw::GripperState state;
     const auto t = parameters_.device_timeout;
-    if (!command(devices_.gripper.read_state(state, t), "gripper") || state.busy) return;
+    if (!command(devices_.gripper.read_state(state, hw::ReadingTime::latest(), t), "gripper") || state.busy) return;
     report_.gripper = state;
     switch (phase_) {
       case Phase::grip:

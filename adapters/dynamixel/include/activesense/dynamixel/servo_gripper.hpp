@@ -6,6 +6,7 @@
 
 #include "activesense/dynamixel/servo_joint.hpp"
 #include "activesense/hw/gripper.hpp"
+#include "activesense/hw/on_request.hpp"
 
 namespace activesense::dynamixel {
 
@@ -27,7 +28,9 @@ struct ServoGripperSettings {
 /// and goal current (with torque off, as the EEPROM items require); activate() enables both.
 /// `holding` is true when the jaw, commanded closed, has stopped short of its closed position
 /// while drawing at least the holding current. grip_position_m is NaN (servos cannot measure
-/// how deep the object sits). The bus must outlive the gripper.
+/// how deep the object sits). The servos are read on request: read_state() answers
+/// ReadingTime::at(s) by hw::read_on_request on the steady clock, within reading_tolerance. The
+/// bus must outlive the gripper.
 class ServoGripper final : public hw::Gripper {
  public:
   ServoGripper(DynamixelBus& bus, ServoGripperSettings settings)
@@ -38,9 +41,13 @@ class ServoGripper final : public hw::Gripper {
   hw::DeviceStatus close(std::chrono::nanoseconds timeout) override;
   hw::DeviceStatus lift(std::chrono::nanoseconds timeout) override;
   hw::DeviceStatus lower(std::chrono::nanoseconds timeout) override;
-  hw::DeviceStatus read_state(hw::GripperState& state, std::chrono::nanoseconds timeout) override;
+  hw::DeviceStatus read_state(hw::GripperState& state, hw::ReadingTime when,
+                              std::chrono::nanoseconds timeout) override;
 
   const ServoGripperSettings& settings() const { return settings_; }
+  /// How far in the past a stamp may lie for read_state() to answer it with the servos' current
+  /// readings (hw::read_on_request).
+  std::chrono::nanoseconds reading_tolerance = hw::on_request_tolerance;
 
  protected:
   hw::DeviceStatus on_configure() override;

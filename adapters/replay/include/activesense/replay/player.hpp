@@ -1,9 +1,10 @@
 #pragma once
 /// \file
 /// Replaying a recorded run (issue #8): devices that implement the hw/ interfaces from a run
-/// folder. Frames and readings come back in the order and with the stamps they were recorded;
-/// commands are compared with the recorded ones (and counted), not executed, and return the
-/// status the real device returned.
+/// folder. Frames come back in the order and with the stamps they were recorded; readings are
+/// looked up in the run by the stamp they are asked at (RunReader::reading()), each device on
+/// its own; commands are compared with the recorded ones (and counted), not executed, and return
+/// the status the real device returned.
 
 #include <deque>
 #include <filesystem>
@@ -17,6 +18,7 @@
 #include "activesense/hw/gripper.hpp"
 #include "activesense/hw/head.hpp"
 #include "activesense/hw/lens.hpp"
+#include "activesense/hw/on_request.hpp"
 #include "activesense/replay/run_format.hpp"
 
 namespace activesense::replay {
@@ -46,6 +48,20 @@ class RunReader {
 
   /// The next unread record of a device and kind, if any.
   std::optional<Record> next(const std::string& device, const std::string& kind);
+  /// A device's recorded reading of `kind` ("state", "odometry") at `when` (hw::ReadingTime):
+  /// - latest(): the next one in the order the run read them (a replay has no present of its
+  ///   own), with the status the device returned then; end_of_stream after the last.
+  /// - at(s): the first one recorded ok at or after s, if it was taken at most reading_tolerance
+  ///   after s (a device answers s with a reading taken at s, interpolated, or, sampling on
+  ///   request, shortly after it); not_yet, at once, when the run has none at or after s;
+  ///   too_old when the first one after s was taken later than that (s precedes the run's
+  ///   readings, or falls in a gap of them).
+  /// Lookups at a stamp depend on nothing read before, of this device or another.
+  hw::DeviceStatus reading(const std::string& device, const std::string& kind, hw::ReadingTime when, Record& record);
+  /// How long after a stamp asked for a recorded reading may have been taken and still answer
+  /// it: a device that samples on request answers stamps up to hw::on_request_tolerance old with
+  /// a reading it takes then.
+  std::chrono::nanoseconds reading_tolerance = 2 * hw::on_request_tolerance;
   /// Compares a replayed command with the next recorded one of its kind; returns the recorded
   /// status (or unsupported when nothing was recorded).
   hw::DeviceStatus compare_command(const std::string& device, const std::string& kind,
@@ -61,6 +77,7 @@ class RunReader {
   std::filesystem::path folder_;
   RunMetadata metadata_;
   std::map<std::pair<std::string, std::string>, std::deque<Record>> queues_;
+  std::map<std::pair<std::string, std::string>, std::vector<Record>> readings_;  // ok readings by stamp
   std::vector<Record> frames_;
   std::size_t record_count_ = 0;
   bool incomplete_tail_ = false;
@@ -89,7 +106,7 @@ class ReplayLens final : public hw::Lens {
   ReplayLens(RunReader& run, std::string device);
   const geometry::ZoomLensModel<double>& calibration() const override { return calibration_; }
   hw::DeviceStatus command_position(double position, std::chrono::nanoseconds timeout) override;
-  hw::DeviceStatus read_state(hw::LensState& state, std::chrono::nanoseconds timeout) override;
+  hw::DeviceStatus read_state(hw::LensState& state, hw::ReadingTime when, std::chrono::nanoseconds timeout) override;
 
  private:
   RunReader& run_;
@@ -105,7 +122,7 @@ class ReplayHead final : public hw::Head {
   const geometry::StereoHead<double>& geometry() const override { return geometry_; }
   hw::DeviceStatus command(const geometry::HeadJointState<double>& goal, const hw::HeadSpeeds& speeds,
                            std::chrono::nanoseconds timeout) override;
-  hw::DeviceStatus read_state(hw::HeadState& state, std::chrono::nanoseconds timeout) override;
+  hw::DeviceStatus read_state(hw::HeadState& state, hw::ReadingTime when, std::chrono::nanoseconds timeout) override;
 
  private:
   RunReader& run_;
@@ -119,7 +136,8 @@ class ReplayBase final : public hw::Base {
   ReplayBase(RunReader& run, std::string device) : run_(run), device_(std::move(device)) {}
   hw::DeviceStatus command_velocity(const hw::BaseVelocity& velocity, std::chrono::nanoseconds timeout) override;
   hw::DeviceStatus move_relative(const hw::Pose2& displacement, std::chrono::nanoseconds timeout) override;
-  hw::DeviceStatus read_odometry(hw::Odometry& odometry, std::chrono::nanoseconds timeout) override;
+  hw::DeviceStatus read_odometry(hw::Odometry& odometry, hw::ReadingTime when,
+                                 std::chrono::nanoseconds timeout) override;
   hw::DeviceStatus stop() noexcept override;
 
  private:
@@ -135,7 +153,7 @@ class ReplayGripper final : public hw::Gripper {
   hw::DeviceStatus close(std::chrono::nanoseconds timeout) override;
   hw::DeviceStatus lift(std::chrono::nanoseconds timeout) override;
   hw::DeviceStatus lower(std::chrono::nanoseconds timeout) override;
-  hw::DeviceStatus read_state(hw::GripperState& state, std::chrono::nanoseconds timeout) override;
+  hw::DeviceStatus read_state(hw::GripperState& state, hw::ReadingTime when, std::chrono::nanoseconds timeout) override;
 
  private:
   RunReader& run_;

@@ -3,7 +3,9 @@
 /// Recording a run (issue #8): wrappers around any hw/ devices that forward every call and
 /// write it, with its result, to a run folder (format in run_format.hpp and docs/replay.md).
 /// Each record is flushed as it is written, so a recorder that is killed leaves a run that is
-/// readable up to its last complete record.
+/// readable up to its last complete record. A reading is recorded as the device gave it, at its
+/// own stamp; a failed one (too_old, not_yet, ...) at the stamp it was asked at (for latest():
+/// the latest stamp seen).
 
 #include <filesystem>
 #include <fstream>
@@ -68,7 +70,7 @@ class RecordingLens final : public hw::Lens {
   RecordingLens(hw::Lens& inner, RunWriter& writer, std::string device);
   const geometry::ZoomLensModel<double>& calibration() const override { return inner_.calibration(); }
   hw::DeviceStatus command_position(double position, std::chrono::nanoseconds timeout) override;
-  hw::DeviceStatus read_state(hw::LensState& state, std::chrono::nanoseconds timeout) override;
+  hw::DeviceStatus read_state(hw::LensState& state, hw::ReadingTime when, std::chrono::nanoseconds timeout) override;
 
  protected:
   hw::DeviceStatus on_configure() override;
@@ -88,7 +90,7 @@ class RecordingHead final : public hw::Head {
   const geometry::StereoHead<double>& geometry() const override { return inner_.geometry(); }
   hw::DeviceStatus command(const geometry::HeadJointState<double>& goal, const hw::HeadSpeeds& speeds,
                            std::chrono::nanoseconds timeout) override;
-  hw::DeviceStatus read_state(hw::HeadState& state, std::chrono::nanoseconds timeout) override;
+  hw::DeviceStatus read_state(hw::HeadState& state, hw::ReadingTime when, std::chrono::nanoseconds timeout) override;
 
  protected:
   hw::DeviceStatus on_configure() override;
@@ -107,7 +109,8 @@ class RecordingBase final : public hw::Base {
   RecordingBase(hw::Base& inner, RunWriter& writer, std::string device);
   hw::DeviceStatus command_velocity(const hw::BaseVelocity& velocity, std::chrono::nanoseconds timeout) override;
   hw::DeviceStatus move_relative(const hw::Pose2& displacement, std::chrono::nanoseconds timeout) override;
-  hw::DeviceStatus read_odometry(hw::Odometry& odometry, std::chrono::nanoseconds timeout) override;
+  hw::DeviceStatus read_odometry(hw::Odometry& odometry, hw::ReadingTime when,
+                                 std::chrono::nanoseconds timeout) override;
   hw::DeviceStatus stop() noexcept override;
 
  protected:
@@ -129,7 +132,8 @@ class RecordingGripper final : public hw::Gripper {
   hw::DeviceStatus close(std::chrono::nanoseconds timeout) override;
   hw::DeviceStatus lift(std::chrono::nanoseconds timeout) override;
   hw::DeviceStatus lower(std::chrono::nanoseconds timeout) override;
-  hw::DeviceStatus read_state(hw::GripperState& state, std::chrono::nanoseconds timeout) override;
+  hw::DeviceStatus read_state(hw::GripperState& state, hw::ReadingTime when,
+                              std::chrono::nanoseconds timeout) override;
 
  protected:
   hw::DeviceStatus on_configure() override;

@@ -5,17 +5,16 @@
 /// their CameraInfo, the head and the lenses from sensor_msgs/JointState. Topics are matched with
 /// or without their leading slash. Each camera delivers its topic's messages in the bag's order
 /// (the recording time, which is the stamp order of a bag written by BagRecorder); the head and
-/// the lenses report the joint state that held at the latest frame delivered (the reader's
-/// cursor), and the lenses the CameraInfo of that frame. Commands are accepted and counted, not
-/// executed. Malformed bags (unreadable, truncated, unindexed), topics that are missing or carry
-/// another message type, and cameras without camera_info are core::ParseError naming the file
-/// and the reason.
+/// the lenses answer a hw::ReadingTime from the bag's joint states as the topic devices do
+/// (joint_samples(): at a frame's stamp, the joint state that held then; latest(), the bag's
+/// last), and a lens with a camera the CameraInfo in force then. A bag cannot grow: a stamp after
+/// its last joint state is not_yet at once. Commands are accepted and counted, not executed.
+/// Malformed bags (unreadable, truncated, unindexed), topics that are missing or carry another
+/// message type, and cameras without camera_info are core::ParseError naming the file and the
+/// reason.
 
-#include <algorithm>
 #include <cstdint>
 #include <filesystem>
-#include <iterator>
-#include <limits>
 #include <map>
 #include <memory>
 #include <optional>
@@ -33,7 +32,7 @@
 
 namespace activesense::ros {
 
-/// An open bag and the replay's cursor: the stamp of the latest frame any camera delivered.
+/// An open bag, shared by the replay devices of its topics.
 class BagReader {
  public:
   /// Opens and indexes the bag; throws core::ParseError(file, 0, reason).
@@ -55,9 +54,6 @@ class BagReader {
   /// name as in the bag.
   std::string require(const std::string& topic, const std::vector<std::string>& types) const;
 
-  core::Stamp cursor() const { return cursor_; }
-  void advance_to(core::Stamp stamp) { cursor_ = std::max(cursor_, stamp); }
-
   class Impl;
   Impl& impl() { return *impl_; }
 
@@ -66,7 +62,6 @@ class BagReader {
   std::unique_ptr<Impl> impl_;
   std::map<std::string, TopicInfo> topics_;
   std::map<std::string, std::string> names_in_bag_;  // global name -> name in the bag
-  core::Stamp cursor_{std::numeric_limits<std::int64_t>::min()};
 };
 
 /// A camera in a bag: its image topic (the type, raw or compressed, is the bag's) and its
@@ -82,8 +77,8 @@ class BagCamera final : public hw::Camera {
   /// decoded (last_error() says which and why). Frames carry header.stamp.
   hw::DeviceStatus grab(hw::Frame& frame, std::chrono::nanoseconds timeout) override;
 
-  /// The camera_info in force at the last frame delivered (the first before any).
-  const geometry::PinholeIntrinsics<double>& intrinsics() const;
+  /// The camera_info in force at `stamp` (the last at or before it; the first before any).
+  const geometry::PinholeIntrinsics<double>& intrinsics(core::Stamp stamp) const;
   ImageTransport transport() const { return transport_; }
   std::size_t messages() const { return messages_; }
   const std::string& last_error() const { return last_error_; }
@@ -96,24 +91,23 @@ class BagCamera final : public hw::Camera {
   std::unique_ptr<Cursor> cursor_;
   std::size_t messages_ = 0;
   std::uint64_t sequence_ = 0;
-  core::Stamp last_stamp_{std::numeric_limits<std::int64_t>::min()};
   std::string last_error_;
 };
 
-/// The joints of a JointState topic in a bag, by name, at the reader's cursor.
+/// The joints of a JointState topic in a bag, by name.
 class BagJointStates {
  public:
   /// Throws core::ParseError for a missing topic, another type, or a joint never named.
   BagJointStates(BagReader& bag, const std::string& topic, const std::vector<std::string>& joints);
-  /// The joints' samples at the cursor, in the order given.
-  std::vector<JointSample> at_cursor(const std::vector<std::string>& joints) const;
+  /// The joints' samples at `when`, in the order given (joint_samples()).
+  hw::DeviceStatus read(const std::vector<std::string>& joints, hw::ReadingTime when,
+                        std::vector<JointSample>& samples) const;
 
  private:
-  BagReader& bag_;
-  std::map<std::string, StampedHistory<JointSample>> joints_;
+  JointHistories joints_;
 };
 
-/// The head as recorded: joint angles at the cursor; goals are checked and counted.
+/// The head as recorded: joint angles at the stamp asked; goals are checked and counted.
 class BagHead final : public hw::Head {
  public:
   BagHead(BagReader& bag, geometry::StereoHead<double> geometry, const std::string& joint_states,
@@ -121,7 +115,7 @@ class BagHead final : public hw::Head {
   const geometry::StereoHead<double>& geometry() const override { return geometry_; }
   hw::DeviceStatus command(const geometry::HeadJointState<double>& goal, const hw::HeadSpeeds& speeds,
                            std::chrono::nanoseconds timeout) override;
-  hw::DeviceStatus read_state(hw::HeadState& state, std::chrono::nanoseconds timeout) override;
+  hw::DeviceStatus read_state(hw::HeadState& state, hw::ReadingTime when, std::chrono::nanoseconds timeout) override;
   std::size_t commands() const { return commands_; }
 
  private:
@@ -131,15 +125,15 @@ class BagHead final : public hw::Head {
   std::size_t commands_ = 0;
 };
 
-/// A lens as recorded: its motor position (a joint) at the cursor and, with a camera, the
-/// intrinsics of that camera's camera_info in force (otherwise the calibration's).
+/// A lens as recorded: its motor position (a joint) at the stamp asked and, with a camera, the
+/// intrinsics of that camera's camera_info in force then (otherwise the calibration's).
 class BagLens final : public hw::Lens {
  public:
   BagLens(BagReader& bag, geometry::ZoomLensModel<double> calibration, const std::string& joint_states,
           std::string joint, const BagCamera* camera = nullptr);
   const geometry::ZoomLensModel<double>& calibration() const override { return calibration_; }
   hw::DeviceStatus command_position(double position, std::chrono::nanoseconds timeout) override;
-  hw::DeviceStatus read_state(hw::LensState& state, std::chrono::nanoseconds timeout) override;
+  hw::DeviceStatus read_state(hw::LensState& state, hw::ReadingTime when, std::chrono::nanoseconds timeout) override;
   std::size_t commands() const { return commands_; }
 
  private:

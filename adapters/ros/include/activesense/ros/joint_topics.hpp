@@ -1,7 +1,8 @@
 #pragma once
 /// \file
 /// Joints on ROS topics, shared by the head, the lenses and the gripper: a listener that keeps
-/// the latest reading of every joint named in sensor_msgs/JointState messages, and a commander
+/// the recent readings of every joint named in sensor_msgs/JointState messages and answers them
+/// at a hw::ReadingTime, and a commander
 /// that sends position goals either as trajectory_msgs/JointTrajectory (one point; a
 /// joint_trajectory_controller) or as one std_msgs/Float64 per joint (ros_control's position
 /// controllers), as the robot's controllers expect.
@@ -12,7 +13,6 @@
 #include <chrono>
 #include <map>
 #include <memory>
-#include <optional>
 #include <string>
 #include <vector>
 
@@ -23,12 +23,13 @@
 #include <sensor_msgs/JointState.h>
 
 #include "activesense/core/time.hpp"
+#include "activesense/hw/reading_time.hpp"
 #include "activesense/hw/status.hpp"
 #include "activesense/ros/stamped_history.hpp"
 
 namespace activesense::ros {
 
-/// One joint's latest reading. NaN velocity or effort when the message did not carry them.
+/// One joint's reading. NaN velocity or effort when the message did not carry them.
 struct JointSample {
   double position = 0.0;
   double velocity = 0.0;
@@ -36,12 +37,21 @@ struct JointSample {
   core::Stamp stamp;
 };
 
+/// The samples of joints by name.
+using JointHistories = std::map<std::string, StampedHistory<JointSample>>;
+
+/// The samples of `names` (each kept in `joints`) at `when`, in that order: latest(): each
+/// joint's newest; at(s): each joint's sample at s, linearly interpolated (position, velocity,
+/// effort) between the two around s and stamped s; too_old or not_yet when s is outside a
+/// joint's samples; invalid_reading for a position that is not finite.
+hw::DeviceStatus joint_samples(const JointHistories& joints, const std::vector<std::string>& names,
+                               hw::ReadingTime when, std::vector<JointSample>& samples);
+
 /// Keeps the recent samples (the last `history` of them) of every joint heard on a
 /// sensor_msgs/JointState topic (several publishers may each name some joints, as robots' joint
-/// state publishers do). With a reference stamp (the stamp of the frame being processed, set by
-/// the cameras: StereoTopicCameras::on_frame_stamp), read() answers with each joint's sample in
-/// force at that stamp, so that the head's and lenses' readings belong to the images even when
-/// the task runs behind the topics; without one, with the latest sample.
+/// state publishers do) and answers them at a hw::ReadingTime (joint_samples()), so that the
+/// head's and lenses' readings at a frame's stamp belong to the images even when the task runs
+/// behind the topics.
 class JointStateListener {
  public:
   /// Subscribes to `topic` (resolved in `node`'s namespace; a leading slash makes it global).
@@ -53,18 +63,12 @@ class JointStateListener {
   /// is queued.
   void poll(std::chrono::nanoseconds timeout = std::chrono::nanoseconds(0));
 
-  /// The samples of `names` at the reference stamp (or the latest), in that order. Waits up to
-  /// `timeout` until each has been heard once and, with a reference, up to reference_wait until
-  /// each has a sample at or after it (then answers with the last at or before it; after that,
-  /// with the latest heard). timeout when one was never heard, invalid_reading when a position
-  /// is not finite.
+  /// The samples of `names` at `when`, in that order (joint_samples()). latest(): waits up to
+  /// `timeout` until each has been heard once (timeout otherwise). at(s): waits up to `timeout`
+  /// until each has a sample at or after s (not_yet otherwise), then interpolates at s; too_old
+  /// when s is older than the samples kept.
   hw::DeviceStatus read(const std::vector<std::string>& names, std::vector<JointSample>& samples,
-                        std::chrono::nanoseconds timeout);
-
-  /// The stamp readings refer to (none: the latest samples).
-  void set_reference_stamp(std::optional<core::Stamp> stamp) { reference_ = stamp; }
-  /// How long a read waits for the joints to reach the reference stamp.
-  std::chrono::nanoseconds reference_wait = std::chrono::milliseconds(100);
+                        hw::ReadingTime when, std::chrono::nanoseconds timeout);
 
   /// Messages served, and those ignored as malformed (names and positions of different lengths).
   std::size_t messages() const { return messages_; }
@@ -79,8 +83,7 @@ class JointStateListener {
   ::ros::Subscriber subscriber_;
   std::string topic_;
   std::size_t history_;
-  std::map<std::string, StampedHistory<JointSample>> joints_;
-  std::optional<core::Stamp> reference_;
+  JointHistories joints_;
   std::size_t messages_ = 0, malformed_ = 0;
 };
 

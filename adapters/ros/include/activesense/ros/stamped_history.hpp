@@ -1,8 +1,7 @@
 #pragma once
 /// \file
 /// Time-ordered readings (joint samples, odometry, camera_info) looked up at a stamp: what the
-/// topic devices and the bag replay answer with when the frame being processed is older than
-/// the latest reading.
+/// topic devices and the bag replay answer a hw::ReadingTime with.
 
 #include <algorithm>
 #include <deque>
@@ -11,6 +10,7 @@
 #include <utility>
 
 #include "activesense/core/time.hpp"
+#include "activesense/hw/status.hpp"
 
 namespace activesense::ros {
 
@@ -35,8 +35,29 @@ class StampedHistory {
   core::Stamp latest_stamp() const { return entries_.back().first; }
   const Value& latest() const { return entries_.back().second; }
 
-  /// The last reading at or before `stamp`, or the first when all are later. Requires !empty().
-  const Value& at(core::Stamp stamp) const {
+  /// The reading at `stamp` (the hw::ReadingTime contract): the one kept at that stamp, or
+  /// `interpolate(before, after, fraction, stamp)` of the two around it, `fraction` in (0, 1)
+  /// the share of the way from `before` to `after`. too_old when `stamp` is older than every
+  /// reading kept, not_yet when it is newer than all (or none is kept); `value` is then unchanged.
+  template <typename Interpolate>
+  hw::DeviceStatus at(core::Stamp stamp, Value& value, Interpolate interpolate) const {
+    if (entries_.empty() || stamp > entries_.back().first) return hw::DeviceStatus::not_yet;
+    if (stamp < entries_.front().first) return hw::DeviceStatus::too_old;
+    const auto after = std::lower_bound(entries_.begin(), entries_.end(), stamp,
+                                        [](const auto& entry, core::Stamp t) { return entry.first < t; });
+    if (after->first == stamp) {
+      value = after->second;
+    } else {
+      const auto& before = *std::prev(after);
+      const double fraction = double((stamp - before.first).count()) / double((after->first - before.first).count());
+      value = interpolate(before.second, after->second, fraction, stamp);
+    }
+    return hw::DeviceStatus::ok;
+  }
+
+  /// The last reading at or before `stamp`, or the first when all are later: what is in force
+  /// at `stamp` (a camera_info). Requires !empty().
+  const Value& in_force(core::Stamp stamp) const {
     const auto later = std::upper_bound(entries_.begin(), entries_.end(), stamp,
                                         [](core::Stamp t, const auto& entry) { return t < entry.first; });
     return later == entries_.begin() ? entries_.front().second : std::prev(later)->second;

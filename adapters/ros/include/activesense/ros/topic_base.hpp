@@ -4,10 +4,10 @@
 /// frame, REP 103) and nav_msgs/Odometry (the base's pose in its odom frame, REP 105). A relative
 /// motion (move_relative) is driven from the odometry: each read_odometry() sends the velocity
 /// that closes the remaining displacement (proportional, within the speed limits) until it is
-/// within tolerance, then stops; odometry reports `moving` meanwhile. With a reference stamp (the
-/// frame being processed, as for JointStateListener), read_odometry() answers with the odometry
-/// in force at that stamp, so that the ego-motion the task applies belongs to the images; the
-/// relative motion is closed on the latest odometry.
+/// within tolerance, then stops; odometry reports `moving` meanwhile. read_odometry() answers a
+/// hw::ReadingTime from the odometry kept (the last 100 messages; those with a non-finite pose or
+/// twist are dropped as they arrive), so that at a frame's stamp the ego-motion the task applies
+/// belongs to the images; the relative motion is closed on the latest odometry.
 
 #include <optional>
 #include <string>
@@ -40,14 +40,13 @@ class TopicBase final : public hw::Base {
 
   hw::DeviceStatus command_velocity(const hw::BaseVelocity& velocity, std::chrono::nanoseconds timeout) override;
   hw::DeviceStatus move_relative(const hw::Pose2& displacement, std::chrono::nanoseconds timeout) override;
-  /// timeout until the first odometry message.
-  hw::DeviceStatus read_odometry(hw::Odometry& odometry, std::chrono::nanoseconds timeout) override;
+  /// latest(): the newest odometry, timeout until the first message. at(s): the odometry at s,
+  /// interpolated (pose, yaw on the circle, twist) between the two messages around s and
+  /// stamped s; not_yet until a message at or after s arrives within the timeout, too_old
+  /// before the messages kept.
+  hw::DeviceStatus read_odometry(hw::Odometry& odometry, hw::ReadingTime when,
+                                 std::chrono::nanoseconds timeout) override;
   hw::DeviceStatus stop() noexcept override;
-
-  /// The stamp readings refer to (none: the latest odometry).
-  void set_reference_stamp(std::optional<core::Stamp> stamp) { reference_ = stamp; }
-  /// How long a read waits for the odometry to reach the reference stamp.
-  std::chrono::nanoseconds reference_wait = std::chrono::milliseconds(100);
 
  protected:
   hw::DeviceStatus on_deactivate() override { return stop(); }
@@ -60,7 +59,6 @@ class TopicBase final : public hw::Base {
   ::ros::Publisher cmd_vel_;
   ::ros::Subscriber odometry_subscriber_;
   StampedHistory<hw::Odometry> odometry_{100};
-  std::optional<core::Stamp> reference_;
   std::optional<hw::Pose2> relative_goal_;  // in the odom frame
 };
 

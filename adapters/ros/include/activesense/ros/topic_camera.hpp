@@ -13,7 +13,6 @@
 #include <chrono>
 #include <cstdint>
 #include <deque>
-#include <functional>
 #include <memory>
 #include <optional>
 #include <string>
@@ -97,9 +96,6 @@ class StereoTopicCameras {
   /// The latest camera_info of each side, if heard.
   const std::optional<CameraCalibration>& left_calibration() const;
   const std::optional<CameraCalibration>& right_calibration() const;
-  /// Called with the stamp of every pair the left camera delivers (before grab() returns), e.g.
-  /// JointStateListener::set_reference_stamp, so that joint readings belong to the frame.
-  std::function<void(core::Stamp)> on_frame_stamp;
 
   /// Pairs matched, pairs dropped because the queue was full, messages that could not be decoded.
   std::size_t pairs() const;

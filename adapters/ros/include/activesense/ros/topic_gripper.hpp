@@ -38,8 +38,10 @@ class TopicGripper final : public hw::Gripper {
   hw::DeviceStatus close(std::chrono::nanoseconds timeout) override;
   hw::DeviceStatus lift(std::chrono::nanoseconds timeout) override;
   hw::DeviceStatus lower(std::chrono::nanoseconds timeout) override;
+  /// The jaw and lift joints at `when` from the listener (as TopicHead::read_state).
   /// grip_position_m is NaN: the joints do not tell how far the object is inside.
-  hw::DeviceStatus read_state(hw::GripperState& state, std::chrono::nanoseconds timeout) override;
+  hw::DeviceStatus read_state(hw::GripperState& state, hw::ReadingTime when,
+                              std::chrono::nanoseconds timeout) override;
 
  private:
   hw::DeviceStatus send(const std::string& joint, double position, std::optional<double>& goal);

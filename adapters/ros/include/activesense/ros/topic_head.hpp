@@ -36,8 +36,10 @@ class TopicHead final : public hw::Head {
   const geometry::StereoHead<double>& geometry() const override { return geometry_; }
   hw::DeviceStatus command(const geometry::HeadJointState<double>& goal, const hw::HeadSpeeds& speeds,
                            std::chrono::nanoseconds timeout) override;
-  /// timeout until every joint has been heard once.
-  hw::DeviceStatus read_state(hw::HeadState& state, std::chrono::nanoseconds timeout) override;
+  /// The joints at `when` from the listener (JointStateListener::read: latest(), timeout until
+  /// every joint has been heard once; at(s), interpolated at s, not_yet until each has a sample
+  /// at or after s, too_old before the samples kept).
+  hw::DeviceStatus read_state(hw::HeadState& state, hw::ReadingTime when, std::chrono::nanoseconds timeout) override;
 
   double moving_rad_s = 1e-3;
   double goal_tolerance_rad = 1e-3;

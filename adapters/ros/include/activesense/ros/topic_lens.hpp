@@ -22,8 +22,9 @@ class TopicLens final : public hw::Lens {
 
   const geometry::ZoomLensModel<double>& calibration() const override { return calibration_; }
   hw::DeviceStatus command_position(double position, std::chrono::nanoseconds timeout) override;
-  /// invalid_reading for a position outside the calibration (a lens that reports other units).
-  hw::DeviceStatus read_state(hw::LensState& state, std::chrono::nanoseconds timeout) override;
+  /// The zoom joint at `when` from the listener (as TopicHead::read_state); invalid_reading for
+  /// a position outside the calibration (a lens that reports other units).
+  hw::DeviceStatus read_state(hw::LensState& state, hw::ReadingTime when, std::chrono::nanoseconds timeout) override;
 
   double moving_per_s = 1e-3;
   double goal_tolerance = 0.5;

@@ -3,8 +3,11 @@
 /// The simulated robot's devices: implementations of the hw/ interfaces on a sim::World, so that
 /// the task code cannot tell the simulation from a robot. Grabbing a camera's frame advances the
 /// world by one frame period when that camera has already delivered the current one, so both
-/// cameras of a StereoRig get the frame of the same instant. For tests, every device can be made
-/// to fail with a given status from a chosen moment on.
+/// cameras of a StereoRig get the frame of the same instant. The world's time is the devices'
+/// only clock: they sample on request (hw::read_on_request on World::now()), answering a reading
+/// asked at a stamp up to hw::on_request_tolerance in the past with the current one, and a stamp
+/// ahead of the world, which only a camera's grab advances, with not_yet after the timeout. For
+/// tests, every device can be made to fail with a given status from a chosen moment on.
 
 #include <memory>
 
@@ -54,7 +57,7 @@ class SimLens final : public hw::Lens, public FaultInjection {
   SimLens(World& world, geometry::Side side) : world_(world), side_(side) {}
   const geometry::ZoomLensModel<double>& calibration() const override { return world_.lens_model(); }
   hw::DeviceStatus command_position(double position, std::chrono::nanoseconds timeout) override;
-  hw::DeviceStatus read_state(hw::LensState& state, std::chrono::nanoseconds timeout) override;
+  hw::DeviceStatus read_state(hw::LensState& state, hw::ReadingTime when, std::chrono::nanoseconds timeout) override;
 
  private:
   World& world_;
@@ -68,7 +71,7 @@ class SimHead final : public hw::Head, public FaultInjection {
   const geometry::StereoHead<double>& geometry() const override { return world_.head_model(); }
   hw::DeviceStatus command(const geometry::HeadJointState<double>& goal, const hw::HeadSpeeds& speeds,
                            std::chrono::nanoseconds timeout) override;
-  hw::DeviceStatus read_state(hw::HeadState& state, std::chrono::nanoseconds timeout) override;
+  hw::DeviceStatus read_state(hw::HeadState& state, hw::ReadingTime when, std::chrono::nanoseconds timeout) override;
 
  private:
   World& world_;
@@ -80,7 +83,8 @@ class SimBase final : public hw::Base, public FaultInjection {
   explicit SimBase(World& world) : world_(world) {}
   hw::DeviceStatus command_velocity(const hw::BaseVelocity& velocity, std::chrono::nanoseconds timeout) override;
   hw::DeviceStatus move_relative(const hw::Pose2& displacement, std::chrono::nanoseconds timeout) override;
-  hw::DeviceStatus read_odometry(hw::Odometry& odometry, std::chrono::nanoseconds timeout) override;
+  hw::DeviceStatus read_odometry(hw::Odometry& odometry, hw::ReadingTime when,
+                                 std::chrono::nanoseconds timeout) override;
   hw::DeviceStatus stop() noexcept override;
 
  private:
@@ -95,7 +99,8 @@ class SimGripper final : public hw::Gripper, public FaultInjection {
   hw::DeviceStatus close(std::chrono::nanoseconds timeout) override;
   hw::DeviceStatus lift(std::chrono::nanoseconds timeout) override;
   hw::DeviceStatus lower(std::chrono::nanoseconds timeout) override;
-  hw::DeviceStatus read_state(hw::GripperState& state, std::chrono::nanoseconds timeout) override;
+  hw::DeviceStatus read_state(hw::GripperState& state, hw::ReadingTime when,
+                              std::chrono::nanoseconds timeout) override;
 
  private:
   hw::DeviceStatus act(World::GripperAction action);

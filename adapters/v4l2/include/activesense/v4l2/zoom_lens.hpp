@@ -7,6 +7,7 @@
 #include <chrono>
 
 #include "activesense/hw/lens.hpp"
+#include "activesense/hw/on_request.hpp"
 #include "activesense/v4l2/zoom_control.hpp"
 
 namespace activesense::v4l2 {
@@ -14,8 +15,9 @@ namespace activesense::v4l2 {
 /// The lens. configure() opens the control and checks that the calibrated positions lie in the
 /// device's range (invalid_argument otherwise). Commands are rounded to the control's step. The
 /// lens counts as moving while the control reports a value other than the last command, and
-/// for `settle_time` after a command (for drivers that report the goal at once). The control
-/// must outlive the lens.
+/// for `settle_time` after a command (for drivers that report the goal at once). The control is
+/// read on request: read_state() answers ReadingTime::at(s) by hw::read_on_request on the steady
+/// clock, within reading_tolerance. The control must outlive the lens.
 class ZoomLens final : public hw::Lens {
  public:
   ZoomLens(ZoomControl& control, geometry::ZoomLensModel<double> calibration,
@@ -24,9 +26,12 @@ class ZoomLens final : public hw::Lens {
 
   const geometry::ZoomLensModel<double>& calibration() const override { return calibration_; }
   hw::DeviceStatus command_position(double position, std::chrono::nanoseconds timeout) override;
-  hw::DeviceStatus read_state(hw::LensState& state, std::chrono::nanoseconds timeout) override;
+  hw::DeviceStatus read_state(hw::LensState& state, hw::ReadingTime when, std::chrono::nanoseconds timeout) override;
 
   const ZoomRange& range() const { return range_; }
+  /// How far in the past a stamp may lie for read_state() to answer it with the control's
+  /// current value (hw::read_on_request).
+  std::chrono::nanoseconds reading_tolerance = hw::on_request_tolerance;
 
  protected:
   hw::DeviceStatus on_configure() override;
