@@ -1,11 +1,14 @@
 // hw::JointHead: a head on three joints, their mappings, the limits checked before anything is
-// sent, statuses passed through, the lifecycle reaching every joint.
+// sent, statuses passed through, the lifecycle reaching every joint, the reading contract of a
+// device that samples on request.
 #include "activesense/hw/joint_head.hpp"
 
 #include <catch2/catch.hpp>
 
 #include <cmath>
 #include <limits>
+
+#include "support/device_contract.hpp"
 
 namespace as = activesense;
 using as::hw::DeviceStatus;
@@ -56,7 +59,33 @@ struct Rig {
   }
 };
 
+// A head on joints whose readings were taken at the fixture's start, by the steady clock.
+class JointHeadFixture final : public as::test::ContractFixture<as::hw::Head> {
+ public:
+  JointHeadFixture() {
+    const auto now = as::core::Stamp::from_steady(std::chrono::steady_clock::now());
+    for (FakeJoint* joint : {&rig_.tilt, &rig_.left, &rig_.right}) joint->stamp_ns = now.ns();
+    rig_.tilt.angle = -0.2;  // head tilt 0.3
+    REQUIRE(head_.configure() == DeviceStatus::ok);
+    as::test::expect_on_request_readings<as::hw::Head>(*this, now, 0.3, head_.reading_tolerance);
+  }
+  as::hw::Head& device() override { return head_; }
+  std::optional<as::core::Stamp> non_finite() override {
+    rig_.left.angle = std::numeric_limits<double>::quiet_NaN();
+    return as::core::Stamp::from_steady(std::chrono::steady_clock::now());
+  }
+
+ private:
+  Rig rig_;
+  as::hw::JointHead head_{as::geometry::StereoHead<double>(0.3), rig_.joints()};
+};
+
 }  // namespace
+
+TEST_CASE("JointHead keeps the reading contract of a device that samples on request", "[hw][joint_head]") {
+  JointHeadFixture fixture;
+  as::test::check_reading_contract(fixture);
+}
 
 TEST_CASE("JointHead maps goals onto its joints and readings back", "[hw][joint_head]") {
   Rig rig;

@@ -1,11 +1,13 @@
 // Record and replay: a simulated run written through the recording devices and read back
-// through the replay devices gives bit-identical tracker and EKF output; malformed runs are
-// rejected with the file, the line and the reason; a half-written run reads up to its last
-// complete record.
+// through the replay devices gives bit-identical tracker and EKF output; both keep the reading
+// contract; malformed runs are rejected with the file, the line and the reason; a half-written
+// run reads up to its last complete record.
 #include <catch2/catch.hpp>
 
+#include <algorithm>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <random>
 
 #include <unistd.h>
@@ -13,6 +15,7 @@
 #include "activesense/replay/player.hpp"
 #include "activesense/replay/recorder.hpp"
 #include "activesense/sim/devices.hpp"
+#include "support/sim_contract.hpp"
 #include "support/tracked_run.hpp"
 
 namespace as = activesense;
@@ -93,7 +96,150 @@ void write_lines(const fs::path& file, const std::vector<std::string>& lines, bo
   for (std::size_t i = 0; i < lines.size(); ++i) out << lines[i] << (i + 1 < lines.size() || last_newline ? "\n" : "");
 }
 
+// A recording wrapper, configured, over a moving robot's device of its kind (already active).
+template <typename Interface, typename Recording>
+class RecordingFixture final : public as::test::MovingRobot, public as::test::ContractFixture<Interface> {
+ public:
+  template <typename Probe>
+  RecordingFixture(Probe probe, const std::string& name)
+      : writer_(fresh_folder("contract_" + name)), device_(probe(robot), writer_, name) {
+    REQUIRE(device_.configure() == DeviceStatus::ok);
+    as::test::expect_world_readings<Interface>(*this, probe(robot), robot.world());
+  }
+  ~RecordingFixture() override { fs::remove_all(writer_.folder()); }
+  Interface& device() override { return device_; }
+  const fs::path& folder() const { return writer_.folder(); }
+
+ private:
+  as::replay::RunWriter writer_;
+  Recording device_;
+};
+
+template <typename Interface, typename Recording, typename Probe>
+void check_recording(Probe probe, const std::string& name, const std::string& kind) {
+  RecordingFixture<Interface, Recording> fixture(probe, name);
+  as::test::check_reading_contract(fixture);
+  // A failed read is recorded at the stamp it was asked at, with its status.
+  const auto lines = lines_of(fixture.folder() / "run.log");
+  const auto recorded = [&](as::core::Stamp stamp, DeviceStatus status) {
+    const std::string line = std::to_string(stamp.ns()) + " " + name + " " + kind + " " + as::hw::to_string(status);
+    return std::find(lines.begin(), lines.end(), line) != lines.end();
+  };
+  CHECK(recorded(fixture.too_old, DeviceStatus::too_old));
+  CHECK(recorded(fixture.ahead, DeviceStatus::not_yet));
+}
+
+// Readings of a moving robot's head, left lens, gripper and base, each read at the stamp of
+// eight frames in turn through the recording devices: the run the replay devices are checked on.
+struct RecordedReadings {
+  fs::path folder = fresh_folder("readings");
+  std::vector<as::core::Stamp> stamps;
+  std::map<std::string, std::vector<double>> keys;  // key_of() each reading, by device
+  RecordedReadings() {
+    as::test::MovingRobot moving;
+    auto& robot = moving.robot;
+    as::replay::RunWriter writer(folder);
+    as::replay::RecordingHead head(robot.head(), writer, "head");
+    as::replay::RecordingLens lens(robot.left_lens(), writer, "lens");
+    as::replay::RecordingGripper gripper(robot.gripper(), writer, "gripper");
+    as::replay::RecordingBase base(robot.base(), writer, "base");
+    for (as::hw::Device* d : std::initializer_list<as::hw::Device*>{&head, &lens, &gripper, &base}) {
+      REQUIRE(as::hw::bring_up(*d) == DeviceStatus::ok);
+    }
+    REQUIRE(head.command({0.2, -0.05, 0.05}, {0.2, 0.0}, 10ms) == DeviceStatus::ok);
+    as::hw::Frame frame;
+    as::hw::HeadState head_state;
+    as::hw::LensState lens_state;
+    as::hw::GripperState gripper_state;
+    as::hw::Odometry odometry;
+    for (int i = 0; i < 8; ++i) {
+      REQUIRE(robot.left_camera().grab(frame, 10ms) == DeviceStatus::ok);
+      const auto at = as::hw::ReadingTime::at(frame.stamp);
+      REQUIRE(head.read_state(head_state, at, 10ms) == DeviceStatus::ok);
+      REQUIRE(lens.read_state(lens_state, at, 10ms) == DeviceStatus::ok);
+      REQUIRE(gripper.read_state(gripper_state, at, 10ms) == DeviceStatus::ok);
+      REQUIRE(base.read_odometry(odometry, at, 10ms) == DeviceStatus::ok);
+      stamps.push_back(frame.stamp);
+      keys["head"].push_back(as::test::key_of(head_state));
+      keys["lens"].push_back(as::test::key_of(lens_state));
+      keys["gripper"].push_back(as::test::key_of(gripper_state));
+      keys["base"].push_back(as::test::key_of(odometry));
+    }
+  }
+};
+
+const RecordedReadings& recorded_readings() {
+  static const RecordedReadings readings;
+  return readings;
+}
+
+// A replay device of the recorded readings, configured. latest() gives the readings in the order
+// the run read them, so first the first; a stamp between frames the next frame's reading; the
+// run cannot grow, so a stamp after it is not_yet at once. No non-finite reading: the run format
+// refuses non-finite numbers when it is read ("corrupted, truncated and missing files" below).
+template <typename Interface, typename Replay>
+class ReplayFixture final : public as::test::ContractFixture<Interface> {
+ public:
+  explicit ReplayFixture(const std::string& name) : run_(recorded_readings().folder), device_(run_, name) {
+    const RecordedReadings& recorded = recorded_readings();
+    const auto& keys = recorded.keys.at(name);
+    REQUIRE(device_.configure() == DeviceStatus::ok);
+    this->latest = recorded.stamps.front();
+    this->latest_key = keys.front();
+    this->held = recorded.stamps[2] - 10ms;
+    this->held_key = keys[2];
+    this->near = 10ms;
+    this->too_old = recorded.stamps.front() - run_.reading_tolerance - 1ms;
+    this->ahead = recorded.stamps.back() + 1ms;
+    this->waits = false;
+  }
+  Interface& device() override { return device_; }
+
+ private:
+  as::replay::RunReader run_;
+  Replay device_;
+};
+
 }  // namespace
+
+TEST_CASE("replay: the recording devices keep the reading contract and record failed reads at their stamps") {
+  using as::sim::SimRobot;
+  SECTION("head") {
+    check_recording<as::hw::Head, as::replay::RecordingHead>([](SimRobot& r) -> as::hw::Head& { return r.head(); },
+                                                             "head", "state");
+  }
+  SECTION("lens") {
+    check_recording<as::hw::Lens, as::replay::RecordingLens>(
+        [](SimRobot& r) -> as::hw::Lens& { return r.left_lens(); }, "lens", "state");
+  }
+  SECTION("gripper") {
+    check_recording<as::hw::Gripper, as::replay::RecordingGripper>(
+        [](SimRobot& r) -> as::hw::Gripper& { return r.gripper(); }, "gripper", "state");
+  }
+  SECTION("base") {
+    check_recording<as::hw::Base, as::replay::RecordingBase>([](SimRobot& r) -> as::hw::Base& { return r.base(); },
+                                                             "base", "odometry");
+  }
+}
+
+TEST_CASE("replay: the replay devices keep the reading contract, looking readings up by stamp") {
+  SECTION("head") {
+    ReplayFixture<as::hw::Head, as::replay::ReplayHead> fixture("head");
+    as::test::check_reading_contract(fixture);
+  }
+  SECTION("lens") {
+    ReplayFixture<as::hw::Lens, as::replay::ReplayLens> fixture("lens");
+    as::test::check_reading_contract(fixture);
+  }
+  SECTION("gripper") {
+    ReplayFixture<as::hw::Gripper, as::replay::ReplayGripper> fixture("gripper");
+    as::test::check_reading_contract(fixture);
+  }
+  SECTION("base") {
+    ReplayFixture<as::hw::Base, as::replay::ReplayBase> fixture("base");
+    as::test::check_reading_contract(fixture);
+  }
+}
 
 TEST_CASE("replay: a recorded sim run replays through the tracker and the EKF bit-identically") {
   std::vector<Estimate> live;

@@ -1,6 +1,6 @@
 // Bags: a simulated run written by the BagRecorder replays through BagCamera, BagLens and
-// BagHead with bit-identical tracker and EKF estimates; malformed bags, wrong message types and
-// missing camera_info are clear errors.
+// BagHead with bit-identical tracker and EKF estimates; the head and lenses keep the reading
+// contract; malformed bags, wrong message types and missing camera_info are clear errors.
 #include <catch2/catch.hpp>
 
 #include <filesystem>
@@ -9,12 +9,14 @@
 #include <unistd.h>
 
 #include <rosbag/bag.h>
+#include <sensor_msgs/JointState.h>
 #include <std_msgs/String.h>
 
 #include "activesense/core/error.hpp"
 #include "activesense/ros/bag_recorder.hpp"
 #include "activesense/ros/bag_replay.hpp"
 #include "activesense/ros/conversions.hpp"
+#include "support/device_contract.hpp"
 #include "support/tracked_run.hpp"
 
 namespace as = activesense;
@@ -85,7 +87,73 @@ fs::path write_bag(const std::string& name, Write write) {
   return file;
 }
 
+// Joint states at 1.00, 1.04, ..., 1.16 s: the head's tilt 0.1 k and the zoom 200 + 100 k,
+// every position of the third non-finite.
+struct JointStatesBag {
+  const as::ros::RobotTopics topics;
+  static as::core::Stamp stamp(int k) { return as::core::Stamp(1'000'000'000 + std::int64_t(k) * 40'000'000); }
+  fs::path file = write_bag("joint_states", [this](rosbag::Bag& bag) {
+    for (int k = 0; k < 5; ++k) {
+      sensor_msgs::JointState message;
+      message.header.stamp = as::ros::to_ros_time(stamp(k));
+      message.name = topics.head_joints.all();
+      message.name.push_back(topics.zoom_left_joint);
+      message.position = {0.1 * k, -0.05, 0.05, 200.0 + 100.0 * k};
+      if (k == 2) message.position.assign(4, std::nan(""));
+      bag.write(topics.joint_states, message.header.stamp, message);
+    }
+  });
+  ~JointStatesBag() { fs::remove(file); }
+};
+
+const JointStatesBag& joint_states_bag() {
+  static const JointStatesBag bag;
+  return bag;
+}
+
+// A head or lens on the joint states bag, configured: the bag's last joint state for latest(),
+// one interpolated halfway between the first two, too_old before the first, not_yet at once after
+// the last (a bag cannot grow); the third is the non-finite one.
+template <typename Interface, typename Device>
+class BagFixture final : public as::test::ContractFixture<Interface> {
+ public:
+  template <typename... Args>
+  BagFixture(double first_key, double second_key, double last_key, Args&&... args)
+      : bag_(joint_states_bag().file), device_(bag_, std::forward<Args>(args)...) {
+    REQUIRE(device_.configure() == DeviceStatus::ok);
+    this->latest = JointStatesBag::stamp(4);
+    this->latest_key = last_key;
+    this->held = JointStatesBag::stamp(0) + 20ms;
+    this->held_key = 0.5 * (first_key + second_key);
+    this->near = as::core::Duration(0);
+    this->too_old = JointStatesBag::stamp(0) - 1ms;
+    this->ahead = JointStatesBag::stamp(4) + 1ms;
+    this->waits = false;
+  }
+  Interface& device() override { return device_; }
+  std::optional<as::core::Stamp> non_finite() override { return JointStatesBag::stamp(2); }
+
+ private:
+  as::ros::BagReader bag_;
+  Device device_;
+};
+
 }  // namespace
+
+TEST_CASE("ros bag: the head and the lenses keep the reading contract, at the stamps asked") {
+  const as::ros::RobotTopics topics;
+  SECTION("head") {
+    BagFixture<as::hw::Head, as::ros::BagHead> fixture(0.0, 0.1, 0.4, as::geometry::StereoHead<double>(0.3),
+                                                       topics.joint_states, topics.head_joints);
+    as::test::check_reading_contract(fixture);
+  }
+  SECTION("lens") {
+    const auto calibration = as::geometry::ZoomLensModel<double>::parametric({}, 10.0, 1000.0);
+    BagFixture<as::hw::Lens, as::ros::BagLens> fixture(200.0, 300.0, 600.0, calibration, topics.joint_states,
+                                                       topics.zoom_left_joint);
+    as::test::check_reading_contract(fixture);
+  }
+}
 
 TEST_CASE("ros bag: a recorded sim run replays through the tracker and the EKF bit-identically") {
   const RecordedRun& run = recorded_run();

@@ -1,6 +1,7 @@
 // The topic devices on a real ROS master (started by the test on a free loopback port): what
 // they publish is what a robot's controllers expect, what they read is what a robot's drivers
-// publish, and silence, bad values and bad messages give statuses, not crashes.
+// publish, at the stamps asked (the reading contract), and silence, bad values and bad messages
+// give statuses, not crashes.
 #include <catch2/catch.hpp>
 
 #include <geometry_msgs/Twist.h>
@@ -15,6 +16,7 @@
 #include "activesense/core/error.hpp"
 #include "activesense/ros/conversions.hpp"
 #include "activesense/ros/robot_topics.hpp"
+#include "support/device_contract.hpp"
 #include "support/ros_graph.hpp"
 
 namespace as = activesense;
@@ -448,4 +450,137 @@ TEST_CASE("ros devices: the base sends cmd_vel, reads odom, and drives a relativ
   REQUIRE(base.read_odometry(odometry, halfway, 10ms) == DeviceStatus::ok);
   CHECK(odometry.stamp.ns() == reached + 10000000);
   CHECK(odometry.pose.x_m == Approx(0.5 * (reached_x + 5.0)));
+}
+
+namespace {
+
+// The stamps the contract fixtures publish readings at: 1.00, 1.04, ... s.
+as::core::Stamp sample_stamp(int k) { return as::core::Stamp(1'000'000'000 + std::int64_t(k) * 40'000'000); }
+
+// What a topic device answers of readings published at sample_stamp(0..4): the newest for
+// latest(), halfway between the first two interpolated for a stamp halfway between them, too_old
+// before the first, not_yet (after the timeout) for a stamp no message reaches.
+template <typename Device>
+void expect_topic_readings(as::test::ContractFixture<Device>& fixture, double first_key, double second_key,
+                           double last_key) {
+  fixture.latest = sample_stamp(4);
+  fixture.latest_key = last_key;
+  fixture.held = sample_stamp(0) + 20ms;
+  fixture.held_key = 0.5 * (first_key + second_key);
+  fixture.near = as::core::Duration(0);
+  fixture.too_old = sample_stamp(0) - 100ms;
+  fixture.ahead = sample_stamp(0) + 10s;
+  fixture.waits = true;
+}
+
+// A device on a listener and a commander of topics of their own (`make(listener, commander)`
+// builds it), configured, the joint states published at sample_stamp(k) with positions(k) of
+// `names` and heard, their key_of() `first`, `second`, ..., `last`; a non-finite one at
+// sample_stamp(5).
+template <typename Interface, typename Device>
+class JointTopicFixture final : public as::test::ContractFixture<Interface> {
+ public:
+  template <typename Make, typename Positions>
+  JointTopicFixture(Make make, const std::vector<std::string>& names, Positions positions, double first,
+                    double second, double last)
+      : names_(names), device_(make(listener_, commander_)) {
+    REQUIRE(wait_until([&] { return publisher_.getNumSubscribers() == 1; }));
+    for (int k = 0; k < 5; ++k) publisher_.publish(joint_state(names, positions(k), {}, {}, sample_stamp(k).ns()));
+    REQUIRE(wait_until([&] {
+      listener_.poll();
+      return listener_.messages() == 5;
+    }));
+    REQUIRE(device_.configure() == DeviceStatus::ok);
+    expect_topic_readings<Interface>(*this, first, second, last);
+  }
+  Interface& device() override { return device_; }
+  std::optional<as::core::Stamp> non_finite() override {
+    publisher_.publish(joint_state(names_, std::vector<double>(names_.size(), std::nan("")), {}, {},
+                                   sample_stamp(5).ns()));
+    return sample_stamp(5);
+  }
+
+ private:
+  ros::NodeHandle node_;
+  std::string states_ = unique("joint_states");
+  as::ros::JointStateListener listener_{node_, states_};
+  as::ros::JointCommander commander_{node_, {as::ros::JointCommandMode::trajectory, unique("command"), {}}};
+  ros::Publisher publisher_ = node_.advertise<sensor_msgs::JointState>(states_, 10);
+  std::vector<std::string> names_;
+  Device device_;
+};
+
+// Odometry at sample_stamp(k) with x = 0.1 k, heard by a subscriber of the test's (so the base's
+// queue has it too). A non-finite one is dropped as it arrives: a read at its stamp is not_yet.
+class TopicBaseFixture final : public as::test::ContractFixture<as::hw::Base> {
+ public:
+  TopicBaseFixture() {
+    REQUIRE(wait_until([&] { return odom_.getNumSubscribers() >= 1; }));
+    for (int k = 0; k < 5; ++k) publish(k, 0.1 * k);
+    REQUIRE(wait_until([&] { return heard_.messages.size() == 5; }));
+    REQUIRE(base_.configure() == DeviceStatus::ok);
+    expect_topic_readings<as::hw::Base>(*this, 0.0, 0.1, 0.4);
+    non_finite_status = DeviceStatus::not_yet;
+  }
+  as::hw::Base& device() override { return base_; }
+  std::optional<as::core::Stamp> non_finite() override {
+    publish(5, std::nan(""));
+    REQUIRE(wait_until([&] { return heard_.messages.size() == 6; }));
+    return sample_stamp(5);
+  }
+
+ private:
+  void publish(int k, double x) {
+    nav_msgs::Odometry message;
+    message.header.stamp = as::ros::to_ros_time(sample_stamp(k));
+    message.pose.pose.position.x = x;
+    message.pose.pose.orientation.w = 1.0;
+    odom_.publish(message);
+  }
+  static as::ros::BaseTopics topics() {
+    as::ros::BaseTopics t;
+    t.cmd_vel = unique("cmd_vel");
+    t.odometry = unique("odom");
+    return t;
+  }
+  ros::NodeHandle node_;
+  as::ros::BaseTopics topics_ = topics();
+  as::ros::TopicBase base_{node_, topics_};
+  Inbox<nav_msgs::Odometry> heard_{node_, topics_.odometry};
+  ros::Publisher odom_ = node_.advertise<nav_msgs::Odometry>(topics_.odometry, 10);
+};
+
+}  // namespace
+
+TEST_CASE("ros devices: the topic devices keep the reading contract, interpolating at the stamp asked") {
+  as::test::RosGraph::instance();
+  using Listener = as::ros::JointStateListener;
+  using Commander = as::ros::JointCommander;
+  SECTION("head") {
+    JointTopicFixture<as::hw::Head, as::ros::TopicHead> fixture(
+        [](Listener& l, Commander& c) { return as::ros::TopicHead(as::geometry::StereoHead<double>(0.3), l, c); },
+        as::ros::HeadJointNames().all(), [](int k) { return std::vector<double>{0.1 * k, -0.05, 0.05}; }, 0.0, 0.1,
+        0.4);
+    as::test::check_reading_contract(fixture);
+  }
+  SECTION("lens") {
+    const auto calibration = as::geometry::ZoomLensModel<double>::parametric({}, 10.0, 1000.0);
+    JointTopicFixture<as::hw::Lens, as::ros::TopicLens> fixture(
+        [&](Listener& l, Commander& c) { return as::ros::TopicLens(calibration, l, c, "zoom"); },
+        std::vector<std::string>{"zoom"}, [](int k) { return std::vector<double>{200.0 + 100.0 * k}; }, 200.0, 300.0,
+        600.0);
+    as::test::check_reading_contract(fixture);
+  }
+  SECTION("gripper") {
+    const as::ros::GripperJoints j;
+    JointTopicFixture<as::hw::Gripper, as::ros::TopicGripper> fixture(
+        [&](Listener& l, Commander& c) { return as::ros::TopicGripper(l, c, j); }, std::vector<std::string>{j.jaw, j.lift},
+        [&](int k) { return std::vector<double>{j.jaw_open, k < 2 ? j.lift_down : j.lift_up}; }, 0.0, 0.0,
+        1.0);  // lifted from the third on
+    as::test::check_reading_contract(fixture);
+  }
+  SECTION("base") {
+    TopicBaseFixture fixture;
+    as::test::check_reading_contract(fixture);
+  }
 }

@@ -1,9 +1,11 @@
-// The simulated devices behind the hw/ interfaces: frame sequencing, statuses, faults.
+// The simulated devices behind the hw/ interfaces: frame sequencing, statuses, faults, and the
+// reading contract with the world's time as the only clock.
 #include <catch2/catch.hpp>
 
 #include <limits>
 
 #include "activesense/sim/devices.hpp"
+#include "support/sim_contract.hpp"
 
 namespace as = activesense;
 using as::hw::DeviceStatus;
@@ -70,4 +72,46 @@ TEST_CASE("sim devices: the gripper reports busy until its motion is done") {
   CHECK(state.closed);
   CHECK_FALSE(state.holding);  // nothing in the jaws at the start pose
   CHECK(std::isnan(state.grip_position_m));
+}
+
+namespace {
+
+// A second device of a kind on a moving robot's world, configured, not active: the one the
+// contract checks; the robot's own device of that kind tells the current reading.
+template <typename Interface, typename Concrete>
+class SimFixture final : public as::test::MovingRobot, public as::test::ContractFixture<Interface> {
+ public:
+  template <typename Probe, typename... Args>
+  explicit SimFixture(Probe probe, Args... args) : device_(robot.world(), args...) {
+    REQUIRE(device_.configure() == DeviceStatus::ok);
+    as::test::expect_world_readings<Interface>(*this, probe(robot), robot.world());
+  }
+  Interface& device() override { return device_; }
+
+ private:
+  Concrete device_;
+};
+
+}  // namespace
+
+TEST_CASE("sim devices: the reading contract, the world's time the only clock") {
+  using as::sim::SimRobot;
+  SECTION("head") {
+    SimFixture<as::hw::Head, as::sim::SimHead> fixture([](SimRobot& r) -> as::hw::Head& { return r.head(); });
+    as::test::check_reading_contract(fixture);
+  }
+  SECTION("lens") {
+    SimFixture<as::hw::Lens, as::sim::SimLens> fixture([](SimRobot& r) -> as::hw::Lens& { return r.left_lens(); },
+                                                       as::geometry::Side::left);
+    as::test::check_reading_contract(fixture);
+  }
+  SECTION("gripper") {
+    SimFixture<as::hw::Gripper, as::sim::SimGripper> fixture(
+        [](SimRobot& r) -> as::hw::Gripper& { return r.gripper(); });
+    as::test::check_reading_contract(fixture);
+  }
+  SECTION("base") {
+    SimFixture<as::hw::Base, as::sim::SimBase> fixture([](SimRobot& r) -> as::hw::Base& { return r.base(); });
+    as::test::check_reading_contract(fixture);
+  }
 }

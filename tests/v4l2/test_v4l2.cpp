@@ -1,4 +1,5 @@
-// The v4l2 component without a camera: the zoom lens against a fake control, the V4L2 camera's
+// The v4l2 component without a camera: the zoom lens against a fake control (and the reading
+// contract of a device that samples on request), the V4L2 camera's
 // report of a missing device, recordings as cameras, and the zoom lens calibration on
 // synthetic chessboard views with exactly known intrinsics.
 #include <catch2/catch.hpp>
@@ -17,6 +18,7 @@
 #include "activesense/v4l2/sequence_camera.hpp"
 #include "activesense/v4l2/video_camera.hpp"
 #include "activesense/v4l2/zoom_lens.hpp"
+#include "support/device_contract.hpp"
 
 namespace as = activesense;
 namespace fs = std::filesystem;
@@ -126,6 +128,33 @@ TEST_CASE("Zoom lens: calibrated positions are device zoom units, rounded to the
   CHECK(lens.read_state(state, as::hw::ReadingTime::latest(), 10ms) == DeviceStatus::invalid_reading);
   control.get_status = DeviceStatus::fault;
   CHECK(lens.read_state(state, as::hw::ReadingTime::latest(), 10ms) == DeviceStatus::fault);
+}
+
+namespace {
+
+// The zoom lens on a control standing at 260, from the fixture's start: read on request by the
+// steady clock. No non-finite reading: the control gives integers (one outside its range is an
+// invalid reading, above).
+class ZoomLensFixture final : public as::test::ContractFixture<as::hw::Lens> {
+ public:
+  ZoomLensFixture() {
+    control_.current = 260;
+    REQUIRE(lens_.configure() == DeviceStatus::ok);
+    const auto now = as::core::Stamp::from_steady(std::chrono::steady_clock::now());
+    as::test::expect_on_request_readings<as::hw::Lens>(*this, now, 260.0, lens_.reading_tolerance);
+  }
+  as::hw::Lens& device() override { return lens_; }
+
+ private:
+  FakeZoomControl control_;
+  as::v4l2::ZoomLens lens_{control_, lens_table()};
+};
+
+}  // namespace
+
+TEST_CASE("Zoom lens: the reading contract of a device that samples on request", "[v4l2]") {
+  ZoomLensFixture fixture;
+  as::test::check_reading_contract(fixture);
 }
 
 TEST_CASE("Zoom lens: a settle time keeps it moving after a command, bad devices fail configure", "[v4l2]") {
