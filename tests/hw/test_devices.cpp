@@ -1,9 +1,12 @@
 // The device interfaces: lifecycle, statuses reaching the caller, the stereo rig's
-// synchronisation and its rejection of non-finite readings, with scripted fake devices.
+// synchronisation, its readings at the frame's stamp, its deadline and its rejection of
+// non-finite readings, with scripted fake devices.
 #include <catch2/catch.hpp>
 
 #include <deque>
 #include <limits>
+#include <optional>
+#include <thread>
 
 #include "activesense/hw.hpp"
 
@@ -32,7 +35,39 @@ class ScriptedCamera final : public as::hw::Camera {
   }
 };
 
-class FakeLens final : public as::hw::Lens {
+// A camera stuck on one stamp: delivers it at once, whatever the timeout, like a driver with
+// a full queue of stale frames. After two seconds it faults, so that a rig that ignored its
+// own deadline ends (and fails the test) instead of hanging it.
+class StaleCamera final : public as::hw::Camera {
+ public:
+  DeviceStatus grab(as::hw::Frame& frame, std::chrono::nanoseconds) override {
+    if (!active()) return DeviceStatus::not_active;
+    const auto now = std::chrono::steady_clock::now();
+    if (grabs++ == 0) first_ = now;
+    if (now - first_ > std::chrono::seconds(2)) return DeviceStatus::fault;
+    std::this_thread::sleep_for(std::chrono::microseconds(100));
+    frame.image = cv::Mat(8, 8, CV_8U, cv::Scalar(0));
+    frame.stamp = as::core::Stamp(0);
+    frame.sequence = std::uint64_t(grabs);
+    return DeviceStatus::ok;
+  }
+  int grabs = 0;
+
+ private:
+  std::chrono::steady_clock::time_point first_;
+};
+
+// The reading time each read was asked at, and a status to answer with.
+struct ScriptedReading {
+  std::optional<as::hw::ReadingTime> asked;
+  DeviceStatus read_status = DeviceStatus::ok;
+  DeviceStatus read(as::hw::ReadingTime when) {
+    asked = when;
+    return read_status;
+  }
+};
+
+class FakeLens final : public as::hw::Lens, public ScriptedReading {
  public:
   as::geometry::ZoomLensModel<double> model =
       as::geometry::ZoomLensModel<double>::parametric({500, 500, 319.5, 239.5, 640, 480}, 10.0);
@@ -45,26 +80,26 @@ class FakeLens final : public as::hw::Lens {
     commanded = position;
     return DeviceStatus::ok;
   }
-  DeviceStatus read_state(as::hw::LensState& state, as::hw::ReadingTime, std::chrono::nanoseconds) override {
+  DeviceStatus read_state(as::hw::LensState& state, as::hw::ReadingTime when, std::chrono::nanoseconds) override {
     if (!active()) return DeviceStatus::not_active;
+    if (read(when) != DeviceStatus::ok) return read_status;
     state.intrinsics = model.intrinsics(0.0);
     state.intrinsics.fx = reported_fx;
     return DeviceStatus::ok;
   }
 };
 
-class FakeHead final : public as::hw::Head {
+class FakeHead final : public as::hw::Head, public ScriptedReading {
  public:
   as::geometry::StereoHead<double> model{0.3};
-  DeviceStatus read_status = DeviceStatus::ok;
   double tilt = 0.1;
   const as::geometry::StereoHead<double>& geometry() const override { return model; }
   DeviceStatus command(const as::geometry::HeadJointState<double>& goal, const as::hw::HeadSpeeds&,
                        std::chrono::nanoseconds) override {
     return goal_allowed(goal) ? DeviceStatus::ok : DeviceStatus::invalid_argument;
   }
-  DeviceStatus read_state(as::hw::HeadState& state, as::hw::ReadingTime, std::chrono::nanoseconds) override {
-    if (read_status != DeviceStatus::ok) return read_status;
+  DeviceStatus read_state(as::hw::HeadState& state, as::hw::ReadingTime when, std::chrono::nanoseconds) override {
+    if (read(when) != DeviceStatus::ok) return read_status;
     state.joints.tilt_rad = tilt;
     return DeviceStatus::ok;
   }
@@ -103,13 +138,38 @@ TEST_CASE("hw: the lifecycle gates every call") {
 TEST_CASE("hw: the stereo rig pairs frames by stamp and drops the lagging camera's old frame") {
   Rig r;
   r.left.script = {{DeviceStatus::ok, 0}, {DeviceStatus::ok, 40'000'000}};
-  r.right.script = {{DeviceStatus::ok, 40'000'000}};
+  r.right.script = {{DeviceStatus::ok, 41'000'000}};
   as::hw::StereoFrame frame;
   REQUIRE(r.rig.grab(frame, 100ms) == DeviceStatus::ok);
   CHECK(frame.stamp.ns() == 40'000'000);
   CHECK(r.left.grabs == 2);
   CHECK(frame.joints.tilt_rad == 0.1);
   CHECK(frame.left_lens.intrinsics.fx == 500.0);
+  // The head and both lenses are read at the left frame's stamp.
+  const auto capture = as::hw::ReadingTime::at(as::core::Stamp(40'000'000));
+  CHECK(r.head.asked == capture);
+  CHECK(r.left_lens.asked == capture);
+  CHECK(r.right_lens.asked == capture);
+}
+
+TEST_CASE("hw: a reading the devices cannot give at the frame's stamp reaches the caller as it is") {
+  for (const DeviceStatus status : {DeviceStatus::too_old, DeviceStatus::not_yet}) {
+    INFO(as::hw::to_string(status));
+    Rig r;
+    ScriptedReading* devices[] = {&r.head, &r.left_lens, &r.right_lens};
+    for (ScriptedReading* failing : devices) {
+      for (ScriptedReading* device : devices) device->read_status = device == failing ? status : DeviceStatus::ok;
+      r.left.script = {{DeviceStatus::ok, 0}};
+      r.right.script = {{DeviceStatus::ok, 0}};
+      as::hw::StereoFrame frame;
+      frame.stamp = as::core::Stamp(7);
+      CHECK(r.rig.grab(frame, 10ms) == status);
+      CHECK(frame.stamp.ns() == 7);
+      CHECK(frame.left.empty());
+    }
+  }
+  CHECK(std::string(as::hw::to_string(DeviceStatus::too_old)) == "too_old");
+  CHECK(std::string(as::hw::to_string(DeviceStatus::not_yet)) == "not_yet");
 }
 
 TEST_CASE("hw: a camera's timeout or fault reaches the caller and leaves the frame as it was") {
@@ -144,13 +204,25 @@ TEST_CASE("hw: non-finite readings are rejected, not passed on") {
   CHECK(frame.left.empty());
 }
 
-TEST_CASE("hw: a camera that never catches up ends in a timeout, not a hang") {
-  Rig r;
-  for (int i = 0; i < 1000; ++i) r.left.script.push_back({DeviceStatus::ok, 0});  // stuck stamp
-  r.right.script = {{DeviceStatus::ok, 1'000'000'000}};
+TEST_CASE("hw: a camera that keeps delivering stale frames ends in a timeout within about the timeout") {
+  StaleCamera left;
+  ScriptedCamera right;
+  FakeLens left_lens, right_lens;
+  FakeHead head;
+  as::hw::StereoRig rig{left, right, left_lens, right_lens, head, 5ms};
+  for (as::hw::Device* d : std::initializer_list<as::hw::Device*>{&left, &right, &left_lens, &right_lens, &head}) {
+    REQUIRE(as::hw::bring_up(*d) == DeviceStatus::ok);
+  }
+  right.script = {{DeviceStatus::ok, 1'000'000'000}};
   as::hw::StereoFrame frame;
-  const DeviceStatus status = r.rig.grab(frame, 1ms);
-  CHECK((status == DeviceStatus::timeout || status == DeviceStatus::end_of_stream));
+  const auto start = std::chrono::steady_clock::now();
+  CHECK(rig.grab(frame, 50ms) == DeviceStatus::timeout);
+  const auto elapsed = std::chrono::steady_clock::now() - start;
+  CHECK(elapsed >= 50ms);
+  CHECK(elapsed < 150ms);
+  CHECK(left.grabs > 1);  // it was grabbed again, and again, until the deadline
+  CHECK_FALSE(head.asked.has_value());
+  CHECK(frame.left.empty());
 }
 
 TEST_CASE("hw: commands outside the limits or non-finite are refused before they are sent") {
