@@ -1,11 +1,14 @@
 // hw::JointHead: a head on three joints, their mappings, the limits checked before anything is
-// sent, statuses passed through, the lifecycle reaching every joint.
+// sent, statuses passed through, the lifecycle reaching every joint, the reading contract of a
+// device that samples on request.
 #include "activesense/hw/joint_head.hpp"
 
 #include <catch2/catch.hpp>
 
 #include <cmath>
 #include <limits>
+
+#include "support/device_contract.hpp"
 
 namespace as = activesense;
 using as::hw::DeviceStatus;
@@ -56,7 +59,33 @@ struct Rig {
   }
 };
 
+// A head on joints whose readings were taken at the fixture's start, by the steady clock.
+class JointHeadFixture final : public as::test::ContractFixture<as::hw::Head> {
+ public:
+  JointHeadFixture() {
+    const auto now = as::core::Stamp::from_steady(std::chrono::steady_clock::now());
+    for (FakeJoint* joint : {&rig_.tilt, &rig_.left, &rig_.right}) joint->stamp_ns = now.ns();
+    rig_.tilt.angle = -0.2;  // head tilt 0.3
+    REQUIRE(head_.configure() == DeviceStatus::ok);
+    as::test::expect_on_request_readings<as::hw::Head>(*this, now, 0.3, head_.reading_tolerance);
+  }
+  as::hw::Head& device() override { return head_; }
+  std::optional<as::core::Stamp> non_finite() override {
+    rig_.left.angle = std::numeric_limits<double>::quiet_NaN();
+    return as::core::Stamp::from_steady(std::chrono::steady_clock::now());
+  }
+
+ private:
+  Rig rig_;
+  as::hw::JointHead head_{as::geometry::StereoHead<double>(0.3), rig_.joints()};
+};
+
 }  // namespace
+
+TEST_CASE("JointHead keeps the reading contract of a device that samples on request", "[hw][joint_head]") {
+  JointHeadFixture fixture;
+  as::test::check_reading_contract(fixture);
+}
 
 TEST_CASE("JointHead maps goals onto its joints and readings back", "[hw][joint_head]") {
   Rig rig;
@@ -79,7 +108,7 @@ TEST_CASE("JointHead maps goals onto its joints and readings back", "[hw][joint_
   rig.left.moving = true;
   rig.right.stamp_ns = 42;
   as::hw::HeadState state;
-  REQUIRE(head.read_state(state, 10ms) == DeviceStatus::ok);
+  REQUIRE(head.read_state(state, as::hw::ReadingTime::latest(), 10ms) == DeviceStatus::ok);
   CHECK(state.joints.tilt_rad == Approx(0.3));
   CHECK(state.joints.vergence_left_rad == Approx(0.2));
   CHECK(state.joints.vergence_right_rad == Approx(0.25));
@@ -117,10 +146,10 @@ TEST_CASE("JointHead passes device failures through", "[hw][joint_head]") {
   CHECK(rig.right.commands == 0);
   rig.tilt.read_status = DeviceStatus::timeout;
   as::hw::HeadState state;
-  CHECK(head.read_state(state, 10ms) == DeviceStatus::timeout);
+  CHECK(head.read_state(state, as::hw::ReadingTime::latest(), 10ms) == DeviceStatus::timeout);
   rig.tilt.read_status = DeviceStatus::ok;
   rig.left.angle = std::numeric_limits<double>::infinity();
-  CHECK(head.read_state(state, 10ms) == DeviceStatus::invalid_reading);
+  CHECK(head.read_state(state, as::hw::ReadingTime::latest(), 10ms) == DeviceStatus::invalid_reading);
 }
 
 TEST_CASE("JointHead needs three joints and mappings of sign +-1", "[hw][joint_head]") {

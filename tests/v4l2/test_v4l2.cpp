@@ -1,4 +1,5 @@
-// The v4l2 component without a camera: the zoom lens against a fake control, the V4L2 camera's
+// The v4l2 component without a camera: the zoom lens against a fake control (and the reading
+// contract of a device that samples on request), the V4L2 camera's
 // report of a missing device, recordings as cameras, and the zoom lens calibration on
 // synthetic chessboard views with exactly known intrinsics.
 #include <catch2/catch.hpp>
@@ -17,6 +18,7 @@
 #include "activesense/v4l2/sequence_camera.hpp"
 #include "activesense/v4l2/video_camera.hpp"
 #include "activesense/v4l2/zoom_lens.hpp"
+#include "support/device_contract.hpp"
 
 namespace as = activesense;
 namespace fs = std::filesystem;
@@ -113,19 +115,46 @@ TEST_CASE("Zoom lens: calibrated positions are device zoom units, rounded to the
 
   as::hw::LensState state;
   control.current = 260;  // on its way from 100 to 300
-  REQUIRE(lens.read_state(state, 10ms) == DeviceStatus::ok);
+  REQUIRE(lens.read_state(state, as::hw::ReadingTime::latest(), 10ms) == DeviceStatus::ok);
   CHECK(state.moving);
   CHECK(state.position == 260);
   CHECK(state.intrinsics.fx == Approx(lens.calibration().intrinsics(260).fx));
   control.current = 300;
-  REQUIRE(lens.read_state(state, 10ms) == DeviceStatus::ok);
+  REQUIRE(lens.read_state(state, as::hw::ReadingTime::latest(), 10ms) == DeviceStatus::ok);
   CHECK_FALSE(state.moving);
   CHECK(state.intrinsics.fx == Approx(1200));
   CHECK(state.intrinsics.cx == Approx(322));
   control.current = 9999;  // outside the device's own range
-  CHECK(lens.read_state(state, 10ms) == DeviceStatus::invalid_reading);
+  CHECK(lens.read_state(state, as::hw::ReadingTime::latest(), 10ms) == DeviceStatus::invalid_reading);
   control.get_status = DeviceStatus::fault;
-  CHECK(lens.read_state(state, 10ms) == DeviceStatus::fault);
+  CHECK(lens.read_state(state, as::hw::ReadingTime::latest(), 10ms) == DeviceStatus::fault);
+}
+
+namespace {
+
+// The zoom lens on a control standing at 260, from the fixture's start: read on request by the
+// steady clock. No non-finite reading: the control gives integers (one outside its range is an
+// invalid reading, above).
+class ZoomLensFixture final : public as::test::ContractFixture<as::hw::Lens> {
+ public:
+  ZoomLensFixture() {
+    control_.current = 260;
+    REQUIRE(lens_.configure() == DeviceStatus::ok);
+    const auto now = as::core::Stamp::from_steady(std::chrono::steady_clock::now());
+    as::test::expect_on_request_readings<as::hw::Lens>(*this, now, 260.0, lens_.reading_tolerance);
+  }
+  as::hw::Lens& device() override { return lens_; }
+
+ private:
+  FakeZoomControl control_;
+  as::v4l2::ZoomLens lens_{control_, lens_table()};
+};
+
+}  // namespace
+
+TEST_CASE("Zoom lens: the reading contract of a device that samples on request", "[v4l2]") {
+  ZoomLensFixture fixture;
+  as::test::check_reading_contract(fixture);
 }
 
 TEST_CASE("Zoom lens: a settle time keeps it moving after a command, bad devices fail configure", "[v4l2]") {
@@ -136,7 +165,7 @@ TEST_CASE("Zoom lens: a settle time keeps it moving after a command, bad devices
     REQUIRE(lens.command_position(300, 10ms) == DeviceStatus::ok);
     control.current = 300;  // a driver that reports the goal at once
     as::hw::LensState state;
-    REQUIRE(lens.read_state(state, 10ms) == DeviceStatus::ok);
+    REQUIRE(lens.read_state(state, as::hw::ReadingTime::latest(), 10ms) == DeviceStatus::ok);
     CHECK(state.moving);
   }
   SECTION("a calibration beyond the device's zoom range") {

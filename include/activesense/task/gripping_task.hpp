@@ -148,7 +148,8 @@ class GrippingTask {
     if (!check(devices_.rig.grab(frame, parameters_.device_timeout), DeviceCall::camera)) return false;
     ++report_.frames;
     hw::Odometry odometry;
-    if (!check(devices_.base.read_odometry(odometry, parameters_.device_timeout), DeviceCall::base_odometry)) {
+    if (!check(devices_.base.read_odometry(odometry, hw::ReadingTime::at(frame.stamp), parameters_.device_timeout),
+               DeviceCall::base_odometry)) {
       return false;
     }
     if (!phase_started_) {
@@ -356,7 +357,9 @@ class GrippingTask {
   void gripper_step(const hw::StereoFrame& frame, const hw::Odometry& odometry) {
     hw::GripperState state;
     const auto t = parameters_.device_timeout;
-    if (!check(devices_.gripper.read_state(state, t), DeviceCall::gripper) || state.busy) return;
+    if (!check(devices_.gripper.read_state(state, hw::ReadingTime::latest(), t), DeviceCall::gripper) || state.busy) {
+      return;
+    }
     report_.gripper = state;
     switch (phase_) {
       case Phase::grip:
