@@ -16,6 +16,7 @@
 #include "activesense/core/error.hpp"
 #include "activesense/ros/conversions.hpp"
 #include "activesense/ros/robot_topics.hpp"
+#include "activesense/task/base_controllers.hpp"
 #include "support/device_contract.hpp"
 #include "support/ros_graph.hpp"
 
@@ -416,10 +417,14 @@ TEST_CASE("ros devices: the base sends cmd_vel, reads odom, and drives a relativ
   publish_pose();
   REQUIRE(wait_until([&] { return base.read_odometry(odometry, latest, 10ms) == DeviceStatus::ok && odometry.stamp.ns() == stamp; }));
   CHECK(odometry.pose.yaw_rad == Approx(as::core::deg_to_rad(90.0)));
-  // Back off 0.3 m: in the odom frame, along -y (the base faces +y).
-  REQUIRE(base.move_relative({-0.3, 0.0, 0.0}, 1s) == DeviceStatus::ok);
+  // Back off 0.3 m by velocity commands closed on the odometry (as the task does): in the odom
+  // frame, along -y (the base faces +y).
+  const as::task::RelativeMove move({}, odometry.pose, {-0.3, 0.0, 0.0});
   bool moving = true;
   for (int i = 0; i < 500 && moving; ++i) {
+    const auto command = move.step(odometry.pose);
+    moving = !command.done;
+    REQUIRE(base.command_velocity(command.velocity, 50ms) == DeviceStatus::ok);
     ros::getGlobalCallbackQueue()->callAvailable(ros::WallDuration(0.02));
     if (!sent.messages.empty()) {
       const auto& v = sent.messages.back();
@@ -431,7 +436,6 @@ TEST_CASE("ros devices: the base sends cmd_vel, reads odom, and drives a relativ
     stamp += 20000000;
     publish_pose();
     REQUIRE(wait_until([&] { return base.read_odometry(odometry, latest, 10ms) == DeviceStatus::ok && odometry.stamp.ns() == stamp; }));
-    moving = odometry.moving;
   }
   CHECK_FALSE(moving);
   CHECK(pose.x_m == Approx(1.0).margin(0.011));

@@ -7,6 +7,7 @@
 #include "activesense/geometry/projection.hpp"
 #include "activesense/sim/devices.hpp"
 #include "activesense/sim/rating_oracle.hpp"
+#include "activesense/task/base_controllers.hpp"
 
 namespace as = activesense;
 using as::geometry::Side;
@@ -37,6 +38,26 @@ as::geometry::StereoCameras<double> true_cameras(const as::sim::World& world) {
     return intrinsics;
   };
   return world.head_model().cameras(t.joints, k(0), k(1));
+}
+
+}  // namespace
+
+namespace {
+
+// Moves the world's base by `displacement` with velocity commands closed on its odometry
+// (task::RelativeMove, as the task backs off); returns the frames it took (500: not there).
+int drive_by_odometry(as::sim::World& world, const as::hw::Pose2& displacement) {
+  const as::task::RelativeMove move({}, world.odometry().pose, displacement);
+  for (int frames = 0; frames < 500; ++frames) {
+    const auto command = move.step(world.odometry().pose);
+    if (command.done) {
+      world.stop_base();
+      return frames;
+    }
+    world.command_base_velocity(command.velocity);
+    world.step();
+  }
+  return 500;
 }
 
 }  // namespace
@@ -192,8 +213,7 @@ TEST_CASE("sim: lift, back off and lower put the held object on the floor") {
   world.command_gripper(as::sim::World::GripperAction::lift);
   wait(30);
   CHECK(world.truth().object_world.z() == Approx(p.object.centre_height_m() + p.robot.lift_height_m));
-  world.move_base_relative({-0.5, 0.0, 0.0});
-  wait(150);
+  REQUIRE(drive_by_odometry(world, {-0.5, 0.0, 0.0}) < 150);
   CHECK_FALSE(world.odometry().moving);
   CHECK(world.truth().object_world.x() == Approx(-0.5).margin(0.05));
   world.command_gripper(as::sim::World::GripperAction::lower);
@@ -218,17 +238,11 @@ TEST_CASE("sim: the turntable covers 0..360 degrees and every view differs") {
   CHECK(views[0].at<std::uint8_t>(240, 320) > 0);
 }
 
-TEST_CASE("sim: the base drives a relative motion by odometry, the truth slips") {
+TEST_CASE("sim: the base follows velocity commands closed on its odometry, the truth slips") {
   as::sim::WorldParameters p;
   p.robot.slip_sd = 0.05;
   as::sim::World world(p);
-  world.move_base_relative({1.0, 0.5, as::core::deg_to_rad(30.0)});
-  int frames = 0;
-  while (world.odometry().moving && frames < 500) {
-    world.step();
-    ++frames;
-  }
-  REQUIRE(frames < 500);
+  REQUIRE(drive_by_odometry(world, {1.0, 0.5, as::core::deg_to_rad(30.0)}) < 500);
   const auto odometry = world.odometry().pose;
   CHECK(odometry.x_m == Approx(1.0).margin(0.005));
   CHECK(odometry.y_m == Approx(0.5).margin(0.005));

@@ -23,7 +23,7 @@ struct Schema {
 };
 constexpr Schema schemas[] = {
     {"frame", 2, 1},   {"command", 0, 0},  {"state", 0, 0}, {"odometry", 7, 7}, {"velocity", 3, 3},
-    {"move", 3, 3},    {"stop", 0, 0},     {"open", 0, 0},  {"close", 0, 0},    {"lift", 0, 0},
+    {"stop", 0, 0},     {"open", 0, 0},  {"close", 0, 0},    {"lift", 0, 0},
     {"lower", 0, 0},
 };
 
@@ -257,11 +257,6 @@ DeviceStatus ReplayBase::command_velocity(const hw::BaseVelocity& v, std::chrono
   if (!active()) return DeviceStatus::not_active;
   return run_.compare_command(device_, "velocity",
                               {format_number(v.vx_m_s), format_number(v.vy_m_s), format_number(v.omega_rad_s)});
-}
-
-DeviceStatus ReplayBase::move_relative(const hw::Pose2& d, std::chrono::nanoseconds) {
-  if (!active()) return DeviceStatus::not_active;
-  return run_.compare_command(device_, "move", {format_number(d.x_m), format_number(d.y_m), format_number(d.yaw_rad)});
 }
 
 DeviceStatus ReplayBase::read_odometry(hw::Odometry& odometry, hw::ReadingTime when, std::chrono::nanoseconds) {

@@ -185,13 +185,6 @@ DeviceStatus RecordingBase::command_velocity(const hw::BaseVelocity& v, std::chr
   return status;
 }
 
-DeviceStatus RecordingBase::move_relative(const hw::Pose2& d, std::chrono::nanoseconds timeout) {
-  if (!active()) return DeviceStatus::not_active;
-  const DeviceStatus status = inner_.move_relative(d, timeout);
-  writer_.write({-1, device_, "move", status, {format_number(d.x_m), format_number(d.y_m), format_number(d.yaw_rad)}, 0});
-  return status;
-}
-
 DeviceStatus RecordingBase::read_odometry(hw::Odometry& odometry, hw::ReadingTime when,
                                           std::chrono::nanoseconds timeout) {
   if (!active()) return DeviceStatus::not_active;

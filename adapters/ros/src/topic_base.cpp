@@ -1,6 +1,5 @@
 #include "activesense/ros/topic_base.hpp"
 
-#include <algorithm>
 #include <cmath>
 
 #include <geometry_msgs/Twist.h>
@@ -55,23 +54,7 @@ hw::DeviceStatus TopicBase::publish(const hw::BaseVelocity& velocity) {
 hw::DeviceStatus TopicBase::command_velocity(const hw::BaseVelocity& velocity, std::chrono::nanoseconds) {
   if (!active()) return hw::DeviceStatus::not_active;
   if (!velocity.all_finite()) return hw::DeviceStatus::invalid_argument;
-  relative_goal_.reset();
   return publish(velocity);
-}
-
-hw::DeviceStatus TopicBase::move_relative(const hw::Pose2& displacement, std::chrono::nanoseconds timeout) {
-  if (!active()) return hw::DeviceStatus::not_active;
-  if (!displacement.all_finite()) return hw::DeviceStatus::invalid_argument;
-  hw::Odometry heard;
-  const hw::DeviceStatus status = read_odometry(heard, hw::ReadingTime::latest(), timeout);
-  if (status != hw::DeviceStatus::ok) return status;
-  const hw::Odometry& now = odometry_.latest();  // the displacement starts from where the base is
-  const double c = std::cos(now.pose.yaw_rad), s = std::sin(now.pose.yaw_rad);
-  relative_goal_ = hw::Pose2{now.pose.x_m + c * displacement.x_m - s * displacement.y_m,
-                             now.pose.y_m + s * displacement.x_m + c * displacement.y_m,
-                             core::wrap_pi(now.pose.yaw_rad + displacement.yaw_rad)};
-  hw::Odometry started;
-  return read_odometry(started, hw::ReadingTime::latest(), timeout);
 }
 
 hw::DeviceStatus TopicBase::read_odometry(hw::Odometry& odometry, hw::ReadingTime when,
@@ -89,33 +72,12 @@ hw::DeviceStatus TopicBase::read_odometry(hw::Odometry& odometry, hw::ReadingTim
     if (status != hw::DeviceStatus::ok) return status;
   }
   odometry = answer;
-  odometry.moving = false;
-  if (relative_goal_) {
-    // The remaining displacement in the base frame (by the latest odometry), closed proportionally.
-    const hw::Pose2& pose = odometry_.latest().pose;
-    const double dx = relative_goal_->x_m - pose.x_m, dy = relative_goal_->y_m - pose.y_m;
-    const double c = std::cos(pose.yaw_rad), s = std::sin(pose.yaw_rad);
-    const double ex = c * dx + s * dy, ey = -s * dx + c * dy;
-    const double eyaw = core::wrap_pi(relative_goal_->yaw_rad - pose.yaw_rad);
-    if (std::hypot(ex, ey) <= topics_.position_tolerance_m && std::abs(eyaw) <= topics_.yaw_tolerance_rad) {
-      relative_goal_.reset();
-      return publish({});
-    }
-    double vx = topics_.gain_per_s * ex, vy = topics_.gain_per_s * ey;
-    const double speed = std::hypot(vx, vy);
-    if (speed > topics_.max_speed_m_s) {
-      vx *= topics_.max_speed_m_s / speed;
-      vy *= topics_.max_speed_m_s / speed;
-    }
-    const double omega = std::clamp(topics_.gain_per_s * eyaw, -topics_.max_omega_rad_s, topics_.max_omega_rad_s);
-    odometry.moving = true;
-    return publish({vx, vy, omega});
-  }
+  const auto& v = answer.velocity;
+  odometry.moving = v.vx_m_s != 0.0 || v.vy_m_s != 0.0 || v.omega_rad_s != 0.0;
   return hw::DeviceStatus::ok;
 }
 
 hw::DeviceStatus TopicBase::stop() noexcept {
-  relative_goal_.reset();
   try {
     return publish({});
   } catch (...) {

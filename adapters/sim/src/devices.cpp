@@ -73,12 +73,6 @@ DeviceStatus SimBase::command_velocity(const hw::BaseVelocity& velocity, std::ch
   return DeviceStatus::ok;
 }
 
-DeviceStatus SimBase::move_relative(const hw::Pose2& displacement, std::chrono::nanoseconds) {
-  ACTIVESENSE_SIM_GUARD();
-  if (!displacement.all_finite()) return DeviceStatus::invalid_argument;
-  world_.move_base_relative(displacement);
-  return DeviceStatus::ok;
-}
 
 DeviceStatus SimBase::read_odometry(hw::Odometry& odometry, hw::ReadingTime when, std::chrono::nanoseconds timeout) {
   ACTIVESENSE_SIM_GUARD();

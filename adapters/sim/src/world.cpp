@@ -227,47 +227,20 @@ void World::step_lenses(double dt) {
 
 // ---------------------------------------------------------------- base
 
-void World::command_base_velocity(const hw::BaseVelocity& velocity) {
-  relative_motion_ = false;
-  commanded_velocity_ = velocity;
-}
-
-void World::move_base_relative(const hw::Pose2& displacement) {
-  relative_goal_ = compose(odometry_, displacement);
-  relative_motion_ = true;
-}
+void World::command_base_velocity(const hw::BaseVelocity& velocity) { commanded_velocity_ = velocity; }
 
 void World::stop_base() {
-  relative_motion_ = false;
   commanded_velocity_ = {};
   velocity_ = {};
 }
 
 hw::Odometry World::odometry() const {
-  return {odometry_, velocity_, relative_motion_, now()};
+  const bool moving = velocity_.vx_m_s != 0.0 || velocity_.vy_m_s != 0.0 || velocity_.omega_rad_s != 0.0;
+  return {odometry_, velocity_, moving, now()};
 }
 
 void World::step_base(double dt) {
   const auto& r = parameters_.robot;
-  if (relative_motion_) {
-    // Drive to the goal as the odometry sees it, decelerating in time.
-    const double c = std::cos(odometry_.yaw_rad), s = std::sin(odometry_.yaw_rad);
-    const double gx = relative_goal_.x_m - odometry_.x_m, gy = relative_goal_.y_m - odometry_.y_m;
-    const double ex = c * gx + s * gy, ey = -s * gx + c * gy;
-    const double eyaw = core::wrap_pi(relative_goal_.yaw_rad - odometry_.yaw_rad);
-    const double distance = std::hypot(ex, ey);
-    if (distance < 0.002 && std::abs(eyaw) < core::deg_to_rad(0.2)) {
-      relative_motion_ = false;
-      commanded_velocity_ = {};
-      velocity_ = {};
-      return;
-    }
-    const double speed = std::min({r.max_speed_m_s, 2.0 * distance, std::sqrt(2.0 * r.max_acceleration_m_s2 * distance)});
-    const double omega = std::copysign(
-        std::min({r.max_omega_rad_s, 2.0 * std::abs(eyaw), std::sqrt(2.0 * r.max_angular_acceleration_rad_s2 * std::abs(eyaw))}),
-        eyaw);
-    commanded_velocity_ = {distance > 0 ? speed * ex / distance : 0.0, distance > 0 ? speed * ey / distance : 0.0, omega};
-  }
   // Acceleration limits, then the speed limits.
   hw::BaseVelocity target = commanded_velocity_;
   const double linear = std::hypot(target.vx_m_s, target.vy_m_s);

@@ -31,21 +31,20 @@ struct BaseVelocity {
   bool all_finite() const { return std::isfinite(vx_m_s) && std::isfinite(vy_m_s) && std::isfinite(omega_rad_s); }
 };
 
-/// Odometry: the base's pose in its odometry frame, and whether a relative motion is running.
+/// Odometry: the base's pose in its odometry frame, its velocity, and whether it moves.
 struct Odometry {
   Pose2 pose;
   BaseVelocity velocity;
-  bool moving = false;
+  bool moving = false;  ///< the velocity (as the device knows it) is not zero
   core::Stamp stamp;
 };
 
-/// A holonomic base. A velocity command holds until the next command or stop(); move_relative()
-/// starts a motion by a displacement in the current base frame and returns (odometry reports
-/// `moving` until it is done). stop() must succeed whatever state the device is in.
+/// A holonomic base. A velocity command holds until the next command or stop(); motions by a
+/// displacement are closed on the odometry by the caller (task::RelativeMove), not by the device.
+/// stop() must succeed whatever state the device is in.
 class Base : public Device {
  public:
   virtual DeviceStatus command_velocity(const BaseVelocity& velocity, std::chrono::nanoseconds timeout) = 0;
-  virtual DeviceStatus move_relative(const Pose2& displacement, std::chrono::nanoseconds timeout) = 0;
   /// The odometry at `when` (the ReadingTime contract, hw/reading_time.hpp): ok with the pose
   /// that held then, its `stamp` when it was taken; too_old, not_yet, or the device's failure.
   virtual DeviceStatus read_odometry(Odometry& odometry, ReadingTime when, std::chrono::nanoseconds timeout) = 0;

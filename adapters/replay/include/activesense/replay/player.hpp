@@ -135,7 +135,6 @@ class ReplayBase final : public hw::Base {
  public:
   ReplayBase(RunReader& run, std::string device) : run_(run), device_(std::move(device)) {}
   hw::DeviceStatus command_velocity(const hw::BaseVelocity& velocity, std::chrono::nanoseconds timeout) override;
-  hw::DeviceStatus move_relative(const hw::Pose2& displacement, std::chrono::nanoseconds timeout) override;
   hw::DeviceStatus read_odometry(hw::Odometry& odometry, hw::ReadingTime when,
                                  std::chrono::nanoseconds timeout) override;
   hw::DeviceStatus stop() noexcept override;

@@ -108,7 +108,6 @@ class RecordingBase final : public hw::Base {
  public:
   RecordingBase(hw::Base& inner, RunWriter& writer, std::string device);
   hw::DeviceStatus command_velocity(const hw::BaseVelocity& velocity, std::chrono::nanoseconds timeout) override;
-  hw::DeviceStatus move_relative(const hw::Pose2& displacement, std::chrono::nanoseconds timeout) override;
   hw::DeviceStatus read_odometry(hw::Odometry& odometry, hw::ReadingTime when,
                                  std::chrono::nanoseconds timeout) override;
   hw::DeviceStatus stop() noexcept override;

@@ -1,15 +1,11 @@
 #pragma once
 /// \file
 /// A holonomic mobile base (section 3.1) on ROS topics: geometry_msgs/Twist on cmd_vel (base
-/// frame, REP 103) and nav_msgs/Odometry (the base's pose in its odom frame, REP 105). A relative
-/// motion (move_relative) is driven from the odometry: each read_odometry() sends the velocity
-/// that closes the remaining displacement (proportional, within the speed limits) until it is
-/// within tolerance, then stops; odometry reports `moving` meanwhile. read_odometry() answers a
-/// hw::ReadingTime from the odometry kept (the last 100 messages; those with a non-finite pose or
-/// twist are dropped as they arrive), so that at a frame's stamp the ego-motion the task applies
-/// belongs to the images; the relative motion is closed on the latest odometry.
+/// frame, REP 103) and nav_msgs/Odometry (the base's pose in its odom frame, REP 105).
+/// read_odometry() answers a hw::ReadingTime from the odometry kept (the last 100 messages; those
+/// with a non-finite pose or twist are dropped as they arrive), so that at a frame's stamp the
+/// ego-motion the task applies belongs to the images; `moving` says the twist is not zero.
 
-#include <optional>
 #include <string>
 
 #include <ros/callback_queue.h>
@@ -22,15 +18,10 @@
 
 namespace activesense::ros {
 
-/// Topics and the relative-motion controller's parameters.
+/// The base's topics.
 struct BaseTopics {
   std::string cmd_vel = "cmd_vel";
   std::string odometry = "odom";
-  double max_speed_m_s = 0.2;
-  double max_omega_rad_s = 0.5;
-  double gain_per_s = 1.5;            ///< velocity per remaining displacement
-  double position_tolerance_m = 0.01;
-  double yaw_tolerance_rad = 0.01;
 };
 
 /// A base on ROS topics. Serves its own callback queue in read_odometry(); not thread-safe.
@@ -39,7 +30,6 @@ class TopicBase final : public hw::Base {
   TopicBase(const ::ros::NodeHandle& node, BaseTopics topics = {});
 
   hw::DeviceStatus command_velocity(const hw::BaseVelocity& velocity, std::chrono::nanoseconds timeout) override;
-  hw::DeviceStatus move_relative(const hw::Pose2& displacement, std::chrono::nanoseconds timeout) override;
   /// latest(): the newest odometry, timeout until the first message. at(s): the odometry at s,
   /// interpolated (pose, yaw on the circle, twist) between the two messages around s and
   /// stamped s; not_yet until a message at or after s arrives within the timeout, too_old
@@ -59,7 +49,6 @@ class TopicBase final : public hw::Base {
   ::ros::Publisher cmd_vel_;
   ::ros::Subscriber odometry_subscriber_;
   StampedHistory<hw::Odometry> odometry_{100};
-  std::optional<hw::Pose2> relative_goal_;  // in the odom frame
 };
 
 }  // namespace activesense::ros

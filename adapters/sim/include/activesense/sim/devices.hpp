@@ -82,7 +82,6 @@ class SimBase final : public hw::Base, public FaultInjection {
  public:
   explicit SimBase(World& world) : world_(world) {}
   hw::DeviceStatus command_velocity(const hw::BaseVelocity& velocity, std::chrono::nanoseconds timeout) override;
-  hw::DeviceStatus move_relative(const hw::Pose2& displacement, std::chrono::nanoseconds timeout) override;
   hw::DeviceStatus read_odometry(hw::Odometry& odometry, hw::ReadingTime when,
                                  std::chrono::nanoseconds timeout) override;
   hw::DeviceStatus stop() noexcept override;

@@ -133,7 +133,6 @@ class World {
   bool lens_moving(geometry::Side side) const;
   // Base.
   void command_base_velocity(const hw::BaseVelocity& velocity);
-  void move_base_relative(const hw::Pose2& displacement);
   void stop_base();
   hw::Odometry odometry() const;
   // Gripper.
@@ -176,8 +175,6 @@ class World {
   // Base: true pose in the world, odometry pose, velocity, and a relative-motion goal.
   hw::Pose2 pose_, odometry_;
   hw::BaseVelocity velocity_, commanded_velocity_;
-  bool relative_motion_ = false;
-  hw::Pose2 relative_goal_;  // in the odometry frame
   double slip_scale_ = 1.0;
 
   // Head and lenses: true states and delayed goals.
