@@ -287,6 +287,7 @@ class StereoTargetTracker {
                                                 const Eigen::Vector2d& right_guess) const {
     const cv::Rect patch_box = cv::Rect(region_at(left_px)) & cv::Rect(0, 0, frame.left.cols, frame.left.rows);
     const double scale = frame.right_lens.intrinsics.fx / frame.left_lens.intrinsics.fx;
+    if (!(scale > 0.0) || !(scale < 1e3)) return std::nullopt;
     const int reach_x = parameters_.match_reach_px, reach_y = std::max(2, reach_x / 6);
     const double width = std::round(patch_box.width * scale), height = std::round(patch_box.height * scale);
     const cv::Rect window(int(std::lround(right_guess.x() - 0.5 * width)) - reach_x,
