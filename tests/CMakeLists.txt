@@ -6,10 +6,15 @@ add_library(activesense_test_main STATIC test_main.cpp)
 target_link_libraries(activesense_test_main PUBLIC Catch2::Catch2 activesense
                                             PRIVATE activesense_project_options)
 
+# A module's test files compiled as one unit: the task and vision headers cost a minute of
+# template instantiation per unit, paid once per module instead of once per file.
+option(ACTIVESENSE_UNITY_TESTS "Compile each test module's files as one unit (OFF: quicker rebuilds of one file)" ON)
+
 # activesense_add_test_module(<module> <sources...>): one executable per module (links faster
 # than one per file), one source file per header, tests discovered into ctest.
 function(activesense_add_test_module module)
   add_executable(test_${module} ${ARGN})
+  set_target_properties(test_${module} PROPERTIES UNITY_BUILD ${ACTIVESENSE_UNITY_TESTS})
   target_link_libraries(test_${module} PRIVATE activesense_test_main activesense_project_options)
   target_include_directories(test_${module} PRIVATE "${CMAKE_CURRENT_SOURCE_DIR}")
   target_compile_definitions(test_${module} PRIVATE
@@ -112,8 +117,8 @@ else()
   message(STATUS "ActiveSense: no real data at '${ACTIVESENSE_DATA_DIR}'; data-driven tests are not registered")
 endif()
 
-# Compile-time checks (no run-time behaviour to sanitise): scripts/test turns them off in the
-# sanitizer build.
+# Compile-time checks: scripts/test compiles them in its clang (sanitizer) build, whose front end
+# takes a third of g++'s time on the task's headers, and leaves them out of its Release build.
 option(ACTIVESENSE_HEADER_TESTS "Compile every public header alone, and the umbrella header in two units" ON)
 if(ACTIVESENSE_HEADER_TESTS)
   # Every public header compiles alone, from a translation unit of its own.

@@ -24,15 +24,11 @@ using activesense::geometry::StereoHead;
 using activesense::test::numeric_jacobian;
 using activesense::test::relative_error;
 
-namespace {
-using Vec3 = Eigen::Vector3d;
-}
-
 TEST_CASE("projection: analytic Jacobian equals central differences", "[geometry][projection]") {
   // Strong tilt and vergence, non-ideal mounts, different intrinsics per camera.
   Eigen::Isometry3d mount = Eigen::Isometry3d::Identity();
-  mount.translation() = Vec3(0.03, -0.01, 0.02);
-  mount.linear() = (Eigen::AngleAxisd(0.05, Vec3::UnitX()) * Eigen::AngleAxisd(-0.03, Vec3::UnitY())).toRotationMatrix();
+  mount.translation() = Eigen::Vector3d(0.03, -0.01, 0.02);
+  mount.linear() = (Eigen::AngleAxisd(0.05, Eigen::Vector3d::UnitX()) * Eigen::AngleAxisd(-0.03, Eigen::Vector3d::UnitY())).toRotationMatrix();
   const StereoHead<double> head(0.28, {}, mount, Eigen::Isometry3d::Identity());
   const PinholeIntrinsics<double> kl{1200, 1210, 300, 250, 640, 480};
   const PinholeIntrinsics<double> kr{640, 645, 330, 235, 640, 480};
@@ -45,10 +41,10 @@ TEST_CASE("projection: analytic Jacobian equals central differences", "[geometry
     const HeadJointState<double> q{tilt(rng), verge(rng), verge(rng)};
     const auto cameras = head.cameras(q, kl, kr);
     // A point in front of both cameras: along the left optical axis, perturbed.
-    const Vec3 point = cameras.left.head_from_camera * Vec3(0.4 * unit(rng), 0.3 * unit(rng), 2.0 + 1.5 * unit(rng));
+    const Eigen::Vector3d point = cameras.left.head_from_camera * Eigen::Vector3d(0.4 * unit(rng), 0.3 * unit(rng), 2.0 + 1.5 * unit(rng));
     const auto p = project(cameras, point);
     if (!p.ok()) continue;
-    const auto f = [&](const Vec3& x) { return project(cameras, x).pixels; };
+    const auto f = [&](const Eigen::Vector3d& x) { return project(cameras, x).pixels; };
     const Eigen::Matrix<double, 4, 3> numeric = numeric_jacobian<4, 3>(f, point);
     REQUIRE(relative_error(p.jacobian, numeric) < 1e-6);
     ++checked;
