@@ -68,7 +68,7 @@ inline as::grip::MonteCarloLearner<double> train_grip(const as::sim::WorldParame
   std::mt19937_64 judge_rng(seed + 7);
   const as::sim::RatingOracle oracle;
   const as::task::GrippingTask* running = nullptr;
-  const as::task::Judge judge = [&]() -> std::optional<int> {
+  const as::task::Judge judge = [&](int) {
     const int rating = oracle.rate(robot.world(), judge_rng);
     if (verbose) {
       const auto& r = running->report();
@@ -79,7 +79,7 @@ inline as::grip::MonteCarloLearner<double> train_grip(const as::sim::WorldParame
                   as::core::rad_to_deg(as::core::wrap_two_pi(r.classified_pose_rad + r.planned_action_rad)),
                   as::core::rad_to_deg(robot.world().truth().gripper_pose_rad), rating);
     }
-    return rating;
+    return as::task::JudgeAnswer::rated(rating);
   };
   as::task::GrippingTask task(devices(robot), classifier, as::task::TrainingSession(trials, judge, seed),
                               operator_selection(robot, parameters), parameters);

@@ -91,19 +91,20 @@ class RunRecorder {
     fs::create_directories(folder_);
     std::ofstream csv(folder_ + "/frames.csv");
     csv << "t_s,phase,target,est_x_m,est_y_m,est_z_m,true_x_m,true_y_m,true_z_m,error_mm,sd_mm,distance_est_m,"
-           "distance_true_m,focal_left_px,focal_right_px,robot_x_m,robot_y_m,robot_yaw_deg\n";
-    std::vector<double> t, sd, error, fl, fr, de, dt;
+           "distance_true_m,focal_left_px,focal_right_px,robot_x_m,robot_y_m,robot_yaw_deg,zoom_bound\n";
+    std::vector<double> t, sd, error, fl, fr, de, dt, bound;
     for (const auto& row : rows_) {
       const auto& r = row.record;
       const Eigen::Vector3d truth = row.truth.object_in_head;
       const double e = (r.position - truth).norm();
       const double true_distance = std::hypot(truth.x(), truth.y());
       char line[512];
-      std::snprintf(line, sizeof line, "%.3f,%s,%s,%.5f,%.5f,%.5f,%.5f,%.5f,%.5f,%.2f,%.2f,%.4f,%.4f,%.1f,%.1f,%.4f,%.4f,%.2f\n",
+      std::snprintf(line, sizeof line, "%.3f,%s,%s,%.5f,%.5f,%.5f,%.5f,%.5f,%.5f,%.2f,%.2f,%.4f,%.4f,%.1f,%.1f,%.4f,%.4f,%.2f,%s\n",
                     r.stamp.seconds(), as::task::to_string(r.phase), as::task::to_string(r.target), r.position.x(),
                     r.position.y(), r.position.z(), truth.x(), truth.y(), truth.z(), 1000.0 * e,
                     1000.0 * r.position_sd_m, r.distance_m, true_distance, r.focal_left_px, r.focal_right_px,
-                    row.truth.robot.x_m, row.truth.robot.y_m, as::core::rad_to_deg(row.truth.robot.yaw_rad));
+                    row.truth.robot.x_m, row.truth.robot.y_m, as::core::rad_to_deg(row.truth.robot.yaw_rad),
+                    r.zoom_bound ? as::zoom::to_string(*r.zoom_bound) : "");
       csv << line;
       t.push_back(r.stamp.seconds());
       sd.push_back(1000.0 * r.position_sd_m);
@@ -112,15 +113,18 @@ class RunRecorder {
       fr.push_back(r.focal_right_px);
       de.push_back(r.distance_m);
       dt.push_back(true_distance + world_.parameters().object.semi_axis_x_m);
+      bound.push_back(r.zoom_bound ? double(int(*r.zoom_bound)) : std::nan(""));
     }
     std::vector<std::pair<double, std::string>> marks;
     for (const auto& span : report.phases) marks.push_back({span.start.seconds(), as::task::to_string(span.phase)});
     cv::Mat zoom = chart("focal lengths chosen by the zoom planner", t, {{"left", fl}, {"right", fr}}, "px", marks);
+    cv::Mat decided = chart("what decided the zoom: 0 eq. (5), 1 w_c, 2 visibility floor, 3 texture limit, 4 reach", t,
+                            {{"bound", bound}}, "", marks);
     cv::Mat uncertainty = chart("3-D position: filter sd and true error", t, {{"sd (filter)", sd}, {"error (truth)", error}},
                                 "mm", marks);
     cv::Mat distance = chart("head-to-axis distance", t, {{"estimate", de}, {"truth", dt}}, "m", marks);
     cv::Mat stacked;
-    cv::vconcat(std::vector<cv::Mat>{zoom, uncertainty, distance}, stacked);
+    cv::vconcat(std::vector<cv::Mat>{zoom, decided, uncertainty, distance}, stacked);
     cv::imwrite(folder_ + "/zoom_uncertainty_distance.png", stacked);
     cv::imwrite(folder_ + "/top_view.png", top_view(report));
   }

@@ -83,6 +83,7 @@ if(TARGET activesense_sim)
     task/test_active_vision.cpp
     task/test_base_controllers.cpp
     task/test_ego_motion.cpp
+    task/test_frame_period.cpp
     task/test_gaze_controller.cpp
     task/test_gripping_task.cpp
     task/test_pose_search.cpp

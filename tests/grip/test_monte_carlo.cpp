@@ -149,6 +149,10 @@ TEST_CASE("monte carlo: leave-one-out cross-validation picks a width that fits",
   // the others, by the kernel truncated where its weight falls below the floor (every pair within
   // D sqrt(-ln eps)), scored where the others' weight exceeds 1e-6.
   const double reach = std::sqrt(-std::log(learner.parameters().kernel.weight_floor));
+  // The value regressed for a pair: its mean return, with its own action's cost added back when
+  // the cost is decoupled (the default).
+  REQUIRE(learner.parameters().cost_handling == CostHandling::decoupled);
+  const auto learned = [&](const auto& pair) { return pair.mean_return + learner.parameters().cost(pair.action_rad); };
   for (std::size_t c = 0; c < candidates.size(); ++c) {
     INFO("width " << activesense::core::rad_to_deg(candidates[c]) << " degrees");
     REQUIRE(scores[c].width_rad == candidates[c]);
@@ -160,11 +164,11 @@ TEST_CASE("monte carlo: leave-one-out cross-validation picks a width that fits",
         const double x = activesense::core::circular_difference(pairs[i].pose_rad + pairs[i].action_rad,
                                                                 pairs[j].pose_rad + pairs[j].action_rad) / candidates[c];
         if (j == i || std::abs(x) > reach) continue;
-        weighted += std::exp(-x * x) * pairs[j].mean_return;
+        weighted += std::exp(-x * x) * learned(pairs[j]);
         weight += std::exp(-x * x);
       }
       if (!(weight > 1e-6)) continue;
-      squared += (weighted / weight - pairs[i].mean_return) * (weighted / weight - pairs[i].mean_return);
+      squared += (weighted / weight - learned(pairs[i])) * (weighted / weight - learned(pairs[i]));
       ++scored;
     }
     REQUIRE(scored > 0);

@@ -84,6 +84,63 @@ TEST_CASE("policy: Fig. 9, the closer grip direction, shifted toward less moveme
   }
 }
 
+namespace {
+
+// A learner trained as in section 3.1 on poses all round the object: uniform true poses, a
+// classifier with 3 degrees of noise, a judge with noise sd 1, m = 0.1, 2000 one-step episodes.
+MonteCarloLearner<double> trained_all_round(CostHandling handling) {
+  activesense::test::GripWorld world;
+  world.rating_noise = 1.0;
+  world.pose_noise_rad = deg_to_rad(3.0);
+  LearnerParameters<double> parameters;
+  parameters.cost = world.cost;
+  parameters.cost_handling = handling;
+  parameters.kernel.width_rad = deg_to_rad(10.0);
+  MonteCarloLearner<double> learner(parameters);
+  std::mt19937_64 rng(7);
+  std::uniform_real_distribution<double> angle(0.0, activesense::core::two_pi<double>);
+  for (int i = 0; i < 2000; ++i) learner.add_episode({world.trial(angle(rng), rng)});
+  return learner;
+}
+
+double planned_grip_from(const GripPolicy<double>& policy, double pose_deg) {
+  const auto decision = policy.decide({0, deg_to_rad(pose_deg)});
+  REQUIRE(decision.ok());
+  return rad_to_deg(activesense::core::wrap_two_pi(deg_to_rad(pose_deg) + decision.action_rad));
+}
+
+}  // namespace
+
+TEST_CASE("policy: the default grips from the closer of the two equally good sides", "[grip][policy]") {
+  REQUIRE(LearnerParameters<double>{}.cost_handling == CostHandling::decoupled);
+  const auto policy = trained_all_round(LearnerParameters<double>{}.cost_handling).policy();
+  std::vector<double> poses{38.0, 140.0, 250.0, 320.0};
+  // A sweep, leaving out 15 degrees around 0 and 180, where the two sides are equally far.
+  for (int p = 15; p < 360; p += 10) {
+    if (std::abs(p - 180) >= 15 && p <= 345) poses.push_back(p);
+  }
+  for (double pose : poses) {
+    const double closer = std::abs(circular_difference(deg_to_rad(90.0), deg_to_rad(pose))) <
+                                  std::abs(circular_difference(deg_to_rad(270.0), deg_to_rad(pose)))
+                              ? 90.0
+                              : 270.0;
+    const double grip = planned_grip_from(policy, pose);
+    INFO("pose " << pose << " deg: planned grip " << grip << " deg, closer side " << closer);
+    CHECK(std::abs(grip - closer) < 5.0);
+  }
+}
+
+TEST_CASE("policy: the cost in the returns plans one grip angle from every pose", "[grip][policy]") {
+  // The literal reading (docs/grip.md): Q^ is a function of the resulting pose alone, so the
+  // argmax over the action lands on the same resulting pose whatever the classified pose.
+  const auto policy = trained_all_round(CostHandling::in_returns).policy();
+  const double from_38 = planned_grip_from(policy, 38.0);
+  for (double pose : {140.0, 250.0, 320.0}) {
+    INFO("pose " << pose << " deg");
+    CHECK(std::abs(planned_grip_from(policy, pose) - from_38) < 0.01);
+  }
+}
+
 TEST_CASE("policy: rotating every pose by a constant rotates nothing else", "[grip][policy]") {
   activesense::test::GripWorld world;
   world.rating_noise = 1.0;

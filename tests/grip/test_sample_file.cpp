@@ -41,7 +41,7 @@ TEST_CASE("sample file: save and load round trip", "[grip][sample_file]") {
   LearnerParameters<double> p;
   p.discount = 0.3;
   p.cost = {0.25, 10.0};
-  p.cost_handling = CostHandling::decoupled;
+  p.cost_handling = CostHandling::in_returns;  // not the default
   p.kernel.width_rad = 0.123456789;
   MonteCarloLearner<double> learner(p);
   std::mt19937_64 rng(1);
@@ -57,7 +57,7 @@ TEST_CASE("sample file: save and load round trip", "[grip][sample_file]") {
   std::remove(path.c_str());
   CHECK(loaded.parameters().discount == p.discount);
   CHECK(loaded.parameters().cost.weight == p.cost.weight);
-  CHECK(loaded.parameters().cost_handling == CostHandling::decoupled);
+  CHECK(loaded.parameters().cost_handling == CostHandling::in_returns);
   CHECK(loaded.parameters().kernel.width_rad == p.kernel.width_rad);
   REQUIRE(loaded.episodes().size() == learner.episodes().size());
   const auto a = learner.state_action_values(), b = loaded.state_action_values();

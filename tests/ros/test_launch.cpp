@@ -7,9 +7,11 @@
 #include <deque>
 #include <filesystem>
 #include <map>
+#include <thread>
 
 #include <geometry_msgs/PointStamped.h>
 #include <geometry_msgs/PoseWithCovarianceStamped.h>
+#include <std_msgs/Int32.h>
 #include <std_msgs/String.h>
 #include <std_srvs/Trigger.h>
 
@@ -126,4 +128,71 @@ TEST_CASE("ros launch: sim.launch runs the task, its estimate converges on the s
   while (camera.grab(frame, std::chrono::milliseconds(10)) == as::hw::DeviceStatus::ok) ++replayed;
   CHECK(replayed == frames);
   CHECK(frame.image.cols == 640);
+}
+
+TEST_CASE("ros launch: a training session waits for ratings that come seconds after each request") {
+  auto& graph = as::test::RosGraph::instance();
+  const fs::path models = write_models(graph.home() / "training_models");
+  fs::remove(models / "grip_samples.txt");  // the session writes the learnt samples there
+  ::setenv("ROS_PACKAGE_PATH", fs::path(ACTIVESENSE_ROS_PACKAGE_DIR).parent_path().c_str(), 1);
+
+  ros::NodeHandle node;
+  std::string phase, report;
+  std::vector<std::string> phases;
+  int estimates = 0;
+  auto phase_subscriber = node.subscribe<std_msgs::String>("/activesense_node/phase", 100,
+                                                           [&](const std_msgs::StringConstPtr& m) {
+                                                             if (phases.empty() || phases.back() != m->data) {
+                                                               phases.push_back(m->data);
+                                                             }
+                                                             phase = m->data;
+                                                           });
+  auto report_subscriber = node.subscribe<std_msgs::String>(
+      "/activesense_node/report", 1, [&](const std_msgs::StringConstPtr& m) { report = m->data; });
+  auto estimate_subscriber = node.subscribe<geometry_msgs::PoseWithCovarianceStamped>(
+      "/activesense_node/target_with_covariance", 100,
+      [&](const geometry_msgs::PoseWithCovarianceStampedConstPtr&) { ++estimates; });
+  auto rating = node.advertise<std_msgs::Int32>("/activesense_node/rate_trial", 1);
+
+  as::test::ChildProcess launch({"roslaunch", "activesense", "sim.launch", "models:=" + models.string(),
+                                 "autostart:=training", "training_trials:=2", "rate_hz:=10"});
+  // Each time the node asks (the rate phase), a person takes 4 s of wall time (40 frames at
+  // 10 Hz) before rating; meanwhile the node keeps stepping and publishing its estimate.
+  int rated = 0;
+  const bool finished = as::test::wait_until(
+      [&] {
+        if (phase == "rate" && rated < 2) {
+          const int before = estimates;
+          const auto asked = std::chrono::steady_clock::now();
+          while (std::chrono::steady_clock::now() - asked < std::chrono::seconds(4)) {
+            ros::spinOnce();
+            std::this_thread::sleep_for(std::chrono::milliseconds(20));
+          }
+          CHECK(estimates > before + 10);  // the node went on publishing while it waited
+          CHECK(phase == "rate");          // and waited, without a timeout
+          std_msgs::Int32 message;
+          message.data = 4 + 3 * rated++;
+          rating.publish(message);
+          // Until the node has left the rate phase, no second rating.
+          as::test::wait_until([&] { return phase != "rate" || !launch.running(); }, std::chrono::seconds(20));
+        }
+        return !report.empty() || !launch.running();
+      },
+      std::chrono::seconds(400));
+  INFO("phases: " << [&] {
+    std::string all;
+    for (const auto& p : phases) all += p + " ";
+    return all;
+  }() << "; report: " << report);
+  REQUIRE(finished);
+  CHECK(rated == 2);
+  CHECK(report.rfind("success", 0) == 0);
+  CHECK(report.find("2 trials learnt") != std::string::npos);
+  CHECK(launch.stop(std::chrono::seconds(30)));
+  CHECK_FALSE(launch.group_alive(std::chrono::seconds(10)));
+  // The learnt samples are the two ratings given.
+  const auto learnt = as::grip::load_learner<double>((models / "grip_samples.txt").string());
+  REQUIRE(learnt.episodes().size() == 2);
+  CHECK(learnt.episodes()[0].front().rating == 4.0);
+  CHECK(learnt.episodes()[1].front().rating == 7.0);
 }

@@ -26,10 +26,17 @@ struct Selected {
     const auto selector = as::sim::operator_selection(robot, o);
     REQUIRE(robot.rig().grab(frame, 100ms) == DeviceStatus::ok);
     vision.emplace(robot.head().geometry(), robot.left_lens().calibration(), robot.right_lens().calibration(),
-                   robot.world().parameters().robot.head_in_base_m, parameters);
+                   robot.world().parameters().robot.head_in_base_m, parameters,
+                   as::task::LensSpeeds{robot.left_lens().max_speed(), robot.right_lens().max_speed()});
     const auto region = selector(frame);
     REQUIRE(region);
     REQUIRE(vision->select(frame, *region, robot.world().odometry().pose));
+  }
+
+  // Tracks the next frame (the frame period is then known).
+  void next() {
+    REQUIRE(robot.rig().grab(frame, 100ms) == DeviceStatus::ok);
+    REQUIRE(vision->track(frame, robot.world().odometry().pose));
   }
 };
 
@@ -82,28 +89,75 @@ TEST_CASE("active vision: without zoom planning the lenses go to the fixed focal
   CHECK_FALSE(c.right_position);
 }
 
-TEST_CASE("active vision: planned zoom stays within the lens step and under the texture cap and the gaze fixates") {
+TEST_CASE("active vision: before the frame period is known the lenses stay and the gaze fixates") {
   Selected s;
-  const auto& lens = s.robot.left_lens().calibration();
   const auto c = s.vision->command(s.frame, std::nullopt);
-  const double cap = lens.focal_to_position(s.vision->parameters().tracking.template_px *
-                                            s.vision->target().norm() / s.vision->parameters().template_footprint_m);
-  const double step = s.vision->parameters().planner.max_position_step;
-  for (const auto& [goal, now] : {std::pair{c.left_position, s.frame.left_lens.position},
-                                  std::pair{c.right_position, s.frame.right_lens.position}}) {
-    const double g = goal.value_or(now);
-    CHECK(g <= cap + 1e-9);
-    CHECK(std::abs(g - now) <= step + 1e-9);
-  }
-  // While classifying the left lens is driven to the classifier's focal length directly.
-  const auto classifying = s.vision->command(s.frame, as::task::ClassifierZoom{600.0});
-  REQUIRE(classifying.left_position);
-  CHECK(*classifying.left_position == Approx(lens.focal_to_position(600.0)));
+  CHECK_FALSE(s.vision->frame_period());
+  CHECK_FALSE(c.left_position);
+  CHECK_FALSE(c.right_position);
+  CHECK_FALSE(c.zoom_bound);
   // The head goal puts the estimate on both optical axes.
   REQUIRE(c.head);
   const auto& k = s.frame.left_lens.intrinsics;
   const auto cameras = s.robot.head().geometry().cameras(*c.head, k, k);
   CHECK((as::geometry::project(cameras.left, s.vision->target()).pixel - Eigen::Vector2d(k.cx, k.cy)).norm() < 0.5);
+}
+
+TEST_CASE("active vision: planned zoom stays within the lens speed times the measured period and under the texture limit") {
+  Selected s;
+  s.next();
+  REQUIRE(s.vision->frame_period());
+  const double period_s = std::chrono::duration<double>(*s.vision->frame_period()).count();
+  CHECK(period_s == Approx(s.robot.world().parameters().render.frame_period_s));
+  const auto& lens = s.robot.left_lens().calibration();
+  const double cap = lens.focal_to_position(s.vision->parameters().tracking.template_px *
+                                            s.vision->target().norm() / s.vision->parameters().template_footprint_m);
+  const double step = s.robot.left_lens().max_speed() * period_s;
+  const auto c = s.vision->command(s.frame, std::nullopt);
+  REQUIRE(c.zoom_bound);
+  for (const auto& [goal, now] : {std::pair{c.left_position, s.frame.left_lens.position},
+                                  std::pair{c.right_position, s.frame.right_lens.position}}) {
+    const double g = goal.value_or(now);
+    CHECK(g <= cap + 1e-9);
+    CHECK((std::abs(g - now) <= step + 1e-9 || g == Approx(cap)));  // within reach, or sent down to the limit
+  }
+  // Both lenses above the limit: sent straight to it (they come down at full speed), the limit
+  // binding.
+  as::hw::StereoFrame above = s.frame;
+  above.left_lens.position = above.right_lens.position = cap + 40.0;
+  const auto down = s.vision->command(above, std::nullopt);
+  REQUIRE(down.left_position);
+  REQUIRE(down.right_position);
+  CHECK(*down.left_position == Approx(cap));
+  CHECK(*down.right_position == Approx(cap));
+  CHECK(down.zoom_bound == as::zoom::ZoomBound::texture);
+  // Without the limit (the paper's criterion alone) the planner may stay or zoom in.
+  as::task::ActiveVisionParameters paper;
+  paper.texture_limit = false;
+  Selected u(paper);
+  u.next();
+  const auto free = u.vision->command(u.frame, std::nullopt);
+  REQUIRE(free.zoom_bound);
+  CHECK(*free.zoom_bound != as::zoom::ZoomBound::texture);
+}
+
+TEST_CASE("active vision: while classifying the planner takes the left lens to the classifier's focal length") {
+  Selected s;
+  s.next();
+  const auto& lens = s.robot.left_lens().calibration();
+  const double step = s.robot.left_lens().max_speed() * std::chrono::duration<double>(*s.vision->frame_period()).count();
+  // Out of reach (from about 1200 px to 600): sent there (it moves at full speed), w_c deciding.
+  REQUIRE(std::abs(s.frame.left_lens.position - lens.focal_to_position(600.0)) > step);
+  const auto far = s.vision->command(s.frame, as::task::ClassifierZoom{600.0, 0.01});
+  REQUIRE(far.left_position);
+  CHECK(*far.left_position == Approx(lens.focal_to_position(600.0)));
+  CHECK(far.zoom_bound == as::zoom::ZoomBound::classifier);
+  // In reach: within the tolerance of it.
+  as::hw::StereoFrame near = s.frame;
+  near.left_lens.position = lens.focal_to_position(600.0) + 5.0;
+  const auto c = s.vision->command(near, as::task::ClassifierZoom{600.0, 0.01});
+  const double goal = c.left_position.value_or(near.left_lens.position);
+  CHECK(std::abs(lens.intrinsics(goal).fx - 600.0) <= 0.01 * 600.0 + 1e-9);
 }
 
 TEST_CASE("active vision: non-finite odometry is refused and changes nothing") {

@@ -2,6 +2,11 @@
 // ground truth, device faults and a missing target end the run as failed with the base stopped,
 // the loss path of the stereo tracker; whole runs pass the phases of Fig. 6 in order (gripping
 // and the training session), and a judge can end the session.
+#include <memory>
+#include <optional>
+#include <utility>
+#include <vector>
+
 #include <catch2/catch.hpp>
 
 #include "activesense/classify/wavelet_classifier.hpp"
@@ -211,7 +216,12 @@ TEST_CASE("task: a whole run in the sim passes the phases of Fig. 6 in order and
   CHECK(robot.world().odometry().velocity.vx_m_s == 0.0);
 }
 
-TEST_CASE("task: the training session goes approach, classify, explore, circle, rate and again, then ends") {
+namespace {
+
+// A training session of `trials` trials (world seed 6, 1.5 m in front of the object, the
+// classifier trained every 20 degrees) rated by `judge(robot, trial)`.
+template <typename MakeJudge>
+as::task::TaskReport training_run(int trials, MakeJudge make_judge) {
   as::sim::WorldParameters w;
   w.seed = 6;
   w.robot_start = {-1.5, 0.0, 0.0};
@@ -219,11 +229,40 @@ TEST_CASE("task: the training session goes approach, classify, explore, circle, 
   auto parameters = task_parameters(w);
   as::classify::WaveletPoseClassifier classifier;
   classifier.train(turntable_views(w, 20));
-  int ratings = 0;
   as::task::GrippingTask task({robot.rig(), robot.base(), robot.gripper()}, classifier,
-                              as::task::TrainingSession(2, [&]() -> std::optional<int> { return ++ratings * 3; }, 11),
+                              as::task::TrainingSession(trials, make_judge(robot), 11),
                               operator_selection(robot, parameters), parameters);
-  const auto& report = task.run(3000);
+  return task.run(3000 + 2000 * trials);
+}
+
+// Rates trial k with 3 k, after `delay_s` of the world's time; `blocking`: the call itself
+// takes the time (the world runs on meanwhile, as while a person decides on a real robot),
+// otherwise it answers "pending" on the frames until the time has passed.
+auto slow_judge(double delay_s, bool blocking) {
+  return [delay_s, blocking](as::sim::SimRobot& robot) -> as::task::Judge {
+    auto asked = std::make_shared<std::optional<as::core::Stamp>>();
+    return [&robot, delay_s, blocking, asked](int trial) {
+      auto& world = robot.world();
+      if (blocking) {
+        const as::core::Stamp until = world.now() + as::core::Duration(std::int64_t(delay_s * 1e9));
+        while (world.now() < until) world.step();
+        return as::task::JudgeAnswer::rated(3 * trial);
+      }
+      if (!*asked) *asked = world.now();
+      if (as::core::seconds_between(**asked, world.now()) < delay_s) return as::task::JudgeAnswer::pending();
+      asked->reset();
+      return as::task::JudgeAnswer::rated(3 * trial);
+    };
+  };
+}
+
+}  // namespace
+
+TEST_CASE("task: the training session goes approach, classify, explore, circle, rate and again, then ends") {
+  int ratings = 0;
+  const auto report = training_run(2, [&](as::sim::SimRobot&) -> as::task::Judge {
+    return [&](int) { return as::task::JudgeAnswer::rated(++ratings * 3); };
+  });
   INFO(report.failure_message());
   REQUIRE(report.success);
   CHECK(phases_of(report) == std::vector<Phase>{Phase::select_target, Phase::approach, Phase::classify, Phase::explore,
@@ -235,18 +274,35 @@ TEST_CASE("task: the training session goes approach, classify, explore, circle, 
   CHECK(ratings == 2);
 }
 
+TEST_CASE("task: a judge that takes 5 20 or 70 s gives the trials of one that answers at once") {
+  // Before the rate phase waited, a 5 s judge lost the target in the next approach and a 70 s
+  // one timed the approach out (the prediction and the phase's clock ran across the pause).
+  const auto at_once = training_run(2, slow_judge(0.0, false));
+  INFO(at_once.failure_message());
+  REQUIRE(at_once.success);
+  REQUIRE(at_once.training.size() == 2);
+  for (const auto& [delay_s, blocking] : std::vector<std::pair<double, bool>>{{5.0, false}, {20.0, true}, {70.0, true}}) {
+    INFO("judge taking " << delay_s << " s, " << (blocking ? "blocking" : "answering pending meanwhile"));
+    const auto slow = training_run(2, slow_judge(delay_s, blocking));
+    INFO(slow.failure_message());
+    REQUIRE(slow.success);
+    CHECK(phases_of(slow) == phases_of(at_once));
+    REQUIRE(slow.training.size() == 2);
+    for (std::size_t k = 0; k < 2; ++k) {
+      CHECK(slow.training[k].action_rad == at_once.training[k].action_rad);  // the session's own draws
+      CHECK(slow.training[k].rating == at_once.training[k].rating);
+      // The classification sees the object from (nearly) the same place after the pause.
+      CHECK(std::abs(as::core::wrap_pi(slow.training[k].pose_rad - at_once.training[k].pose_rad)) <
+            as::core::deg_to_rad(5.0));
+    }
+  }
+}
+
 TEST_CASE("task: a judge that stops the session ends it as done with the trials so far") {
-  as::sim::WorldParameters w;
-  w.robot_start = {-1.5, 0.0, 0.0};
-  as::sim::SimRobot robot(w);
-  auto parameters = task_parameters(w);
-  as::classify::WaveletPoseClassifier classifier;
-  classifier.train(turntable_views(w, 30));
-  as::task::GrippingTask task({robot.rig(), robot.base(), robot.gripper()}, classifier,
-                              as::task::TrainingSession(5, []() -> std::optional<int> { return std::nullopt; }, 1),
-                              operator_selection(robot, parameters), parameters);
-  const auto& report = task.run(3000);
-  CHECK(task.phase() == Phase::done);
+  const auto report = training_run(5, [](as::sim::SimRobot&) -> as::task::Judge {
+    return [](int) { return as::task::JudgeAnswer::stopped(); };
+  });
+  CHECK(report.last_phase == Phase::done);
   CHECK(report.training.empty());
   CHECK_FALSE(report.success);
 }

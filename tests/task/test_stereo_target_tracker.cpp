@@ -108,3 +108,24 @@ TEST_CASE("stereo target tracker: a non-finite ego-motion is refused and a past 
   CHECK_FALSE(idle.apply_ego_motion(Eigen::Isometry3d::Identity()));
   CHECK(idle.update(s.frame, s.robot.head().geometry()).status == as::task::TargetStatus::not_initialised);
 }
+
+TEST_CASE("stereo target tracker: holding until a later stamp moves the filter's time without a prediction") {
+  Tracked t;
+  as::hw::StereoFrame next;
+  REQUIRE(t.robot.rig().grab(next, 100ms) == DeviceStatus::ok);
+  REQUIRE(t.tracker.update(next, t.robot.head().geometry()).status == as::task::TargetStatus::stereo);
+  const Eigen::Matrix<double, 9, 1> before = t.tracker.filter().state();
+  const Eigen::Matrix<double, 9, 9> covariance = t.tracker.filter().covariance();
+  // The robot stood for 70 s: position and covariance kept, velocity and acceleration zero, and
+  // a prediction to the stamp held changes nothing.
+  const as::core::Stamp later = next.stamp + 70s;
+  t.tracker.hold_until(later);
+  CHECK(t.tracker.filter().state().head<3>() == before.head<3>());
+  CHECK(t.tracker.filter().state().tail<6>().isZero());
+  CHECK(t.tracker.filter().covariance() == covariance);
+  CHECK(t.tracker.predicted(later).covariance() == covariance);
+  // An earlier stamp changes nothing.
+  t.tracker.hold_until(next.stamp);
+  CHECK(t.tracker.filter().covariance() == covariance);
+  CHECK(t.tracker.predicted(later).covariance() == covariance);
+}

@@ -16,6 +16,7 @@ template class activesense::zoom::ZoomPlanner<double>;
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <utility>
 #include <vector>
 
 #include <Eigen/LU>
@@ -29,18 +30,18 @@ using activesense::zoom::ZoomPlannerParameters;
 using activesense::zoom::ZoomStatus;
 
 namespace {
-const Eigen::Vector3d target(3.0, 0.1, -0.3);
+const Eigen::Vector3d far_target(3.0, 0.1, -0.3);
 }
 
 TEST_CASE("planner: a certain target gets the longest focal lengths, an uncertain one wide angle", "[zoom][planner]") {
   const ZoomScene scene;
   const auto planner = scene.planner();
-  const auto certain = planner.plan(scene.input(target, 1e-5));
+  const auto certain = planner.plan(scene.input(far_target, 1e-5));
   REQUIRE(certain.status == ZoomStatus::ok);
   CHECK(certain.left_position == Approx(1000.0));
   CHECK(certain.right_position == Approx(1000.0));
   CHECK(certain.visibility.both > 0.999);
-  const auto lost = planner.plan(scene.input(target, 2.0));
+  const auto lost = planner.plan(scene.input(far_target, 2.0));
   REQUIRE(lost.ok());
   CHECK(lost.left_position == Approx(0.0).margin(1.0));
   CHECK(lost.right_position == Approx(0.0).margin(1.0));
@@ -52,7 +53,7 @@ TEST_CASE("planner: the choice moves monotonically with the uncertainty", "[zoom
   double previous = std::numeric_limits<double>::infinity();
   int distinct = 0;
   for (double sigma = 0.001; sigma < 2.0; sigma *= 1.25) {
-    const auto d = planner.plan(scene.input(target, sigma));
+    const auto d = planner.plan(scene.input(far_target, sigma));
     REQUIRE(d.ok());
     INFO("sd " << sigma << " m: left " << d.left_position << ", right " << d.right_position << ", w1 "
                << d.visibility.both);
@@ -66,8 +67,8 @@ TEST_CASE("planner: the choice moves monotonically with the uncertainty", "[zoom
 TEST_CASE("planner: the same choice in metres and in millimetres", "[zoom][planner]") {
   const ZoomScene metres(1.0), millimetres(1000.0);
   for (double sigma : {0.002, 0.02, 0.08, 0.3}) {
-    const auto a = metres.planner().plan(metres.input(target, sigma));
-    const auto b = millimetres.planner().plan(millimetres.input(target, sigma));
+    const auto a = metres.planner().plan(metres.input(far_target, sigma));
+    const auto b = millimetres.planner().plan(millimetres.input(far_target, sigma));
     REQUIRE(a.ok());
     REQUIRE(b.ok());
     CHECK(a.left_position == Approx(b.left_position).margin(1e-6));
@@ -80,7 +81,7 @@ TEST_CASE("planner: with a pending classification the left zoom stays within the
   const auto planner = scene.planner();
   for (double preferred : {150.0, 400.0, 777.0}) {
     for (double sigma : {0.001, 0.01, 0.05}) {
-      auto in = scene.input(target, sigma);
+      auto in = scene.input(far_target, sigma);
       in.classifier = {true, preferred, 10.0, 1000.0};
       const auto d = planner.plan(in);
       REQUIRE(d.ok());
@@ -96,7 +97,7 @@ TEST_CASE("planner: reachable steps, shared zoom, and the safety margins", "[zoo
   const ZoomScene scene;
   ZoomPlannerParameters<double> p;
   p.max_position_step = 50.0;
-  auto in = scene.input(target, 1e-5, Eigen::Vector3d::Zero(), 300.0);
+  auto in = scene.input(far_target, 1e-5, Eigen::Vector3d::Zero(), 300.0);
   const auto stepped = scene.planner(p).plan(in);
   REQUIRE(stepped.ok());
   CHECK(stepped.left_position == Approx(350.0));
@@ -104,23 +105,113 @@ TEST_CASE("planner: reachable steps, shared zoom, and the safety margins", "[zoo
 
   p = {};
   p.shared_zoom = true;
-  const auto shared = scene.planner(p).plan(scene.input(target, 0.03));
+  const auto shared = scene.planner(p).plan(scene.input(far_target, 0.03));
   REQUIRE(shared.ok());
   CHECK(shared.left_position == shared.right_position);
 
   // Inflating the covariance for visibility, or a floor on w1, zooms in less.
-  const auto plain = scene.planner().plan(scene.input(target, 0.03));
+  const auto plain = scene.planner().plan(scene.input(far_target, 0.03));
   p = {};
   p.covariance_inflation = 2.0;
-  const auto inflated = scene.planner(p).plan(scene.input(target, 0.03));
+  const auto inflated = scene.planner(p).plan(scene.input(far_target, 0.03));
   p = {};
   p.min_visibility = 0.9999;
-  const auto floored = scene.planner(p).plan(scene.input(target, 0.03));
+  const auto floored = scene.planner(p).plan(scene.input(far_target, 0.03));
   INFO("plain " << plain.left_position << " (w1 " << plain.visibility.both << "), inflated " << inflated.left_position
                 << ", floored " << floored.left_position << " (w1 " << floored.visibility.both << ")");
   CHECK(inflated.left_position < plain.left_position - 1.0);
   CHECK(floored.left_position < plain.left_position - 1.0);
   CHECK(floored.visibility.both >= 0.9999);
+}
+
+TEST_CASE("planner: the input's reach and largest focal lengths bound the choice, and the bound is named", "[zoom][planner]") {
+  using activesense::zoom::ZoomBound;
+  const ZoomScene scene;
+  const auto planner = scene.planner();
+  // A certain target: eq. (5) alone goes to the longest focal lengths (the lens's own end, not a bound).
+  auto in = scene.input(far_target, 1e-5, Eigen::Vector3d::Zero(), 300.0);
+  const auto free = planner.plan(in);
+  REQUIRE(free.status == ZoomStatus::ok);
+  CHECK(free.left_position == Approx(1000.0));
+  CHECK(free.bound == ZoomBound::none);
+  // 40 units before the next frame (a lens of 400 units/s at 10 Hz): 340.
+  in.left_reach = in.right_reach = 40.0;
+  const auto reached = planner.plan(in);
+  REQUIRE(reached.ok());
+  CHECK(reached.left_position == Approx(340.0));
+  CHECK(reached.right_position == Approx(340.0));
+  CHECK(reached.bound == ZoomBound::reach);
+  // A largest focal length inside the reach: the lens stops there.
+  const auto& lens = planner.lens(activesense::geometry::Side::right);
+  in.max_right_focal_px = lens.intrinsics(320.0).fx;
+  const auto capped = planner.plan(in);
+  REQUIRE(capped.ok());
+  CHECK(capped.right_position == Approx(320.0).margin(1e-6));
+  CHECK(capped.left_position == Approx(340.0));
+  CHECK(capped.bound == ZoomBound::texture);
+  // A largest focal length below everything reachable: sent straight there (the lens comes
+  // down at full speed).
+  in.max_right_focal_px = lens.intrinsics(100.0).fx;
+  const auto down = planner.plan(in);
+  REQUIRE(down.ok());
+  CHECK(down.right_position == Approx(100.0).margin(1e-6));
+  CHECK(down.bound == ZoomBound::texture);
+}
+
+TEST_CASE("planner: eq. (16) sends the left lens to a classifier level out of reach", "[zoom][planner]") {
+  using activesense::zoom::ZoomBound;
+  const ZoomScene scene;
+  const auto planner = scene.planner();
+  for (double sigma : {1e-4, 0.01, 0.05}) {
+    auto in = scene.input(far_target, sigma, Eigen::Vector3d::Zero(), 500.0);
+    in.left_reach = in.right_reach = 16.0;
+    // Above and below the reach: the left lens is sent to the classifier's level (it moves
+    // there at full speed), the right one planned for tracking within its reach.
+    for (const double preferred : {900.0, 100.0}) {
+      INFO("sd " << sigma << " m, preferred " << preferred);
+      in.classifier = {true, preferred, 2.0, 1000.0};
+      const auto d = planner.plan(in);
+      REQUIRE(d.ok());
+      CHECK(d.left_position == preferred);
+      CHECK(d.bound == ZoomBound::classifier);
+      CHECK(std::abs(d.right_position - 500.0) <= 16.0 + 1e-9);
+      // In reach: within the tolerance of the preferred level itself.
+      in.classifier.preferred_left_position = 505.0;
+      const auto near = planner.plan(in);
+      REQUIRE(near.ok());
+      CHECK(std::abs(near.left_position - 505.0) <= 2.0 + 1e-9);
+    }
+  }
+  // Where eq. (5) alone would zoom elsewhere, the bound says w_c decided.
+  auto in = scene.input(far_target, 1e-5, Eigen::Vector3d::Zero(), 500.0);
+  in.classifier = {true, 300.0, 2.0, 1000.0};
+  const auto d = planner.plan(in);
+  REQUIRE(d.ok());
+  CHECK(d.bound == ZoomBound::classifier);
+}
+
+TEST_CASE("planner: a reach or a largest focal length that is NaN or not positive is invalid input", "[zoom][planner]") {
+  const ZoomScene scene;
+  const auto planner = scene.planner();
+  auto in = scene.input(far_target, 0.01);
+  in.left_reach = std::numeric_limits<double>::quiet_NaN();
+  CHECK(planner.plan(in).status == ZoomStatus::invalid_input);
+  in = scene.input(far_target, 0.01);
+  in.right_reach = -1.0;
+  CHECK(planner.plan(in).status == ZoomStatus::invalid_input);
+  in = scene.input(far_target, 0.01);
+  in.max_left_focal_px = 0.0;
+  CHECK(planner.plan(in).status == ZoomStatus::invalid_input);
+  in = scene.input(far_target, 0.01);
+  in.max_right_focal_px = std::numeric_limits<double>::quiet_NaN();
+  CHECK(planner.plan(in).status == ZoomStatus::invalid_input);
+  // A zero reach is valid: the lenses stay.
+  in = scene.input(far_target, 0.01, Eigen::Vector3d::Zero(), 400.0);
+  in.left_reach = in.right_reach = 0.0;
+  const auto stay = planner.plan(in);
+  REQUIRE(stay.ok());
+  CHECK(stay.left_position == 400.0);
+  CHECK(stay.right_position == 400.0);
 }
 
 namespace {
@@ -330,16 +421,16 @@ TEST_CASE("planner: the four visibility cases and the decision equal a brute-for
 TEST_CASE("planner: bad input is a status", "[zoom][planner]") {
   const ZoomScene scene;
   const auto planner = scene.planner();
-  auto in = scene.input(target, 0.05);
+  auto in = scene.input(far_target, 0.05);
   in.position_covariance(0, 0) = -1.0;
   CHECK(planner.plan(in).status == ZoomStatus::invalid_input);
-  in = scene.input(target, 0.05);
+  in = scene.input(far_target, 0.05);
   in.position(1) = std::nan("");
   CHECK(planner.plan(in).status == ZoomStatus::invalid_input);
-  in = scene.input(target, 0.05);
+  in = scene.input(far_target, 0.05);
   in.position = Eigen::Vector3d(-3.0, 0.0, 0.0);
   CHECK(planner.plan(in).status == ZoomStatus::behind_cameras);
-  in = scene.input(target, 0.05);
+  in = scene.input(far_target, 0.05);
   in.left_position = std::numeric_limits<double>::infinity();
   CHECK(planner.plan(in).status == ZoomStatus::invalid_input);
   ZoomPlannerParameters<double> p;

@@ -8,6 +8,7 @@
   <arg name="seed" default="1" doc="the simulated world's seed"/>
   <arg name="rate_hz" default="25" doc="simulated frames per wall-clock second at most (0: as fast as it renders)"/>
   <arg name="record_bag" default="" doc="a bag file to record the run to (empty: no recording)"/>
+  <arg name="training_trials" default="30" doc="trials of a grip-training session (each rated on ~rate_trial)"/>
 
   <node pkg="activesense" type="activesense_sim_bridge" name="activesense_sim_bridge" output="screen" required="true">
     <param name="seed" value="$(arg seed)"/>
@@ -21,5 +22,12 @@
     <param name="grip_samples_file" value="$(arg models)/grip_samples.txt"/>
     <param name="autostart" value="$(arg autostart)"/>
     <param name="record_bag" value="$(arg record_bag)"/>
+    <param name="training_trials" value="$(arg training_trials)"/>
+    <!-- The simulated robot's lenses (adapters/sim world.hpp: 500 px wide, 10x, 0..1000, 400 units/s). -->
+    <param name="lens_wide_focal_px" value="500.0"/>
+    <param name="lens_zoom_ratio" value="10.0"/>
+    <param name="lens_max_position" value="1000.0"/>
+    <param name="lens_sigma_px" value="0.5"/>
+    <param name="lens_speed_per_s" value="400.0"/>
   </node>
 </launch>

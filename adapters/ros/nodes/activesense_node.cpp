@@ -112,13 +112,13 @@ class TaskNode {
     };
     const as::task::TaskDevices devices{robot_.rig(), robot_.base(), robot_.gripper()};
     if (!training) return as::task::GrippingTask(devices, classifier_, learner_->policy(), selector, parameters_);
-    as::task::TrainingSession session(training_trials_, [this] { return judge(); }, seed_);
+    as::task::TrainingSession session(training_trials_, [this](int trial) { return judge(trial); }, seed_);
     return as::task::GrippingTask(devices, classifier_, std::move(session), selector, parameters_);
   }
 
   void run(bool training) {
     stop_requested_ = false;
-    trial_ = 0;
+    asked_trial_ = 0;
     as::task::GrippingTask task = make_task(training);
     std::unique_ptr<as::ros::BagRecorder> recorder;
     if (!record_bag_.empty()) recorder = std::make_unique<as::ros::BagRecorder>(record_bag_, robot_.topics());
@@ -150,14 +150,21 @@ class TaskNode {
     publisher_.publish_phase(report.success ? "done" : "failed");
   }
 
-  // The paper's human judge: waits for a rating on ~rate_trial.
-  std::optional<int> judge() {
-    ROS_INFO("activesense_node: trial %d done; rate it 0..10: rostopic pub -1 %s std_msgs/Int32 <rating>", ++trial_,
-             rating_topic_.getTopic().c_str());
-    std::unique_lock<std::mutex> lock(mutex_);
+  // The paper's human judge on ~rate_trial: asked once per trial; until the rating arrives the
+  // task goes on stepping (the robot stands and keeps the target tracked, the node publishes).
+  as::task::JudgeAnswer judge(int trial) {
+    std::lock_guard<std::mutex> lock(mutex_);
+    if (trial != asked_trial_) {
+      asked_trial_ = trial;
+      rating_.reset();  // a rating sent before the request is not this trial's
+      ROS_INFO("activesense_node: trial %d done; rate it 0..10: rostopic pub -1 %s std_msgs/Int32 <rating>", trial,
+               rating_topic_.getTopic().c_str());
+    }
+    if (stop_requested_ || !ros::ok()) return as::task::JudgeAnswer::stopped();
+    if (!rating_) return as::task::JudgeAnswer::pending();
+    const int rating = *rating_;
     rating_.reset();
-    wake_.wait(lock, [this] { return rating_.has_value() || stop_requested_ || !ros::ok(); });
-    return rating_;
+    return as::task::JudgeAnswer::rated(rating);
   }
 
   bool start(const std::string& request, std_srvs::Trigger::Response& response) {
@@ -210,7 +217,7 @@ class TaskNode {
   as::ros::TopicRobot robot_;
   as::ros::TaskPublisher publisher_;
   std::string samples_file_, record_bag_;
-  int training_trials_ = 30, trial_ = 0;
+  int training_trials_ = 30, asked_trial_ = 0;
   std::uint64_t seed_ = 1;
   as::classify::WaveletPoseClassifier classifier_;
   std::optional<as::grip::MonteCarloLearner<double>> learner_;

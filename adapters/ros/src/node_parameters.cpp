@@ -17,6 +17,13 @@ Value param(const ::ros::NodeHandle& p, const std::string& name, const Value& fa
   return p.param<Value>(name, fallback);
 }
 
+// A parameter without a default: throws core::InvalidArgument naming it and `why` when unset.
+double required_param(const ::ros::NodeHandle& p, const std::string& name, const std::string& why) {
+  double value = 0.0;
+  if (!p.getParam(name, value)) throw core::InvalidArgument("~" + name + " is required: " + why);
+  return value;
+}
+
 CameraTopics camera_topics(const ::ros::NodeHandle& p, const std::string& side, const CameraTopics& fallback,
                            const std::string& transport) {
   CameraTopics topics = fallback;
@@ -47,13 +54,15 @@ JointCommandTopics command_topics(const ::ros::NodeHandle& p, const std::string&
 geometry::ZoomLensModel<double> lens_model(const ::ros::NodeHandle& p, const std::string& side) {
   const std::string file = param<std::string>(p, side + "_lens_calibration_file", "");
   if (!file.empty()) return geometry::load_lens_calibration(file);
-  // Without a calibration file: a parametric lens (by default the simulated robot's).
+  // Without a calibration file: a parametric lens, every figure of it given (sim.launch gives
+  // the simulated robot's).
+  const std::string why = "the lens model when ~" + side + "_lens_calibration_file is not set";
   const int width = param(p, "image_width_px", 640), height = param(p, "image_height_px", 480);
-  const double wide = param(p, "lens_wide_focal_px", 500.0);
+  const double wide = required_param(p, "lens_wide_focal_px", why);
   const geometry::PinholeIntrinsics<double> k{wide, wide, 0.5 * (width - 1), 0.5 * (height - 1), width, height};
-  return geometry::ZoomLensModel<double>::parametric(k, param(p, "lens_zoom_ratio", 10.0),
-                                                     param(p, "lens_max_position", 1000.0), 11,
-                                                     param(p, "lens_sigma_px", 0.5));
+  return geometry::ZoomLensModel<double>::parametric(k, required_param(p, "lens_zoom_ratio", why),
+                                                     required_param(p, "lens_max_position", why), 11,
+                                                     required_param(p, "lens_sigma_px", why));
 }
 
 double degrees_param(const ::ros::NodeHandle& p, const std::string& name, double fallback_rad) {
@@ -79,6 +88,11 @@ std::chrono::nanoseconds seconds_param(const ::ros::NodeHandle& p, const std::st
 
 TopicRobotConfiguration robot_configuration(const ::ros::NodeHandle& p) {
   TopicRobotConfiguration c(lens_model(p, "left"), lens_model(p, "right"));
+  c.lens_speed_per_s = param(p, "lens_speed_per_s", c.lens_speed_per_s);
+  if (!(c.lens_speed_per_s > 0.0)) {
+    throw core::InvalidArgument("~lens_speed_per_s must be positive (infinity: unknown), got " +
+                                std::to_string(c.lens_speed_per_s));
+  }
   RobotTopics& t = c.topics;
   const std::string transport = param<std::string>(p, "image_transport", "raw");
   t.left_camera = camera_topics(p, "left", t.left_camera, transport);

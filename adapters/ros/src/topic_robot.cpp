@@ -15,6 +15,7 @@ TopicRobot::TopicRobot(const ::ros::NodeHandle& node, const TopicRobotConfigurat
   head_ = std::make_unique<TopicHead>(c.head, *joints_, *head_commander_, topics_.head_joints);
   left_lens_ = std::make_unique<TopicLens>(c.left_lens, *joints_, *lens_commander_, topics_.zoom_left_joint);
   right_lens_ = std::make_unique<TopicLens>(c.right_lens, *joints_, *lens_commander_, topics_.zoom_right_joint);
+  left_lens_->max_speed_per_s = right_lens_->max_speed_per_s = c.lens_speed_per_s;
   base_ = std::make_unique<TopicBase>(node, topics_.base);
   gripper_ = std::make_unique<TopicGripper>(*joints_, *gripper_commander_, topics_.gripper);
   rig_ = std::make_unique<hw::StereoRig>(cameras_->left(), cameras_->right(), *left_lens_, *right_lens_, *head_,

@@ -2,13 +2,16 @@
 /// \file
 /// The action-value function Q^(s, a) of eq. (10) and (12) with the movement cost of eq. (8),
 /// in two ways of handling the cost:
-/// - `in_returns`, the paper's: the learned values are returns that already contain the cost of
-///   the action that produced them, Q^(s, a) = NW[R](theta(s, a)). Because the regression mixes
-///   the costs of neighbouring, different actions, the cost shifts the modes of the rating (the
+/// - `in_returns`, the literal reading of eq. (8) with (12): the learned values are returns that
+///   already contain the cost of the action that produced them, Q^(s, a) = NW[R](theta(s, a)).
+///   Q^ then depends on the resulting pose alone, so every decision lands on the same grip
+///   angle whatever the classified pose: it cannot choose the closer of two equally good sides.
+/// - `decoupled`, the default, the reading that does what the paper reports ("the gripping
+///   system chooses the closer one", section 3.3): the learned values are the returns with the
+///   producing action's own cost added back, a function of the resulting pose alone; the cost of
+///   the queried action is subtracted analytically, Q^(s, a) = NW[R + cost(a')](theta(s, a)) -
+///   cost(a). The cost's slope also shifts the chosen grip slightly toward less movement (the
 ///   paper's Fig. 9 and its planning bias of -1.52 degrees).
-/// - `decoupled`: the learned values are the returns with the producing action's own cost added
-///   back, a function of the resulting pose alone; the cost of the queried action is subtracted
-///   analytically, Q^(s, a) = NW[R + cost(a')](theta(s, a)) - cost(a).
 
 #include <string_view>
 

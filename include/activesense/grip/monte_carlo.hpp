@@ -48,7 +48,10 @@ template <typename Scalar>
 struct LearnerParameters {
   Scalar discount = Scalar(0);  ///< gamma in [0, 1] of eq. (9)
   MovementCost<Scalar> cost;
-  CostHandling cost_handling = CostHandling::in_returns;
+  /// decoupled: of two equally good grip directions the closer one wins, as the paper reports;
+  /// in_returns (the literal reading of eq. (8) with (12)) plans the same resulting pose from
+  /// every pose (docs/grip.md)
+  CostHandling cost_handling = CostHandling::decoupled;
   KernelParameters<Scalar> kernel;
 
   void validate() const {

@@ -5,6 +5,7 @@
 
 #include <chrono>
 #include <cmath>
+#include <limits>
 
 #include "activesense/core/time.hpp"
 #include "activesense/geometry/zoom_lens.hpp"
@@ -32,6 +33,9 @@ class Lens : public Device {
   /// The lens at `when` (the ReadingTime contract, hw/reading_time.hpp): ok with the state that
   /// held then, its `stamp` when it was taken; too_old, not_yet, or the device's failure.
   virtual DeviceStatus read_state(LensState& state, ReadingTime when, std::chrono::nanoseconds timeout) = 0;
+  /// The motor's top speed in motor units per second: how far the lens gets before the next
+  /// frame (the zoom planner's reach). Infinity when the device does not tell it.
+  virtual double max_speed() const { return std::numeric_limits<double>::infinity(); }
 
   /// Commands the motor position that gives focal length `fx_px` by the calibration.
   DeviceStatus command_focal_length(double fx_px, std::chrono::nanoseconds timeout) {

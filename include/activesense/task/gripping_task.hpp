@@ -16,7 +16,8 @@
 ///                  -> measure
 ///   measure        the base stands for measure_pause_s while the distance estimate is averaged
 ///                  (the paper's 10 s pause, section 3.2) -> approach
-///   classify       the base stands; the left lens goes to classifier_focal_px (w_c of eq. (16));
+///   classify       the base stands; the zoom planner takes the left lens to classifier_focal_px
+///                  (w_c of eq. (16));
 ///                  once there and still, the left image is searched for the object's pose
 ///                  -> plan_grip (training: -> explore)
 ///   plan_grip      the policy's action for the pose relative to the base's heading -> circle
@@ -29,7 +30,9 @@
 ///                  the base centre, centred on it -> grip
 ///   grip           close the gripper; holding -> lift, not holding -> failed
 ///   explore, rate  (training) a random action, then the judge's rating -> approach, or done after
-///                  the session's trials
+///                  the session's trials; the rate phase waits for the judge without a timeout
+///                  (the robot stands, tracking) and the next phase's time and the filter start
+///                  at the frame after the rating
 ///   lift, back_off, place   lift, back off (a relative move by odometry), lower to the floor,
 ///                  open -> done
 /// Losing the target (no tracker update for tracking.lost_after_frames frames) before grip fails
@@ -156,7 +159,15 @@ class GrippingTask {
       phase_start_ = frame.stamp;
       phase_started_ = true;
     }
-    if (core::seconds_between(phase_start_, frame.stamp) > parameters_.phase_timeout_s) {
+    if (resume_after_rating_) {
+      // The judge may have held this thread while the world's time went on: the robot and the
+      // object stood, so the phase's time and the belief start again at this frame.
+      resume_after_rating_ = false;
+      phase_start_ = frame.stamp;
+      vision_.tracker().hold_until(frame.stamp);
+    }
+    // A judge may take as long as a person takes: the rate phase has no timeout.
+    if (phase_ != Phase::rate && core::seconds_between(phase_start_, frame.stamp) > parameters_.phase_timeout_s) {
       return fail(FailureCause::phase_timeout);
     }
     if (phase_ == Phase::select_target) {
@@ -169,7 +180,9 @@ class GrippingTask {
       observation_ = *observation;
       if (observation_.status == TargetStatus::lost && tracking_needed(phase_)) return fail(FailureCause::target_lost);
     }
-    if (!send(vision_.command(frame, classifier_zoom()))) return false;
+    const GazeZoomCommand command = vision_.command(frame, classifier_zoom());
+    zoom_bound_ = command.zoom_bound;
+    if (!send(command)) return false;
     const Eigen::Vector3d target = vision_.target();
     act(frame, odometry, target);
     if (on_frame) on_frame(record(frame, odometry, target), frame);
@@ -184,7 +197,8 @@ class GrippingTask {
       : devices_(devices), classifier_(classifier), mission_(std::move(mission)), selector_(std::move(selector)),
         parameters_(validated(std::move(parameters))),
         vision_(devices.rig.head().geometry(), devices.rig.left_lens().calibration(),
-                devices.rig.right_lens().calibration(), parameters_.head_in_base_m, parameters_.vision) {}
+                devices.rig.right_lens().calibration(), parameters_.head_in_base_m, parameters_.vision,
+                LensSpeeds{devices.rig.left_lens().max_speed(), devices.rig.right_lens().max_speed()}) {}
 
   static GrippingTaskParameters validated(GrippingTaskParameters parameters) {
     parameters.validate();
@@ -195,7 +209,8 @@ class GrippingTask {
   bool training() const { return std::holds_alternative<TrainingSession>(mission_); }
   bool classifier_phase() const { return phase_ == Phase::classify || phase_ == Phase::locate; }
   std::optional<ClassifierZoom> classifier_zoom() const {
-    return classifier_phase() ? std::optional<ClassifierZoom>(ClassifierZoom{parameters_.classifier_focal_px})
+    return classifier_phase() ? std::optional<ClassifierZoom>(ClassifierZoom{parameters_.classifier_focal_px,
+                                                                             parameters_.classifier_focal_tolerance})
                               : std::nullopt;
   }
 
@@ -257,6 +272,8 @@ class GrippingTask {
       case Phase::rate: {
         auto& session = std::get<TrainingSession>(mission_);
         const TrialOutcome outcome = session.rate(report_.object_class, report_.classified_pose_rad);
+        if (outcome == TrialOutcome::waiting) break;  // the robot stands, tracking, until the judge answers
+        resume_after_rating_ = true;
         report_.training = session.steps();
         if (outcome == TrialOutcome::complete) report_.success = true;
         // The next trial starts from the classification distance again, facing the object.
@@ -459,6 +476,7 @@ class GrippingTask {
       r.tracking[i] = observation_.tracks[i].status == vision::TrackStatus::tracking;
     }
     r.template_px = vision_.tracker().parameters().template_px;
+    r.zoom_bound = zoom_bound_;
     return r;
   }
 
@@ -479,6 +497,8 @@ class GrippingTask {
   bool measured_ = false;
   double measured_sum_m_ = 0.0;
   bool place_opened_ = false;
+  bool resume_after_rating_ = false;
+  std::optional<zoom::ZoomBound> zoom_bound_;
 };
 
 }  // namespace activesense::task

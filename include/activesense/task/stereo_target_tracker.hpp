@@ -176,6 +176,18 @@ class StereoTargetTracker {
                                                         Eigen::Vector3d(new_from_old.translation()));
   }
 
+  /// The robot and the target stood still until `stamp` (a judge rating a trial, say): the
+  /// filter's time moves there without a prediction across the pause, its velocity and
+  /// acceleration become zero (their covariance is kept) and the trackers go on from where they
+  /// were. A stamp not after the last frame's changes nothing.
+  void hold_until(core::Stamp stamp) {
+    if (!initialised_ || !(core::seconds_between(stamp_, stamp) > 0.0)) return;
+    Eigen::Matrix<double, 9, 1> x = filter_.state();
+    x.tail<6>().setZero();
+    filter_.reset(x, filter_.covariance());
+    stamp_ = stamp;
+  }
+
   /// The filter predicted to `stamp` without changing it: the belief the zoom planner needs.
   /// A stamp not after the last frame's, or a prediction that is not finite, gives the belief
   /// as it is.

@@ -19,6 +19,7 @@
 #include "activesense/task/phase.hpp"
 #include "activesense/task/stereo_target_tracker.hpp"
 #include "activesense/task/task_failure.hpp"
+#include "activesense/zoom/planner.hpp"
 
 namespace activesense::task {
 
@@ -35,6 +36,7 @@ struct FrameRecord {
   std::array<Eigen::Vector2d, 2> image_position{Eigen::Vector2d::Zero(), Eigen::Vector2d::Zero()};
   std::array<bool, 2> tracking{false, false};
   int template_px = 0;
+  std::optional<zoom::ZoomBound> zoom_bound;  ///< what decided this frame's zoom (none: not planned)
 };
 
 /// A phase's span.

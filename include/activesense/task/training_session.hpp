@@ -4,11 +4,12 @@
 /// pose, moves around it by a random amount (the exploration), and a judge rates how well the
 /// object could be gripped from there (0..10); the trials are the Monte Carlo learner's
 /// one-step episodes (grip::learn_from_trials). The gripping task runs the session's phases
-/// (explore, rate) in place of planning and gripping.
+/// (explore, rate) in place of planning and gripping. A judge may take as long as a person
+/// takes: it is asked on every frame of the rate phase until it answers (JudgeAnswer::pending
+/// meanwhile), so the robot stands and keeps the target tracked while it waits.
 
 #include <cstdint>
 #include <functional>
-#include <optional>
 #include <random>
 #include <vector>
 
@@ -19,11 +20,28 @@
 
 namespace activesense::task {
 
-/// The judge of a trial: a rating 0..10, or none to stop the session.
-using Judge = std::function<std::optional<int>()>;
+/// A judge's answer when asked for a trial's rating.
+struct JudgeAnswer {
+  enum class Kind {
+    rated,    ///< `rating` (0..10) is the trial's
+    pending,  ///< not yet: ask again on the next frame
+    stopped,  ///< end the session
+  };
+  Kind kind = Kind::pending;
+  int rating = 0;
 
-/// What the session does after a rating.
+  static JudgeAnswer rated(int value) { return {Kind::rated, value}; }
+  static JudgeAnswer pending() { return {Kind::pending, 0}; }
+  static JudgeAnswer stopped() { return {Kind::stopped, 0}; }
+};
+
+/// The judge of trial `trial` (1, 2, ...): asked once per frame of the rate phase until it
+/// answers; the first call for a trial is the request for its rating.
+using Judge = std::function<JudgeAnswer(int trial)>;
+
+/// What the session does after asking the judge.
 enum class TrialOutcome {
+  waiting,     ///< the judge has not answered yet
   next_trial,  ///< rated; more trials to go
   complete,    ///< rated; that was the last trial
   stopped,     ///< the judge stopped the session (no rating)
@@ -50,10 +68,13 @@ class TrainingSession {
   }
 
   /// Asks the judge to rate the trial just explored from the classified class and pose.
+  /// Throws core::InvalidArgument for a rating outside 0..10.
   TrialOutcome rate(int object_class, double pose_rad) {
-    const std::optional<int> rating = judge_();
-    if (!rating) return TrialOutcome::stopped;
-    steps_.push_back({object_class, pose_rad, action_rad_, double(*rating)});
+    const JudgeAnswer answer = judge_(int(steps_.size()) + 1);
+    if (answer.kind == JudgeAnswer::Kind::pending) return TrialOutcome::waiting;
+    if (answer.kind == JudgeAnswer::Kind::stopped) return TrialOutcome::stopped;
+    core::require(answer.rating >= 0 && answer.rating <= 10, "rating", answer.rating, "must be in 0..10");
+    steps_.push_back({object_class, pose_rad, action_rad_, double(answer.rating)});
     return int(steps_.size()) >= trials_ ? TrialOutcome::complete : TrialOutcome::next_trial;
   }
 

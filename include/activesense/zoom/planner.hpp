@@ -5,12 +5,22 @@
 /// of the target (eq. (4)-(5)) and by the classifier weight (eq. (16)), over the two lens
 /// ranges: a grid of candidates (size configurable), then a pattern search from the best one.
 ///
-/// Options beyond the paper: only candidates the lenses can reach before the next frame
-/// (`max_position_step`), one shared zoom for both cameras, four visibility cases instead of two,
-/// and two safety margins that keep the planner from zooming in too far when the head or the
-/// lenses lag: visibility computed from the covariance inflated by k^2 (`covariance_inflation`)
-/// and a floor on the visibility w1 (`min_visibility`). The tracker's template margin scales
-/// with the zoom: a half size of h pixels at the current focal length f0 is h f / f0 at f.
+/// Options beyond the paper: only candidates the lenses can reach before the next frame (the
+/// input's `left_reach` / `right_reach`, from the lens speed and the frame period, and at most
+/// `max_position_step`), a largest focal length per lens (the input's `max_left_focal_px` /
+/// `max_right_focal_px`: the task's template-texture limit), one shared zoom for both cameras,
+/// four visibility cases instead of two, and two safety margins that keep the planner from
+/// zooming in too far when the head or the lenses lag: visibility computed from the covariance
+/// inflated by k^2 (`covariance_inflation`) and a floor on the visibility w1
+/// (`min_visibility`). The tracker's template margin scales with the zoom: a half size of h
+/// pixels at the current focal length f0 is h f / f0 at f.
+///
+/// Eq. (16) when the classifier's preferred level is beyond the left lens's reach this frame: the
+/// preferred level is the left lens's only candidate, so that the lens, commanded there, moves
+/// toward it at full speed (the paper's w_c, 1000 outside a fixed tolerance of the preferred
+/// level, would weight every reachable candidate alike and leave the lens where eq. (5) puts
+/// it). Likewise a lens above its largest allowed focal length is sent straight to it. Each
+/// decision says which constraint decided it (ZoomBound).
 ///
 /// Per decision the geometry is linearised once (the normalised image coordinates and their
 /// Jacobians for both cameras, and the 2x2 blocks J P J^T); a candidate then only rescales them
@@ -60,7 +70,8 @@ struct ZoomPlannerParameters {
 };
 
 /// What the planner needs per decision: the predicted belief's position part (head frame), the
-/// head's joint angles and the lenses' motor positions now, and the classifier's request.
+/// head's joint angles and the lenses' motor positions now, how far each lens gets before the
+/// next frame, the largest focal lengths allowed, and the classifier's request.
 template <typename Scalar>
 struct ZoomPlanningInput {
   Eigen::Matrix<Scalar, 3, 1> position;
@@ -68,8 +79,32 @@ struct ZoomPlanningInput {
   geometry::HeadJointState<Scalar> joints;
   Scalar left_position = Scalar(0);
   Scalar right_position = Scalar(0);
+  Scalar left_reach = std::numeric_limits<Scalar>::infinity();   ///< motor units before the next frame
+  Scalar right_reach = std::numeric_limits<Scalar>::infinity();
+  Scalar max_left_focal_px = std::numeric_limits<Scalar>::infinity();   ///< no candidate beyond (ours)
+  Scalar max_right_focal_px = std::numeric_limits<Scalar>::infinity();
   ClassifierWeight<Scalar> classifier;
 };
+
+/// Which constraint decided a decision, the first that applies in this order.
+enum class ZoomBound {
+  none,        ///< eq. (5)'s optimum over the reachable candidates
+  classifier,  ///< w_c of eq. (16) moved the choice
+  visibility,  ///< the visibility floor (min_visibility) excluded a better candidate
+  texture,     ///< a lens stands at its largest allowed focal length
+  reach,       ///< a lens stands at the end of its reach this frame
+};
+
+inline const char* to_string(ZoomBound bound) {
+  switch (bound) {
+    case ZoomBound::none: return "none";
+    case ZoomBound::classifier: return "classifier";
+    case ZoomBound::visibility: return "visibility";
+    case ZoomBound::texture: return "texture";
+    case ZoomBound::reach: return "reach";
+  }
+  return "unknown";
+}
 
 /// The outcome of a decision.
 enum class ZoomStatus {
@@ -94,6 +129,7 @@ struct ZoomEvaluation {
 template <typename Scalar>
 struct ZoomDecision : ZoomEvaluation<Scalar> {
   ZoomStatus status = ZoomStatus::invalid_input;
+  ZoomBound bound = ZoomBound::none;
   bool ok() const { return status == ZoomStatus::ok || status == ZoomStatus::below_visibility_floor; }
 };
 
@@ -122,11 +158,30 @@ class ZoomPlanner {
     decision.status = linearise(input, lin);
     if (decision.status != ZoomStatus::ok) return decision;
 
+    // Per lens: the reachable positions, then no focal length above the largest allowed. A lens
+    // above it even at the lower end of its reach gets the largest allowed position as its only
+    // candidate: commanded there directly it comes down at full speed (a goal within the reach,
+    // planned anew each frame from a lens that answers with a latency, would move it at a
+    // fraction of its speed).
+    const Scalar reach[2] = {std::fmin(parameters_.max_position_step, input.left_reach),
+                             std::fmin(parameters_.max_position_step, input.right_reach)};
+    const Scalar max_focal[2] = {input.max_left_focal_px, input.max_right_focal_px};
+    Scalar reach_edge[2][2], texture_edge[2];
     const auto range = [&](int side, Scalar current) {
       const auto& lens = lens_[side];
       const Scalar now = lens.clamp_position(current);
-      return std::pair<Scalar, Scalar>{std::fmax(lens.min_position(), now - parameters_.max_position_step),
-                                       std::fmin(lens.max_position(), now + parameters_.max_position_step)};
+      std::pair<Scalar, Scalar> r{std::fmax(lens.min_position(), now - reach[side]),
+                                  std::fmin(lens.max_position(), now + reach[side])};
+      reach_edge[side][0] = r.first > lens.min_position() ? r.first : -std::numeric_limits<Scalar>::infinity();
+      reach_edge[side][1] = r.second < lens.max_position() ? r.second : std::numeric_limits<Scalar>::infinity();
+      texture_edge[side] = std::numeric_limits<Scalar>::infinity();
+      if (max_focal[side] < lens.intrinsics(r.second).fx) {
+        const Scalar top = max_focal[side] > lens.min_focal_px() ? lens.focal_to_position(max_focal[side])
+                                                                 : lens.min_position();
+        r = top >= r.first ? std::pair<Scalar, Scalar>{r.first, top} : std::pair<Scalar, Scalar>{top, top};
+        texture_edge[side] = top;
+      }
+      return r;
     };
     auto left_range = range(0, input.left_position);
     auto right_range = range(1, input.right_position);
@@ -135,11 +190,21 @@ class ZoomPlanner {
                                   std::fmin(left_range.second, right_range.second)};
       if (left_range.first > left_range.second) left_range = right_range = range(0, input.left_position);
     }
+    // Eq. (16) with the classifier's level out of the left lens's reach: that level is the left
+    // lens's only candidate (commanded there directly, it moves at full speed; as above).
+    const ClassifierWeight<Scalar>& classifier = input.classifier;
+    const bool classifier_out_of_reach =
+        classifier.pending && (classifier.preferred_left_position < left_range.first - classifier.tolerance ||
+                               classifier.preferred_left_position > left_range.second + classifier.tolerance);
+    if (classifier_out_of_reach) {
+      const Scalar p = lens_[0].clamp_position(classifier.preferred_left_position);
+      left_range = {p, p};
+    }
     std::vector<Scalar> left_candidates = grid(left_range);
     const std::vector<Scalar> right_candidates = grid(right_range);
-    if (input.classifier.pending) {
+    if (classifier.pending) {
       // The preferred level and the edges of its tolerance band are always candidates.
-      const auto& c = input.classifier;
+      const auto& c = classifier;
       for (Scalar p : {c.preferred_left_position - c.tolerance, c.preferred_left_position,
                        c.preferred_left_position + c.tolerance}) {
         if (p >= left_range.first && p <= left_range.second) left_candidates.push_back(p);
@@ -152,11 +217,24 @@ class ZoomPlanner {
     for (Scalar p : right_candidates) right_states.push_back(lens_state(1, p));
 
     ZoomEvaluation<Scalar> best, most_visible;
+    // For ZoomBound: the best candidate without the visibility floor, and without w_c.
+    std::pair<Scalar, Scalar> without_floor, without_classifier;
+    Scalar without_floor_score = -std::numeric_limits<Scalar>::infinity();
+    Scalar without_classifier_gain = -std::numeric_limits<Scalar>::infinity();
     const auto consider_states = [&](const LensState& l, const LensState& r) {
-      const ZoomEvaluation<Scalar> e = evaluate(lin, input, l, r);
+      const ZoomEvaluation<Scalar> e = evaluate(lin, classifier, l, r);
       if (!e.visibility.ok()) return;
       if (!(most_visible.visibility.both >= e.visibility.both)) most_visible = e;
-      if (e.visibility.both >= parameters_.min_visibility && e.score > best.score) best = e;
+      if (e.score > without_floor_score) {
+        without_floor_score = e.score;
+        without_floor = {e.left_position, e.right_position};
+      }
+      if (!(e.visibility.both >= parameters_.min_visibility)) return;
+      if (e.score > best.score) best = e;
+      if (e.expected_gain > without_classifier_gain) {
+        without_classifier_gain = e.expected_gain;
+        without_classifier = {e.left_position, e.right_position};
+      }
     };
     const auto consider = [&](Scalar pl, Scalar pr) { consider_states(lens_state(0, pl), lens_state(1, pr)); };
     if (parameters_.shared_zoom) {
@@ -168,8 +246,10 @@ class ZoomPlanner {
     if (!std::isfinite(best.score)) {
       static_cast<ZoomEvaluation<Scalar>&>(decision) = most_visible;
       decision.status = ZoomStatus::below_visibility_floor;
+      decision.bound = ZoomBound::visibility;
       return decision;
     }
+    const std::pair<Scalar, Scalar> grid_best{best.left_position, best.right_position};
 
     // Pattern search from the best grid point: +-step on each axis, halving when nothing improves.
     const auto spacing = [&](const std::pair<Scalar, Scalar>& r) {
@@ -195,6 +275,20 @@ class ZoomPlanner {
     }
     static_cast<ZoomEvaluation<Scalar>&>(decision) = best;
     decision.status = ZoomStatus::ok;
+    const Scalar position[2] = {best.left_position, best.right_position};
+    const auto at = [](Scalar p, Scalar edge) {
+      return std::isfinite(edge) && std::abs(p - edge) <= Scalar(1e-9) * (Scalar(1) + std::abs(edge));
+    };
+    const auto any_lens = [&](auto&& f) { return f(0) || f(1); };
+    if (classifier_out_of_reach || (classifier.pending && without_classifier != grid_best)) {
+      decision.bound = ZoomBound::classifier;
+    } else if (without_floor != grid_best) {
+      decision.bound = ZoomBound::visibility;
+    } else if (any_lens([&](int s) { return at(position[s], texture_edge[s]); })) {
+      decision.bound = ZoomBound::texture;
+    } else if (any_lens([&](int s) { return at(position[s], reach_edge[s][0]) || at(position[s], reach_edge[s][1]); })) {
+      decision.bound = ZoomBound::reach;
+    }
     return decision;
   }
 
@@ -203,7 +297,7 @@ class ZoomPlanner {
                                   Scalar right_position) const {
     Linearisation lin;
     if (linearise(input, lin) != ZoomStatus::ok) return {};
-    return evaluate(lin, input, lens_state(0, left_position), lens_state(1, right_position));
+    return evaluate(lin, input.classifier, lens_state(0, left_position), lens_state(1, right_position));
   }
 
  private:
@@ -244,7 +338,9 @@ class ZoomPlanner {
 
   ZoomStatus linearise(const ZoomPlanningInput<Scalar>& input, Linearisation& lin) const {
     if (!input.position.allFinite() || !input.position_covariance.allFinite() || !input.joints.all_finite() ||
-        !std::isfinite(input.left_position) || !std::isfinite(input.right_position)) {
+        !std::isfinite(input.left_position) || !std::isfinite(input.right_position) || !(input.left_reach >= Scalar(0)) ||
+        !(input.right_reach >= Scalar(0)) || !(input.max_left_focal_px > Scalar(0)) ||
+        !(input.max_right_focal_px > Scalar(0))) {
       return ZoomStatus::invalid_input;
     }
     if (core::log_det_spd(input.position_covariance).status != core::MatrixStatus::ok) return ZoomStatus::invalid_input;
@@ -266,8 +362,8 @@ class ZoomPlanner {
     return ZoomStatus::ok;
   }
 
-  ZoomEvaluation<Scalar> evaluate(const Linearisation& lin, const ZoomPlanningInput<Scalar>& input, const LensState& l,
-                                  const LensState& r_state) const {
+  ZoomEvaluation<Scalar> evaluate(const Linearisation& lin, const ClassifierWeight<Scalar>& classifier,
+                                  const LensState& l, const LensState& r_state) const {
     ZoomEvaluation<Scalar> e;
     e.left_position = l.position;
     e.right_position = r_state.position;
@@ -302,7 +398,7 @@ class ZoomPlanner {
       e.visibility = estimator_.monte_carlo(prediction, window_left, window_right);
     }
     e.expected_gain = expected_information_gain(e.visibility, e.gains, parameters_.cases);
-    e.score = zoom_score(e.expected_gain, input.classifier(l.position));
+    e.score = zoom_score(e.expected_gain, classifier(l.position));
     return e;
   }
 

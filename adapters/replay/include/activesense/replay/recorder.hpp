@@ -69,6 +69,7 @@ class RecordingLens final : public hw::Lens {
  public:
   RecordingLens(hw::Lens& inner, RunWriter& writer, std::string device);
   const geometry::ZoomLensModel<double>& calibration() const override { return inner_.calibration(); }
+  double max_speed() const override { return inner_.max_speed(); }
   hw::DeviceStatus command_position(double position, std::chrono::nanoseconds timeout) override;
   hw::DeviceStatus read_state(hw::LensState& state, hw::ReadingTime when, std::chrono::nanoseconds timeout) override;
 

@@ -14,8 +14,9 @@ namespace activesense::ros {
 /// ~image_transport, ~left_image, ~left_camera_info, ~right_..., ~joint_states,
 /// ~<head|lens|gripper>_command_mode / _command_topic / _float64_topics, ~cmd_vel, ~odom, the
 /// lenses (~<side>_lens_calibration_file, or a parametric lens: ~image_width_px,
-/// ~image_height_px, ~lens_wide_focal_px, ~lens_zoom_ratio, ~lens_max_position, ~lens_sigma_px),
-/// the head (~head_baseline_m, ~tilt_min_deg, ...), ~stereo_slop_s, ~queue_size.
+/// ~image_height_px, ~lens_wide_focal_px, ~lens_zoom_ratio, ~lens_max_position, ~lens_sigma_px,
+/// required without a file; core::InvalidArgument names a missing one), ~lens_speed_per_s (the
+/// zoom planner's reach; unset: unlimited), the head (~head_baseline_m, ~tilt_min_deg, ...), ~stereo_slop_s, ~queue_size.
 TopicRobotConfiguration robot_configuration(const ::ros::NodeHandle& private_node);
 
 /// ~head_in_base_{x,y,z}_m, ~object_radius_m, ~classification_distance_m, ~classifier_focal_px,

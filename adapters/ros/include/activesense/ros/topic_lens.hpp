@@ -4,6 +4,7 @@
 /// sensor_msgs/JointState, commanded through a JointCommander; the intrinsics in force come from
 /// the lens' calibration (geometry::ZoomLensModel, e.g. from examples/calibrate_zoom).
 
+#include <limits>
 #include <optional>
 #include <string>
 
@@ -26,8 +27,11 @@ class TopicLens final : public hw::Lens {
   /// a position outside the calibration (a lens that reports other units).
   hw::DeviceStatus read_state(hw::LensState& state, hw::ReadingTime when, std::chrono::nanoseconds timeout) override;
 
+  double max_speed() const override { return max_speed_per_s; }
+
   double moving_per_s = 1e-3;
   double goal_tolerance = 0.5;
+  double max_speed_per_s = std::numeric_limits<double>::infinity();  ///< the zoom motor's top speed, units/s
 
  private:
   geometry::ZoomLensModel<double> calibration_;

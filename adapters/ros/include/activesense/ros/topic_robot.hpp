@@ -6,6 +6,7 @@
 /// activesense_sim_bridge.
 
 #include <chrono>
+#include <limits>
 #include <memory>
 
 #include "activesense/geometry/stereo_head.hpp"
@@ -24,6 +25,7 @@ struct TopicRobotConfiguration {
   RobotTopics topics;
   geometry::StereoHead<double> head{0.30};
   geometry::ZoomLensModel<double> left_lens, right_lens;
+  double lens_speed_per_s = std::numeric_limits<double>::infinity();  ///< the zoom motors' top speed, units/s
   std::chrono::nanoseconds stereo_slop = std::chrono::milliseconds(5);  ///< two images within it are one stereo frame
   std::size_t camera_queue = 1;                                         ///< images kept per camera
 };

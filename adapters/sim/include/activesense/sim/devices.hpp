@@ -58,6 +58,7 @@ class SimLens final : public hw::Lens, public FaultInjection {
   const geometry::ZoomLensModel<double>& calibration() const override { return world_.lens_model(); }
   hw::DeviceStatus command_position(double position, std::chrono::nanoseconds timeout) override;
   hw::DeviceStatus read_state(hw::LensState& state, hw::ReadingTime when, std::chrono::nanoseconds timeout) override;
+  double max_speed() const override { return world_.parameters().robot.lens_speed_per_s; }
 
  private:
   World& world_;

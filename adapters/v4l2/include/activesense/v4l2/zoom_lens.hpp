@@ -5,6 +5,7 @@
 /// motor positions are the device's zoom units (examples/calibrate_zoom measures it).
 
 #include <chrono>
+#include <limits>
 
 #include "activesense/hw/lens.hpp"
 #include "activesense/hw/on_request.hpp"
@@ -28,7 +29,12 @@ class ZoomLens final : public hw::Lens {
   hw::DeviceStatus command_position(double position, std::chrono::nanoseconds timeout) override;
   hw::DeviceStatus read_state(hw::LensState& state, hw::ReadingTime when, std::chrono::nanoseconds timeout) override;
 
+  double max_speed() const override { return max_speed_per_s; }
+
   const ZoomRange& range() const { return range_; }
+  /// The zoom motor's top speed (motor units per second, from the lens's data sheet or measured
+  /// with head_bringup); infinity leaves the zoom planner's reach unlimited.
+  double max_speed_per_s = std::numeric_limits<double>::infinity();
   /// How far in the past a stamp may lie for read_state() to answer it with the control's
   /// current value (hw::read_on_request).
   std::chrono::nanoseconds reading_tolerance = hw::on_request_tolerance;
