@@ -9,3 +9,4 @@ add_subdirectory(dynamixel)
 add_subdirectory(head)
 add_subdirectory(v4l2)
 add_subdirectory(ros)
+add_subdirectory(python)  # the Python package (pybind11), after the components it binds
