@@ -137,6 +137,9 @@ if(ACTIVESENSE_HEADER_TESTS)
 endif()
 
 add_subdirectory(consumer)
+if(TARGET activesense_python)
+  add_subdirectory(python)
+endif()
 
 add_test(NAME "version: package.xml agrees with version.hpp"
          COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${PROJECT_SOURCE_DIR} -P ${CMAKE_CURRENT_SOURCE_DIR}/check_version.cmake)

@@ -52,6 +52,8 @@ foreach(file IN LISTS _activesense_python_files)
 endforeach()
 
 if(ACTIVESENSE_INSTALL)
-  install(TARGETS activesense_python LIBRARY DESTINATION "${ACTIVESENSE_PYTHON_INSTALL_DIR}/activesense")
-  install(FILES ${_activesense_python_files} DESTINATION "${ACTIVESENSE_PYTHON_INSTALL_DIR}/activesense")
+  install(TARGETS activesense_python LIBRARY DESTINATION "${ACTIVESENSE_PYTHON_INSTALL_DIR}/activesense"
+          COMPONENT python)
+  install(FILES ${_activesense_python_files} DESTINATION "${ACTIVESENSE_PYTHON_INSTALL_DIR}/activesense"
+          COMPONENT python)
 endif()

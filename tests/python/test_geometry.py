@@ -1,0 +1,67 @@
+"""activesense.geometry: projection, fixation, triangulation and the lens file from Python."""
+import numpy as np
+import pytest
+
+from activesense import geometry, InvalidArgument, ParseError
+
+
+def test_projection_is_the_pinhole_formula_with_its_jacobian():
+    k = geometry.PinholeIntrinsics(fx=800.0, fy=700.0, cx=320.0, cy=240.0, width=640, height=480)
+    camera = geometry.CameraView(np.eye(4), k)
+    p = geometry.project(camera, np.array([0.2, -0.1, 2.0]))
+    assert p.ok() and p.status == geometry.ProjectionStatus.ok
+    # Exact in binary: 800 * 0.1 + 320 and 700 * -0.05 + 240 round the same way in C++ and Python.
+    assert p.pixel.tolist() == [800.0 * (0.2 / 2.0) + 320.0, 700.0 * (-0.1 / 2.0) + 240.0]
+    assert p.depth == 2.0
+    expected = np.array([[800.0 / 2.0, 0.0, -800.0 * 0.1 / 2.0], [0.0, 700.0 / 2.0, 700.0 * 0.05 / 2.0]])
+    np.testing.assert_allclose(p.jacobian, expected, rtol=0, atol=1e-12)
+    assert geometry.project(camera, np.array([0.0, 0.0, -1.0])).status == geometry.ProjectionStatus.behind_camera
+
+
+def test_fixation_puts_the_point_on_both_principal_points_and_triangulation_finds_it():
+    head = geometry.StereoHead(0.3)
+    point = np.array([2.0, 0.3, -0.4])
+    fixation = head.fixate(point)
+    assert fixation.ok()
+    k = geometry.PinholeIntrinsics()
+    cameras = head.cameras(fixation.joints, k, k)
+    stereo = geometry.project(cameras, point)
+    np.testing.assert_allclose(stereo.pixels, [k.cx, k.cy, k.cx, k.cy], atol=1e-9)
+    found = geometry.triangulate(cameras, stereo.pixels[:2], stereo.pixels[2:], 0.5, 0.5)
+    assert found.ok()
+    np.testing.assert_allclose(found.point, point, atol=1e-9)
+    assert found.covariance.shape == (3, 3)
+    assert np.all(np.linalg.eigvalsh(found.covariance) > 0)
+    # The 4x4 pose of the left camera: its centre at +y, half the baseline from the tilt axis.
+    np.testing.assert_allclose(head.head_from_camera(geometry.Side.left, fixation.joints)[:3, 3],
+                               cameras.left.centre(), atol=0)
+    assert np.linalg.norm(cameras.left.centre() - cameras.right.centre()) == pytest.approx(0.3, abs=1e-15)
+
+
+def test_lens_calibration_survives_a_file_round_trip(tmp_path):
+    lens = geometry.ZoomLensModel.parametric(geometry.PinholeIntrinsics(), 10.0)
+    path = str(tmp_path / "lens.yml")
+    geometry.save_lens_calibration(path, lens)
+    loaded = geometry.load_lens_calibration(path)
+    for position in (0.0, 123.4, 999.0):
+        a, b = lens.intrinsics(position), loaded.intrinsics(position)
+        assert (a.fx, a.fy, a.cx, a.cy) == (b.fx, b.fy, b.cx, b.cy)
+    assert lens.focal_to_position(lens.intrinsics(400.0).fx) == pytest.approx(400.0, abs=1e-9)
+
+
+def test_bad_geometry_raises():
+    with pytest.raises(InvalidArgument, match="baseline_m"):
+        geometry.StereoHead(-0.1)
+    skewed = np.eye(4)
+    skewed[0, 1] = 0.5
+    with pytest.raises(InvalidArgument, match="mount_left"):
+        geometry.StereoHead(0.3, mount_left=skewed)
+    with pytest.raises(InvalidArgument, match="fx"):
+        geometry.PinholeIntrinsics(fx=-1.0)
+    with pytest.raises(TypeError):
+        geometry.project(geometry.CameraView(), np.zeros(4))
+    with pytest.raises(InvalidArgument, match="fx"):
+        geometry.ZoomLensModel([geometry.ZoomCalibrationPoint(0, 600, 600, 320, 240),
+                                geometry.ZoomCalibrationPoint(10, 500, 500, 320, 240)], 640, 480)
+    with pytest.raises(ParseError):
+        geometry.load_lens_calibration("/nonexistent/lens.yml")
