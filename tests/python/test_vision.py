@@ -5,30 +5,16 @@ import subprocess
 
 import numpy as np
 import pytest
+from PIL import Image
 
 from conftest import data_dir
 from activesense import vision, InvalidArgument
 
 
-def read_pgm(path):
-    """A binary 8-bit PGM (P5) as a 2-D uint8 array."""
-    with open(path, "rb") as f:
-        data = f.read()
-    fields, position = [], 0
-    while len(fields) < 4:
-        while data[position:position + 1].isspace():
-            position += 1
-        if data[position:position + 1] == b"#":
-            position = data.index(b"\n", position)
-            continue
-        end = position
-        while not data[end:end + 1].isspace():
-            end += 1
-        fields.append(data[position:end])
-        position = end
-    assert fields[0] == b"P5" and int(fields[3]) == 255
-    width, height = int(fields[1]), int(fields[2])
-    return np.frombuffer(data, np.uint8, width * height, position + 1).reshape(height, width)
+def read_grey(path):
+    """An image file as a 2-D uint8 array (Pillow; an 8-bit PGM is read as stored)."""
+    with Image.open(path) as image:
+        return np.asarray(image.convert("L"))
 
 
 def cpp_number(value):
@@ -58,11 +44,11 @@ def test_the_track_of_visp_mire2_is_the_track_sequence_csv(tmp_path):
     frames = sorted(name for name in os.listdir(folder) if name.endswith(".pgm"))
     assert len(rows) == len(frames) == 200
     tracker = vision.HierarchicalTracker(vision.TrackerParameters(levels=3))
-    assert tracker.initialise(read_pgm(os.path.join(folder, frames[0])), region)
+    assert tracker.initialise(read_grey(os.path.join(folder, frames[0])), region)
     assert rows[0]["x"] == cpp_number(tracker.position()[0]) and rows[0]["y"] == cpp_number(tracker.position()[1])
     tracked = 0
     for row, name in zip(rows[1:], frames[1:]):
-        r = tracker.track(read_pgm(os.path.join(folder, name)))
+        r = tracker.track(read_grey(os.path.join(folder, name)))
         got = [cpp_number(r.position[0]), cpp_number(r.position[1]), cpp_number(r.scale),
                vision.to_string(r.status), cpp_number(r.zncc), str(sum(r.iterations))]
         assert got == [row["x"], row["y"], row["scale"], row["status"], row["zncc"], row["iterations"]], row["frame"]
