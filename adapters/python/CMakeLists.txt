@@ -30,10 +30,20 @@ set(ACTIVESENSE_PYTHON_BUILD_DIR "${PROJECT_BINARY_DIR}/python" CACHE INTERNAL
 
 set(_activesense_python_sources
   src/module.cpp src/bind_core.cpp src/bind_geometry.cpp src/bind_vision.cpp src/bind_estimation.cpp
-  src/bind_zoom.cpp src/bind_grip.cpp)
+  src/bind_zoom.cpp src/bind_grip.cpp src/bind_classify.cpp)
+if(TARGET activesense_sim)
+  list(APPEND _activesense_python_sources src/bind_sim.cpp)  # hw, sim and task
+endif()
 # NO_EXTRAS: no link-time optimisation (it re-optimises every source at each link).
 pybind11_add_module(activesense_python MODULE NO_EXTRAS ${_activesense_python_sources})
 target_link_libraries(activesense_python PRIVATE activesense activesense_project_options)
+if(TARGET activesense_sim)
+  # The static sim library goes into a shared module: its code must be position independent.
+  set_property(TARGET activesense_sim PROPERTY POSITION_INDEPENDENT_CODE ON)
+  target_link_libraries(activesense_python PRIVATE activesense_sim)
+  # Only the module's source needs to know (the others' flags, and their objects, stay the same).
+  set_source_files_properties(src/module.cpp PROPERTIES COMPILE_DEFINITIONS ACTIVESENSE_PYTHON_SIM)
+endif()
 # pybind11's Eigen type casters hold a default-constructed (uninitialised) fixed-size Eigen value
 # until they load the argument; GCC 12's flow analysis reports it as maybe-uninitialized in every
 # function taking a fixed-size matrix. Off for the bindings only; the library's own code keeps it.

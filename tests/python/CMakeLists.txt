@@ -13,7 +13,12 @@ if(TARGET track_sequence)
   list(APPEND _python_test_environment "ACTIVESENSE_TRACK_SEQUENCE=$<TARGET_FILE:track_sequence>")
 endif()
 
-foreach(test_file test_package test_core test_geometry test_vision test_estimation test_zoom test_grip)
+set(_python_test_files test_package test_core test_geometry test_vision test_estimation test_zoom test_grip
+                       test_classify)
+if(TARGET activesense_sim)
+  list(APPEND _python_test_files test_sim)
+endif()
+foreach(test_file IN LISTS _python_test_files)
   # -p no:cacheprovider: pytest writes nothing into the source tree.
   add_test(NAME "python: ${test_file}.py"
            COMMAND "${Python3_EXECUTABLE}" -m pytest -q -p no:cacheprovider

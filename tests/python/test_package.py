@@ -5,7 +5,7 @@ import activesense
 
 
 def test_every_namespace_is_a_submodule_importable_by_name():
-    for name in ("core", "geometry", "vision", "estimation", "zoom", "grip"):
+    for name in ("core", "geometry", "vision", "estimation", "zoom", "grip", "classify"):
         module = importlib.import_module("activesense." + name)
         assert module is getattr(activesense, name)
         assert module.__name__ == "activesense." + name

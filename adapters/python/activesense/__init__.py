@@ -1,7 +1,8 @@
 """ActiveSense: active vision for mobile robots, from Python.
 
 The submodules mirror the C++ namespaces and names (docs/python.md):
-core, geometry, vision, estimation, zoom, grip (and sim when the sim component is built).
+core, geometry, vision, estimation, zoom, grip, classify (and hw, sim, task when the sim
+component is built).
 Units are SI (metres, seconds, radians) and pixels, as in the C++ API.
 """
 import sys as _sys
@@ -12,7 +13,8 @@ from ._activesense import __version__
 InvalidArgument = _activesense.core.InvalidArgument
 ParseError = _activesense.core.ParseError
 
-_submodules = [name for name in ("core", "geometry", "vision", "estimation", "zoom", "grip", "sim")
+_submodules = [name for name in ("core", "geometry", "vision", "estimation", "zoom", "grip", "classify",
+                                "hw", "sim", "task")
                if hasattr(_activesense, name)]
 for _name in _submodules:
     _module = getattr(_activesense, _name)

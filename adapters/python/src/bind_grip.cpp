@@ -10,6 +10,7 @@
 #include "activesense/grip/movement_cost.hpp"
 #include "activesense/grip/policy.hpp"
 #include "activesense/grip/sample_file.hpp"
+#include "activesense/grip/trial_learning.hpp"
 #include "bindings.hpp"
 
 namespace activesense::python {
@@ -127,6 +128,17 @@ void bind_grip(py::module_& m) {
       .def("choose_width_by_cross_validation", &Learner::choose_width_by_cross_validation,
            py::arg("candidates_rad"), py::call_guard<py::gil_scoped_release>(),
            "Leave-one-out choice of the kernel width D; sets it and returns every score.");
+  py::class_<TrialLearningParameters<double>>(m, "TrialLearningParameters",
+                                              "How a training session's trials are learnt: the learner's parameters "
+                                              "and the kernel widths cross-validated; TrialLearningParameters(field=value).")
+      .def(keyword_init<TrialLearningParameters<double>>())
+      .def_readwrite("learner", &TrialLearningParameters<double>::learner, "LearnerParameters (cost weight 0.1)")
+      .def_readwrite("candidate_widths_rad", &TrialLearningParameters<double>::candidate_widths_rad, "radians")
+      .def("validate", &TrialLearningParameters<double>::validate);
+  m.def("learn_from_trials", &learn_from_trials<double>, py::arg("trials"),
+        py::arg("parameters") = TrialLearningParameters<double>{}, py::call_guard<py::gil_scoped_release>(),
+        "The learner of a training session's trials (one-step episodes), the kernel width cross-validated; "
+        "raises InvalidArgument for no trials.");
   m.def("save_learner", &save_learner<double>, py::arg("learner"), py::arg("path"),
         "Writes the learner (parameters and training log, activesense-grip-samples 1).");
   m.def("load_learner", &load_learner<double>, py::arg("path"),

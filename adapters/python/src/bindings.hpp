@@ -46,5 +46,10 @@ void bind_estimation(py::module_& m);
 void bind_zoom(py::module_& m);
 /// activesense.grip: samples, the Monte Carlo learner, the policy, the sample file.
 void bind_grip(py::module_& m);
+/// activesense.classify: the wavelet pose classifier on numpy images.
+void bind_classify(py::module_& m);
+/// activesense.hw, .sim and .task (with the sim component only): the simulated robot's frames as
+/// numpy arrays, its device commands and ground truth, and the gripping task run on it.
+void bind_sim(py::module_& hw, py::module_& sim, py::module_& task);
 
 }  // namespace activesense::python

@@ -42,4 +42,14 @@ PYBIND11_MODULE(_activesense, m) {
   auto grip = submodule(m, "grip", "Grip learning (activesense::grip, eq. (6)-(15)): samples, the Monte Carlo "
                                    "learner, the policy, the sample file.");
   ap::bind_grip(grip);
+  auto classify = submodule(m, "classify", "The pose classifier (activesense::classify, section 2.2).");
+  ap::bind_classify(classify);
+#ifdef ACTIVESENSE_PYTHON_SIM
+  auto hw = submodule(m, "hw", "Device types (activesense::hw) as far as a simulated run uses them.");
+  auto sim = submodule(m, "sim", "The simulated robot (the sim component): stereo frames as numpy arrays, device "
+                                 "commands, ground truth.");
+  auto task = submodule(m, "task", "The gripping task (activesense::task, section 2.3) run on the simulated robot "
+                                   "with a per-frame callback.");
+  ap::bind_sim(hw, sim, task);
+#endif
 }

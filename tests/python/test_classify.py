@@ -1,0 +1,64 @@
+"""activesense.classify: the wavelet classifier trained from numpy images, saved and loaded."""
+import math
+import os
+
+import numpy as np
+import pytest
+from PIL import Image
+
+from conftest import data_dir
+from activesense import classify, InvalidArgument, ParseError
+
+
+def coil(object_class, degrees):
+    path = os.path.join(data_dir(), "coil20", "obj%d__%d.png" % (object_class, degrees))
+    with Image.open(path) as image:
+        return np.asarray(image.convert("L"))
+
+
+@pytest.mark.skipif(data_dir() is None, reason="needs the real data (coil20)")
+def test_coil20_poses_between_the_training_views_and_a_saved_model(tmp_path):
+    # Two objects, trained every 20 degrees; the views 10 degrees off the training poses (never
+    # seen) classified. Bound: the continuous pose within 10 degrees (half the training step) on
+    # at least 30 of the 36 views, the class right on all; measured 36 of 36 and 36 of 36.
+    views = [classify.TrainingView(coil(o, d), o, math.radians(d)) for o in (1, 2) for d in range(0, 360, 20)]
+    classifier = classify.WaveletPoseClassifier()
+    classifier.train(views)
+    assert classifier.region_size() == (128, 128)
+    right_class = close_pose = 0
+    for o in (1, 2):
+        for d in range(10, 360, 20):
+            c = classifier.classify(coil(o, d))
+            assert c.ok() and c.status == classify.ClassifyStatus.ok
+            best = c.best()
+            right_class += best.object_class == o
+            error = abs((math.degrees(best.pose_rad) - d + 180) % 360 - 180)
+            close_pose += error <= 10
+            assert 0 <= best.confidence <= 1
+    assert right_class == 36
+    assert close_pose >= 30
+    path = str(tmp_path / "model.yml")
+    classifier.save(path)
+    loaded = classify.WaveletPoseClassifier()
+    loaded.load(path)
+    a, b = classifier.classify(coil(2, 130)), loaded.classify(coil(2, 130))
+    assert [(h.object_class, h.pose_rad) for h in a.hypotheses] == [(h.object_class, h.pose_rad) for h in b.hypotheses]
+
+
+def test_bad_views_and_regions():
+    rng = np.random.default_rng(2)
+    classifier = classify.WaveletPoseClassifier()
+    assert classifier.classify(np.zeros((128, 128), np.uint8)).status == classify.ClassifyStatus.empty_model
+    with pytest.raises(InvalidArgument, match="views"):
+        classifier.train([])
+    with pytest.raises(InvalidArgument, match="region_px = 128"):
+        classifier.train([classify.TrainingView(np.zeros((64, 64), np.uint8), 0, 0.0)])
+    with pytest.raises(TypeError, match="uint8 or float32"):
+        classify.TrainingView(np.zeros((128, 128)), 0, 0.0)
+    classifier.train([classify.TrainingView((rng.random((128, 128)) * 255).astype(np.uint8), 0, 0.1 * k)
+                      for k in range(4)])
+    assert classifier.classify(np.zeros((64, 64), np.uint8)).status == classify.ClassifyStatus.wrong_size
+    with pytest.raises(InvalidArgument, match="scale"):
+        classify.WaveletPoseClassifier(classify.WaveletClassifierParameters(scale=9))
+    with pytest.raises(ParseError):
+        classifier.load("/nonexistent/model.yml")

@@ -1,0 +1,129 @@
+"""activesense.sim and activesense.task: the simulated robot's frames as numpy arrays, its devices'
+commands, and the gripping task run from Python with a per-frame callback."""
+import math
+
+import numpy as np
+import pytest
+
+from activesense import classify, geometry, grip, hw, sim, task, InvalidArgument
+
+
+def grab_ok(robot):
+    status, frame = robot.grab()
+    assert status == hw.DeviceStatus.ok
+    return frame
+
+
+def test_frames_are_numpy_arrays_that_stay_as_they_were():
+    robot = sim.SimRobot(sim.WorldParameters(seed=4))
+    first = grab_ok(robot)
+    left = first.left
+    assert left.dtype == np.uint8 and left.ndim == 2 and left.shape == first.right.shape
+    kept = left.copy()
+    second = grab_ok(robot)
+    assert second.stamp_ns > first.stamp_ns and second.sequence == first.sequence + 1
+    assert np.array_equal(left, kept)  # the next frame is rendered into a new buffer
+    # The same seed renders the same frames; another seed's noise differs.
+    again = grab_ok(sim.SimRobot(sim.WorldParameters(seed=4)))
+    other = grab_ok(sim.SimRobot(sim.WorldParameters(seed=5)))
+    assert np.array_equal(again.left, first.left)
+    assert not np.array_equal(other.left, first.left)
+    cameras = first.cameras(robot.head())
+    assert isinstance(cameras, geometry.StereoCameras)
+
+
+def test_device_commands_move_the_simulated_robot():
+    robot = sim.SimRobot(sim.WorldParameters(seed=1, robot_start=hw.Pose2(-2.0, 0.0, 0.0)))
+    lens = robot.lens_calibration(geometry.Side.left)
+    assert robot.command_lens(geometry.Side.left, lens.max_position()) == hw.DeviceStatus.ok
+    assert robot.command_base(hw.BaseVelocity(vx_m_s=0.2)) == hw.DeviceStatus.ok
+    start = robot.truth().robot.x_m
+    for _ in range(50):
+        frame = grab_ok(robot)
+    assert frame.left_lens.position > lens.min_position()
+    assert robot.truth().focal_px[0] > lens.min_focal_px()
+    assert robot.truth().robot.x_m > start
+    assert robot.stop_base() == hw.DeviceStatus.ok
+    assert robot.command_head(geometry.HeadJointState(tilt_rad=10.0)) == hw.DeviceStatus.invalid_argument
+    with pytest.raises(InvalidArgument, match="timeout_s"):
+        robot.grab(-1.0)
+
+
+@pytest.fixture(scope="module")
+def trained():
+    """A classifier from coarse turntable views and a policy from a few made-up trials: enough to
+    start the task (these tests check the binding's run, not the task's success)."""
+    parameters = task.GrippingTaskParameters()
+    views = sim.turntable_views(sim.WorldParameters(), sim.TurntableTraining(
+        distance_m=parameters.classification_distance_m, focal_px=parameters.classifier_focal_px, step_deg=60,
+        table_yaws_deg=[0.0], gains=[1.0]))
+    assert len(views) == 6 and views[0].image.shape == (128, 128)
+    classifier = classify.WaveletPoseClassifier()
+    classifier.train(views)
+    learner = grip.MonteCarloLearner()
+    for k in range(8):
+        learner.add_episode([grip.GripStep(1, 0.0, 0.8 * k, 5.0)])
+    return classifier, learner.policy()
+
+
+def test_a_run_calls_back_every_frame_with_its_record_and_images(trained):
+    classifier, policy = trained
+    robot = sim.SimRobot(sim.WorldParameters(seed=2))
+    run = task.GrippingTask(robot, classifier, policy)
+    seen = []
+
+    def on_frame(record, frame):
+        seen.append((record.phase, record.stamp_ns, frame.stamp_ns, frame.left.shape))
+
+    run.on_frame = on_frame
+    assert run.on_frame
+    report = run.run(max_frames=40)
+    assert report.frames == 40 and not report.success
+    assert "frame" in report.failure_message()
+    assert len(seen) == 40
+    assert all(r == f for _, r, f, _ in seen)
+    assert seen[-1][0] == task.Phase.approach
+    assert run.phase() == task.Phase.failed
+
+
+def test_an_exception_in_the_callback_ends_the_run_with_it(trained):
+    classifier, policy = trained
+    robot = sim.SimRobot(sim.WorldParameters(seed=2))
+    run = task.GrippingTask(robot, classifier, policy)
+
+    def stop(record, frame):
+        raise KeyError("stop here")
+
+    run.on_frame = stop
+    with pytest.raises(KeyError, match="stop here"):
+        run.run()
+    with pytest.raises(TypeError, match="callable"):
+        run.on_frame = 3
+
+
+def test_a_training_session_asks_the_judge(trained):
+    classifier, _ = trained
+    robot = sim.SimRobot(sim.WorldParameters(seed=3, robot_start=hw.Pose2(-1.5, 0.0, 0.0)))
+    asked = []
+
+    def judge():
+        asked.append(True)
+        return None  # stops the session at its first rating
+
+    session = task.GrippingTask.training_session(robot, classifier, 5, judge, 11)
+    report = session.run(max_frames=3000)
+    assert report.training == []
+    assert len(asked) <= 1
+    oracle = sim.RatingOracle(noise_sd=0.0)
+    assert 0 <= oracle.rate(robot, sim.Generator(1)) <= 10
+
+
+def test_bad_task_parameters_raise(trained):
+    classifier, policy = trained
+    robot = sim.SimRobot()
+    with pytest.raises(InvalidArgument, match="phase_timeout_s"):
+        task.GrippingTask(robot, classifier, policy, parameters=task.GrippingTaskParameters(phase_timeout_s=-1.0))
+    with pytest.raises(TypeError, match="no field"):
+        task.GrippingTaskParameters(phase_timeout=1.0)
+    with pytest.raises(InvalidArgument, match="trials"):
+        task.GrippingTask.training_session(robot, classifier, 0, lambda: 5, 1)
