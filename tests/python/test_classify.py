@@ -20,7 +20,8 @@ def coil(object_class, degrees):
 def test_coil20_poses_between_the_training_views_and_a_saved_model(tmp_path):
     # Two objects, trained every 20 degrees; the views 10 degrees off the training poses (never
     # seen) classified. Bound: the continuous pose within 10 degrees (half the training step) on
-    # at least 30 of the 36 views, the class right on all; measured 36 of 36 and 36 of 36.
+    # at least 30 of the 36 views, the class right on all; measured 34 of 36 (the worst 15.3 degrees
+    # off, the median 0.93) and 36 of 36.
     views = [classify.TrainingView(coil(o, d), o, math.radians(d)) for o in (1, 2) for d in range(0, 360, 20)]
     classifier = classify.WaveletPoseClassifier()
     classifier.train(views)

@@ -102,18 +102,22 @@ def test_an_exception_in_the_callback_ends_the_run_with_it(trained):
 
 
 def test_a_training_session_asks_the_judge(trained):
+    # The judge rates the first trial 7 and stops the session at the second.
     classifier, _ = trained
     robot = sim.SimRobot(sim.WorldParameters(seed=3, robot_start=hw.Pose2(-1.5, 0.0, 0.0)))
+    ratings = [7, None]
     asked = []
 
     def judge():
-        asked.append(True)
-        return None  # stops the session at its first rating
+        asked.append(robot.truth().stamp_ns)
+        return ratings[len(asked) - 1]
 
     session = task.GrippingTask.training_session(robot, classifier, 5, judge, 11)
     report = session.run(max_frames=3000)
-    assert report.training == []
-    assert len(asked) <= 1
+    assert len(asked) == 2
+    assert [(s.object_class, s.rating) for s in report.training] == [(1, 7.0)]
+    assert 0 <= report.training[0].action_rad < 2 * math.pi
+    assert not report.success
     oracle = sim.RatingOracle(noise_sd=0.0)
     assert 0 <= oracle.rate(robot, sim.Generator(1)) <= 10
 
