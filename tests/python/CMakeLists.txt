@@ -28,6 +28,16 @@ foreach(test_file IN LISTS _python_test_files)
                        ENVIRONMENT "${_python_test_environment}")
 endforeach()
 
+# The tracking example runs on real frames and writes its plot (matplotlib's Agg backend).
+if(ACTIVESENSE_DATA_DIR AND EXISTS "${ACTIVESENSE_DATA_DIR}/visp-mire2")
+  add_test(NAME "python: examples/python/track_folder.py on visp-mire2"
+           COMMAND "${Python3_EXECUTABLE}" "${PROJECT_SOURCE_DIR}/examples/python/track_folder.py"
+                   "${ACTIVESENSE_DATA_DIR}/visp-mire2" --init 184,165,32,32
+                   --plot "${CMAKE_CURRENT_BINARY_DIR}/track_folder.png")
+  set_tests_properties("python: examples/python/track_folder.py on visp-mire2" PROPERTIES LABELS python
+                       TIMEOUT 300 ENVIRONMENT "${_python_test_environment}")
+endif()
+
 if(ACTIVESENSE_INSTALL)
   add_test(NAME "python: import activesense after cmake --install to a prefix"
            COMMAND "${CMAKE_COMMAND}" "-DACTIVESENSE_BINARY_DIR=${PROJECT_BINARY_DIR}"
