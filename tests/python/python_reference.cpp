@@ -6,6 +6,7 @@
 //   python_reference ekf|zoom|grip
 #include <cmath>
 #include <cstdio>
+#include <random>
 #include <string>
 #include <vector>
 
@@ -19,6 +20,7 @@
 #include "activesense/geometry/zoom_lens.hpp"
 #include "activesense/grip/monte_carlo.hpp"
 #include "activesense/zoom/planner.hpp"
+#include "activesense/zoom/visibility.hpp"
 
 namespace {
 
@@ -97,6 +99,24 @@ void run_zoom() {
                     int(d.status), d.left_position, d.right_position, d.expected_gain, d.score, d.visibility.both);
       }
     }
+  }
+  // The visibility estimator (4000 samples from std::mt19937_64(7)) on a strongly coupled
+  // prediction near the left image's edge: Monte Carlo, linearised and nonlinear.
+  std::mt19937_64 rng(7);
+  const zoom::VisibilityEstimator<double> estimator(4000, rng);
+  zoom::ObservationPrediction<double> prediction;
+  prediction.mean << 600.0, 240.0, 330.0, 250.0;
+  prediction.covariance << 900.0, 300.0, 850.0, 280.0, 300.0, 400.0, 290.0, 380.0, 850.0, 290.0, 900.0, 300.0, 280.0,
+      380.0, 300.0, 400.0;
+  const auto k = lens.intrinsics(0.0);
+  const auto window = zoom::SensorWindow<double>::of(k, 8.0);
+  const auto estimated = estimator.estimate(prediction, window, window);
+  const auto cameras = head.cameras(head.fixate(target).joints, k, k);
+  const auto nonlinear = estimator.monte_carlo_nonlinear(target, Eigen::Matrix3d::Identity() * 0.04, cameras, 0.5, 0.5,
+                                                         window, window);
+  for (const auto& v : {estimated, nonlinear}) {
+    std::printf("visibility %d %.17g %.17g %.17g %.17g %.17g\n", int(v.method), v.both, v.left_only, v.right_only,
+                v.none, v.cross_coupling);
   }
 }
 

@@ -35,6 +35,33 @@ def test_planner_decisions_are_the_cpp_decisions_bit_for_bit():
     assert len(distinct) >= 5  # the cases are not all one decision
 
 
+def test_the_visibility_estimator_is_the_cpp_one_bit_for_bit():
+    head, lens = scene()
+    records = reference_records("zoom")["visibility"]
+    assert len(records) == 2
+    estimator = zoom.VisibilityEstimator(4000, 7)
+    assert estimator.samples() == 4000
+    prediction = zoom.ObservationPrediction(np.array([600.0, 240.0, 330.0, 250.0]), np.array(
+        [[900.0, 300.0, 850.0, 280.0], [300.0, 400.0, 290.0, 380.0], [850.0, 290.0, 900.0, 300.0],
+         [280.0, 380.0, 300.0, 400.0]]))
+    k = lens.intrinsics(0.0)
+    window = zoom.SensorWindow.of(k, 8.0)
+    target = np.array([3.0, 0.1, -0.3])
+    cameras = head.cameras(head.fixate(target).joints, k, k)
+    estimated = estimator.estimate(prediction, window, window)
+    nonlinear = estimator.monte_carlo_nonlinear(target, np.eye(3) * 0.04, cameras, 0.5, 0.5, window, window)
+    for v, fields in zip((estimated, nonlinear), records):
+        assert int(v.method) == int(fields[0])
+        assert [v.both, v.left_only, v.right_only, v.none, v.cross_coupling] == [float(x) for x in fields[1:]]
+    assert estimated.method == zoom.VisibilityMethod.monte_carlo  # the coupling is above the limit
+    # The criterion of eq. (5) and (16) from Python.
+    gains = zoom.CaseGains(2.0, 1.0, 0.5)
+    assert zoom.expected_information_gain(estimated, gains, zoom.VisibilityCases.paper) == estimated.both * 2.0
+    assert zoom.zoom_score(3.0, 1000.0) == 3.0 / 1000.0
+    with pytest.raises(InvalidArgument, match="samples"):
+        zoom.VisibilityEstimator(0, 1)
+
+
 def test_evaluate_scores_the_chosen_action_as_plan_does():
     head, lens = scene()
     planner = zoom.ZoomPlanner(head, lens, lens)

@@ -1,4 +1,6 @@
 // activesense.zoom: the double instantiations of visibility, the criterion and the planner.
+#include <cstdint>
+#include <random>
 #include <string>
 
 #include <Eigen/Core>
@@ -58,13 +60,41 @@ void bind_zoom(py::module_& m) {
   m.def("paired_visibility", &paired_visibility<double>, py::arg("prediction"), py::arg("left"), py::arg("right"),
         "The paired-bivariate visibility of a predicted observation in two windows.");
 
+  py::class_<VisibilityEstimator<double>>(m, "VisibilityEstimator",
+                                          "Visibility by Monte Carlo with common random numbers: `samples` "
+                                          "standard-normal 7-vectors drawn once, from std::mt19937_64(seed) as the "
+                                          "planner does, and reused for every candidate; paired when the "
+                                          "cross-coupling is at most coupling_limit.")
+      .def(py::init([](int samples, std::uint64_t seed, double coupling_limit) {
+             std::mt19937_64 rng(seed);
+             return VisibilityEstimator<double>(samples, rng, coupling_limit);
+           }),
+           py::arg("samples"), py::arg("seed"), py::arg("coupling_limit") = 0.05,
+           "Raises InvalidArgument for samples < 1 or a coupling limit outside [0, 1].")
+      .def("samples", &VisibilityEstimator<double>::samples)
+      .def("coupling_limit", &VisibilityEstimator<double>::coupling_limit)
+      .def("estimate", &VisibilityEstimator<double>::estimate, py::arg("prediction"), py::arg("left"),
+           py::arg("right"), "Paired when the cross-coupling is at most the limit, Monte Carlo otherwise.")
+      .def("monte_carlo", &VisibilityEstimator<double>::monte_carlo, py::arg("prediction"), py::arg("left"),
+           py::arg("right"), "Monte Carlo on the linearised observation.")
+      .def("monte_carlo_nonlinear", &VisibilityEstimator<double>::monte_carlo_nonlinear, py::arg("position"),
+           py::arg("position_covariance"), py::arg("cameras"), py::arg("sigma_left_px"), py::arg("sigma_right_px"),
+           py::arg("left"), py::arg("right"),
+           "Monte Carlo on the nonlinear projection of head-frame positions (m) plus pixel noise (px).");
+
   py::class_<CaseGains<double>>(m, "CaseGains", "Information gains (nats) of the cases that bring an observation.")
+      .def(py::init([](double both, double left, double right) { return CaseGains<double>{both, left, right}; }),
+           py::arg("both") = 0.0, py::arg("left") = 0.0, py::arg("right") = 0.0)
       .def_readonly("both", &CaseGains<double>::both)
       .def_readonly("left", &CaseGains<double>::left)
       .def_readonly("right", &CaseGains<double>::right);
   py::enum_<VisibilityCases>(m, "VisibilityCases", "Which cases count as an observation.")
       .value("paper", VisibilityCases::paper, "eq. (5): both cameras or nothing")
       .value("four", VisibilityCases::four, "both, left only, right only, none");
+  m.def("expected_information_gain", &expected_information_gain<double>, py::arg("visibility"), py::arg("gains"),
+        py::arg("cases"), "Eq. (5): E[g](a) = log|P-| - E[log|P+|] of an action, nats.");
+  m.def("zoom_score", &zoom_score<double>, py::arg("expected_gain"), py::arg("classifier_weight"),
+        "The score the planner maximises: E[g](a) / w_c(a) (eq. (16)).");
   py::class_<ClassifierWeight<double>>(m, "ClassifierWeight",
                                        "Eq. (16): the classifier weight w_c; ClassifierWeight(field=value, ...).")
       .def(keyword_init<ClassifierWeight<double>>())
