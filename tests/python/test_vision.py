@@ -102,6 +102,8 @@ def test_bad_parameters_raise_and_keywords_are_checked():
         vision.HierarchicalTracker(vision.TrackerParameters(coarse_search_px=9))
     with pytest.raises(TypeError, match="no field 'level'"):
         vision.TrackerParameters(level=2)
+    with pytest.raises(TypeError, match="no field 'validate'"):
+        vision.TrackerParameters(validate=2)
     with pytest.raises(TypeError):
         vision.TrackerParameters(levels="three")
 

@@ -19,11 +19,12 @@ auto keyword_init() {
   return py::init([](const py::kwargs& fields) {
     T value{};
     py::object view = py::cast(&value, py::return_value_policy::reference);
+    const py::object type = py::type::of(view), property = py::module_::import("builtins").attr("property");
     for (const auto& field : fields) {
       const auto name = field.first.cast<std::string>();
-      if (name.rfind('_', 0) == 0 || !py::hasattr(view, name.c_str())) {
-        throw py::type_error(std::string(py::str(py::type::of(view).attr("__name__"))) + " has no field '" + name +
-                             "'");
+      // Fields are the properties (def_readwrite); methods such as validate are not.
+      if (!py::hasattr(type, name.c_str()) || !py::isinstance(type.attr(name.c_str()), property)) {
+        throw py::type_error(std::string(py::str(type.attr("__name__"))) + " has no field '" + name + "'");
       }
       view.attr(name.c_str()) = field.second;
     }
