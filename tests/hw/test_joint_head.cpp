@@ -46,7 +46,7 @@ class FakeJoint final : public as::hw::Joint {
   double min_, max_;
 };
 
-struct Rig {
+struct JointRig {
   FakeJoint tilt{-1.0, 1.0}, left{-0.5, 0.5}, right{-0.5, 0.5};
   as::hw::HeadJoints joints() {
     as::hw::HeadJoints j;
@@ -76,7 +76,7 @@ class JointHeadFixture final : public as::test::ContractFixture<as::hw::Head> {
   }
 
  private:
-  Rig rig_;
+  JointRig rig_;
   as::hw::JointHead head_{as::geometry::StereoHead<double>(0.3), rig_.joints()};
 };
 
@@ -88,7 +88,7 @@ TEST_CASE("JointHead keeps the reading contract of a device that samples on requ
 }
 
 TEST_CASE("JointHead maps goals onto its joints and readings back", "[hw][joint_head]") {
-  Rig rig;
+  JointRig rig;
   as::hw::JointHead head(as::geometry::StereoHead<double>(0.3), rig.joints());
   CHECK(head.command({}, {}, 10ms) == DeviceStatus::not_active);
   REQUIRE(as::hw::bring_up(head) == DeviceStatus::ok);
@@ -120,7 +120,7 @@ TEST_CASE("JointHead maps goals onto its joints and readings back", "[hw][joint_
 }
 
 TEST_CASE("JointHead refuses goals beyond the head's or a device's limits, and non-finite ones", "[hw][joint_head]") {
-  Rig rig;
+  JointRig rig;
   as::hw::JointHead head(as::geometry::StereoHead<double>(0.3), rig.joints());
   REQUIRE(as::hw::bring_up(head) == DeviceStatus::ok);
   const double nan = std::numeric_limits<double>::quiet_NaN();
@@ -134,7 +134,7 @@ TEST_CASE("JointHead refuses goals beyond the head's or a device's limits, and n
 }
 
 TEST_CASE("JointHead passes device failures through", "[hw][joint_head]") {
-  Rig rig;
+  JointRig rig;
   as::hw::JointHead head(as::geometry::StereoHead<double>(0.3), rig.joints());
   rig.right.prepare_status = DeviceStatus::timeout;
   CHECK(head.configure() == DeviceStatus::timeout);
@@ -153,7 +153,7 @@ TEST_CASE("JointHead passes device failures through", "[hw][joint_head]") {
 }
 
 TEST_CASE("JointHead needs three joints and mappings of sign +-1", "[hw][joint_head]") {
-  Rig rig;
+  JointRig rig;
   auto joints = rig.joints();
   joints.vergence_left = nullptr;
   CHECK_THROWS_AS(as::hw::JointHead(as::geometry::StereoHead<double>(0.3), joints), as::core::InvalidArgument);
