@@ -183,3 +183,75 @@ TEST_CASE("wavelet classifier: a saved model loads back to the same answers, mal
   CHECK_THROWS_WITH(c.load("does/not/exist.yml"), Catch::Contains("cannot be opened"));
   std::remove(file.c_str());
 }
+
+namespace test_wavelet_classifier_load {
+
+// A small model file (region 64 px, scale 3: 64 cells) with one class and the poses given, every
+// mean `mean`, every sigma `sigma`; `matrix_rows` overrides the rows the mean's header declares.
+void write_model(const std::string& file, const std::vector<double>& poses, float sigma = 0.5f,
+                 double log_background = -3.0, int region_px = 64, float mean = 0.0f, int matrix_rows = 0) {
+  cv::FileStorage fs(file, cv::FileStorage::WRITE);
+  fs << "format" << "activesense-wavelet-model" << "format_version" << 1 << "region_px" << region_px << "scale" << 3
+     << "augment_shift_px" << 1 << "min_sigma" << 0.03 << "object_fraction" << 0.5 << "refine_steps" << 8
+     << "max_hypotheses" << 4 << "confidence_cells" << 16.0 << "log_background" << log_background;
+  fs << "classes" << "[" << "{" << "class" << 1 << "poses" << "[";
+  for (const double pose : poses) {
+    fs << "{" << "pose_rad" << pose << "mean" << cv::Mat(128, 1, CV_32F, cv::Scalar(mean)) << "sigma"
+       << cv::Mat(128, 1, CV_32F, cv::Scalar(sigma)) << "object" << cv::Mat::ones(64, 1, CV_8U) << "}";
+  }
+  fs << "]" << "}" << "]";
+  fs.release();
+  if (matrix_rows > 0) {  // the first "rows: 128" becomes the declared rows
+    std::ifstream in(file);
+    std::stringstream text;
+    text << in.rdbuf();
+    std::string s = text.str();
+    s.replace(s.find("rows: 128"), 9, "rows: " + std::to_string(matrix_rows));
+    std::ofstream(file, std::ios::trunc) << s;
+  }
+}
+
+void require_rejected(const std::string& file, const std::string& reason) {
+  as::classify::WaveletPoseClassifier c;
+  CHECK_THROWS_AS(c.load(file), as::core::ParseError);
+  CHECK_THROWS_WITH(c.load(file), Catch::Contains(reason));
+  CHECK(c.empty());
+}
+
+}  // namespace test_wavelet_classifier_load
+
+TEST_CASE("wavelet classifier: a hostile model file is a ParseError naming the key before any arithmetic") {
+  using namespace test_wavelet_classifier_load;
+  const std::string file = "test_wavelet_hostile.yml";
+  write_model(file, {0.0, 1.0});
+  {
+    as::classify::WaveletPoseClassifier c;
+    REQUIRE_NOTHROW(c.load(file));  // the well-formed base of every case below
+    const auto result = c.classify(cv::Mat(64, 64, CV_8U, cv::Scalar(100)));
+    REQUIRE(result.ok());
+    CHECK(std::isfinite(result.best().score));
+  }
+  // A header declaring 100000 x 100000 elements, refused before OpenCV allocates 40 GB.
+  write_model(file, {0.0}, 0.5f, -3.0, 64, 0.0f, 100000);
+  require_rejected(file, "declares");
+  // region_px 2^20 would overflow (region_px >> scale)^2.
+  write_model(file, {0.0}, 0.5f, -3.0, 1 << 20);
+  require_rejected(file, "region_px");
+  // A sigma of 1e-40 (below min_sigma) made 1 / sigma infinite and classify() NaN.
+  write_model(file, {0.0}, 1e-40f);
+  require_rejected(file, "sigma");
+  // A log_background finite as a double is -inf as a float.
+  write_model(file, {0.0}, 0.5f, -1e300);
+  require_rejected(file, "log_background");
+  // Poses out of order, out of [0, 2 pi], and a mean beyond any logarithm of a float.
+  write_model(file, {1.0, 0.5});
+  require_rejected(file, "increase strictly");
+  write_model(file, {1e300});
+  require_rejected(file, "pose_rad");
+  write_model(file, {0.0}, 0.5f, -3.0, 64, 1e30f);
+  require_rejected(file, "mean");
+  // OpenCV's own exceptions other than cv::Exception are translated too (any malformed text).
+  { std::ofstream(file, std::ios::trunc) << "%YAML:1.0\nformat: [\n"; }
+  require_rejected(file, "malformed");
+  std::remove(file.c_str());
+}

@@ -78,6 +78,9 @@ TEMPLATE_TEST_CASE("zoom lens: bad tables are rejected", "[geometry][zoom_lens]"
   const std::vector<ZoomCalibrationPoint<S>> ok{{S(0), S(500), S(500), S(320), S(240)},
                                                 {S(10), S(800), S(800), S(320), S(240)}};
   CHECK_THROWS_AS((ZoomLensModel<S>(ok, 0, 480)), InvalidArgument);
+  // A large image: the size check computes no width * height (it overflowed int; the UBSan build
+  // reports that).
+  CHECK((ZoomLensModel<S>(ok, 100000, 100000)).width() == 100000);
   const PinholeIntrinsics<S> wide;
   CHECK_THROWS_WITH(ZoomLensModel<S>::parametric(wide, S(0.5)), Catch::Contains("zoom_ratio"));
 }

@@ -52,7 +52,7 @@ TEST_CASE("Lens calibration files: missing, foreign, malformed and impossible ta
   write_text(file, "%YAML:1.0\nformat: something-else\n");
   CHECK_THROWS_WITH(load_lens_calibration(file), Catch::Contains("not an activesense-lens file"));
   write_text(file, "%YAML:1.0\nformat: activesense-lens\nformat_version: 1\nwidth: 640\nheight: 480\n");
-  CHECK_THROWS_WITH(load_lens_calibration(file), Catch::Contains("N x 6"));
+  CHECK_THROWS_WITH(load_lens_calibration(file), Catch::Contains("'table_position_fx_fy_cx_cy_sigma' is missing"));
   write_text(file,
              "%YAML:1.0\nformat: activesense-lens\nformat_version: 1\nwidth: 640\nheight: 480\n"
              "table_position_fx_fy_cx_cy_sigma: !!opencv-matrix\n  rows: 2\n  cols: 6\n  dt: d\n"
@@ -60,5 +60,33 @@ TEST_CASE("Lens calibration files: missing, foreign, malformed and impossible ta
   CHECK_THROWS_WITH(load_lens_calibration(file), Catch::Contains("must increase strictly"));
   write_text(file, "%YAML:1.0\nformat: activesense-lens\nformat_version: 1\n[[[ not yaml");
   CHECK_THROWS_AS(load_lens_calibration(file), ParseError);
+  std::remove(file.c_str());
+}
+
+TEST_CASE("Lens calibration files: hostile headers are refused before allocation or conversion",
+          "[geometry][lens]") {
+  const std::string file = temporary("hostile.yml");
+  const std::string head = "%YAML:1.0\nformat: activesense-lens\nformat_version: 1\n";
+  const std::string table = "table_position_fx_fy_cx_cy_sigma: !!opencv-matrix\n  rows: 2\n  cols: 6\n  dt: d\n"
+                            "  data: [0, 500, 500, 320, 240, 0.5, 100, 900, 900, 320, 240, 0.5]\n";
+  write_text(file, head + "width: 640\nheight: 480\n" + table);
+  CHECK(load_lens_calibration(file).width() == 640);
+  // 100000 x 6 declared with 12 numbers: refused before OpenCV allocates it.
+  write_text(file, head + "width: 640\nheight: 480\n"
+                   "table_position_fx_fy_cx_cy_sigma: !!opencv-matrix\n  rows: 100000000\n  cols: 6\n  dt: d\n"
+                   "  data: [0, 500, 500, 320, 240, 0.5, 100, 900, 900, 320, 240, 0.5]\n");
+  CHECK_THROWS_WITH(load_lens_calibration(file), Catch::Contains("declares 600000000 elements"));
+  write_text(file, head + "width: 640\nheight: 480\n"
+                   "table_position_fx_fy_cx_cy_sigma: !!opencv-matrix\n  rows: 3\n  cols: 6\n  dt: d\n"
+                   "  data: [0, 500, 500, 320, 240, 0.5, 100, 900, 900, 320, 240, 0.5]\n");
+  CHECK_THROWS_WITH(load_lens_calibration(file), Catch::Contains("its data holds 12"));
+  write_text(file, head + "width: 1e20\nheight: 480\n" + table);
+  CHECK_THROWS_WITH(load_lens_calibration(file), Catch::Contains("'width' must be a finite number in [1, 65536]"));
+  write_text(file, head + "width: 640.5\nheight: 480\n" + table);
+  CHECK_THROWS_WITH(load_lens_calibration(file), Catch::Contains("'width' must be an integer"));
+  write_text(file, head + "width: 640\nheight: 480\n" +
+                   std::string("table_position_fx_fy_cx_cy_sigma: !!opencv-matrix\n  rows: 2\n  cols: 6\n  dt: f\n"
+                               "  data: [0, 500, 500, 320, 240, 0.5, 100, 900, 900, 320, 240, 0.5]\n"));
+  CHECK_THROWS_WITH(load_lens_calibration(file), Catch::Contains("type 'd'"));
   std::remove(file.c_str());
 }

@@ -27,6 +27,7 @@
 #include "activesense/core/angles.hpp"
 #include "activesense/core/check.hpp"
 #include "activesense/core/error.hpp"
+#include "activesense/core/file_storage.hpp"
 
 namespace activesense::classify {
 
@@ -43,8 +44,8 @@ struct WaveletClassifierParameters {
 
   void validate() const {
     core::require(scale >= 1 && scale <= 5, "scale", scale, "must be in [1, 5]");
-    core::require(region_px >= (4 << scale) && region_px % (1 << scale) == 0, "region_px", region_px,
-                  "must be a multiple of 2^scale and hold at least 4 cells across");
+    core::require(region_px >= (4 << scale) && region_px <= 4096 && region_px % (1 << scale) == 0, "region_px",
+                  region_px, "must be a multiple of 2^scale in [4 * 2^scale, 4096]");
     core::require(augment_shift_px >= 0 && augment_shift_px <= 4, "augment_shift_px", augment_shift_px,
                   "must be in [0, 4]");
     core::require(min_sigma > 0.0f && std::isfinite(min_sigma), "min_sigma", min_sigma, "must be positive");
@@ -178,81 +179,100 @@ class WaveletPoseClassifier final : public PoseClassifier {
     fs << "]";
   }
 
-  /// Loads a model saved by save(). Throws core::ParseError (file, reason) for a missing or
-  /// malformed file, another format or version, or inconsistent sizes; the classifier is left
-  /// as it was.
+  /// Loads a model saved by save(). Throws core::ParseError (file, key, reason) for a missing or
+  /// malformed file, another format or version, parameters validate() refuses, inconsistent
+  /// sizes, a deviation below min_sigma, a feature mean or deviation beyond +-max_feature_abs,
+  /// or poses not strictly increasing in [0, 2 pi]; the classifier is left as it was.
   void load(const std::string& file) {
-    WaveletClassifierParameters p;
-    std::vector<ClassModel> classes;
-    double log_background = 0.0;
-    try {
-      cv::FileStorage fs(file, cv::FileStorage::READ);
-      if (!fs.isOpened()) throw core::ParseError(file, 0, "cannot be opened");
-      if (std::string(fs["format"]) != "activesense-wavelet-model") {
-        throw core::ParseError(file, 0, "not an activesense-wavelet-model file");
-      }
-      if (int(fs["format_version"]) != 1) {
-        throw core::ParseError(file, 0, "format_version " + std::to_string(int(fs["format_version"])) +
-                                            " is not supported (this library reads 1)");
-      }
-      p.region_px = int(fs["region_px"]);
-      p.scale = int(fs["scale"]);
-      p.augment_shift_px = int(fs["augment_shift_px"]);
-      p.min_sigma = float(fs["min_sigma"]);
-      p.object_fraction = float(fs["object_fraction"]);
-      p.refine_steps = int(fs["refine_steps"]);
-      p.max_hypotheses = int(fs["max_hypotheses"]);
-      p.confidence_cells = double(fs["confidence_cells"]);
-      try {
-        p.validate();
-      } catch (const core::InvalidArgument& e) {
-        throw core::ParseError(file, 0, std::string("parameters: ") + e.what());
-      }
-      log_background = double(fs["log_background"]);
-      if (!std::isfinite(log_background)) throw core::ParseError(file, 0, "log_background is not finite");
-      const int n = (p.region_px >> p.scale) * (p.region_px >> p.scale);
-      for (const auto& cls : fs["classes"]) {
-        ClassModel model{int(cls["class"]), {}};
-        if (!classes.empty() && model.object_class <= classes.back().object_class) {
-          throw core::ParseError(file, 0, "classes must be listed in increasing order");
-        }
-        for (const auto& node : cls["poses"]) {
-          PoseModel pose;
-          pose.pose_rad = double(node["pose_rad"]);
-          cv::Mat mean, sigma, object;
-          node["mean"] >> mean;
-          node["sigma"] >> sigma;
-          node["object"] >> object;
-          if (int(mean.total()) != 2 * n || int(sigma.total()) != 2 * n || int(object.total()) != n ||
-              mean.type() != CV_32F || sigma.type() != CV_32F || object.type() != CV_8U) {
-            throw core::ParseError(file, 0, "class " + std::to_string(model.object_class) +
-                                                ": a pose's mean, sigma or object has the wrong size or type");
-          }
-          pose.mean.assign(mean.begin<float>(), mean.end<float>());
-          pose.sigma.assign(sigma.begin<float>(), sigma.end<float>());
-          pose.object.assign(object.begin<std::uint8_t>(), object.end<std::uint8_t>());
-          if (!std::isfinite(pose.pose_rad) ||
-              std::any_of(pose.mean.begin(), pose.mean.end(), [](float v) { return !std::isfinite(v); }) ||
-              std::any_of(pose.sigma.begin(), pose.sigma.end(), [](float v) { return !(v > 0.0f) || !std::isfinite(v); })) {
-            throw core::ParseError(file, 0, "class " + std::to_string(model.object_class) +
-                                                ": non-finite pose, mean or sigma");
-          }
-          pose.prepare();
-          model.poses.push_back(std::move(pose));
-        }
-        if (model.poses.empty()) throw core::ParseError(file, 0, "class " + std::to_string(model.object_class) + " has no poses");
-        classes.push_back(std::move(model));
-      }
-      if (classes.empty()) throw core::ParseError(file, 0, "holds no classes");
-    } catch (const cv::Exception& e) {
-      throw core::ParseError(file, 0, "malformed: " + e.msg);
+    core::read_file_storage(file, [&](cv::FileStorage& fs) { load_from(fs.root(), file); });
+  }
+
+  /// The largest magnitude a loaded feature mean or deviation may have: the features are natural
+  /// logarithms of float magnitudes, which lie within [-104, 89].
+  static constexpr double max_feature_abs = 1000.0;
+
+ private:
+  void load_from(const cv::FileNode& root, const std::string& file) {
+    const core::FileKey key{file, ""};
+    if (key.text(root, "format") != "activesense-wavelet-model") {
+      throw core::ParseError(file, 0, "not an activesense-wavelet-model file");
     }
+    const int version = key.integer(root, "format_version", std::numeric_limits<int>::min(),
+                                    std::numeric_limits<int>::max());
+    if (version != 1) {
+      throw core::ParseError(file, 0, "format_version " + std::to_string(version) +
+                                          " is not supported (this library reads 1)");
+    }
+    constexpr int big = 1 << 20;
+    WaveletClassifierParameters p;
+    p.region_px = key.integer(root, "region_px", 0, big);
+    p.scale = key.integer(root, "scale", 1, 5);
+    p.augment_shift_px = key.integer(root, "augment_shift_px", 0, big);
+    p.min_sigma = float(key.number(root, "min_sigma", 0.0, max_feature_abs));
+    p.object_fraction = float(key.number(root, "object_fraction", 0.0, 1.0));
+    p.refine_steps = key.integer(root, "refine_steps", 0, big);
+    p.max_hypotheses = key.integer(root, "max_hypotheses", 0, big);
+    p.confidence_cells = key.number(root, "confidence_cells", 0.0, 1e9);
+    try {
+      p.validate();
+    } catch (const core::InvalidArgument& e) {
+      throw core::ParseError(file, 0, std::string("parameters: ") + e.what());
+    }
+    // ln p_b = -ln(range of low + 2) - ln(range of high + 2) <= -2 ln 2 (train()).
+    const double log_background = key.number(root, "log_background", -max_feature_abs, -2.0 * std::log(2.0));
+    const int n = (p.region_px >> p.scale) * (p.region_px >> p.scale);
+    const cv::FileNode class_nodes = key.child(root, "classes");
+    if (!class_nodes.isSeq()) throw core::ParseError(file, 0, "'classes' must be a sequence");
+    std::vector<ClassModel> classes;
+    for (const auto& cls : class_nodes) {
+      ClassModel model{key.integer(cls, "class", std::numeric_limits<int>::min(), std::numeric_limits<int>::max()),
+                       {}};
+      if (!classes.empty() && model.object_class <= classes.back().object_class) {
+        throw core::ParseError(file, 0, "classes must be listed in increasing order");
+      }
+      const core::FileKey pose_key{file, "classes[" + std::to_string(classes.size()) + "].poses[]."};
+      const cv::FileNode pose_nodes = key.child(cls, "poses");
+      if (!pose_nodes.isSeq()) throw core::ParseError(file, 0, "a class's 'poses' must be a sequence");
+      for (const auto& node : pose_nodes) {
+        PoseModel pose;
+        pose.pose_rad = pose_key.number(node, "pose_rad", 0.0, core::two_pi<double>);
+        if (!model.poses.empty() && !(pose.pose_rad > model.poses.back().pose_rad)) {
+          pose_key.fail("pose_rad", "of class " + std::to_string(model.object_class) +
+                                        " must increase strictly from pose to pose");
+        }
+        const cv::Mat mean = pose_key.matrix(node, "mean", CV_32F);
+        const cv::Mat sigma = pose_key.matrix(node, "sigma", CV_32F);
+        const cv::Mat object = pose_key.matrix(node, "object", CV_8U);
+        if (int(mean.total()) != 2 * n || int(sigma.total()) != 2 * n || int(object.total()) != n) {
+          throw core::ParseError(file, 0, "class " + std::to_string(model.object_class) +
+                                              ": a pose's mean, sigma or object has the wrong size");
+        }
+        pose.mean.assign(mean.begin<float>(), mean.end<float>());
+        pose.sigma.assign(sigma.begin<float>(), sigma.end<float>());
+        pose.object.assign(object.begin<std::uint8_t>(), object.end<std::uint8_t>());
+        const float limit = float(max_feature_abs);
+        if (std::any_of(pose.mean.begin(), pose.mean.end(), [&](float v) { return !(std::fabs(v) <= limit); })) {
+          pose_key.fail("mean", "must be finite and within +-" + std::to_string(int(max_feature_abs)));
+        }
+        if (std::any_of(pose.sigma.begin(), pose.sigma.end(),
+                        [&](float v) { return !(v >= p.min_sigma && v <= limit); })) {
+          pose_key.fail("sigma", "must lie in [min_sigma, " + std::to_string(int(max_feature_abs)) + "]");
+        }
+        if (std::any_of(pose.object.begin(), pose.object.end(), [](std::uint8_t v) { return v > 1; })) {
+          pose_key.fail("object", "must hold 0 or 1 per cell");
+        }
+        pose.prepare();
+        model.poses.push_back(std::move(pose));
+      }
+      if (model.poses.empty()) throw core::ParseError(file, 0, "class " + std::to_string(model.object_class) + " has no poses");
+      classes.push_back(std::move(model));
+    }
+    if (classes.empty()) throw core::ParseError(file, 0, "holds no classes");
     parameters_ = p;
     classes_ = std::move(classes);
     log_background_ = log_background;
   }
 
- private:
   struct PoseModel {
     double pose_rad = 0.0;
     std::vector<float> mean, sigma;   // 2 per cell: low, high

@@ -7,6 +7,7 @@
 
 #include <cmath>
 #include <cstddef>
+#include <string>
 #include <vector>
 
 #include "activesense/core/check.hpp"
@@ -45,7 +46,8 @@ class ZoomLensModel {
         cy_(positions(table), values(table, &ZoomCalibrationPoint<Scalar>::cy)),
         sigma_(positions(table),
                values(table, &ZoomCalibrationPoint<Scalar>::sigma_px)) {
-    core::require(width >= 1 && height >= 1, "image size", width * height, "must be at least 1x1");
+    core::require(width >= 1 && height >= 1, "image size", std::to_string(width) + "x" + std::to_string(height),
+                  "must be at least 1x1");
     for (const auto& row : table) {
       core::require_positive("fx", row.fx);
       core::require_positive("fy", row.fy);

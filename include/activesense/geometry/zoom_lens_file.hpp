@@ -11,6 +11,7 @@
 #include <opencv2/core.hpp>
 
 #include "activesense/core/error.hpp"
+#include "activesense/core/file_storage.hpp"
 #include "activesense/geometry/zoom_lens.hpp"
 
 namespace activesense::geometry {
@@ -27,28 +28,29 @@ inline void write_lens_fields(cv::FileStorage& fs, const ZoomLensModel<double>& 
   fs << "width" << lens.width() << "height" << lens.height() << "table_position_fx_fy_cx_cy_sigma" << table;
 }
 
-/// Reads what write_lens_fields() wrote from `node`. Throws core::ParseError naming `file` for
-/// a missing or malformed table or a calibration the model rejects (focal lengths not
-/// increasing, ...).
-inline ZoomLensModel<double> read_lens_fields(const cv::FileNode& node, const std::string& file) {
-  cv::Mat table;
-  try {
-    node["table_position_fx_fy_cx_cy_sigma"] >> table;
-  } catch (const cv::Exception& e) {
-    throw core::ParseError(file, 0, "malformed lens table: " + e.msg);
-  }
-  if (table.cols != 6 || table.rows < 2 || table.type() != CV_64F) {
-    throw core::ParseError(file, 0, "the lens table table_position_fx_fy_cx_cy_sigma must be N x 6 doubles, N >= 2");
-  }
+/// The largest image side a lens file may declare, in pixels.
+inline constexpr int max_lens_image_px = 1 << 16;
+
+/// Reads what write_lens_fields() wrote from `node`. Throws core::ParseError naming `file` and
+/// the key for a missing or malformed table (checked before it is allocated), an image side
+/// outside [1, max_lens_image_px] or a calibration the model rejects (focal lengths not
+/// increasing, ...). `where` prefixes the keys in messages ("lenses[0].").
+inline ZoomLensModel<double> read_lens_fields(const cv::FileNode& node, const std::string& file,
+                                              const std::string& where = "") {
+  const core::FileKey key{file, where};
+  const cv::Mat table = key.matrix(node, "table_position_fx_fy_cx_cy_sigma", CV_64F, 6);
+  if (table.rows < 2) key.fail("table_position_fx_fy_cx_cy_sigma", "must have at least 2 rows");
   std::vector<ZoomCalibrationPoint<double>> rows;
   for (int i = 0; i < table.rows; ++i) {
     const double* r = table.ptr<double>(i);
     rows.push_back({r[0], r[1], r[2], r[3], r[4], r[5]});
   }
+  const int width = key.integer(node, "width", 1, max_lens_image_px);
+  const int height = key.integer(node, "height", 1, max_lens_image_px);
   try {
-    return ZoomLensModel<double>(rows, int(node["width"]), int(node["height"]));
+    return ZoomLensModel<double>(rows, width, height);
   } catch (const core::InvalidArgument& e) {
-    throw core::ParseError(file, 0, std::string("lens calibration: ") + e.what());
+    throw core::ParseError(file, 0, where + "lens calibration: " + e.what());
   }
 }
 
@@ -63,15 +65,12 @@ inline void save_lens_calibration(const std::string& file, const ZoomLensModel<d
 /// Loads a file written by save_lens_calibration(). Throws core::ParseError for a missing,
 /// unreadable or malformed file.
 inline ZoomLensModel<double> load_lens_calibration(const std::string& file) {
-  try {
-    cv::FileStorage fs(file, cv::FileStorage::READ);
-    if (!fs.isOpened()) throw core::ParseError(file, 0, "cannot be opened");
-    if (std::string(fs["format"]) != "activesense-lens") throw core::ParseError(file, 0, "not an activesense-lens file");
-    if (int(fs["format_version"]) != 1) throw core::ParseError(file, 0, "format_version must be 1");
+  return core::read_file_storage(file, [&](cv::FileStorage& fs) {
+    const core::FileKey key{file, ""};
+    if (key.text(fs.root(), "format") != "activesense-lens") throw core::ParseError(file, 0, "not an activesense-lens file");
+    if (key.number(fs.root(), "format_version", -1e9, 1e9) != 1) throw core::ParseError(file, 0, "format_version must be 1");
     return read_lens_fields(fs.root(), file);
-  } catch (const cv::Exception& e) {
-    throw core::ParseError(file, 0, "malformed: " + e.msg);
-  }
+  });
 }
 
 }  // namespace activesense::geometry

@@ -1,0 +1,118 @@
+#pragma once
+/// \file
+/// Reading OpenCV FileStorage files (YAML, JSON) at the library's boundary. OpenCV 4.6's parser
+/// lets more than cv::Exception escape from malformed input (an 18-byte YAML file makes it throw
+/// std::length_error) and allocates a matrix as large as its header declares before it checks
+/// the data: read_file_storage() turns every exception of the parser into one core::ParseError
+/// naming the file, and the read_* functions check a key's value (type, finite, range; a
+/// matrix's declared size against its data) before any conversion or allocation.
+
+#include <cmath>
+#include <cstddef>
+#include <exception>
+#include <string>
+#include <utility>
+
+#include <opencv2/core.hpp>
+
+#include "activesense/core/check.hpp"
+#include "activesense/core/error.hpp"
+
+namespace activesense::core {
+
+/// The most elements read_matrix() reads into one matrix: 2^24 (a 128 MB matrix of doubles);
+/// a header that declares more is refused before OpenCV allocates it.
+inline constexpr std::size_t max_file_matrix_elements = std::size_t(1) << 24;
+
+/// Opens `file` for reading and returns read(fs). A core::ParseError from `read` passes
+/// unchanged; any other exception (cv::Exception, std::length_error, std::bad_alloc, ...)
+/// becomes ParseError(file, 0, "malformed: <what>").
+template <typename Read>
+auto read_file_storage(const std::string& file, Read&& read) {
+  try {
+    cv::FileStorage fs(file, cv::FileStorage::READ);
+    if (!fs.isOpened()) throw ParseError(file, 0, "cannot be opened");
+    return std::forward<Read>(read)(fs);
+  } catch (const ParseError&) {
+    throw;
+  } catch (const cv::Exception& e) {
+    throw ParseError(file, 0, "malformed: " + e.msg);
+  } catch (const std::exception& e) {
+    throw ParseError(file, 0, std::string("malformed: ") + e.what());
+  }
+}
+
+/// Where a key is read: the file, and the path of the enclosing map ("ptu." or "") that the
+/// messages name with the key.
+struct FileKey {
+  const std::string& file;
+  std::string where;
+
+  [[noreturn]] void fail(const std::string& key, const std::string& reason) const {
+    throw ParseError(file, 0, "'" + where + key + "' " + reason);
+  }
+  /// The value at `key`; a ParseError if it is missing.
+  cv::FileNode child(const cv::FileNode& node, const std::string& key) const {
+    const cv::FileNode value = node.isMap() ? node[key] : cv::FileNode();
+    if (value.empty() || value.isNone()) fail(key, "is missing");
+    return value;
+  }
+  /// The number at `key` (an integer or a real), finite and in [lo, hi].
+  double number(const cv::FileNode& node, const std::string& key, double lo, double hi) const {
+    const cv::FileNode value = child(node, key);
+    if (!value.isReal() && !value.isInt()) fail(key, "must be a number");
+    const double result = double(value);
+    if (!(result >= lo && result <= hi)) {
+      fail(key, "must be a finite number in [" + detail::describe(lo) + ", " + detail::describe(hi) + "], got " +
+                    detail::describe(result));
+    }
+    return result;
+  }
+  /// The number at `key` when present, else `fallback`.
+  double number_or(const cv::FileNode& node, const std::string& key, double fallback, double lo, double hi) const {
+    return node.isMap() && !node[key].empty() ? number(node, key, lo, hi) : fallback;
+  }
+  /// The integer at `key` (an integral number), in [lo, hi].
+  int integer(const cv::FileNode& node, const std::string& key, int lo, int hi) const {
+    const double value = number(node, key, lo, hi);
+    if (value != std::floor(value)) fail(key, "must be an integer, got " + detail::describe(value));
+    return int(value);
+  }
+  /// The string at `key`; `non_empty` refuses "".
+  std::string text(const cv::FileNode& node, const std::string& key, bool non_empty = false) const {
+    const cv::FileNode value = child(node, key);
+    if (!value.isString()) fail(key, "must be a string");
+    std::string result(value);
+    if (non_empty && result.empty()) fail(key, "must not be empty");
+    return result;
+  }
+  /// The matrix at `key` (an !!opencv-matrix of element type `type`: CV_8U, CV_32F or CV_64F,
+  /// one channel) with `cols` columns (any when negative) and at most max_file_matrix_elements
+  /// elements; its header is checked against its data before anything is allocated.
+  cv::Mat matrix(const cv::FileNode& node, const std::string& key, int type, int cols = -1) const {
+    const cv::FileNode value = child(node, key);
+    if (!value.isMap()) fail(key, "must be a matrix (rows, cols, dt, data)");
+    const FileKey inner{file, where + key + "."};
+    const int r = inner.integer(value, "rows", 0, 1 << 30);
+    const int c = inner.integer(value, "cols", 0, 1 << 30);
+    const char* dt = type == CV_8U ? "u" : type == CV_32F ? "f" : type == CV_64F ? "d" : nullptr;
+    if (dt == nullptr) fail(key, "is read as an unsupported element type");
+    if (inner.text(value, "dt") != dt) fail(key, std::string("must hold elements of type '") + dt + "'");
+    if (cols >= 0 && c != cols) fail(key, "must have " + std::to_string(cols) + " columns, has " + std::to_string(c));
+    const std::size_t elements = std::size_t(r) * std::size_t(c);
+    if (elements > max_file_matrix_elements) {
+      fail(key, "declares " + std::to_string(elements) + " elements, more than " +
+                    std::to_string(max_file_matrix_elements));
+    }
+    const cv::FileNode data = value["data"];
+    if (!data.isSeq() || data.size() != elements) {
+      fail(key, "declares " + std::to_string(elements) + " elements, its data holds " + std::to_string(data.size()));
+    }
+    cv::Mat result;
+    value >> result;
+    if (result.type() != type || std::size_t(result.total()) != elements) fail(key, "could not be read");
+    return result;
+  }
+};
+
+}  // namespace activesense::core
