@@ -95,6 +95,11 @@ TEST_CASE("sample file: malformed and truncated files are rejected with file, li
   rejects(header + "step 0 0 0.1 0.2 5\nend 3\n", 9, "declares 3 steps");
   rejects(header + "step 0 0 0.1 0.2 5\nend 1\nstep 1 0 0.1 0.2 5\n", 10, "after the 'end'");
   rejects(header + "jump 0 0 0.1 0.2 5\nend 1\n", 8, "expected 'step' or 'end'");
+  // Each return finite, their sum over one state-action pair infinite (issue #24): refused.
+  const std::string huge_rewards =
+      "activesense-grip-samples 1\ndiscount 0\ncost_weight 0\nmax_reward 1e308\ncost_handling in_returns\n"
+      "kernel_width_rad 0.087\nweight_floor 1e-08\n";
+  rejects(huge_rewards + "step 0 0 0.1 0.2 1e308\nstep 1 0 0.1 0.2 1e308\nend 2\n", 10, "sum of returns");
   std::remove(path.c_str());
   CHECK_THROWS_AS(load_learner<double>(temp_path("missing.txt")), ParseError);
 }

@@ -68,22 +68,31 @@ TEST_CASE("Head configurations with mistakes are refused with the key named", "[
   CHECK_THROWS_WITH(head::load_head_config("/no/such/head.yml"), Catch::Contains("cannot be opened"));
   const std::vector<std::pair<std::pair<std::string, std::string>, std::string>> cases{
       {{"format: activesense-head", "format: other"}, "not an activesense-head file"},
-      {{"baseline_m: 0.30\n", ""}, "missing key 'baseline_m'"},
+      {{"baseline_m: 0.30\n", ""}, "'baseline_m' is missing"},
       {{"baseline_m: 0.30", "baseline_m: -1"}, "baseline_m"},
       {{"baseline_m: 0.30", "baseline_m: wide"}, "'baseline_m' must be a number"},
       {{"tilt_max_deg: 30", "tilt_max_deg: -50"}, "tilt_min_rad"},
-      {{"baud_rate: 9600", "baud_rate: 9601"}, "'ptu.baud_rate' 9601.000000 is not a supported baud rate"},
+      {{"baud_rate: 9600", "baud_rate: 9601"}, "'ptu.baud_rate' 9601 is not a supported baud rate"},
       {{"device: ptu, axis: tilt", "device: ptu, axis: roll"}, "must be tilt or pan"},
       {{"device: ptu, axis: tilt", "device: camera, axis: tilt"}, "must be ptu or dynamixel"},
-      {{"id: 2, sign: -1", "id: 300, sign: -1"}, "'vergence_right.id' must be an integer in 0..252"},
+      {{"id: 2, sign: -1", "id: 300, sign: -1"}, "'vergence_right.id' must be a finite number in [0, 252], got 300"},
       {{"id: 2, sign: -1", "id: 2, sign: 2"}, "'vergence_right.sign' must be 1 or -1"},
       {{"id: 2, sign: -1", "id: 1, sign: -1"}, "'vergence_right' uses an axis or servo another joint uses"},
       {{"ptu: \\{[^\\n]*\\n", ""}, "'tilt' is on the ptu, but there is no 'ptu' section"},
-      {{"vergence_left: \\{[^\\n]*\\n", ""}, "missing key 'vergence_left'"},
-      {{"port: \"/dev/ttyUSB1\", ", ""}, "missing key 'dynamixel.port'"},
-      {{"reply_timeout_ms: 500", "reply_timeout_ms: 0"}, "'ptu.reply_timeout_ms' must be in (0, 600000]"},
+      {{"vergence_left: \\{[^\\n]*\\n", ""}, "'vergence_left' is missing"},
+      {{"port: \"/dev/ttyUSB1\", ", ""}, "'dynamixel.port' is missing"},
+      {{"reply_timeout_ms: 500", "reply_timeout_ms: 0"}, "'ptu.reply_timeout_ms' must be a finite number in [1, 600000], got 0"},
       {{"format_version: 1", "format_version: 2"}, "format_version must be 1"},
       {{"%YAML:1.0", "%YAML:1.0\n[[[ : :"}, "malformed"},
+      // Hostile values (issue #24): each refused by name before a conversion or a later failure.
+      {{"baud_rate: 9600", "baud_rate: 1e20"}, "'ptu.baud_rate' must be a finite number in [1, 100000000], got 1e+20"},
+      {{"baud_rate: 9600", "baud_rate: 9600.5"}, "'ptu.baud_rate' must be an integer"},
+      {{"reply_timeout_ms: 500", "reply_timeout_ms: 0.4"}, "'ptu.reply_timeout_ms' must be a finite number in [1, 600000]"},
+      {{"reply_timeout_ms: 500", "reply_timeout_ms: 2.5"}, "'ptu.reply_timeout_ms' must be an integer"},
+      {{"tilt_max_deg: 30", "tilt_max_deg: 1e308"}, "'tilt_max_deg' must be a finite number in [-360, 360]"},
+      {{"tilt_max_deg: 30", "tilt_max_deg: .nan"}, "'tilt_max_deg' must be a finite number"},
+      {{"sign: -1, offset_deg: 0", "sign: -1, offset_deg: 1e300"}, "'vergence_right.offset_deg' must be a finite number in [-360, 360]"},
+      {{"port: \"/dev/ttyUSB0\"", "port: \"\""}, "'ptu.port' must not be empty"},
   };
   for (const auto& [edit, message] : cases) {
     INFO(edit.first << " -> " << edit.second);

@@ -231,3 +231,47 @@ TEST_CASE("PTU initialisation fails clearly on a port that does not open or a un
   CHECK(ptu.initialize() == DeviceStatus::invalid_reading);
   CHECK_FALSE(ptu.initialized());
 }
+
+namespace test_ptu_protocol_hostile {
+
+// The initialisation dialogue with the pan axis's five replies given (resolution, limits, speeds).
+void script_pan_replies(ScriptedTransport& unit, const std::vector<std::string>& pan) {
+  for (const char* setup : {"FT ", "ED ", "CI ", "LE "}) unit.expect(setup, "*\r\n");
+  const char* items = "RNXLU";
+  for (int k = 0; k < 5; ++k) unit.expect(std::string("P") + items[k] + " ", "* " + pan[std::size_t(k)] + "\r\n");
+}
+
+}  // namespace test_ptu_protocol_hostile
+
+TEST_CASE("PTU replies out of range are invalid readings, never converted", "[ptu]") {
+  using test_ptu_protocol_hostile::script_pan_replies;
+  for (const auto& pan : std::vector<std::vector<std::string>>{
+           {"185.1428", "-1e30", "1e30", "0", "6000"},  // lround made these LONG_MIN
+           {"185.1428", "0.1", "0.4", "0", "6000"},     // rounded to [0, 0]
+           {"185.1428", "-3090", "3090", "0", "1e300"},
+           {"1e300", "-3090", "3090", "0", "6000"},     // a step of more than a degree
+           {"185.1428", "-3090", "3090", "-5", "6000"}}) {
+    INFO(pan[0] << " " << pan[1] << " " << pan[2] << " " << pan[3] << " " << pan[4]);
+    ScriptedTransport unit;
+    PtuProtocol ptu(unit);
+    script_pan_replies(unit, pan);
+    CHECK(ptu.initialize() == DeviceStatus::invalid_reading);
+    CHECK_FALSE(ptu.initialized());
+    CHECK(ptu.last_error().find("impossible pan axis") != std::string::npos);
+  }
+}
+
+TEST_CASE_METHOD(InitialisedPtu, "PTU position replies beyond 1e9 steps or not whole are invalid readings", "[ptu]") {
+  for (const char* reply : {"* 1e300\r\n", "* -1e10\r\n", "* 12.5\r\n"}) {
+    INFO(reply);
+    unit.expect("TP ", reply);
+    long steps = 99;
+    CHECK(ptu.position(PtuAxis::tilt, steps) == DeviceStatus::invalid_reading);
+    CHECK(steps == 99);
+    CHECK(ptu.last_error().find("not an integer of at most 1e9 steps") != std::string::npos);
+  }
+  unit.expect("TP ", "* -1000000000\r\n");
+  long steps = 0;
+  CHECK(ptu.position(PtuAxis::tilt, steps) == DeviceStatus::ok);
+  CHECK(steps == -1000000000);
+}

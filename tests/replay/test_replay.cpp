@@ -9,6 +9,7 @@
 #include <fstream>
 #include <map>
 #include <random>
+#include <sstream>
 
 #include <unistd.h>
 
@@ -358,5 +359,110 @@ TEST_CASE("replay: the recorder refuses a folder that holds something") {
   fs::create_directories(folder);
   std::ofstream(folder / "x.txt") << "x";
   CHECK_THROWS_WITH(as::replay::RunWriter(folder), Catch::Contains("not empty"));
+  fs::remove_all(folder);
+}
+
+namespace test_replay_hostile {
+
+// The recorded run with `line` inserted after the header, read; the ParseError's reason, or ""
+// when it reads.
+std::string read_with(const fs::path& folder, const std::string& line) {
+  copy_run(recorded_run(), folder);
+  auto lines = lines_of(folder / "run.log");
+  lines.insert(lines.begin() + 1, line);
+  write_lines(folder / "run.log", lines);
+  try {
+    as::replay::RunReader run(folder);
+    return "";
+  } catch (const as::core::ParseError& e) {
+    CHECK(e.line() == 2);
+    return e.reason();
+  }
+}
+
+// The recorded run with `from` replaced by `to` in metadata.yml, read; the ParseError's message.
+std::string metadata_with(const fs::path& folder, const std::string& from, const std::string& to) {
+  copy_run(recorded_run(), folder);
+  std::ifstream in(folder / "metadata.yml");
+  std::stringstream text;
+  text << in.rdbuf();
+  std::string s = text.str();
+  const auto at = s.find(from);
+  REQUIRE(at != std::string::npos);
+  s.replace(at, from.size(), to);
+  std::ofstream(folder / "metadata.yml", std::ios::trunc) << s;
+  try {
+    as::replay::RunReader run(folder);
+    return "";
+  } catch (const as::core::ParseError& e) {
+    CHECK_THAT(e.file(), Catch::EndsWith("metadata.yml"));
+    return e.what();
+  }
+}
+
+}  // namespace test_replay_hostile
+
+TEST_CASE("replay: a failed call's record, which carries no fields, is replayed as that failure") {
+  const fs::path folder = fresh_folder("failed_records");
+  copy_run(recorded_run(), folder);
+  auto lines = lines_of(folder / "run.log");
+  lines.insert(lines.begin() + 1, {"0 camera_left frame timeout", "0 base odometry fault", "0 lens_left state fault"});
+  write_lines(folder / "run.log", lines);
+  as::replay::RunReader run(folder);
+  as::replay::ReplayCamera camera(run, "camera_left");
+  as::replay::ReplayBase base(run, "base");
+  REQUIRE(as::hw::bring_up(camera) == DeviceStatus::ok);
+  REQUIRE(as::hw::bring_up(base) == DeviceStatus::ok);
+  as::hw::Frame frame;
+  CHECK(camera.grab(frame, 10ms) == DeviceStatus::timeout);
+  CHECK(camera.grab(frame, 10ms) == DeviceStatus::ok);  // the next, recorded frame
+  CHECK(frame.sequence == 60);
+  as::hw::Odometry odometry;
+  CHECK(base.read_odometry(odometry, as::hw::ReadingTime::latest(), 10ms) == DeviceStatus::fault);
+  fs::remove_all(folder);
+}
+
+TEST_CASE("replay: hostile records are refused while reading, so that replaying cannot throw") {
+  using test_replay_hostile::read_with;
+  const fs::path folder = fresh_folder("hostile");
+  CHECK(read_with(folder, "0 camera_left frame ok 60 frames/camera_left_00000060.png").empty());
+  const std::vector<std::pair<std::string, std::string>> refused{
+      {"0 camera_left frame ok -1 frames/camera_left_00000060.png", "not an unsigned integer"},
+      {"0 camera_left frame ok 1e3 frames/camera_left_00000060.png", "not an unsigned integer"},
+      {"0 camera_left frame ok 99999999999999999999 frames/camera_left_00000060.png", "not an unsigned integer"},
+      // Frame paths outside the run folder, or too long for the file system.
+      {"0 camera_left frame ok 1 /etc/hostname", "inside the run folder"},
+      {"0 camera_left frame ok 1 ../../../../etc/passwd", "inside the run folder"},
+      {"0 camera_left frame ok 1 frames/../../x.png", "inside the run folder"},
+      {"0 camera_left frame ok 1 frames/" + std::string(300, 'a') + ".png", "inside the run folder"},
+      {"0 camera_left frame ok 1 frames", "inside the run folder"},
+      // A lens state the replay lens would convert to a size or a negative focal length.
+      {"0 lens_left state ok 500 1581 1581 319.5 239.5 1e10 480 0", "image width and height"},
+      {"0 lens_left state ok 500 1581 1581 319.5 239.5 0 480 0", "image width and height"},
+      {"0 lens_left state ok 500 -1581 1581 319.5 239.5 640 480 0", "focal lengths"},
+      // The gripper's fifth field: a number or "nan", checked while reading.
+      {"0 gripper state ok 1 0 0 0 wide", "field 5"},
+      // A failed record with fields must still have its kind's shape.
+      {"0 lens_left command fault abc", "not a finite number"},
+  };
+  for (const auto& [line, reason] : refused) CHECK_THAT(read_with(folder, line), Catch::Contains(reason));
+  CHECK(read_with(folder, "0 gripper state ok 1 0 0 0 nan").empty());
+  fs::remove_all(folder);
+}
+
+TEST_CASE("replay: a head geometry ReplayHead could not build is a ParseError of metadata.yml") {
+  using test_replay_hostile::metadata_with;
+  const fs::path folder = fresh_folder("hostile_metadata");
+  CHECK_THAT(metadata_with(folder, "tilt_min_rad: -1.0471975511965976e+00", "tilt_min_rad: 2.0"),
+             Catch::Contains("heads[0].head geometry"));
+  CHECK_THAT(metadata_with(folder, "tilt_min_rad: -1.0471975511965976e+00", "tilt_min_rad: .nan"),
+             Catch::Contains("'heads[0].tilt_min_rad' must be a finite number"));
+  CHECK_THAT(metadata_with(folder, "baseline_m: 2.9999999999999999e-01", "baseline_m: .inf"),
+             Catch::Contains("'heads[0].baseline_m' must be a finite number"));
+  CHECK_THAT(metadata_with(folder, "data: [ 1., 0., 0., 0., 0., 1., 0., 0., 0., 0., 1., 0.,",
+                           "data: [ 5., 0., 0., 0., 0., 5., 0., 0., 0., 0., 5., 0.,"),
+             Catch::Contains("'heads[0].mount_left' must be a rigid transform"));
+  CHECK_THAT(metadata_with(folder, "rows: 11", "rows: 100000"), Catch::Contains("declares 600000 elements"));
+  CHECK_THAT(metadata_with(folder, "width: 640", "width: 1e20"), Catch::Contains("'lenses[0].width'"));
   fs::remove_all(folder);
 }

@@ -209,6 +209,36 @@ TEST_CASE("ros bag: a missing, empty, truncated or foreign file is a parse error
   for (const auto& file : {empty, text, truncated}) fs::remove(file);
 }
 
+TEST_CASE("ros bag: record lengths beyond their file are refused before librosbag reads them") {
+  // librosbag read past a heap buffer for the 25-byte file and allocated 4 GB for the 17-byte one.
+  const std::string magic = "#ROSBAG V2.0\n";
+  const std::vector<std::pair<std::string, std::string>> cases{
+      {magic + std::string("\x08\0\0\0" "\x64\0\0\0" "op=\x03", 12), "a field longer than its header"},
+      {magic + std::string("\xff\xff\xff\xff", 4), "a header longer than its file"},
+      {magic + std::string("\x05\0", 2), "cut short"},
+      {magic + std::string("\x08\0\0\0" "\x04\0\0\0" "op=\x03" "\xff\xff\xff\x7f", 16), "data longer than its file"},
+  };
+  const fs::path file = temp_bag("hostile");
+  for (const auto& [bytes, reason] : cases) {
+    { std::ofstream(file.string(), std::ios::binary) << bytes; }
+    CHECK_THROWS_AS(as::ros::BagReader(file), as::core::ParseError);
+    CHECK_THROWS_WITH(as::ros::BagReader(file), Contains("not a readable ROS 1 bag") && Contains(reason));
+  }
+  fs::remove(file);
+}
+
+TEST_CASE("ros bag: a connection on topic / is a parse error, not an invalid argument") {
+  const fs::path file = temp_bag("slash");
+  {
+    rosbag::Bag bag(file.string(), rosbag::bagmode::Write);
+    std_msgs::String text;
+    bag.write("/", ros::Time(1, 0), text);
+  }
+  CHECK_THROWS_AS(as::ros::BagReader(file), as::core::ParseError);
+  CHECK_THROWS_WITH(as::ros::BagReader(file), Contains("names no topic"));
+  fs::remove(file);
+}
+
 TEST_CASE("ros bag: another message type on a camera's topic, or no camera_info, is a clear error") {
   const as::ros::RobotTopics topics;
   const auto stamp = as::ros::to_ros_time(as::core::Stamp(1000000000));

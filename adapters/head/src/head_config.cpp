@@ -8,105 +8,82 @@
 
 #include "activesense/core/angles.hpp"
 #include "activesense/core/error.hpp"
+#include "activesense/core/file_storage.hpp"
 
 namespace activesense::head {
 namespace {
 
+// Limits and offsets beyond a full turn are mistakes (a value in radians, a missing sign).
+constexpr double max_angle_deg = 360.0;
+constexpr double max_timeout_ms = 600000.0;
+constexpr double max_baud = 1e8;
+
 class Reader {
  public:
-  explicit Reader(std::string file) : file_(std::move(file)) {}
+  explicit Reader(const std::string& file) : file_(file) {}
 
   [[noreturn]] void fail(const std::string& reason) const { throw core::ParseError(file_, 0, reason); }
-
-  cv::FileNode child(const cv::FileNode& node, const std::string& key, const std::string& where) const {
-    const cv::FileNode value = node[key];
-    if (value.empty() || value.isNone()) fail("missing key '" + where + key + "'");
-    return value;
-  }
-  double number(const cv::FileNode& node, const std::string& key, const std::string& where = "") const {
-    const cv::FileNode value = child(node, key, where);
-    if (!value.isReal() && !value.isInt()) fail("'" + where + key + "' must be a number");
-    const double result = double(value);
-    if (!std::isfinite(result)) fail("'" + where + key + "' must be finite");
-    return result;
-  }
-  std::string text(const cv::FileNode& node, const std::string& key, const std::string& where = "") const {
-    const cv::FileNode value = child(node, key, where);
-    if (!value.isString()) fail("'" + where + key + "' must be a string");
-    return std::string(value);
-  }
-  double number_or(const cv::FileNode& node, const std::string& key, double fallback, const std::string& where) const {
-    return node[key].empty() ? fallback : number(node, key, where);
-  }
+  core::FileKey at(const std::string& where) const { return {file_, where}; }
 
   SerialDeviceConfig device(const cv::FileNode& node, const std::string& name, int default_timeout_ms) const {
     if (!node.isMap()) fail("'" + name + "' must be a map with port and baud_rate");
+    const core::FileKey key = at(name + ".");
     SerialDeviceConfig config;
-    config.port.path = text(node, "port", name + ".");
-    const double baud = number(node, "baud_rate", name + ".");
-    if (baud != std::floor(baud) || !serial::supported_baud_rate(int(baud))) {
-      fail("'" + name + ".baud_rate' " + std::to_string(baud) + " is not a supported baud rate");
+    config.port.path = key.text(node, "port", true);
+    const int baud = key.integer(node, "baud_rate", 1, int(max_baud));
+    if (!serial::supported_baud_rate(baud)) {
+      key.fail("baud_rate", std::to_string(baud) + " is not a supported baud rate");
     }
-    config.port.baud_rate = int(baud);
-    const double timeout_ms = number_or(node, "reply_timeout_ms", default_timeout_ms, name + ".");
-    if (!(timeout_ms > 0) || timeout_ms > 600000) fail("'" + name + ".reply_timeout_ms' must be in (0, 600000]");
-    config.reply_timeout = std::chrono::milliseconds(std::lround(timeout_ms));
+    config.port.baud_rate = baud;
+    config.reply_timeout = std::chrono::milliseconds(
+        node["reply_timeout_ms"].empty() ? default_timeout_ms : key.integer(node, "reply_timeout_ms", 1, int(max_timeout_ms)));
     return config;
   }
 
   JointConfig joint(const cv::FileNode& root, const std::string& name) const {
-    const cv::FileNode node = child(root, name, "");
+    const cv::FileNode node = at("").child(root, name);
     if (!node.isMap()) fail("'" + name + "' must be a map with device, sign and offset_deg");
-    const std::string where = name + ".";
+    const core::FileKey key = at(name + ".");
     JointConfig config;
-    const std::string device = text(node, "device", where);
+    const std::string device = key.text(node, "device");
     if (device == "ptu") {
       config.device = JointDevice::ptu;
-      const std::string axis = text(node, "axis", where);
+      const std::string axis = key.text(node, "axis");
       if (axis == "tilt") {
         config.ptu_axis = ptu::PtuAxis::tilt;
       } else if (axis == "pan") {
         config.ptu_axis = ptu::PtuAxis::pan;
       } else {
-        fail("'" + where + "axis' must be tilt or pan, got '" + axis + "'");
+        key.fail("axis", "must be tilt or pan, got '" + axis + "'");
       }
     } else if (device == "dynamixel") {
       config.device = JointDevice::dynamixel;
-      const double id = number(node, "id", where);
-      if (id != std::floor(id) || id < 0 || id > 252) fail("'" + where + "id' must be an integer in 0..252");
-      config.servo_id = static_cast<std::uint8_t>(id);
+      config.servo_id = static_cast<std::uint8_t>(key.integer(node, "id", 0, 252));
     } else {
-      fail("'" + where + "device' must be ptu or dynamixel, got '" + device + "'");
+      key.fail("device", "must be ptu or dynamixel, got '" + device + "'");
     }
-    config.mapping.sign = number_or(node, "sign", 1.0, where);
-    if (config.mapping.sign != 1.0 && config.mapping.sign != -1.0) fail("'" + where + "sign' must be 1 or -1");
-    config.mapping.offset_rad = core::deg_to_rad(number_or(node, "offset_deg", 0.0, where));
+    config.mapping.sign = node["sign"].empty() ? 1.0 : key.finite(node, "sign");
+    if (config.mapping.sign != 1.0 && config.mapping.sign != -1.0) key.fail("sign", "must be 1 or -1");
+    config.mapping.offset_rad = core::deg_to_rad(key.number_or(node, "offset_deg", 0.0, -max_angle_deg, max_angle_deg));
     return config;
   }
 
  private:
-  std::string file_;
+  const std::string& file_;
 };
 
-}  // namespace
-
-HeadConfig load_head_config(const std::string& file) {
+HeadConfig read_head_config(const cv::FileNode& root, const std::string& file) {
   const Reader read(file);
-  cv::FileStorage fs;
-  try {
-    if (!fs.open(file, cv::FileStorage::READ)) read.fail("cannot be opened");
-  } catch (const cv::Exception& e) {
-    read.fail("malformed: " + e.msg);
-  }
-  const cv::FileNode root = fs.root();
-  if (root["format"].empty() || std::string(root["format"]) != "activesense-head") read.fail("not an activesense-head file");
-  if (read.number(root, "format_version") != 1) read.fail("format_version must be 1");
+  const core::FileKey top = read.at("");
+  if (root["format"].empty() || top.text(root, "format") != "activesense-head") read.fail("not an activesense-head file");
+  if (top.number(root, "format_version", -1e9, 1e9) != 1) read.fail("format_version must be 1");
   HeadConfig config;
-  config.baseline_m = read.number(root, "baseline_m");
-  config.limits.tilt_min_rad = core::deg_to_rad(read.number(root, "tilt_min_deg"));
-  config.limits.tilt_max_rad = core::deg_to_rad(read.number(root, "tilt_max_deg"));
-  config.limits.vergence_min_rad = core::deg_to_rad(read.number(root, "vergence_min_deg"));
-  config.limits.vergence_max_rad = core::deg_to_rad(read.number(root, "vergence_max_deg"));
+  config.baseline_m = top.finite(root, "baseline_m");
+  const auto angle = [&](const char* name) { return core::deg_to_rad(top.number(root, name, -max_angle_deg, max_angle_deg)); };
+  config.limits.tilt_min_rad = angle("tilt_min_deg");
+  config.limits.tilt_max_rad = angle("tilt_max_deg");
+  config.limits.vergence_min_rad = angle("vergence_min_deg");
+  config.limits.vergence_max_rad = angle("vergence_max_deg");
   try {
     geometry::StereoHead<double> check(config.baseline_m, config.limits);
   } catch (const core::InvalidArgument& e) {
@@ -129,6 +106,12 @@ HeadConfig load_head_config(const std::string& file) {
     if (!used.insert(key).second) read.fail(std::string("'") + name + "' uses an axis or servo another joint uses");
   }
   return config;
+}
+
+}  // namespace
+
+HeadConfig load_head_config(const std::string& file) {
+  return core::read_file_storage(file, [&](cv::FileStorage& fs) { return read_head_config(fs.root(), file); });
 }
 
 ConfiguredHead::ConfiguredHead(const HeadConfig& config) {

@@ -36,6 +36,15 @@ bool parse_number(const std::string& text, double& value) {
   return errno == 0 && end == text.c_str() + text.size() && std::isfinite(value);
 }
 
+// The most steps a position or speed may have in magnitude (a PTU's range is a few 10^4 steps;
+// set_position_rad refuses more too).
+constexpr double max_steps = 1e9;
+// The coarsest resolution a unit may report: one step of a degree.
+constexpr double max_resolution_arcsec = 3600.0;
+
+// A count of steps: an integer of at most max_steps in magnitude.
+bool is_steps(double value) { return value == std::floor(value) && std::fabs(value) <= max_steps; }
+
 // Removes the unrequested limit hits that lead a line: "!P", "!T", possibly several ("!T!T!P!P*"
 // after a reset), and counts them.
 std::string strip_limit_hits(const std::string& raw, int& pan_hits, int& tilt_hits) {
@@ -194,17 +203,20 @@ hw::DeviceStatus PtuProtocol::initialize() {
       status = query_number(query, *value);
       if (status != hw::DeviceStatus::ok) return status;
     }
-    if (!(resolution_arcsec > 0) || !(min_position < max_position) || !(min_speed >= 0) || !(min_speed <= max_speed)) {
+    if (!(resolution_arcsec > 0) || resolution_arcsec > max_resolution_arcsec || !is_steps(min_position) ||
+        !is_steps(max_position) || !is_steps(min_speed) || !is_steps(max_speed) || !(min_position < max_position) ||
+        !(min_speed >= 0) || !(min_speed <= max_speed)) {
       last_error_ = std::string("the unit reported an impossible ") + (axis == PtuAxis::pan ? "pan" : "tilt") +
-                    " axis (resolution, position or speed limits)";
+                    " axis (resolution outside (0, 3600] arcsec, or position or speed limits not integers of at "
+                    "most 1e9 steps in order)";
       return hw::DeviceStatus::invalid_reading;
     }
     PtuAxisInfo& info = info_[index(axis)];
     info.resolution_rad = resolution_arcsec * arcsec_to_rad;
-    info.min_position = std::lround(min_position);
-    info.max_position = std::lround(max_position);
-    info.min_speed = std::lround(min_speed);
-    info.max_speed = std::lround(max_speed);
+    info.min_position = long(min_position);
+    info.max_position = long(max_position);
+    info.min_speed = long(min_speed);
+    info.max_speed = long(max_speed);
   }
   initialized_ = true;
   return hw::DeviceStatus::ok;
@@ -224,8 +236,14 @@ hw::DeviceStatus PtuProtocol::set_item(PtuAxis axis, char item, long value, long
 hw::DeviceStatus PtuProtocol::query_item(PtuAxis axis, char item, long& value) {
   if (!initialized()) return hw::DeviceStatus::not_active;
   double number = 0;
-  const hw::DeviceStatus status = query_number(std::string{letter(axis), item}, number);
-  if (status == hw::DeviceStatus::ok) value = std::lround(number);
+  const std::string query{letter(axis), item};
+  const hw::DeviceStatus status = query_number(query, number);
+  if (status != hw::DeviceStatus::ok) return status;
+  if (!is_steps(number)) {
+    last_error_ = "the reply to '" + query + "' is not an integer of at most 1e9 steps";
+    return hw::DeviceStatus::invalid_reading;
+  }
+  value = long(number);
   return status;
 }
 
@@ -247,7 +265,7 @@ hw::DeviceStatus PtuProtocol::set_position_rad(PtuAxis axis, double rad) {
   if (!initialized()) return hw::DeviceStatus::not_active;
   if (!std::isfinite(rad)) return hw::DeviceStatus::invalid_argument;
   const double steps = rad / info_[index(axis)].resolution_rad;
-  if (std::fabs(steps) > 1e9) return hw::DeviceStatus::invalid_argument;
+  if (std::fabs(steps) > max_steps) return hw::DeviceStatus::invalid_argument;
   return set_position(axis, std::lround(steps));
 }
 
@@ -262,7 +280,7 @@ hw::DeviceStatus PtuProtocol::set_speed_rad_s(PtuAxis axis, double rad_s) {
   if (!initialized()) return hw::DeviceStatus::not_active;
   if (!std::isfinite(rad_s) || rad_s < 0) return hw::DeviceStatus::invalid_argument;
   const double steps = rad_s / info_[index(axis)].resolution_rad;
-  if (steps > 1e9) return hw::DeviceStatus::invalid_argument;
+  if (steps > max_steps) return hw::DeviceStatus::invalid_argument;
   return set_speed(axis, std::lround(steps));
 }
 

@@ -1,11 +1,15 @@
 #include "activesense/replay/player.hpp"
 
 #include <algorithm>
+#include <charconv>
+#include <cmath>
 #include <fstream>
+#include <system_error>
 
 #include <opencv2/imgcodecs.hpp>
 
 #include "activesense/core/error.hpp"
+#include "activesense/geometry/zoom_lens_file.hpp"
 
 namespace activesense::replay {
 
@@ -54,14 +58,79 @@ std::size_t numeric_fields(const Record& r) {
   return 0;
 }
 
+// A frame's sequence number: decimal digits only, within uint64.
+bool parse_sequence(const std::string& text, std::uint64_t& sequence) {
+  const char* end = text.data() + text.size();
+  const auto [last, error] = std::from_chars(text.data(), end, sequence);
+  return !text.empty() && error == std::errc() && last == end;
+}
+
+// A frame name confined to the run folder: relative, without "..", naming a regular file whose
+// real path (symbolic links resolved) lies inside the folder's real path.
+bool frame_inside(const fs::path& folder, const std::string& name) {
+  const fs::path relative(name);
+  if (name.empty() || relative.has_root_name() || relative.has_root_directory()) return false;
+  for (const auto& part : relative) {
+    if (part == "..") return false;
+  }
+  std::error_code error;
+  const fs::path real_folder = fs::canonical(folder, error);
+  if (error) return false;
+  const fs::path real_frame = fs::canonical(folder / relative, error);
+  if (error || !fs::is_regular_file(real_frame, error)) return false;
+  const auto [f, r] = std::mismatch(real_folder.begin(), real_folder.end(), real_frame.begin(), real_frame.end());
+  return f == real_folder.end();
+}
+
+// Every check a replay device relies on, made while reading, so that replaying cannot throw: a
+// failed call's record carries no fields (or a command's arguments); an ok record has its kind's
+// fields, numbers where numbers are due, a lens state positive focal lengths and an image size,
+// a gripper state a grip position or "nan", a frame its sequence number and a file in the run.
+void check_record(const Record& r, const fs::path& folder, const std::string& file) {
+  if (!known_kind(r.kind)) throw core::ParseError(file, r.line, "unknown record kind '" + r.kind + "'");
+  if (r.status != DeviceStatus::ok && r.fields.empty()) return;
+  if (!valid_length(r)) {
+    throw core::ParseError(file, r.line, r.device + " " + r.kind + " record has " + std::to_string(r.fields.size()) +
+                                             " fields, which no device writes");
+  }
+  for (std::size_t i = 0; i < numeric_fields(r); ++i) number_field(r, i, file);
+  if (r.status != DeviceStatus::ok) return;
+  if (r.kind == "state" && r.fields.size() == 5 && r.fields[4] != "nan") number_field(r, 4, file);
+  if (r.kind == "state" && r.fields.size() == 8) {  // position fx fy cx cy width height moving
+    if (!(number_field(r, 1, file) > 0.0) || !(number_field(r, 2, file) > 0.0)) {
+      throw core::ParseError(file, r.line, r.device + " state: focal lengths must be positive");
+    }
+    for (const std::size_t i : {std::size_t(5), std::size_t(6)}) {
+      const double side = number_field(r, i, file);
+      if (side != std::floor(side) || side < 1 || side > geometry::max_lens_image_px) {
+        throw core::ParseError(file, r.line, r.device + " state: image width and height must be integers in [1, " +
+                                                 std::to_string(geometry::max_lens_image_px) + "]");
+      }
+    }
+  }
+  if (r.kind == "frame") {
+    std::uint64_t sequence = 0;
+    if (!parse_sequence(r.fields[0], sequence)) {
+      throw core::ParseError(file, r.line, "frame sequence '" + r.fields[0] + "' is not an unsigned integer");
+    }
+    if (!frame_inside(folder, r.fields[1])) {
+      throw core::ParseError(file, r.line, "frame file " + r.fields[1].substr(0, 80) +
+                                               " is missing or not a file inside the run folder");
+    }
+  }
+}
+
 }  // namespace
 
 RunReader::RunReader(const fs::path& folder) : folder_(folder) {
   metadata_ = read_metadata(folder_ / "metadata.yml");
   const std::string file = log_file();
   std::ifstream in(file, std::ios::binary);
-  if (!in) throw core::ParseError(file, 0, fs::exists(file) ? "cannot be opened" : "missing");
-  std::string text(std::size_t(fs::file_size(file)), '\0');
+  std::error_code error;
+  if (!in) throw core::ParseError(file, 0, fs::exists(file, error) ? "cannot be opened" : "missing");
+  const std::uintmax_t size = fs::file_size(file, error);
+  if (error) throw core::ParseError(file, 0, "cannot be read: " + error.message());
+  std::string text(std::size_t(size), '\0');
   in.read(text.data(), std::streamsize(text.size()));
   text.resize(std::size_t(in.gcount()));
   std::size_t line = 0, begin = 0;
@@ -83,17 +152,8 @@ RunReader::RunReader(const fs::path& folder) : folder_(folder) {
     }
     if (content.empty() || content[0] == '#') continue;
     Record r = parse_record(content, file, line);
-    if (!known_kind(r.kind)) throw core::ParseError(file, line, "unknown record kind '" + r.kind + "'");
-    if (r.status == DeviceStatus::ok && !valid_length(r)) {
-      throw core::ParseError(file, line, r.device + " " + r.kind + " record has " + std::to_string(r.fields.size()) +
-                                             " fields, which no device writes");
-    }
-    for (std::size_t i = 0; i < numeric_fields(r); ++i) number_field(r, i, file);
-    if (r.kind == "frame" && r.status == DeviceStatus::ok) {
-      const fs::path frame = folder_ / r.fields[1];
-      if (!fs::is_regular_file(frame)) throw core::ParseError(file, line, "frame file " + r.fields[1] + " is missing");
-      frames_.push_back(r);
-    }
+    check_record(r, folder_, file);
+    if (r.kind == "frame" && r.status == DeviceStatus::ok) frames_.push_back(r);
     if ((r.kind == "state" || r.kind == "odometry") && r.status == DeviceStatus::ok) {
       readings_[{r.device, r.kind}].push_back(r);
     }
@@ -180,7 +240,7 @@ DeviceStatus ReplayCamera::grab(hw::Frame& frame, std::chrono::nanoseconds) {
   }
   frame.image = image;
   frame.stamp = core::Stamp(r->stamp_ns);
-  frame.sequence = std::stoull(r->fields[0]);
+  parse_sequence(r->fields[0], frame.sequence);  // checked when the log was read
   return DeviceStatus::ok;
 }
 

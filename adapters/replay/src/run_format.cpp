@@ -4,11 +4,14 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <limits>
+#include <system_error>
 #include <sstream>
 
 #include <opencv2/core.hpp>
 
 #include "activesense/core/error.hpp"
+#include "activesense/core/file_storage.hpp"
 #include "activesense/geometry/zoom_lens_file.hpp"
 #include "activesense/version.hpp"
 
@@ -86,11 +89,18 @@ cv::Mat isometry_to_mat(const Eigen::Isometry3d& t) {
   return m;
 }
 
-Eigen::Isometry3d mat_to_isometry(const cv::Mat& m, const std::string& file, const std::string& what) {
-  if (m.rows != 4 || m.cols != 4 || m.type() != CV_64F) throw core::ParseError(file, 0, what + " must be a 4x4 matrix");
+// A camera mount: a rigid transform, its rotation orthonormal with determinant 1 (to 1e-6, what a
+// calibration's rotation keeps) and its last row 0 0 0 1.
+Eigen::Isometry3d mat_to_isometry(const cv::Mat& m, const core::FileKey& key, const std::string& what) {
+  if (m.rows != 4 || m.cols != 4) key.fail(what, "must be a 4x4 matrix");
   Eigen::Isometry3d t;
   for (int r = 0; r < 4; ++r)
     for (int c = 0; c < 4; ++c) t.matrix()(r, c) = m.at<double>(r, c);
+  const Eigen::Matrix3d rotation = t.linear();
+  const bool rigid = t.matrix().allFinite() && t.matrix().row(3) == Eigen::RowVector4d(0, 0, 0, 1) &&
+                     (rotation.transpose() * rotation - Eigen::Matrix3d::Identity()).cwiseAbs().maxCoeff() <= 1e-6 &&
+                     std::fabs(rotation.determinant() - 1.0) <= 1e-6;
+  if (!rigid) key.fail(what, "must be a rigid transform (an orthonormal rotation, last row 0 0 0 1)");
   return t;
 }
 
@@ -121,42 +131,60 @@ void write_metadata(const std::filesystem::path& file, const RunMetadata& metada
 
 RunMetadata read_metadata(const std::filesystem::path& file) {
   const std::string name = file.string();
-  if (!std::filesystem::exists(file)) throw core::ParseError(name, 0, "missing");
-  RunMetadata metadata;
-  try {
-    cv::FileStorage fs(name, cv::FileStorage::READ);
-    if (!fs.isOpened()) throw core::ParseError(name, 0, "cannot be opened");
-    if (std::string(fs["format"]) != "activesense-run") throw core::ParseError(name, 0, "not an activesense-run file");
-    if (int(fs["format_version"]) != run_format_version) {
-      throw core::ParseError(name, 0, "format_version " + std::to_string(int(fs["format_version"])) +
+  std::error_code error;
+  if (!std::filesystem::exists(file, error)) throw core::ParseError(name, 0, "missing");
+  return core::read_file_storage(name, [&](cv::FileStorage& fs) {
+    const cv::FileNode root = fs.root();
+    const core::FileKey key{name, ""};
+    if (key.text(root, "format") != "activesense-run") throw core::ParseError(name, 0, "not an activesense-run file");
+    const int version = key.integer(root, "format_version", std::numeric_limits<int>::min(),
+                                    std::numeric_limits<int>::max());
+    if (version != run_format_version) {
+      throw core::ParseError(name, 0, "format_version " + std::to_string(version) +
                                           " is not supported (this library reads " +
                                           std::to_string(run_format_version) + ")");
     }
-    metadata.software_version = std::string(fs["software_version"]);
-    for (const auto& node : fs["lenses"]) {
-      metadata.lenses.emplace(std::string(node["device"]), geometry::read_lens_fields(node, name));
+    RunMetadata metadata;
+    metadata.software_version = key.text(root, "software_version");
+    const auto sequence = [&](const char* what) {
+      const cv::FileNode node = root[what];
+      if (!node.empty() && !node.isSeq()) key.fail(what, "must be a sequence");
+      return node;
+    };
+    std::size_t i = 0;
+    for (const auto& node : sequence("lenses")) {
+      const core::FileKey lens{name, "lenses[" + std::to_string(i++) + "]."};
+      const std::string device = lens.text(node, "device", true);
+      if (!metadata.lenses.emplace(device, geometry::read_lens_fields(node, name, lens.where)).second) {
+        lens.fail("device", "'" + device + "' is listed twice");
+      }
     }
-    for (const auto& node : fs["heads"]) {
+    i = 0;
+    for (const auto& node : sequence("heads")) {
+      const core::FileKey at{name, "heads[" + std::to_string(i++) + "]."};
+      const std::string device = at.text(node, "device", true);
       RunMetadata::HeadGeometry head;
-      head.baseline_m = double(node["baseline_m"]);
-      head.limits = {double(node["tilt_min_rad"]), double(node["tilt_max_rad"]), double(node["vergence_min_rad"]),
-                     double(node["vergence_max_rad"])};
-      cv::Mat left, right;
-      node["mount_left"] >> left;
-      node["mount_right"] >> right;
-      head.mount_left = mat_to_isometry(left, name, "mount_left");
-      head.mount_right = mat_to_isometry(right, name, "mount_right");
-      if (!(head.baseline_m > 0.0)) throw core::ParseError(name, 0, "head baseline_m must be positive");
-      metadata.heads.emplace(std::string(node["device"]), head);
+      head.baseline_m = at.finite(node, "baseline_m");
+      head.limits = {at.finite(node, "tilt_min_rad"), at.finite(node, "tilt_max_rad"),
+                     at.finite(node, "vergence_min_rad"),
+                     at.finite(node, "vergence_max_rad")};
+      head.mount_left = mat_to_isometry(at.matrix(node, "mount_left", CV_64F, 4), at, "mount_left");
+      head.mount_right = mat_to_isometry(at.matrix(node, "mount_right", CV_64F, 4), at, "mount_right");
+      try {  // what ReplayHead will build: refused here, with the file, not later
+        geometry::StereoHead<double> check(head.baseline_m, head.limits, head.mount_left, head.mount_right);
+      } catch (const core::InvalidArgument& e) {
+        throw core::ParseError(name, 0, at.where + "head geometry: " + e.what());
+      }
+      if (!metadata.heads.emplace(device, head).second) at.fail("device", "'" + device + "' is listed twice");
     }
-    const cv::FileNode configuration = fs["configuration"];
+    const cv::FileNode configuration = root["configuration"];
+    if (!configuration.empty() && !configuration.isMap()) key.fail("configuration", "must be a map");
     for (auto it = configuration.begin(); it != configuration.end(); ++it) {
+      if (!(*it).isString()) key.fail("configuration." + (*it).name(), "must be a string");
       metadata.configuration[(*it).name()] = std::string(*it);
     }
-  } catch (const cv::Exception& e) {
-    throw core::ParseError(name, 0, "malformed: " + e.msg);
-  }
-  return metadata;
+    return metadata;
+  });
 }
 
 }  // namespace activesense::replay

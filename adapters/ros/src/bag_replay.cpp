@@ -1,7 +1,10 @@
 #include "activesense/ros/bag_replay.hpp"
 
 #include <algorithm>
+#include <cstdint>
+#include <fstream>
 #include <limits>
+#include <system_error>
 
 #include <rosbag/bag.h>
 #include <rosbag/view.h>
@@ -29,6 +32,55 @@ core::Stamp stamp_of(const Message& message, const rosbag::MessageInstance& inst
   return message.header.stamp.isZero() ? to_stamp(instance.getTime()) : to_stamp(message.header.stamp);
 }
 
+// A little-endian uint32 at the stream's position; false at the end.
+bool read_u32(std::istream& in, std::uint32_t& value) {
+  unsigned char b[4];
+  if (!in.read(reinterpret_cast<char*>(b), 4)) return false;
+  value = std::uint32_t(b[0]) | std::uint32_t(b[1]) << 8 | std::uint32_t(b[2]) << 16 | std::uint32_t(b[3]) << 24;
+  return true;
+}
+
+// A ROS bag 2.0 is "#ROSBAG V2.0\n" and records <header_len><header><data_len><data>, a header
+// being fields <field_len><name>=<value>. librosbag trusts these lengths: it reads past a
+// header's end and allocates what a length declares (4 GB for a 15-byte file). Every record of
+// [begin, end), and of an uncompressed chunk's data, is checked to lie within its parent before
+// librosbag reads the file. Returns why a record is malformed, or "" when all are whole.
+std::string check_bag_records(std::istream& in, std::uint64_t begin, std::uint64_t end, bool top) {
+  std::uint64_t at = begin;
+  while (at < end) {
+    const std::string where = "the record at byte " + std::to_string(at);
+    std::uint32_t header_length = 0, data_length = 0;
+    in.seekg(std::streamoff(at));
+    if (end - at < 4 || !read_u32(in, header_length)) return where + " is cut short";
+    if (header_length > end - at - 4) return where + " declares a header longer than its file or chunk";
+    std::string header(header_length, '\0');
+    if (!in.read(header.data(), std::streamsize(header_length))) return where + " is cut short";
+    std::string op, compression;
+    for (std::size_t field = 0; field < header.size();) {
+      if (header.size() - field < 4) return where + " has a field cut short";
+      const auto* b = reinterpret_cast<const unsigned char*>(header.data() + field);
+      const std::uint32_t length =
+          std::uint32_t(b[0]) | std::uint32_t(b[1]) << 8 | std::uint32_t(b[2]) << 16 | std::uint32_t(b[3]) << 24;
+      if (length > header.size() - field - 4) return where + " has a field longer than its header";
+      const std::string text = header.substr(field + 4, length);
+      const std::size_t equals = text.find('=');
+      if (equals == std::string::npos) return where + " has a header field without '='";
+      if (text.compare(0, equals, "op") == 0) op = text.substr(equals + 1);
+      if (text.compare(0, equals, "compression") == 0) compression = text.substr(equals + 1);
+      field += 4 + length;
+    }
+    at += 4 + std::uint64_t(header_length);
+    if (end - at < 4 || !read_u32(in, data_length)) return where + " is cut short before its data";
+    if (data_length > end - at - 4) return where + " declares data longer than its file or chunk";
+    if (top && op == std::string(1, '\x05') && compression == "none") {
+      const std::string inner = check_bag_records(in, at + 4, at + 4 + data_length, false);
+      if (!inner.empty()) return inner;
+    }
+    at += 4 + std::uint64_t(data_length);
+  }
+  return "";
+}
+
 }  // namespace
 
 class BagReader::Impl {
@@ -37,12 +89,27 @@ class BagReader::Impl {
 };
 
 BagReader::BagReader(const std::filesystem::path& file) : file_(file), impl_(std::make_unique<Impl>()) {
-  if (!std::filesystem::is_regular_file(file)) throw core::ParseError(file.string(), 0, "no such bag file");
+  std::error_code error;
+  if (!std::filesystem::is_regular_file(file, error)) throw core::ParseError(file.string(), 0, "no such bag file");
+  {
+    std::ifstream in(file, std::ios::binary);
+    const std::string magic = "#ROSBAG V2.0\n";
+    std::string start(magic.size(), '\0');
+    if (in.read(start.data(), std::streamsize(start.size())) && start == magic) {
+      const std::string reason = check_bag_records(in, magic.size(), std::filesystem::file_size(file, error), true);
+      if (!reason.empty()) throw core::ParseError(file.string(), 0, "not a readable ROS 1 bag: " + reason);
+    }
+  }
   try {
     impl_->bag.open(file.string(), rosbag::bagmode::Read);
     rosbag::View view(impl_->bag);
     for (const rosbag::ConnectionInfo* connection : view.getConnections()) {
-      const std::string name = global_topic(connection->topic);
+      std::string name;
+      try {
+        name = global_topic(connection->topic);
+      } catch (const core::InvalidArgument&) {
+        throw core::ParseError(file.string(), 0, "a connection names no topic ('" + connection->topic + "')");
+      }
       TopicInfo& info = topics_[name];
       if (!info.type.empty() && info.type != connection->datatype) {
         throw core::ParseError(file.string(), 0, "topic " + name + " carries both " + info.type + " and " +
@@ -54,7 +121,9 @@ BagReader::BagReader(const std::filesystem::path& file) : file_(file), impl_(std
     for (auto& [name, info] : topics_) {
       info.messages = rosbag::View(impl_->bag, rosbag::TopicQuery(names_in_bag_.at(name))).size();
     }
-  } catch (const rosbag::BagException& error) {
+  } catch (const core::ParseError&) {
+    throw;
+  } catch (const std::exception& error) {  // rosbag::BagException, ros::Exception, std::bad_alloc
     throw core::ParseError(file.string(), 0,
                            std::string("not a readable ROS 1 bag (truncated, unindexed or not a bag): ") + error.what());
   }
@@ -107,7 +176,7 @@ BagCamera::BagCamera(BagReader& bag, const CameraTopics& topics) : bag_(bag) {
       }
     }
     cursor_ = std::make_unique<Cursor>(bag.impl().bag, image);
-  } catch (const rosbag::BagException& error) {
+  } catch (const std::exception& error) {  // rosbag::BagException, ros::serialization::StreamOverrunException
     throw core::ParseError(bag.file().string(), 0, "reading " + global_topic(info) + ": " + error.what());
   }
   if (calibration_.empty()) {
@@ -171,7 +240,7 @@ BagJointStates::BagJointStates(BagReader& bag, const std::string& topic, const s
                                effort ? message->effort[i] : nan, stamp});
       }
     }
-  } catch (const rosbag::BagException& error) {
+  } catch (const std::exception& error) {  // rosbag::BagException, ros::serialization::StreamOverrunException
     throw core::ParseError(bag.file().string(), 0, "reading " + global_topic(topic) + ": " + error.what());
   }
   for (const auto& joint : joints) {

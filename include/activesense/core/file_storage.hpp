@@ -10,6 +10,7 @@
 #include <cmath>
 #include <cstddef>
 #include <exception>
+#include <limits>
 #include <string>
 #include <utility>
 
@@ -67,6 +68,10 @@ struct FileKey {
                     detail::describe(result));
     }
     return result;
+  }
+  /// The number at `key`, any finite value.
+  double finite(const cv::FileNode& node, const std::string& key) const {
+    return number(node, key, -std::numeric_limits<double>::max(), std::numeric_limits<double>::max());
   }
   /// The number at `key` when present, else `fallback`.
   double number_or(const cv::FileNode& node, const std::string& key, double fallback, double lo, double hi) const {

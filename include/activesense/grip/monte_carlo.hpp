@@ -78,7 +78,8 @@ class MonteCarloLearner {
   const LearnerParameters<Scalar>& parameters() const { return parameters_; }
 
   /// Records an episode and its returns. Throws core::InvalidArgument (recording nothing) for
-  /// an empty episode, non-finite values or a rating outside [0, MAX].
+  /// an empty episode, non-finite values, a rating outside [0, MAX] or returns whose sum over a
+  /// state-action pair is not finite.
   void add_episode(const std::vector<GripStep<Scalar>>& steps) {
     core::require(!steps.empty(), "episode", steps.size(), "must have at least one step");
     for (const auto& step : steps) {
@@ -93,12 +94,21 @@ class MonteCarloLearner {
       future = steps[t].rating - parameters_.cost(steps[t].action_rad) + parameters_.discount * future;
       returns[t] = future;
     }
+    // The pairs' sums with this episode, checked finite before anything is recorded (ratings
+    // and costs near the largest Scalar overflow when added).
+    std::map<Key, Stats> updated;
     for (std::size_t t = 0; t < steps.size(); ++t) {
       const Key key{steps[t].object_class, core::wrap_two_pi(steps[t].pose_rad), core::wrap_two_pi(steps[t].action_rad)};
-      auto& stats = pairs_[key];
-      stats.sum += returns[t];
-      ++stats.count;
+      auto [it, fresh] = updated.try_emplace(key);
+      if (fresh) {
+        const auto old = pairs_.find(key);
+        if (old != pairs_.end()) it->second = old->second;
+      }
+      it->second.sum += returns[t];
+      ++it->second.count;
+      core::require_finite("sum of returns of a state-action pair", it->second.sum);
     }
+    for (const auto& [key, stats] : updated) pairs_[key] = stats;
     episodes_.push_back(steps);
   }
 

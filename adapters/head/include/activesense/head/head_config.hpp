@@ -64,8 +64,10 @@ struct HeadConfig {
 /// Reads and checks a head configuration. Throws core::ParseError naming the file and the key
 /// for a missing or unreadable file, a missing key, a value of the wrong kind, an unknown
 /// device or axis, a sign other than +-1, a servo id outside 0..252, an unsupported baud rate,
-/// a joint on a device without its section, two joints on the same axis or servo, or limits
-/// or baseline the head geometry rejects.
+/// a reply timeout that is not a whole number of milliseconds in [1, 600000], an empty port, a
+/// limit or offset beyond +-360 degrees, a joint on a device without its section, two joints on
+/// the same axis or servo, or limits or baseline the head geometry rejects; any exception of
+/// OpenCV's parser becomes a ParseError too.
 HeadConfig load_head_config(const std::string& file);
 
 /// The devices a configuration names, opened on their ports, and the head on them. The ports
