@@ -23,6 +23,17 @@ option(ACTIVESENSE_BUILD_ADAPTERS "Build the device adapters (each a CMake compo
 option(ACTIVESENSE_INSTALL "Generate the install rules and the package config" ${PROJECT_IS_TOP_LEVEL})
 option(ACTIVESENSE_WARNINGS_AS_ERRORS "Treat warnings in the project's own targets as errors" OFF)
 option(ACTIVESENSE_SANITIZE "Build the project's own targets with AddressSanitizer and UBSan" OFF)
+# libFuzzer targets of every parser (tests/fuzz), built when the compiler is clang.
+if(CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+  set(_activesense_fuzz_default ON)
+else()
+  set(_activesense_fuzz_default OFF)
+endif()
+option(ACTIVESENSE_BUILD_FUZZERS "Build the libFuzzer targets (tests/fuzz; needs clang), ctest label fuzz"
+       ${_activesense_fuzz_default})
+if(ACTIVESENSE_BUILD_FUZZERS AND NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+  message(FATAL_ERROR "ACTIVESENSE_BUILD_FUZZERS needs clang's libFuzzer; the compiler is ${CMAKE_CXX_COMPILER_ID}")
+endif()
 
 # The real data beside the project (../shared/data); tests that need it are registered only
 # when it is found.

@@ -17,3 +17,8 @@ if(ACTIVESENSE_SANITIZE)
     target_compile_options(activesense_project_options INTERFACE -Wno-maybe-uninitialized)
   endif()
 endif()
+# With the fuzzers built, the project's own code (the adapters the fuzz targets link) carries
+# libFuzzer's coverage instrumentation.
+if(ACTIVESENSE_BUILD_FUZZERS)
+  target_compile_options(activesense_project_options INTERFACE -fsanitize=fuzzer-no-link)
+endif()

@@ -162,3 +162,7 @@ if(TARGET activesense_ros)
     target_link_libraries(test_ros_data PRIVATE activesense_ros)
   endif()
 endif()
+
+if(ACTIVESENSE_BUILD_FUZZERS)
+  add_subdirectory(fuzz)
+endif()

@@ -1,0 +1,37 @@
+# libFuzzer targets, one per parser (docs/reliability.md), with AddressSanitizer and UBSan. ctest
+# (label fuzz) replays each target's committed corpus (its seeds and every reproducer found), then
+# fuzzes it for ACTIVESENSE_FUZZ_SECONDS from that corpus; new inputs go to the build tree, never
+# into the source tree.
+set(ACTIVESENSE_FUZZ_SECONDS 10 CACHE STRING "How long ctest fuzzes each target, in seconds")
+set(_activesense_fuzz_flags -fsanitize=fuzzer,address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer)
+
+# activesense_add_fuzzer(<name> [libraries...]): fuzz_<name> from <name>.cpp, its corpus in corpus/<name>.
+function(activesense_add_fuzzer name)
+  add_executable(fuzz_${name} ${name}.cpp)
+  target_link_libraries(fuzz_${name} PRIVATE activesense activesense_project_options ${ARGN})
+  target_include_directories(fuzz_${name} PRIVATE "${PROJECT_SOURCE_DIR}/tests")
+  target_compile_options(fuzz_${name} PRIVATE ${_activesense_fuzz_flags})
+  target_link_options(fuzz_${name} PRIVATE ${_activesense_fuzz_flags})
+  set(corpus "${CMAKE_CURRENT_SOURCE_DIR}/corpus/${name}")
+  set(work "${CMAKE_CURRENT_BINARY_DIR}/work/${name}")
+  file(MAKE_DIRECTORY "${work}/corpus")
+  add_test(NAME "fuzz: ${name} replays its corpus" COMMAND fuzz_${name} -runs=0 "${corpus}")
+  add_test(NAME "fuzz: ${name} for ${ACTIVESENSE_FUZZ_SECONDS} s"
+           COMMAND fuzz_${name} -max_total_time=${ACTIVESENSE_FUZZ_SECONDS} -timeout=20 -print_final_stats=1
+                   "-artifact_prefix=${work}/" "${work}/corpus" "${corpus}")
+  set_tests_properties("fuzz: ${name} replays its corpus" "fuzz: ${name} for ${ACTIVESENSE_FUZZ_SECONDS} s"
+                       PROPERTIES LABELS fuzz)
+endfunction()
+
+activesense_add_fuzzer(wavelet_model)
+activesense_add_fuzzer(lens_file)
+activesense_add_fuzzer(grip_samples)
+if(TARGET activesense_replay)
+  activesense_add_fuzzer(run_metadata activesense_replay)
+  activesense_add_fuzzer(run_log activesense_replay)
+endif()
+if(TARGET activesense_head)
+  activesense_add_fuzzer(head_config activesense_head)
+  activesense_add_fuzzer(ptu_replies activesense_ptu)
+  activesense_add_fuzzer(dynamixel_packets activesense_dynamixel)
+endif()
