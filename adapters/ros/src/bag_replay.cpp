@@ -89,14 +89,14 @@ class BagReader::Impl {
 };
 
 BagReader::BagReader(const std::filesystem::path& file) : file_(file), impl_(std::make_unique<Impl>()) {
-  std::error_code error;
-  if (!std::filesystem::is_regular_file(file, error)) throw core::ParseError(file.string(), 0, "no such bag file");
+  std::error_code io;
+  if (!std::filesystem::is_regular_file(file, io)) throw core::ParseError(file.string(), 0, "no such bag file");
   {
     std::ifstream in(file, std::ios::binary);
     const std::string magic = "#ROSBAG V2.0\n";
     std::string start(magic.size(), '\0');
     if (in.read(start.data(), std::streamsize(start.size())) && start == magic) {
-      const std::string reason = check_bag_records(in, magic.size(), std::filesystem::file_size(file, error), true);
+      const std::string reason = check_bag_records(in, magic.size(), std::filesystem::file_size(file, io), true);
       if (!reason.empty()) throw core::ParseError(file.string(), 0, "not a readable ROS 1 bag: " + reason);
     }
   }
