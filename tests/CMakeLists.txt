@@ -88,7 +88,7 @@ if(TARGET activesense_sim)
   target_link_libraries(test_task PRIVATE activesense_sim)
 endif()
 if(TARGET activesense_sim AND TARGET activesense_replay)
-  activesense_add_test_module(replay replay/test_replay.cpp)
+  activesense_add_test_module(replay replay/test_fault_matrix.cpp replay/test_replay.cpp)
   target_link_libraries(test_replay PRIVATE activesense_sim activesense_replay)
 endif()
 
