@@ -243,7 +243,7 @@ void script_pan_replies(ScriptedTransport& unit, const std::vector<std::string>&
 
 }  // namespace test_ptu_protocol_hostile
 
-TEST_CASE("PTU replies out of range are invalid readings, never converted", "[ptu]") {
+TEST_CASE("PTU replies out of range are invalid readings and never converted", "[ptu]") {
   using test_ptu_protocol_hostile::script_pan_replies;
   for (const auto& pan : std::vector<std::vector<std::string>>{
            {"185.1428", "-1e30", "1e30", "0", "6000"},  // lround made these LONG_MIN

@@ -112,7 +112,7 @@ void check_device_failure(RecordedTask& t, const as::task::TaskReport& report, a
 
 }  // namespace test_fault_matrix
 
-TEST_CASE("fault matrix: a camera that stops delivering fails the run, stops the base, and the recording replays the timeout") {
+TEST_CASE("fault matrix: a camera that stops delivering fails the run and stops the base and the recording replays the timeout") {
   test_fault_matrix::RecordedTask t;
   // After the operator's selection (its settling frames) and a few seconds of the approach.
   t.robot.left_camera().inject_fault(DeviceStatus::timeout, t.robot.world().now() + 6s);
@@ -127,7 +127,7 @@ TEST_CASE("fault matrix: a camera that stops delivering fails the run, stops the
   CHECK(run.next("base", "stop"));  // the task's stop reached the base and its record
 }
 
-TEST_CASE("fault matrix: a base whose odometry stops answering fails the run, stop still reaches it, recorded") {
+TEST_CASE("fault matrix: a base whose odometry stops answering fails the run and stop still reaches it and the failure is recorded") {
   test_fault_matrix::RecordedTask t;
   t.robot.base().inject_fault(DeviceStatus::fault, t.robot.world().now() + 6s);
   test_fault_matrix::check_device_failure(t, t.run(2000), as::task::DeviceCall::base_odometry, DeviceStatus::fault);
@@ -143,7 +143,7 @@ TEST_CASE("fault matrix: a base whose odometry stops answering fails the run, st
   CHECK(last == DeviceStatus::fault);  // the failed read is in the recording, replayed as such
 }
 
-TEST_CASE("fault matrix: a base that ignores its commands fails the run by the phase timeout, stopped") {
+TEST_CASE("fault matrix: a base that ignores its commands fails the run by the phase timeout and stands still") {
   test_fault_matrix::RecordedTask t(true);
   t.parameters.phase_timeout_s = 3.0;
   const auto& report = t.run(2000);

@@ -402,7 +402,7 @@ std::string metadata_with(const fs::path& folder, const std::string& from, const
 
 }  // namespace test_replay_hostile
 
-TEST_CASE("replay: a failed call's record, which carries no fields, is replayed as that failure") {
+TEST_CASE("replay: a failed call's record carries no fields and is replayed as that failure") {
   const fs::path folder = fresh_folder("failed_records");
   copy_run(recorded_run(), folder);
   auto lines = lines_of(folder / "run.log");
@@ -422,7 +422,7 @@ TEST_CASE("replay: a failed call's record, which carries no fields, is replayed 
   fs::remove_all(folder);
 }
 
-TEST_CASE("replay: hostile records are refused while reading, so that replaying cannot throw") {
+TEST_CASE("replay: hostile records are refused while reading so that replaying cannot throw") {
   using test_replay_hostile::read_with;
   const fs::path folder = fresh_folder("hostile");
   CHECK(read_with(folder, "0 camera_left frame ok 60 frames/camera_left_00000060.png").empty());

@@ -227,7 +227,7 @@ TEST_CASE("ros bag: record lengths beyond their file are refused before librosba
   fs::remove(file);
 }
 
-TEST_CASE("ros bag: a connection on topic / is a parse error, not an invalid argument") {
+TEST_CASE("ros bag: a connection on topic / is a parse error and not an invalid argument") {
   const fs::path file = temp_bag("slash");
   {
     rosbag::Bag bag(file.string(), rosbag::bagmode::Write);
