@@ -30,11 +30,12 @@ as::sim::World& fixated_world(double zoom) {
 // The left camera of a world whose base has not turned (yaw 0), as the renderer sees it.
 as::sim::WorldCamera left_camera(const as::sim::World& world) {
   as::sim::WorldCamera camera;
-  camera.intrinsics = world.lens_model().intrinsics(world.lens_position(Side::left));
   const auto t = world.truth();
+  camera.intrinsics = t.cameras[0].intrinsics;
+  camera.distortion_k1 = t.distortion_k1[0];
   Eigen::Isometry3d world_from_head = Eigen::Isometry3d::Identity();
   world_from_head.translation() = Eigen::Vector3d(t.robot.x_m, t.robot.y_m, 0.0) + world.parameters().robot.head_in_base_m;
-  camera.world_from_camera = world_from_head * world.head_model().head_from_camera(Side::left, t.joints);
+  camera.world_from_camera = world_from_head * t.cameras[0].head_from_camera;
   return camera;
 }
 

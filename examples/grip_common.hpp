@@ -33,14 +33,18 @@ inline std::vector<as::classify::TrainingView> turntable_views(const as::sim::Wo
 
 // The operator, zooming as the task will (zoom planning, or the task's fixed focal length), and
 // marking a region of the size of the task's templates.
-inline as::task::TargetSelector operator_selection(as::sim::SimRobot& robot,
-                                                   const as::task::GrippingTaskParameters& parameters) {
+inline as::sim::OperatorParameters operator_parameters(const as::task::GrippingTaskParameters& parameters) {
   as::sim::OperatorParameters o;
   if (!parameters.vision.zoom_planning) o.focal_px = parameters.vision.fixed_focal_px;
   o.template_footprint_m = parameters.vision.template_footprint_m;
   o.min_region_px = parameters.vision.min_template_px;
   o.max_region_px = parameters.vision.tracking.template_px;
-  return as::sim::operator_selection(robot, o);
+  return o;
+}
+
+inline as::task::TargetSelector operator_selection(as::sim::SimRobot& robot,
+                                                   const as::task::GrippingTaskParameters& parameters) {
+  return as::sim::operator_selection(robot, operator_parameters(parameters));
 }
 
 // The robot's devices for the task.
@@ -55,10 +59,12 @@ inline as::task::GrippingTaskParameters task_parameters(const as::sim::WorldPara
 }
 
 // Section 3.1: the robot in front of the object classifies it, moves around it by a random
-// amount, and the judge (the rating oracle) rates the result; `trials` times. Returns the learner.
+// amount, and the judge (the rating oracle, one session's) rates the result; `trials` times.
+// Returns the learner.
 inline as::grip::MonteCarloLearner<double> train_grip(const as::sim::WorldParameters& world_parameters,
                                                       const as::classify::PoseClassifier& classifier, int trials,
-                                                      std::uint64_t seed, bool verbose, bool trace = false) {
+                                                      std::uint64_t seed, bool verbose, bool trace = false,
+                                                      const as::sim::RatingOracleParameters& judge_parameters = {}) {
   as::sim::WorldParameters p = world_parameters;
   p.seed = seed;
   p.robot_start = {-1.5, 0.0, 0.0};
@@ -66,7 +72,7 @@ inline as::grip::MonteCarloLearner<double> train_grip(const as::sim::WorldParame
   auto parameters = task_parameters(p);
   parameters.phase_timeout_s = 120.0;
   std::mt19937_64 judge_rng(seed + 7);
-  const as::sim::RatingOracle oracle;
+  const as::sim::RatingOracle oracle(judge_parameters, judge_rng);
   const as::task::GrippingTask* running = nullptr;
   const as::task::Judge judge = [&]() -> std::optional<int> {
     const int rating = oracle.rate(robot.world(), judge_rng);

@@ -167,6 +167,55 @@ Outcome run_experiment(const Experiment& e, const as::classify::PoseClassifier& 
   return out;
 }
 
+// Every parameter of the simulated world the experiments ran in (the seed, start and object
+// yaw are per run), of its operator and of its judge: the JSON's `world` object.
+void write_world(cv::FileStorage& fs, const as::sim::WorldParameters& w, const as::sim::OperatorParameters& o,
+                 const as::sim::RatingOracleParameters& judge) {
+  const auto deg = [](double rad) { return as::core::rad_to_deg(rad); };
+  const auto& b = w.object;
+  fs << "world" << "{";
+  fs << "object" << "{" << "semi_axis_x_m" << b.semi_axis_x_m << "semi_axis_y_m" << b.semi_axis_y_m << "height_m"
+     << b.height_m << "stand_height_m" << b.stand_height_m << "stand_radius_m" << b.stand_radius_m << "grip_poses_deg"
+     << "[";
+  for (const double g : b.grip_poses_rad) fs << deg(g);
+  fs << "]" << "grip_acceptance_deg" << deg(b.grip_acceptance_rad) << "texture_seed" << int(b.texture_seed) << "}";
+  const auto& r = w.robot;
+  fs << "robot" << "{" << "max_speed_m_s" << r.max_speed_m_s << "max_omega_deg_s" << deg(r.max_omega_rad_s)
+     << "max_acceleration_m_s2" << r.max_acceleration_m_s2 << "max_angular_acceleration_deg_s2"
+     << deg(r.max_angular_acceleration_rad_s2) << "slip_sd" << r.slip_sd << "motion_noise_sd" << r.motion_noise_sd
+     << "head_in_base_m" << "[" << r.head_in_base_m.x() << r.head_in_base_m.y() << r.head_in_base_m.z() << "]"
+     << "baseline_m" << r.baseline_m << "head_speed_deg_s" << deg(r.head_speed_rad_s) << "head_latency_s"
+     << r.head_latency_s << "encoder_noise_deg" << deg(r.encoder_noise_rad) << "width" << r.width << "height"
+     << r.height << "wide_focal_px" << r.wide_focal_px << "zoom_ratio" << r.zoom_ratio << "lens_range" << r.lens_range
+     << "lens_speed_per_s" << r.lens_speed_per_s << "lens_latency_s" << r.lens_latency_s << "calibrated_sigma_px"
+     << r.calibrated_sigma_px << "gripper_mouth_x_m" << r.gripper_mouth_x_m << "gripper_palm_x_m" << r.gripper_palm_x_m
+     << "gripper_max_lateral_m" << r.gripper_max_lateral_m << "gripper_min_intrusion_m" << r.gripper_min_intrusion_m
+     << "gripper_motion_s" << r.gripper_motion_s << "lift_motion_s" << r.lift_motion_s << "lift_height_m"
+     << r.lift_height_m << "}";
+  const auto& v = w.render;
+  fs << "render" << "{" << "frame_period_s" << v.frame_period_s << "noise_sd" << v.noise_sd << "blur_sigma_px"
+     << v.blur_sigma_px << "lighting_amplitude" << v.lighting_amplitude << "lighting_period_s" << v.lighting_period_s
+     << "}";
+  const auto& h = w.head_error;
+  fs << "head_error" << "{" << "vergence_toe_in_deg" << deg(h.vergence_toe_in_rad) << "vergence_offset_sd_deg"
+     << deg(h.vergence_offset_sd_rad) << "tilt_offset_sd_deg" << deg(h.tilt_offset_sd_rad)
+     << "optical_centre_offset_sd_m" << h.optical_centre_offset_sd_m << "baseline_error_sd_m" << h.baseline_error_sd_m
+     << "encoder_offset_sd_deg" << deg(h.encoder_offset_sd_rad) << "}";
+  const auto& l = w.lens_error;
+  fs << "lens_error" << "{" << "principal_point_travel_sd_px" << l.principal_point_travel_sd_px << "focal_error_sd"
+     << l.focal_error_sd << "principal_point_error_sd_px" << l.principal_point_error_sd_px << "distortion_k1_wide"
+     << l.distortion_k1_wide << "distortion_k1_sd" << l.distortion_k1_sd << "}";
+  fs << "operator" << "{" << "fixed_zoom_focal_px" << w.robot.wide_focal_px << "object_width_px" << o.object_width_px
+     << "object_width_m" << o.object_width_m << "template_footprint_m" << o.template_footprint_m << "min_region_px"
+     << o.min_region_px << "max_region_px" << o.max_region_px << "centring_steps" << o.centring_steps
+     << "settle_frames" << o.settle_frames << "zoom_settle_frames" << o.zoom_settle_frames << "click_position_sd_px"
+     << o.click_position_sd_px << "click_size_sd" << o.click_size_sd << "}";
+  fs << "judge" << "{" << "width_deg" << deg(judge.width_rad) << "noise_sd" << judge.noise_sd << "rating_bias_sd"
+     << judge.rating_bias_sd << "angle_bias_sd_deg" << deg(judge.angle_bias_sd_rad) << "wrong_rating_probability"
+     << judge.wrong_rating_probability << "}";
+  fs << "}";
+}
+
 double percentile(std::vector<double> v, double q) {
   v.erase(std::remove_if(v.begin(), v.end(), [](double x) { return !std::isfinite(x); }), v.end());
   if (v.empty()) return not_measured;
@@ -415,6 +464,9 @@ int main(int argc, char** argv) {
     fs << "distance_error_mm" << "{" << "mean" << distance_stats.mean << "sd" << distance_stats.sd << "}";
     fs << "position_rms_m" << "{" << "fixed_zoom" << rms_fixed << "zoom_planning" << rms_planned << "}";
     fs << "training_s" << training_s << "wall_s" << wall_s;
+    auto zoomed = parameters;
+    zoomed.vision.zoom_planning = true;
+    write_world(fs, as::sim::WorldParameters{}, demo::operator_parameters(zoomed), as::sim::RatingOracleParameters{});
     fs.release();
     std::printf("figures written to %s\n", json.c_str());
   }

@@ -68,8 +68,8 @@ struct BagReplay {
   as::hw::StereoRig rig{left, right, left_lens, right_lens, head, 1ms};
   explicit BagReplay(const fs::path& file, const as::sim::World& world)
       : bag(file), left(bag, topics.left_camera), right(bag, topics.right_camera),
-        left_lens(bag, world.lens_model(), topics.joint_states, topics.zoom_left_joint, &left),
-        right_lens(bag, world.lens_model(), topics.joint_states, topics.zoom_right_joint, &right),
+        left_lens(bag, world.lens_model(as::geometry::Side::left), topics.joint_states, topics.zoom_left_joint, &left),
+        right_lens(bag, world.lens_model(as::geometry::Side::right), topics.joint_states, topics.zoom_right_joint, &right),
         head(bag, world.head_model(), topics.joint_states, topics.head_joints) {
     for (as::hw::Device* d : std::initializer_list<as::hw::Device*>{&left, &right, &left_lens, &right_lens, &head}) {
       REQUIRE(as::hw::bring_up(*d) == DeviceStatus::ok);

@@ -6,7 +6,6 @@
 
 #include "activesense/geometry/projection.hpp"
 #include "activesense/sim/devices.hpp"
-#include "activesense/sim/rating_oracle.hpp"
 #include "activesense/task/base_controllers.hpp"
 
 namespace as = activesense;
@@ -19,7 +18,8 @@ as::sim::WorldParameters quiet_world() {
   p.render.noise_sd = 0.0;
   p.render.blur_sigma_px = 0.0;
   p.render.lighting_amplitude = 0.0;
-  p.robot.focal_error_sd = 0.0;
+  p.head_error = as::sim::HeadCalibrationError::ideal();
+  p.lens_error = as::sim::LensCalibrationError::ideal();
   p.robot.encoder_noise_rad = 0.0;
   return p;
 }
@@ -32,12 +32,7 @@ void settle(as::sim::World& world, int frames = 60) {
 // The stereo cameras as the sim renders them (true state), in the head frame.
 as::geometry::StereoCameras<double> true_cameras(const as::sim::World& world) {
   const auto t = world.truth();
-  const auto k = [&](int i) {
-    auto intrinsics = world.lens_model().intrinsics(world.lens_position(i == 0 ? Side::left : Side::right));
-    intrinsics.fx = intrinsics.fy = t.focal_px[i];
-    return intrinsics;
-  };
-  return world.head_model().cameras(t.joints, k(0), k(1));
+  return {t.cameras[0], t.cameras[1]};
 }
 
 }  // namespace
@@ -127,7 +122,7 @@ TEST_CASE("sim: the object's silhouette is centred on the projected axis and sca
     return double(last - first + 1);
   };
   const double wide = width_at(0.0), zoomed = width_at(500.0);
-  const double ratio = world.lens_model().intrinsics(500.0).fx / world.lens_model().intrinsics(0.0).fx;
+  const double ratio = world.lens_model(Side::left).intrinsics(500.0).fx / world.lens_model(Side::left).intrinsics(0.0).fx;
   CHECK(zoomed / wide == Approx(ratio).epsilon(0.05));
 }
 
@@ -270,30 +265,6 @@ TEST_CASE("sim: head and lens commands act after their latency, at their speed")
   CHECK(world.lens_moving(Side::left));
 }
 
-TEST_CASE("sim: the rating oracle follows the true grip angle error") {
-  as::sim::WorldParameters p = quiet_world();
-  std::mt19937_64 rng(1);
-  as::sim::RatingOracle exact{as::core::deg_to_rad(25.0), 0.0};
-  for (const double deg : {90.0, 100.0, 130.0, 180.0}) {
-    p.object_pose.yaw_rad = as::core::deg_to_rad(deg);
-    p.robot_start = {-1.0, 0.0, 0.0};
-    as::sim::World world(p);
-    const double e = deg - 90.0;
-    CHECK(exact.rate(world, rng) == std::lround(10.0 * std::exp(-0.5 * (e / 25.0) * (e / 25.0))));
-  }
-  as::sim::RatingOracle noisy{as::core::deg_to_rad(25.0), 1.5};
-  p.object_pose.yaw_rad = as::core::deg_to_rad(110.0);
-  as::sim::World world(p);
-  int differ = 0;
-  const int reference = exact.rate(world, rng);
-  for (int i = 0; i < 100; ++i) {
-    const int r = noisy.rate(world, rng);
-    CHECK((r >= 0 && r <= 10));
-    differ += r != reference;
-  }
-  CHECK(differ > 20);
-}
-
 TEST_CASE("sim: invalid parameters are rejected with the parameter's name") {
   as::sim::WorldParameters p;
   p.render.noise_sd = -1.0;
@@ -307,4 +278,31 @@ TEST_CASE("sim: invalid parameters are rejected with the parameter's name") {
   p = {};
   p.robot.gripper_palm_x_m = 1.0;
   CHECK_THROWS_WITH(as::sim::World(p), Catch::Contains("gripper_mouth_x_m"));
+}
+
+TEST_CASE("sim: radial distortion bends the rays off the pinhole's, the renderer and pixel() agree") {
+  as::sim::WorldParameters p = quiet_world();
+  as::sim::World world(p);
+  as::sim::WorldCamera camera = world.turntable_camera(0.0, {});
+  const Eigen::Isometry3d camera_from_world = camera.world_from_camera.inverse();
+  camera.distortion_k1 = 0.05;
+  // A corner pixel's ray hits a point that pixel() maps back to that pixel.
+  for (const auto& px : {Eigen::Vector2d(3.0, 4.0), Eigen::Vector2d(630.0, 470.0), Eigen::Vector2d(319.5, 239.5)}) {
+    const auto hit = world.scene().trace(camera, px.x(), px.y());
+    CHECK((camera.pixel(camera_from_world * hit.point) - px).norm() < 1e-6);
+  }
+  // Barrel distortion: a point seen at the image's corner by the pinhole appears nearer the centre.
+  const auto& k = camera.intrinsics;
+  const Eigen::Vector3d corner_ray((0.0 - k.cx) / k.fx, (0.0 - k.cy) / k.fy, 1.0);
+  const Eigen::Vector2d distorted = camera.pixel(corner_ray);
+  CHECK(distorted.x() > 0.5);
+  CHECK(distorted.y() > 0.5);
+  // The image changes toward the corners, not at the centre.
+  cv::Mat pinhole, barrel;
+  as::sim::WorldCamera ideal = camera;
+  ideal.distortion_k1 = 0.0;
+  world.scene().render(ideal, 1.0, pinhole);
+  world.scene().render(camera, 1.0, barrel);
+  CHECK(cv::norm(pinhole(cv::Rect(310, 230, 20, 20)), barrel(cv::Rect(310, 230, 20, 20)), cv::NORM_INF) <= 2.0);
+  CHECK(cv::norm(pinhole(cv::Rect(0, 0, 40, 40)), barrel(cv::Rect(0, 0, 40, 40)), cv::NORM_L1) > 1000.0);
 }

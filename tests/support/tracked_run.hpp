@@ -65,15 +65,15 @@ struct Scenario {
     as::hw::Frame frame;
     for (int i = 0; i < 60; ++i) robot.left_camera().grab(frame, 10ms);
     // The regions the next frame will show the object in (the world holds still meanwhile).
+    // The true cameras (the head and lenses differ from the nominal models by their calibration
+    // error); the distortion is negligible this near the image centre.
     const auto t = world.truth();
-    const auto k = world.lens_model().intrinsics(500.0);
-    const auto cameras = world.head_model().cameras(t.joints, k, k);
     const auto region = [&](const as::geometry::CameraView<double>& view) {
       const auto p = as::geometry::project(view, t.object_in_head);
       return cv::Rect2d(p.pixel.x() - 15.5, p.pixel.y() - 15.5, 32, 32);
     };
-    left_region = region(cameras.left);
-    right_region = region(cameras.right);
+    left_region = region(t.cameras[0]);
+    right_region = region(t.cameras[1]);
   }
 };
 

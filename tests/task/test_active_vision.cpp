@@ -22,7 +22,7 @@ struct Selected {
   explicit Selected(as::task::ActiveVisionParameters parameters = {}) {
     as::sim::OperatorParameters o;
     o.focal_px = 1200.0;
-    o.settle_frames = 60;
+    o.zoom_settle_frames = 60;
     const auto selector = as::sim::operator_selection(robot, o);
     REQUIRE(robot.rig().grab(frame, 100ms) == DeviceStatus::ok);
     vision.emplace(robot.head().geometry(), robot.left_lens().calibration(), robot.right_lens().calibration(),
@@ -64,19 +64,20 @@ TEST_CASE("active vision: without zoom planning the lenses go to the fixed focal
   p.fixed_focal_px = 700.0;
   Selected s(p);
   const auto& lens = s.robot.left_lens().calibration();
+  const auto& right_lens = s.robot.right_lens().calibration();  // each lens has its own table
   auto c = s.vision->command(s.frame, std::nullopt);
   REQUIRE(c.left_position);
   REQUIRE(c.right_position);
   CHECK(*c.left_position == Approx(lens.focal_to_position(700.0)));
-  CHECK(*c.right_position == Approx(lens.focal_to_position(700.0)));
+  CHECK(*c.right_position == Approx(right_lens.focal_to_position(700.0)));
   c = s.vision->command(s.frame, as::task::ClassifierZoom{1500.0});
   REQUIRE(c.left_position);
   CHECK(*c.left_position == Approx(lens.focal_to_position(1500.0)));
-  CHECK(*c.right_position == Approx(lens.focal_to_position(700.0)));
+  CHECK(*c.right_position == Approx(right_lens.focal_to_position(700.0)));
   // At the goal (within the deadband) nothing is sent.
   as::hw::StereoFrame there = s.frame;
   there.left_lens.position = lens.focal_to_position(700.0) + 0.4;
-  there.right_lens.position = lens.focal_to_position(700.0) - 0.4;
+  there.right_lens.position = right_lens.focal_to_position(700.0) - 0.4;
   c = s.vision->command(there, std::nullopt);
   CHECK_FALSE(c.left_position);
   CHECK_FALSE(c.right_position);

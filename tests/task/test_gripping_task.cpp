@@ -30,7 +30,7 @@ as::grip::GripPolicy<double> small_policy() {
 as::task::TargetSelector truth_selector(as::sim::SimRobot& robot, int template_px) {
   as::sim::OperatorParameters o;
   o.focal_px = 1200.0;
-  o.settle_frames = 60;
+  o.zoom_settle_frames = 60;
   o.min_region_px = o.max_region_px = template_px;
   return as::sim::operator_selection(robot, o);
 }

@@ -12,33 +12,37 @@ using namespace std::chrono_literals;
 
 namespace {
 
-// The object's projection in one camera of the frame, by the ground truth.
-Eigen::Vector2d true_pixel(as::sim::SimRobot& robot, const as::hw::StereoFrame& frame, as::geometry::Side side,
-                           const Eigen::Vector3d& point) {
+// The object's projection in one camera, by the ground truth (the true cameras).
+Eigen::Vector2d true_pixel(as::sim::SimRobot& robot, as::geometry::Side side, const Eigen::Vector3d& point) {
   const auto t = robot.world().truth();
-  auto k = frame.left_lens.intrinsics;
-  k.fx = k.fy = t.focal_px[side == as::geometry::Side::left ? 0 : 1];
-  const auto cameras = robot.world().head_model().cameras(t.joints, k, k);
-  return as::geometry::project(side == as::geometry::Side::left ? cameras.left : cameras.right, point).pixel;
+  return as::geometry::project(t.cameras[side == as::geometry::Side::left ? 0 : 1], point).pixel;
+}
+
+// The world without calibration error: re-centring's depth is checked against the true geometry.
+as::sim::WorldParameters calibrated_world() {
+  as::sim::WorldParameters p;
+  p.head_error = as::sim::HeadCalibrationError::ideal();
+  p.lens_error = as::sim::LensCalibrationError::ideal();
+  return p;
 }
 
 cv::Rect2d square_at(const Eigen::Vector2d& c, double s) { return {c.x() - 0.5 * (s - 1.0), c.y() - 0.5 * (s - 1.0), s, s}; }
 
 // A tracker started on the object's true regions after the operator pointed the head at it.
 struct Tracked {
-  as::sim::SimRobot robot{as::sim::WorldParameters{}};
+  as::sim::SimRobot robot{calibrated_world()};
   as::task::StereoTargetTracker tracker;
   as::hw::StereoFrame frame;
   Tracked() {
     as::sim::OperatorParameters o;
     o.focal_px = 1200.0;
-    o.settle_frames = 60;
+    o.zoom_settle_frames = 60;
     as::sim::operator_selection(robot, o);
     REQUIRE(robot.rig().grab(frame, 100ms) == DeviceStatus::ok);
     const Eigen::Vector3d object = robot.world().truth().object_in_head;
     REQUIRE(tracker.initialise(frame, robot.head().geometry(),
-                               square_at(true_pixel(robot, frame, as::geometry::Side::left, object), 32),
-                               square_at(true_pixel(robot, frame, as::geometry::Side::right, object), 32)));
+                               square_at(true_pixel(robot, as::geometry::Side::left, object), 32),
+                               square_at(true_pixel(robot, as::geometry::Side::right, object), 32)));
   }
 };
 

@@ -92,6 +92,22 @@ double near_root(double a, double b, double c) {
 
 }  // namespace
 
+Eigen::Vector2d WorldCamera::pixel(const Eigen::Vector3d& p) const {
+  // The ray's normalised point xu = xd (1 + k1 |xd|^2): solve for |xd| by Newton's method
+  // (monotone for the distortions a lens has, |k1| |xd|^2 < 1/3).
+  const Eigen::Vector2d xu(p.x() / p.z(), p.y() / p.z());
+  const double ru = xu.norm();
+  double rd = ru;
+  for (int i = 0; i < 20 && distortion_k1 != 0.0 && ru > 0.0; ++i) {
+    const double f = rd * (1.0 + distortion_k1 * rd * rd) - ru, df = 1.0 + 3.0 * distortion_k1 * rd * rd;
+    const double step = f / df;
+    rd -= step;
+    if (std::abs(step) < 1e-15) break;
+  }
+  const Eigen::Vector2d xd = ru > 0.0 ? Eigen::Vector2d(xu * (rd / ru)) : xu;
+  return {intrinsics.fx * xd.x() + intrinsics.cx, intrinsics.fy * xd.y() + intrinsics.cy};
+}
+
 void ObjectParameters::validate() const {
   core::require_positive("semi_axis_x_m", semi_axis_x_m);
   core::require_positive("semi_axis_y_m", semi_axis_y_m);
@@ -225,17 +241,19 @@ cv::Rect Scene::object_box(const WorldCamera& camera) const {
   const Eigen::Isometry3d camera_from_world = camera.world_from_camera.inverse();
   const double reach = std::max(object_.semi_axis_x_m, object_.semi_axis_y_m);
   double u0 = inf, v0 = inf, u1 = -inf, v1 = -inf;
+  // The corners, edge midpoints and face centres of the bounding box (27 points, so that the
+  // edges' bending under distortion stays inside).
   const auto add_box = [&](const Eigen::Vector2d& xy, double r, double z0, double z1) {
-    for (int i = 0; i < 8; ++i) {
-      const Eigen::Vector3d corner(xy.x() + (i & 1 ? r : -r), xy.y() + (i & 2 ? r : -r), i & 4 ? z1 : z0);
-      const Eigen::Vector3d p = camera_from_world * corner;
+    for (int i = 0; i < 27; ++i) {
+      const Eigen::Vector3d point(xy.x() + r * (i % 3 - 1), xy.y() + r * (i / 3 % 3 - 1), z0 + 0.5 * (z1 - z0) * (i / 9));
+      const Eigen::Vector3d p = camera_from_world * point;
       if (p.z() <= 1e-3) {
         u0 = v0 = -inf;
         u1 = v1 = inf;
         return;
       }
-      const double u = k.fx * p.x() / p.z() + k.cx, v = k.fy * p.y() / p.z() + k.cy;
-      u0 = std::min(u0, u), u1 = std::max(u1, u), v0 = std::min(v0, v), v1 = std::max(v1, v);
+      const Eigen::Vector2d px = camera.pixel(p);
+      u0 = std::min(u0, px.x()), u1 = std::max(u1, px.x()), v0 = std::min(v0, px.y()), v1 = std::max(v1, px.y());
     }
   };
   const double z0 = object_.stand_height_m + lift_m_;
@@ -246,20 +264,25 @@ cv::Rect Scene::object_box(const WorldCamera& camera) const {
   return cv::Rect(cv::Point(x0 - 1, y0 - 1), cv::Point(x1 + 2, y1 + 2)) & cv::Rect(0, 0, k.width, k.height);
 }
 
-void Scene::render_room_row(const Eigen::Vector3d& o, const Eigen::Vector3d& d0, const Eigen::Vector3d& du,
-                            const std::uint8_t* lit, std::uint8_t* row, int width) const {
+void Scene::render_room_row(const Eigen::Vector3d& o, const RowRays& rays, const std::uint8_t* lit, std::uint8_t* row,
+                            int width) const {
   // The same surfaces and texels as room_texel(), in single precision and without branches in
   // the intersection, so that the compiler vectorises it: positions in the room are below 10 m,
   // so float keeps them to a few micrometres, far under the 1 cm texel.
   const float ox = float(o.x()), oy = float(o.y()), oz = float(o.z());
-  const float ax = float(d0.x()), ay = float(d0.y()), az = float(d0.z());
-  const float bx = float(du.x()), by = float(du.y()), bz = float(du.z());
+  // The ray of pixel u: x c0 + (y c1 + c2 w) with x = (u - cx) / fx and the distortion's
+  // w = 1 / (1 + k1 (x^2 + y^2)).
+  const float c0x = float(rays.c0.x()), c0y = float(rays.c0.y()), c0z = float(rays.c0.z());
+  const float ax = float(rays.y * rays.c1.x()), ay = float(rays.y * rays.c1.y()), az = float(rays.y * rays.c1.z());
+  const float c2x = float(rays.c2.x()), c2y = float(rays.c2.y()), c2z = float(rays.c2.z());
+  const float cx = float(rays.cx), inv_fx = float(rays.inv_fx), k1 = float(rays.k1), y2 = float(rays.y * rays.y);
   const float half = float(room_half_m), top = float(room_height_m);
   const std::uint8_t* floor = floor_.ptr<std::uint8_t>();
   const std::uint8_t* ceiling = ceiling_.ptr<std::uint8_t>();
   const std::uint8_t* wall = wall_.ptr<std::uint8_t>();
   for (int u = 0; u < width; ++u) {
-    const float dx = ax + float(u) * bx, dy = ay + float(u) * by, dz = az + float(u) * bz;
+    const float x = (float(u) - cx) * inv_fx, w = 1.0f / (1.0f + k1 * (x * x + y2));
+    const float dx = x * c0x + ax + w * c2x, dy = x * c0y + ay + w * c2y, dz = x * c0z + az + w * c2z;
     // 1/0 is +-inf: a ray parallel to a pair of walls never meets them.
     const float tx = (std::copysign(half, dx) - ox) / dx;
     const float ty = (std::copysign(half, dy) - oy) / dy;
@@ -288,27 +311,27 @@ void Scene::render(const WorldCamera& camera, double gain, cv::Mat& out) const {
   out.create(k.height, k.width, CV_8U);
   const Eigen::Matrix3d r = camera.world_from_camera.linear();
   const Eigen::Vector3d o = camera.world_from_camera.translation();
-  const Eigen::Vector3d du = r.col(0) / k.fx;
   const cv::Rect box = object_box(camera);
   std::array<std::uint8_t, 256> lit;  // the room's texels under the light
   for (int i = 0; i < 256; ++i) lit[std::size_t(i)] = cv::saturate_cast<std::uint8_t>(float(gain) * float(i));
   Hit hit;
   for (int v = 0; v < k.height; ++v) {
     std::uint8_t* row = out.ptr<std::uint8_t>(v);
-    const Eigen::Vector3d d0 = r * Eigen::Vector3d(-k.cx / k.fx, (v - k.cy) / k.fy, 1.0);
-    render_room_row(o, d0, du, lit.data(), row, k.width);
+    const RowRays rays{r.col(0), r.col(1), r.col(2), (v - k.cy) / k.fy, k.cx, 1.0 / k.fx, camera.distortion_k1};
+    render_room_row(o, rays, lit.data(), row, k.width);
     if (v < box.y || v >= box.y + box.height) continue;
     for (int u = box.x; u < box.x + box.width; ++u) {
       float shade = 0.0f;
-      if (hit_object(o, d0 + u * du, hit, shade)) row[u] = cv::saturate_cast<std::uint8_t>(gain * shade);
+      if (hit_object(o, rays.at(u), hit, shade)) row[u] = cv::saturate_cast<std::uint8_t>(gain * shade);
     }
   }
 }
 
 Hit Scene::trace(const WorldCamera& camera, double u, double v) const {
   const auto& k = camera.intrinsics;
-  const Eigen::Vector3d d =
-      (camera.world_from_camera.linear() * Eigen::Vector3d((u - k.cx) / k.fx, (v - k.cy) / k.fy, 1.0)).normalized();
+  const Eigen::Matrix3d r = camera.world_from_camera.linear();
+  const RowRays rays{r.col(0), r.col(1), r.col(2), (v - k.cy) / k.fy, k.cx, 1.0 / k.fx, camera.distortion_k1};
+  const Eigen::Vector3d d = rays.at(u).normalized();
   const Eigen::Vector3d o = camera.world_from_camera.translation();
   Hit hit;
   float shade = 0.0f;

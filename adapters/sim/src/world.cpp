@@ -21,7 +21,9 @@ hw::Pose2 compose(const hw::Pose2& pose, const hw::Pose2& d) {
           core::wrap_pi(pose.yaw_rad + d.yaw_rad)};
 }
 
-geometry::ZoomLensModel<double> make_lens(const RobotParameters& r) {
+// The ideal lens of the design, both sides: the focal length geometric in the motor position.
+geometry::ZoomLensModel<double> design_lens(const RobotParameters& r) {
+  r.validate();
   const geometry::PinholeIntrinsics<double> wide{r.wide_focal_px, r.wide_focal_px, 0.5 * (r.width - 1),
                                                  0.5 * (r.height - 1), r.width, r.height};
   return geometry::ZoomLensModel<double>::parametric(wide, r.zoom_ratio, r.lens_range, 11, r.calibrated_sigma_px);
@@ -42,7 +44,7 @@ void RobotParameters::validate() const {
   }
   for (const auto& [name, value] : {std::pair{"slip_sd", slip_sd}, {"motion_noise_sd", motion_noise_sd},
                                     {"head_latency_s", head_latency_s}, {"encoder_noise_rad", encoder_noise_rad},
-                                    {"lens_latency_s", lens_latency_s}, {"focal_error_sd", focal_error_sd},
+                                    {"lens_latency_s", lens_latency_s},
                                     {"gripper_min_intrusion_m", gripper_min_intrusion_m}}) {
     core::require(std::isfinite(value) && value >= 0.0, name, value, "must be finite and non-negative");
   }
@@ -53,10 +55,11 @@ void RobotParameters::validate() const {
 }
 
 World::World(const WorldParameters& parameters)
-    : parameters_(parameters), scene_(parameters.object), head_(parameters.robot.baseline_m),
-      lens_(make_lens(parameters.robot)),
-      period_ns_(std::llround(parameters.render.frame_period_s * 1e9)), rng_(parameters.seed) {
-  parameters_.robot.validate();
+    : parameters_(parameters), scene_(parameters.object), rng_(parameters.seed), head_(parameters.robot.baseline_m),
+      true_head_(draw_true_head(head_, parameters.head_error, rng_)),
+      lenses_{{draw_lens(design_lens(parameters.robot), parameters.lens_error, rng_),
+               draw_lens(design_lens(parameters.robot), parameters.lens_error, rng_)}},
+      period_ns_(std::llround(parameters.render.frame_period_s * 1e9)) {
   const auto& render = parameters_.render;
   core::require(render.frame_period_s > 1e-4 && render.frame_period_s < 1.0, "frame_period_s",
                 render.frame_period_s, "must be in (1e-4, 1) s");
@@ -72,7 +75,6 @@ World::World(const WorldParameters& parameters)
   const auto& robot = parameters_.robot;
   std::normal_distribution<double> unit(0.0, 1.0);
   slip_scale_ = 1.0 + robot.slip_sd * unit(rng_);
-  for (double& scale : focal_scale_) scale = 1.0 + robot.focal_error_sd * unit(rng_);
   noise_.resize(std::size_t(1) << 20);
   for (auto& n : noise_) n = std::int8_t(std::clamp(std::lround(render.noise_sd * unit(rng_)), -127L, 127L));
   pose_ = parameters_.robot_start;
@@ -100,10 +102,15 @@ Eigen::Isometry3d World::world_from_base() const {
 WorldCamera World::camera(Side side) const {
   Eigen::Isometry3d base_from_head = Eigen::Isometry3d::Identity();
   base_from_head.translation() = parameters_.robot.head_in_base_m;
-  auto k = lens_.intrinsics(lens_position_[index(side)]);
-  k.fx *= focal_scale_[index(side)];
-  k.fy *= focal_scale_[index(side)];
-  return {world_from_base() * base_from_head * head_.head_from_camera(side, joints_), k};
+  const int i = index(side);
+  return {world_from_base() * base_from_head * true_head_.head.head_from_camera(side, joints_),
+          lenses_[i].truth.intrinsics(lens_position_[i]), distortion_k1(i)};
+}
+
+double World::distortion_k1(int i) const {
+  const auto& lens = lenses_[i].truth;
+  const double t = (lens_position_[i] - lens.min_position()) / (lens.max_position() - lens.min_position());
+  return lenses_[i].distortion_k1_wide * (1.0 - t);
 }
 
 double World::lighting_gain() const {
@@ -180,7 +187,11 @@ void World::command_head(const geometry::HeadJointState<double>& goal, const hw:
 
 void World::step_head(double dt) {
   while (!head_goals_.empty() && head_goals_.front().apply_ns <= now().ns()) {
-    joint_goal_ = head_goals_.front().goal;
+    // The motors servo on their encoders: the true goal is the commanded reading less the offset.
+    const auto& goal = head_goals_.front().goal;
+    const auto& offset = true_head_.encoder_offset_rad;
+    joint_goal_ = {goal.tilt_rad - offset.tilt_rad, goal.vergence_left_rad - offset.vergence_left_rad,
+                   goal.vergence_right_rad - offset.vergence_right_rad};
     joint_speeds_ = head_goals_.front().speeds;
     head_goals_.pop_front();
   }
@@ -196,8 +207,10 @@ void World::step_head(double dt) {
 hw::HeadState World::head_reading() {
   std::normal_distribution<double> noise(0.0, parameters_.robot.encoder_noise_rad);
   hw::HeadState state;
-  state.joints = {joints_.tilt_rad + noise(rng_), joints_.vergence_left_rad + noise(rng_),
-                  joints_.vergence_right_rad + noise(rng_)};
+  const auto& offset = true_head_.encoder_offset_rad;
+  state.joints = {joints_.tilt_rad + offset.tilt_rad + noise(rng_),
+                  joints_.vergence_left_rad + offset.vergence_left_rad + noise(rng_),
+                  joints_.vergence_right_rad + offset.vergence_right_rad + noise(rng_)};
   state.moving = !head_goals_.empty() || joints_.tilt_rad != joint_goal_.tilt_rad ||
                  joints_.vergence_left_rad != joint_goal_.vergence_left_rad ||
                  joints_.vergence_right_rad != joint_goal_.vergence_right_rad;
@@ -207,7 +220,7 @@ hw::HeadState World::head_reading() {
 
 void World::command_lens(Side side, double position) {
   lens_goals_[index(side)].push_back(
-      {now().ns() + std::llround(parameters_.robot.lens_latency_s * 1e9), lens_.clamp_position(position)});
+      {now().ns() + std::llround(parameters_.robot.lens_latency_s * 1e9), lenses_[index(side)].calibration.clamp_position(position)});
 }
 
 bool World::lens_moving(Side side) const {
@@ -353,7 +366,12 @@ GroundTruth World::truth() const {
   }
   t.grip_angle_error_rad = best;
   t.joints = joints_;
-  for (int i = 0; i < 2; ++i) t.focal_px[i] = lens_.intrinsics(lens_position_[i]).fx * focal_scale_[i];
+  for (int i = 0; i < 2; ++i) {
+    const Side side = i == 0 ? Side::left : Side::right;
+    t.cameras[i] = {true_head_.head.head_from_camera(side, joints_), lenses_[i].truth.intrinsics(lens_position_[i])};
+    t.focal_px[i] = t.cameras[i].intrinsics.fx;
+    t.distortion_k1[i] = distortion_k1(i);
+  }
   t.holding = holding_;
   t.grip_position_m = parameters_.robot.gripper_mouth_x_m - (world_from_base().inverse() * t.object_world).x();
   return t;

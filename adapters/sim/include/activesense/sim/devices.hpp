@@ -55,7 +55,7 @@ class SimCamera final : public hw::Camera, public FaultInjection {
 class SimLens final : public hw::Lens, public FaultInjection {
  public:
   SimLens(World& world, geometry::Side side) : world_(world), side_(side) {}
-  const geometry::ZoomLensModel<double>& calibration() const override { return world_.lens_model(); }
+  const geometry::ZoomLensModel<double>& calibration() const override { return world_.lens_model(side_); }
   hw::DeviceStatus command_position(double position, std::chrono::nanoseconds timeout) override;
   hw::DeviceStatus read_state(hw::LensState& state, hw::ReadingTime when, std::chrono::nanoseconds timeout) override;
 

@@ -36,10 +36,16 @@ struct ObjectParameters {
   double centre_height_m() const { return stand_height_m + 0.5 * height_m; }
 };
 
-/// A camera placed in the world.
+/// A camera placed in the world, with its lens' radial distortion: the viewing ray through the
+/// normalised image point x = ((u - cx) / fx, (v - cy) / fy) is (x (1 + k1 |x|^2), 1) in the
+/// optical frame (k1 = 0: a pinhole; k1 > 0: barrel distortion).
 struct WorldCamera {
   Eigen::Isometry3d world_from_camera = Eigen::Isometry3d::Identity();  ///< optical frame: z forward
   geometry::PinholeIntrinsics<double> intrinsics;
+  double distortion_k1 = 0.0;
+
+  /// Where the point p of the optical frame (p.z() > 0) appears in the image.
+  Eigen::Vector2d pixel(const Eigen::Vector3d& p) const;
 };
 
 /// What a ray hits.
@@ -89,8 +95,18 @@ class Scene {
   cv::Rect object_box(const WorldCamera& camera) const;
   // One image row of the room, rays d0 + u du for u in [0, width); `lit` maps a texel to its
   // lit grey level.
-  void render_room_row(const Eigen::Vector3d& origin, const Eigen::Vector3d& d0, const Eigen::Vector3d& du,
-                       const std::uint8_t* lit, std::uint8_t* row, int width) const;
+  // The ray through pixel (u, v) is r (x, y, 1 / (1 + k1 (x^2 + y^2))) with x = (u - cx) / fx,
+  // y = (v - cy) / fy: `row_ray` holds r's columns, the row's y and the camera.
+  struct RowRays {
+    Eigen::Vector3d c0, c1, c2;
+    double y, cx, inv_fx, k1;
+    Eigen::Vector3d at(double u) const {
+      const double x = (u - cx) * inv_fx;
+      return x * c0 + y * c1 + c2 / (1.0 + k1 * (x * x + y * y));
+    }
+  };
+  void render_room_row(const Eigen::Vector3d& origin, const RowRays& rays, const std::uint8_t* lit, std::uint8_t* row,
+                       int width) const;
 
   ObjectParameters object_;
   Eigen::Vector2d object_xy_ = Eigen::Vector2d::Zero();

@@ -2,10 +2,11 @@
 /// \file
 /// The simulated robot world (issue #8): the scene, a holonomic base with odometry noise and
 /// slip, the stereo head with speed-limited, delayed tilt and vergence motors and noisy encoders,
-/// two 10x zoom lenses with motor speed, latency and a calibration error, a lift-like gripper,
-/// and the cameras' images with pixel noise, blur and lighting change. Time advances one frame
-/// period per step(); everything is deterministic for a seed. docs/sim.md describes the noise
-/// and latency model.
+/// two 10x zoom lenses with motor speed and latency, a lift-like gripper, and the cameras' images
+/// with pixel noise, blur and lighting change. The head and lenses the renderer uses differ from
+/// the nominal models the devices report by a calibration error drawn per run
+/// (calibration_error.hpp). Time advances one frame period per step(); everything is
+/// deterministic for a seed. docs/sim.md describes the noise, latency and calibration model.
 
 #include <array>
 #include <cstdint>
@@ -19,6 +20,7 @@
 #include "activesense/hw/base.hpp"
 #include "activesense/hw/gripper.hpp"
 #include "activesense/hw/head.hpp"
+#include "activesense/sim/calibration_error.hpp"
 #include "activesense/sim/scene.hpp"
 
 namespace activesense::sim {
@@ -45,7 +47,6 @@ struct RobotParameters {
   double lens_range = 1000.0;           ///< motor positions 0..lens_range
   double lens_speed_per_s = 400.0;      ///< motor units per second
   double lens_latency_s = 0.08;
-  double focal_error_sd = 0.005;        ///< per-run error of the true focal length against the calibration
   double calibrated_sigma_px = 0.5;     ///< the pixel noise the lens calibration states for the trackers
   // Gripper: jaws from the palm at gripper_palm_x_m forward to the mouth, closing across y.
   double gripper_mouth_x_m = 0.50;
@@ -73,6 +74,8 @@ struct WorldParameters {
   ObjectParameters object;
   RobotParameters robot;
   RenderParameters render;
+  HeadCalibrationError head_error;  ///< the true head against the nominal one
+  LensCalibrationError lens_error;  ///< the true lenses against their calibration tables
   std::uint64_t seed = 1;
   hw::Pose2 robot_start{-2.5, 0.4, 0.0};  ///< the base's pose in the world at t = 0
   hw::Pose2 object_pose{0.0, 0.0, 0.0};   ///< the object's axis and yaw in the world
@@ -99,6 +102,10 @@ struct GroundTruth {
   double grip_angle_error_rad = 0.0;  ///< from gripper_pose_rad to the nearest grip pose (signed)
   geometry::HeadJointState<double> joints;  ///< true joint angles
   std::array<double, 2> focal_px{};         ///< true focal lengths, left and right
+  /// The true cameras (true head at the true joints, true intrinsics), left and right, in the
+  /// head frame, and their radial distortion (LensCalibrationError).
+  std::array<geometry::CameraView<double>, 2> cameras{};
+  std::array<double, 2> distortion_k1{};
   bool holding = false;
   double grip_position_m = 0.0;  ///< how far the object's axis is inside the gripper's mouth
 };
@@ -120,9 +127,11 @@ class World {
   /// The image of one camera at the current frame (rendered on first request).
   const cv::Mat& image(geometry::Side side);
 
-  // The calibrated models the devices report.
+  // The nominal models the devices report (the robot's calibration, not the truth).
   const geometry::StereoHead<double>& head_model() const { return head_; }
-  const geometry::ZoomLensModel<double>& lens_model() const { return lens_; }
+  const geometry::ZoomLensModel<double>& lens_model(geometry::Side side) const {
+    return lenses_[index(side)].calibration;
+  }
 
   // Head.
   void command_head(const geometry::HeadJointState<double>& goal, const hw::HeadSpeeds& speeds);
@@ -160,14 +169,16 @@ class World {
   void step_gripper();
   Eigen::Isometry3d world_from_base() const;
   double lighting_gain() const;
+  double distortion_k1(int i) const;
 
   WorldParameters parameters_;
   Scene scene_;
-  geometry::StereoHead<double> head_;
-  geometry::ZoomLensModel<double> lens_;
+  std::mt19937_64 rng_;
+  geometry::StereoHead<double> head_;  // nominal
+  TrueHead true_head_;
+  std::array<LensDraw, 2> lenses_;
   std::int64_t period_ns_;
   std::uint64_t frame_ = 0;
-  std::mt19937_64 rng_;
   std::vector<std::int8_t> noise_;  // a pool of pixel noise, read from a random offset per image
   std::array<cv::Mat, 2> images_;
   std::array<std::uint64_t, 2> rendered_frame_{{~0ull, ~0ull}};
@@ -183,7 +194,7 @@ class World {
   geometry::HeadJointState<double> joints_, joint_goal_;
   hw::HeadSpeeds joint_speeds_;
   std::deque<HeadGoal> head_goals_;
-  std::array<double, 2> lens_position_{}, lens_goal_{}, focal_scale_{{1.0, 1.0}};
+  std::array<double, 2> lens_position_{}, lens_goal_{};
   std::array<std::deque<LensGoal>, 2> lens_goals_;
 
   // Gripper.
