@@ -33,8 +33,11 @@ inline std::vector<as::classify::TrainingView> turntable_views(const as::sim::Wo
 
 // The operator, zooming as the task will (zoom planning, or the task's fixed focal length), and
 // marking a region of the size of the task's templates.
-inline as::sim::OperatorParameters operator_parameters(const as::task::GrippingTaskParameters& parameters) {
+// `ideal_click`: the operator clicks without error (the world's other parts stay as they are).
+inline as::sim::OperatorParameters operator_parameters(const as::task::GrippingTaskParameters& parameters,
+                                                       bool ideal_click = false) {
   as::sim::OperatorParameters o;
+  if (ideal_click) o.click_position_sd_px = o.click_size_sd = 0.0;
   if (!parameters.vision.zoom_planning) o.focal_px = parameters.vision.fixed_focal_px;
   o.template_footprint_m = parameters.vision.template_footprint_m;
   o.min_region_px = parameters.vision.min_template_px;
@@ -43,8 +46,9 @@ inline as::sim::OperatorParameters operator_parameters(const as::task::GrippingT
 }
 
 inline as::task::TargetSelector operator_selection(as::sim::SimRobot& robot,
-                                                   const as::task::GrippingTaskParameters& parameters) {
-  return as::sim::operator_selection(robot, operator_parameters(parameters));
+                                                   const as::task::GrippingTaskParameters& parameters,
+                                                   bool ideal_click = false) {
+  return as::sim::operator_selection(robot, operator_parameters(parameters, ideal_click));
 }
 
 // The robot's devices for the task.
@@ -64,7 +68,8 @@ inline as::task::GrippingTaskParameters task_parameters(const as::sim::WorldPara
 inline as::grip::MonteCarloLearner<double> train_grip(const as::sim::WorldParameters& world_parameters,
                                                       const as::classify::PoseClassifier& classifier, int trials,
                                                       std::uint64_t seed, bool verbose, bool trace = false,
-                                                      const as::sim::RatingOracleParameters& judge_parameters = {}) {
+                                                      const as::sim::RatingOracleParameters& judge_parameters = {},
+                                                      bool ideal_click = false) {
   as::sim::WorldParameters p = world_parameters;
   p.seed = seed;
   p.robot_start = {-1.5, 0.0, 0.0};
@@ -88,7 +93,7 @@ inline as::grip::MonteCarloLearner<double> train_grip(const as::sim::WorldParame
     return rating;
   };
   as::task::GrippingTask task(devices(robot), classifier, as::task::TrainingSession(trials, judge, seed),
-                              operator_selection(robot, parameters), parameters);
+                              operator_selection(robot, parameters, ideal_click), parameters);
   running = &task;
   if (trace) {
     task.on_frame = [&](const as::task::FrameRecord& r, const as::hw::StereoFrame&) {

@@ -154,6 +154,11 @@ TEST_CASE("calibration error: the devices report the nominal head and lenses, th
           as::hw::DeviceStatus::ok);
   CHECK(lens.intrinsics.fx != world.truth().focal_px[0]);
   CHECK(lens.intrinsics.fx == Approx(world.truth().focal_px[0]).epsilon(0.03));
+  // The distortion is the lens' at the wide end and falls to none at full zoom.
+  CHECK(world.truth().distortion_k1[0] > 0.0);
+  world.command_lens(Side::left, 1000.0);
+  for (int i = 0; i < 100; ++i) world.step();
+  CHECK(world.truth().distortion_k1[0] == 0.0);
 
   p.head_error = as::sim::HeadCalibrationError::ideal();
   p.lens_error = as::sim::LensCalibrationError::ideal();
