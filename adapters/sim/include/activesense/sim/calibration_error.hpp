@@ -45,7 +45,7 @@ struct LensCalibrationError {
   /// Radial distortion of the true lens, not in the table: the viewing ray of the normalised
   /// image point x is x (1 + k1 |x|^2); k1 = mean + N(0, sd) per lens at the wide end, falling
   /// linearly with the motor position to 0 at the longest focal length. Positive is barrel
-  /// distortion (about 9 px in the corners of 640 x 480 at 500 px).
+  /// distortion (about 8 px in the corners of 640 x 480 at 500 px).
   double distortion_k1_wide = 0.03;
   double distortion_k1_sd = 0.01;
 
