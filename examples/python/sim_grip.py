@@ -46,7 +46,8 @@ def learner_for(world, classifier, parameters, trials, seed, models):
     training_world = sim.WorldParameters(seed=seed, robot_start=hw.Pose2(-1.5, 0.0, 0.0),
                                          object_pose=world.object_pose)
     robot = sim.SimRobot(training_world)
-    oracle, generator = sim.RatingOracle(), sim.Generator(seed + 7)
+    generator = sim.Generator(seed + 7)
+    oracle = sim.RatingOracle(generator=generator)
     session_parameters = task.GrippingTaskParameters(phase_timeout_s=120.0)
     session = task.GrippingTask.training_session(robot, classifier, trials, lambda trial: oracle.rate(robot, generator),
                                                  seed, sim.OperatorParameters(), session_parameters)

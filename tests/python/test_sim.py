@@ -119,7 +119,7 @@ def test_a_training_session_asks_the_judge(trained):
     assert [(s.object_class, s.rating) for s in report.training] == [(1, 7.0)]
     assert 0 <= report.training[0].action_rad < 2 * math.pi
     assert not report.success
-    oracle = sim.RatingOracle(noise_sd=0.0)
+    oracle = sim.RatingOracle(sim.RatingOracleParameters.ideal(), generator=sim.Generator(2))
     assert 0 <= oracle.rate(robot, sim.Generator(1)) <= 10
 
 

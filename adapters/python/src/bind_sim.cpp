@@ -193,12 +193,29 @@ void bind_simulation(py::module_& m) {
   py::class_<std::mt19937_64>(m, "Generator",
                               "A seeded random generator (std::mt19937_64), passed to what draws random numbers.")
       .def(py::init<std::uint64_t>(), py::arg("seed"));
+  py::class_<RatingOracleParameters>(m, "RatingOracleParameters",
+                                     "How the judge rates (section 3.1); RatingOracleParameters(field=value).")
+      .def(keyword_init<RatingOracleParameters>())
+      .def_static("ideal", &RatingOracleParameters::ideal, "no noise, no bias, no wrong ratings")
+      .def_readwrite("width_rad", &RatingOracleParameters::width_rad,
+                     "how fast the rating falls off the grip direction, rad")
+      .def_readwrite("noise_sd", &RatingOracleParameters::noise_sd, "the judge's instability per rating, points")
+      .def_readwrite("rating_bias_sd", &RatingOracleParameters::rating_bias_sd, "per session, rating points")
+      .def_readwrite("angle_bias_sd_rad", &RatingOracleParameters::angle_bias_sd_rad, "per session, rad")
+      .def_readwrite("wrong_rating_probability", &RatingOracleParameters::wrong_rating_probability,
+                     "a rating that has nothing to do with the trial")
+      .def("validate", &RatingOracleParameters::validate);
   py::class_<RatingOracle>(m, "RatingOracle",
-                           "The judge of the grip-training trials (section 3.1): 10 exp(-e^2 / (2 width^2)) of the "
-                           "true grip angle error e plus Gaussian noise, rounded to 0..10; RatingOracle(field=value).")
-      .def(keyword_init<RatingOracle>())
-      .def_readwrite("width_rad", &RatingOracle::width_rad, "how fast the rating falls off the grip direction, rad")
-      .def_readwrite("noise_sd", &RatingOracle::noise_sd, "the judge's instability, rating points")
+                           "The judge of one grip-training session (section 3.1): 10 exp(-(e - b_a)^2 / (2 width^2)) "
+                           "+ b_r of the true grip angle error e plus noise, rounded to 0..10, the session's biases "
+                           "drawn from `generator` at construction, a few wrong ratings.")
+      .def(py::init([](const RatingOracleParameters& parameters, std::mt19937_64& generator) {
+             return RatingOracle(parameters, generator);
+           }),
+           py::arg("parameters") = RatingOracleParameters{}, py::arg("generator"))
+      .def("parameters", &RatingOracle::parameters)
+      .def_property_readonly("rating_bias", &RatingOracle::rating_bias)
+      .def_property_readonly("angle_bias_rad", &RatingOracle::angle_bias_rad)
       .def(
           "rate", [](const RatingOracle& o, SimRobot& robot, std::mt19937_64& generator) {
             return o.rate(robot.world(), generator);
