@@ -41,16 +41,16 @@ TEST_CASE("stereo match: a patch of an image shifted by whole pixels is found ex
 TEST_CASE("stereo match: a patch seen at another focal length is scaled before matching") {
   const cv::Mat tex = as::test::texture();
   const cv::Size size(320, 240);
-  const cv::Point2d anchor(160, 120);
-  const cv::Mat left = as_u8(as::test::render(tex, anchor, {0, 0}, 1.0, size));
-  const cv::Mat right = as_u8(as::test::render(tex, anchor, {5, -2}, 1.5, size));
+  const cv::Point2d patch_anchor(160, 120);
+  const cv::Mat left = as_u8(as::test::render(tex, patch_anchor, {0, 0}, 1.0, size));
+  const cv::Mat right = as_u8(as::test::render(tex, patch_anchor, {5, -2}, 1.5, size));
   const cv::Rect box(150, 110, 24, 24);
   const auto m = as::vision::match_patch(left, box, 1.5, right, cv::Rect(0, 0, size.width, size.height), 0.8);
   REQUIRE(m);
-  // The left point p is seen at anchor + shift + 1.5 (p - anchor) in the right image.
+  // The left point p is seen at patch_anchor + shift + 1.5 (p - patch_anchor) in the right image.
   const Eigen::Vector2d p(162.0, 122.0);
   const Eigen::Vector2d seen = Eigen::Vector2d(m->top_left.x, m->top_left.y) + 1.5 * (p - Eigen::Vector2d(box.x, box.y));
-  const Eigen::Vector2d truth(anchor.x + 5 + 1.5 * (p.x() - anchor.x), anchor.y - 2 + 1.5 * (p.y() - anchor.y));
+  const Eigen::Vector2d truth(patch_anchor.x + 5 + 1.5 * (p.x() - patch_anchor.x), patch_anchor.y - 2 + 1.5 * (p.y() - patch_anchor.y));
   CHECK((seen - truth).norm() < 1.0);
 }
 
