@@ -1,6 +1,8 @@
 // The device fault matrix (docs/reliability.md): the gripping task on the simulated robot, every
 // device recorded, with one device failing mid-run. For each fault: the run's status, the base
 // stopped, and the recording intact up to the fault (read back, the failure replayed as such).
+#include <functional>
+
 #include <catch2/catch.hpp>
 
 #include <algorithm>
@@ -75,8 +77,10 @@ struct RecordedTask {
     selection.template_footprint_m = parameters.vision.template_footprint_m;
     selection.min_region_px = parameters.vision.min_template_px;
     selection.max_region_px = parameters.vision.tracking.template_px;
-    task.emplace(as::task::TaskDevices{rig, base, gripper}, classifier, learner.policy(),
-                 as::sim::operator_selection(robot, selection), parameters);
+    auto selector = as::sim::operator_selection(robot, selection);
+    if (after_selection) after_selection();
+    task.emplace(as::task::TaskDevices{rig, base, gripper}, classifier, learner.policy(), std::move(selector),
+                 parameters);
     return task->run(frames);
   }
 
@@ -86,6 +90,7 @@ struct RecordedTask {
   }
 
   std::optional<as::task::GrippingTask> task;
+  std::function<void()> after_selection;  ///< called once the operator has selected (world time has run)
 };
 
 // The statuses the replay camera gives, in order, until the end of the recording.
@@ -114,8 +119,8 @@ void check_device_failure(RecordedTask& t, const as::task::TaskReport& report, a
 
 TEST_CASE("fault matrix: a camera that stops delivering fails the run and stops the base and the recording replays the timeout") {
   test_fault_matrix::RecordedTask t;
-  // After the operator's selection (its settling frames) and a few seconds of the approach.
-  t.robot.left_camera().inject_fault(DeviceStatus::timeout, t.robot.world().now() + 6s);
+  // A few seconds into the approach (the operator's selection takes the world's time before).
+  t.after_selection = [&t] { t.robot.left_camera().inject_fault(DeviceStatus::timeout, t.robot.world().now() + 6s); };
   test_fault_matrix::check_device_failure(t, t.run(2000), as::task::DeviceCall::camera, DeviceStatus::timeout);
   // The recording reads back whole, its frames ok up to the timeout, which replays as a timeout.
   as::replay::RunReader run(t.folder);
@@ -129,7 +134,7 @@ TEST_CASE("fault matrix: a camera that stops delivering fails the run and stops 
 
 TEST_CASE("fault matrix: a base whose odometry stops answering fails the run and stop still reaches it and the failure is recorded") {
   test_fault_matrix::RecordedTask t;
-  t.robot.base().inject_fault(DeviceStatus::fault, t.robot.world().now() + 6s);
+  t.after_selection = [&t] { t.robot.base().inject_fault(DeviceStatus::fault, t.robot.world().now() + 6s); };
   test_fault_matrix::check_device_failure(t, t.run(2000), as::task::DeviceCall::base_odometry, DeviceStatus::fault);
   as::replay::RunReader run(t.folder);
   as::replay::ReplayBase replay(run, "base");

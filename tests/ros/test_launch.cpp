@@ -104,7 +104,9 @@ TEST_CASE("ros launch: sim.launch runs the task, its estimate converges on the s
   const double median = last[12];
   WARN("axis error: first " << errors.front() << " m, median of the last 25 " << median << " m; position sd first "
                              << sd.front() << " m, last " << sd.back() << " m");
-  CHECK(median < 0.02);
+  // The simulated head's calibration error (#19) biases the distance: +20 mm at 1 m to +150 mm
+  // at 3 m on average (docs/sim.md); measured 88.6 mm here at about 2.5 m (6.5 mm before it).
+  CHECK(median < 0.15);
   CHECK(sd.back() < 0.5 * sd.front());  // measured 0.34
   CHECK(phase != "failed");
 

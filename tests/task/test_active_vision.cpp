@@ -1,6 +1,8 @@
 // The active-vision step on the simulated robot: selection, template sizing, the zoom policy
 // (fixed, classifier, planned with its texture cap), the lens deadband, the gaze command, and
 // refused odometry.
+#include <tuple>
+
 #include <catch2/catch.hpp>
 
 #include "activesense/geometry/projection.hpp"
@@ -110,14 +112,16 @@ TEST_CASE("active vision: planned zoom stays within the lens speed times the mea
   REQUIRE(s.vision->frame_period());
   const double period_s = std::chrono::duration<double>(*s.vision->frame_period()).count();
   CHECK(period_s == Approx(s.robot.world().parameters().render.frame_period_s));
-  const auto& lens = s.robot.left_lens().calibration();
-  const double cap = lens.focal_to_position(s.vision->parameters().tracking.template_px *
-                                            s.vision->target().norm() / s.vision->parameters().template_footprint_m);
+  // The limit in each lens's own table (the two lenses' calibrations differ).
+  const double limit_px = s.vision->parameters().tracking.template_px * s.vision->target().norm() /
+                          s.vision->parameters().template_footprint_m;
+  const double cap_left = s.robot.left_lens().calibration().focal_to_position(limit_px);
+  const double cap_right = s.robot.right_lens().calibration().focal_to_position(limit_px);
   const double step = s.robot.left_lens().max_speed() * period_s;
   const auto c = s.vision->command(s.frame, std::nullopt);
   REQUIRE(c.zoom_bound);
-  for (const auto& [goal, now] : {std::pair{c.left_position, s.frame.left_lens.position},
-                                  std::pair{c.right_position, s.frame.right_lens.position}}) {
+  for (const auto& [goal, now, cap] : {std::tuple{c.left_position, s.frame.left_lens.position, cap_left},
+                                       std::tuple{c.right_position, s.frame.right_lens.position, cap_right}}) {
     const double g = goal.value_or(now);
     CHECK(g <= cap + 1e-9);
     CHECK((std::abs(g - now) <= step + 1e-9 || g == Approx(cap)));  // within reach, or sent down to the limit
@@ -125,12 +129,13 @@ TEST_CASE("active vision: planned zoom stays within the lens speed times the mea
   // Both lenses above the limit: sent straight to it (they come down at full speed), the limit
   // binding.
   as::hw::StereoFrame above = s.frame;
-  above.left_lens.position = above.right_lens.position = cap + 40.0;
+  above.left_lens.position = cap_left + 40.0;
+  above.right_lens.position = cap_right + 40.0;
   const auto down = s.vision->command(above, std::nullopt);
   REQUIRE(down.left_position);
   REQUIRE(down.right_position);
-  CHECK(*down.left_position == Approx(cap));
-  CHECK(*down.right_position == Approx(cap));
+  CHECK(*down.left_position == Approx(cap_left));
+  CHECK(*down.right_position == Approx(cap_right));
   CHECK(down.zoom_bound == as::zoom::ZoomBound::texture);
   // Without the limit (the paper's criterion alone) the planner may stay or zoom in.
   as::task::ActiveVisionParameters paper;
