@@ -18,8 +18,14 @@ using activesense::vision::TrackStatus;
 
 // Counting allocator for this test executable: every operator new increments the counter.
 // AddressSanitizer replaces the allocator itself, so the sanitizer build leaves it out (and the
-// allocation test with it); the Release build runs it.
-#ifndef __SANITIZE_ADDRESS__
+// allocation test with it); the Release build runs it. (__SANITIZE_ADDRESS__ is g++'s,
+// __has_feature(address_sanitizer) clang's.)
+#if defined(__has_feature)
+#if __has_feature(address_sanitizer)
+#define ACTIVESENSE_ADDRESS_SANITIZER 1
+#endif
+#endif
+#if !defined(__SANITIZE_ADDRESS__) && !defined(ACTIVESENSE_ADDRESS_SANITIZER)
 #define ACTIVESENSE_COUNT_ALLOCATIONS 1
 namespace {
 std::atomic<long> allocations{0};

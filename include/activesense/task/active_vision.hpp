@@ -180,9 +180,12 @@ class ActiveVision {
         const double preferred = left_lens_.focal_to_position(classifier->focal_px);
         in.classifier.pending = true;
         in.classifier.preferred_left_position = preferred;
-        in.classifier.tolerance = std::min(
+        // The band the classification waits for, less the lens's deadband (the lens stops within
+        // it of its goal): a goal on the band's edge would leave the lens just outside.
+        const double band = std::min(
             std::abs(left_lens_.focal_to_position(classifier->focal_px * (1.0 + classifier->focal_tolerance)) - preferred),
             std::abs(preferred - left_lens_.focal_to_position(classifier->focal_px * (1.0 - classifier->focal_tolerance))));
+        in.classifier.tolerance = std::max(0.0, band - parameters_.lens_deadband);
       }
       const auto decision = planner_.plan(in);
       if (decision.ok()) {
