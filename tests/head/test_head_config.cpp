@@ -123,9 +123,13 @@ TEST_CASE("A configured head on pseudo-terminals sweeps its limits", "[head]") {
   REQUIRE(status == DeviceStatus::ok);
   REQUIRE(stops.size() == 8);
   const double tilt_step = 46.2857 * M_PI / 648000, servo_step = 2 * M_PI / 4096;
+  // The PTU joint reports "settled" within one step of the goal's step (PtuJoint's settled_steps),
+  // and the goal is rounded to the nearest step: 1.5 steps at most (one step was exceeded by
+  // 0.02 % when the motion was read one step short of its end).
+  const double tilt_bound = 1.5 * tilt_step;
   for (const auto& stop : stops) {
     INFO(stop.joint);
-    CHECK(std::fabs(stop.reached.tilt_rad - stop.goal.tilt_rad) <= tilt_step);
+    CHECK(std::fabs(stop.reached.tilt_rad - stop.goal.tilt_rad) <= tilt_bound);
     CHECK(std::fabs(stop.reached.vergence_left_rad - stop.goal.vergence_left_rad) <= servo_step);
     CHECK(std::fabs(stop.reached.vergence_right_rad - stop.goal.vergence_right_rad) <= servo_step);
   }
