@@ -17,8 +17,6 @@ if(ACTIVESENSE_SANITIZE)
     target_compile_options(activesense_project_options INTERFACE -Wno-maybe-uninitialized)
   endif()
 endif()
-# With the fuzzers built, the project's own code (the adapters the fuzz targets link) carries
-# libFuzzer's coverage instrumentation.
-if(ACTIVESENSE_BUILD_FUZZERS)
-  target_compile_options(activesense_project_options INTERFACE -fsanitize=fuzzer-no-link)
-endif()
+# libFuzzer's coverage instrumentation goes only on the fuzz targets and the adapter libraries
+# they link (tests/fuzz/CMakeLists.txt), not on every test: on all of them it made the sanitizer
+# build and its tests slower for no finding.

@@ -20,7 +20,12 @@ function(activesense_add_test_module module)
   target_compile_definitions(test_${module} PRIVATE
     ACTIVESENSE_DATA_DIR="${ACTIVESENSE_DATA_DIR}")
   # --warn NoTests: a ctest entry whose filter matches no test case fails instead of passing.
-  catch_discover_tests(test_${module} TEST_PREFIX "${module}: " EXTRA_ARGS --warn NoTests)
+  # Test cases tagged [slow] (whole training sessions, statistics over many runs, brute-force
+  # references: seconds in Release, tens of seconds under the sanitizers) carry the ctest label
+  # `slow`; scripts/test runs them in its Release build only (ctest -LE slow leaves them out).
+  catch_discover_tests(test_${module} TEST_PREFIX "${module}: " TEST_SPEC "~[slow]" EXTRA_ARGS --warn NoTests)
+  catch_discover_tests(test_${module} TEST_PREFIX "${module}: " TEST_SPEC "[slow]" EXTRA_ARGS --warn NoTests
+                       PROPERTIES LABELS slow)
 endfunction()
 
 activesense_add_test_module(classify
@@ -140,6 +145,11 @@ if(ACTIVESENSE_HEADER_TESTS)
   add_executable(test_headers_odr headers/odr_a.cpp headers/odr_b.cpp)
   target_link_libraries(test_headers_odr PRIVATE activesense activesense_project_options)
   add_test(NAME "headers: umbrella header links from two translation units" COMMAND test_headers_odr)
+  # These checks are about compiling and linking: their units are compiled without optimisation,
+  # debug information or sanitizer instrumentation (in the sanitizer build that halves their cost).
+  foreach(check IN ITEMS test_headers_self_contained test_headers_odr)
+    target_compile_options(${check} PRIVATE -O0 -g0 $<$<BOOL:${ACTIVESENSE_SANITIZE}>:-fno-sanitize=all>)
+  endforeach()
 endif()
 
 add_subdirectory(consumer)

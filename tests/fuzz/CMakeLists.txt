@@ -2,11 +2,16 @@
 # (label fuzz) replays each target's committed corpus (its seeds and every reproducer found), then
 # fuzzes it for ACTIVESENSE_FUZZ_SECONDS from that corpus; new inputs go to the build tree, never
 # into the source tree.
-set(ACTIVESENSE_FUZZ_SECONDS 10 CACHE STRING "How long ctest fuzzes each target, in seconds")
+set(ACTIVESENSE_FUZZ_SECONDS 5 CACHE STRING "How long ctest fuzzes each target, in seconds")
 set(_activesense_fuzz_flags -fsanitize=fuzzer,address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer)
 
-# activesense_add_fuzzer(<name> [libraries...]): fuzz_<name> from <name>.cpp, its corpus in corpus/<name>.
+# activesense_add_fuzzer(<name> [libraries...]): fuzz_<name> from <name>.cpp, its corpus in
+# corpus/<name>. The adapter libraries it links carry libFuzzer's coverage instrumentation, so
+# that their parsers guide the fuzzing.
 function(activesense_add_fuzzer name)
+  foreach(library IN LISTS ARGN)
+    target_compile_options(${library} PRIVATE -fsanitize=fuzzer-no-link)
+  endforeach()
   add_executable(fuzz_${name} ${name}.cpp)
   target_link_libraries(fuzz_${name} PRIVATE activesense activesense_project_options ${ARGN})
   target_include_directories(fuzz_${name} PRIVATE "${PROJECT_SOURCE_DIR}/tests")

@@ -207,7 +207,7 @@ TEST_CASE("policy: unknown classes, unsupported states and NaN are statuses", "[
   CHECK_THROWS_AS(GripPolicy<double>(policy.q(), coarse), activesense::core::InvalidArgument);
 }
 
-TEST_CASE("policy: the fast decision equals a brute-force search of the exact Q^", "[grip][policy]") {
+TEST_CASE("policy: the fast decision equals a brute-force search of the exact Q^", "[grip][policy][slow]") {
   activesense::test::GripWorld world;
   world.rating_noise = 1.0;
   std::mt19937_64 rng(8);

@@ -168,7 +168,7 @@ TEST_CASE("calibration error: the devices report the nominal head and lenses, th
   CHECK(ti.focal_px[1] == ideal.lens_model(Side::right).intrinsics(0.0).fx);
 }
 
-TEST_CASE("calibration error: the distance is overestimated, the more the farther (Fig. 8)") {
+TEST_CASE("calibration error: the distance is overestimated, the more the farther (Fig. 8)", "[slow]") {
   const std::vector<double> distances = {1.0, 2.0, 3.0, 4.0};
   std::vector<Spread> errors;
   int positive = 0, runs = 0;

@@ -65,7 +65,7 @@ TEST_CASE("operator: the ideal operator clicks the object's centre with the temp
   CHECK(region.width == std::clamp(std::round(0.07 / 0.09 * width), 16.0, 48.0));
 }
 
-TEST_CASE("operator: the click errors have the set spread over runs") {
+TEST_CASE("operator: the click errors have the set spread over runs", "[slow]") {
   as::sim::OperatorParameters o;
   o.centring_steps = 0;
   o.settle_frames = o.zoom_settle_frames = 0;

@@ -274,7 +274,7 @@ TEST_CASE("task: the training session goes approach, classify, explore, circle, 
   CHECK(ratings == 2);
 }
 
-TEST_CASE("task: a judge that takes 5 20 or 70 s gives the trials of one that answers at once") {
+TEST_CASE("task: a judge that takes 5 20 or 70 s gives the trials of one that answers at once", "[slow]") {
   // Before the rate phase waited, a 5 s judge lost the target in the next approach and a 70 s
   // one timed the approach out (the prediction and the phase's clock ran across the pause).
   const auto at_once = training_run(2, slow_judge(0.0, false));
@@ -298,7 +298,7 @@ TEST_CASE("task: a judge that takes 5 20 or 70 s gives the trials of one that an
   }
 }
 
-TEST_CASE("task: a judge that stops the session ends it as done with the trials so far") {
+TEST_CASE("task: a judge that stops the session ends it as done with the trials so far", "[slow]") {
   const auto report = training_run(5, [](as::sim::SimRobot&) -> as::task::Judge {
     return [](int) { return as::task::JudgeAnswer::stopped(); };
   });
@@ -337,7 +337,7 @@ TEST_CASE("task: a phase longer than phase_timeout_s fails the run in that phase
   CHECK(report.frames == 14);
 }
 
-TEST_CASE("task: a policy without an action for the classified object fails the run at plan_grip") {
+TEST_CASE("task: a policy without an action for the classified object fails the run at plan_grip", "[slow]") {
   as::sim::WorldParameters w;
   w.robot_start = {-1.5, 0.0, 0.0};
   as::sim::SimRobot robot(w);

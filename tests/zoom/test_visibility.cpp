@@ -88,7 +88,7 @@ double independent_product(const Case& c) {
 
 }  // namespace
 
-TEST_CASE("visibility: paired agrees with a 4-D reference in realistic stereo cases", "[zoom][visibility]") {
+TEST_CASE("visibility: paired agrees with a 4-D reference in realistic stereo cases", "[zoom][visibility][slow]") {
   const Eigen::Vector3d target(3.0, 0.1, -0.3);
   const std::vector<Case> cases{
       // fixated, wide zoom, certain: visible
