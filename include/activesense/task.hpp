@@ -12,6 +12,7 @@
 #include "activesense/task/pose_search.hpp"
 #include "activesense/task/stereo_target_tracker.hpp"
 #include "activesense/task/target_geometry.hpp"
+#include "activesense/task/target_status.hpp"
 #include "activesense/task/task_failure.hpp"
 #include "activesense/task/task_report.hpp"
 #include "activesense/task/training_session.hpp"

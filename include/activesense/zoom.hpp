@@ -7,3 +7,4 @@
 #include "activesense/zoom/criterion.hpp"
 #include "activesense/zoom/planner.hpp"
 #include "activesense/zoom/visibility.hpp"
+#include "activesense/zoom/zoom_bound.hpp"

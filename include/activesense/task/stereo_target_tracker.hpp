@@ -22,6 +22,7 @@
 #include "activesense/geometry/projection.hpp"
 #include "activesense/geometry/triangulation.hpp"
 #include "activesense/hw/stereo_rig.hpp"
+#include "activesense/task/target_status.hpp"
 #include "activesense/vision/hierarchical_tracker.hpp"
 #include "activesense/vision/stereo_match.hpp"
 
@@ -63,26 +64,6 @@ struct StereoTrackerParameters {
                   "must be in (-1, 1]");
   }
 };
-
-/// The tracking state after a frame.
-enum class TargetStatus {
-  not_initialised,
-  stereo,  ///< both cameras updated the filter
-  mono,    ///< one camera did
-  coasting,  ///< no camera did this frame; the filter predicted
-  lost,      ///< no update for lost_after_frames frames
-};
-
-inline const char* to_string(TargetStatus status) {
-  switch (status) {
-    case TargetStatus::not_initialised: return "not_initialised";
-    case TargetStatus::stereo: return "stereo";
-    case TargetStatus::mono: return "mono";
-    case TargetStatus::coasting: return "coasting";
-    case TargetStatus::lost: return "lost";
-  }
-  return "unknown";
-}
 
 /// What one frame gave.
 struct TargetObservation {

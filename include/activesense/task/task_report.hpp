@@ -17,9 +17,9 @@
 #include "activesense/hw/base.hpp"
 #include "activesense/hw/gripper.hpp"
 #include "activesense/task/phase.hpp"
-#include "activesense/task/stereo_target_tracker.hpp"
+#include "activesense/task/target_status.hpp"
 #include "activesense/task/task_failure.hpp"
-#include "activesense/zoom/planner.hpp"
+#include "activesense/zoom/zoom_bound.hpp"
 
 namespace activesense::task {
 

@@ -40,6 +40,7 @@
 #include "activesense/geometry/zoom_lens.hpp"
 #include "activesense/zoom/criterion.hpp"
 #include "activesense/zoom/visibility.hpp"
+#include "activesense/zoom/zoom_bound.hpp"
 
 namespace activesense::zoom {
 
@@ -85,26 +86,6 @@ struct ZoomPlanningInput {
   Scalar max_right_focal_px = std::numeric_limits<Scalar>::infinity();
   ClassifierWeight<Scalar> classifier;
 };
-
-/// Which constraint decided a decision, the first that applies in this order.
-enum class ZoomBound {
-  none,        ///< eq. (5)'s optimum over the reachable candidates
-  classifier,  ///< w_c of eq. (16) moved the choice
-  visibility,  ///< the visibility floor (min_visibility) excluded a better candidate
-  texture,     ///< a lens stands at its largest allowed focal length
-  reach,       ///< a lens stands at the end of its reach this frame
-};
-
-inline const char* to_string(ZoomBound bound) {
-  switch (bound) {
-    case ZoomBound::none: return "none";
-    case ZoomBound::classifier: return "classifier";
-    case ZoomBound::visibility: return "visibility";
-    case ZoomBound::texture: return "texture";
-    case ZoomBound::reach: return "reach";
-  }
-  return "unknown";
-}
 
 /// The outcome of a decision.
 enum class ZoomStatus {
