@@ -4,9 +4,12 @@
 // include it.
 #pragma once
 
+#include <algorithm>
 #include <cstdio>
 #include <filesystem>
 #include <random>
+#include <string>
+#include <vector>
 
 #include "activesense/activesense.hpp"
 #include "activesense/sim/devices.hpp"
@@ -50,6 +53,30 @@ inline as::task::TargetSelector operator_selection(as::sim::SimRobot& robot,
                                                    bool ideal_click = false) {
   return as::sim::operator_selection(robot, operator_parameters(parameters, ideal_click));
 }
+
+// The parts of the simulated world a program makes ideal (`--ideal head,lens,operator,judge`), to
+// tell what the world costs from what the method does (docs/sim.md): the head's and lenses'
+// calibration error, the operator's click error, the judge's noise, biases and wrong ratings.
+struct IdealParts {
+  bool head = false, lens = false, click = false, judge = false;
+
+  static constexpr const char* help =
+      "parts of the world made ideal: head and lens (no calibration error), operator (no click error), judge (the "
+      "oracle without noise, biases or wrong ratings)";
+  static std::vector<std::string> names() { return {"head", "lens", "operator", "judge"}; }
+
+  static IdealParts from(const std::vector<std::string>& parts) {
+    const auto has = [&](const char* part) { return std::find(parts.begin(), parts.end(), part) != parts.end(); };
+    return {has("head"), has("lens"), has("operator"), has("judge")};
+  }
+  void apply(as::sim::WorldParameters& world) const {
+    if (head) world.head_error = as::sim::HeadCalibrationError::ideal();
+    if (lens) world.lens_error = as::sim::LensCalibrationError::ideal();
+  }
+  as::sim::RatingOracleParameters judge_parameters() const {
+    return judge ? as::sim::RatingOracleParameters::ideal() : as::sim::RatingOracleParameters{};
+  }
+};
 
 // The robot's devices for the task.
 inline as::task::TaskDevices devices(as::sim::SimRobot& robot) {

@@ -38,10 +38,7 @@ int main(int argc, char** argv) {
   app.add_option("--out", out, "the report folder");
   app.add_flag("--trace", trace, "print every frame: phase, estimate, focal lengths, tracker positions, joints");
   std::vector<std::string> ideal;
-  app.add_option("--ideal", ideal, "parts of the world made ideal: head and lens (no calibration error), operator "
-                                   "(no click error), judge (the oracle without noise, biases or wrong ratings)")
-      ->delimiter(',')
-      ->check(CLI::IsMember({"head", "lens", "operator", "judge"}));
+  app.add_option("--ideal", ideal, demo::IdealParts::help)->delimiter(',')->check(CLI::IsMember(demo::IdealParts::names()));
   CLI11_PARSE(app, argc, argv);
   const auto wall_start = std::chrono::steady_clock::now();
 
@@ -49,10 +46,8 @@ int main(int argc, char** argv) {
   world.seed = seed;
   world.robot_start = {start[0], start[1], as::core::deg_to_rad(start[2])};
   world.object_pose = {0.0, 0.0, as::core::deg_to_rad(object_yaw_deg)};
-  const auto is_ideal = [&](const char* part) { return std::find(ideal.begin(), ideal.end(), part) != ideal.end(); };
-  if (is_ideal("head")) world.head_error = as::sim::HeadCalibrationError::ideal();
-  if (is_ideal("lens")) world.lens_error = as::sim::LensCalibrationError::ideal();
-  const auto judge = is_ideal("judge") ? as::sim::RatingOracleParameters::ideal() : as::sim::RatingOracleParameters{};
+  const auto ideal_parts = demo::IdealParts::from(ideal);
+  ideal_parts.apply(world);
   auto parameters = demo::task_parameters(world);
   parameters.vision.zoom_planning = !fixed_zoom;
   fs::create_directories(out);
@@ -81,7 +76,8 @@ int main(int argc, char** argv) {
     std::printf("grip planner: loaded %zu trials from %s\n", learner.episodes().size(), samples_file.c_str());
   } else {
     std::printf("grip planner: training, %d trials rated by the oracle\n", trials);
-    learner = demo::train_grip(world, classifier, trials, seed + 100, true, trace, judge, is_ideal("operator"));
+    learner = demo::train_grip(world, classifier, trials, seed + 100, true, trace, ideal_parts.judge_parameters(),
+                               ideal_parts.click);
     if (!samples_file.empty()) as::grip::save_learner(learner, samples_file);
   }
   std::printf("grip planner: kernel width %.1f deg\n", as::core::rad_to_deg(learner.parameters().kernel.width_rad));
@@ -89,7 +85,7 @@ int main(int argc, char** argv) {
   // 3. The gripping run.
   as::sim::SimRobot robot(world);
   as::task::GrippingTask task(demo::devices(robot), classifier, learner.policy(),
-                              demo::operator_selection(robot, parameters, is_ideal("operator")), parameters);
+                              demo::operator_selection(robot, parameters, ideal_parts.click), parameters);
   demo::RunRecorder recorder(robot.world(), out);
   task.on_frame = [&](const as::task::FrameRecord& r, const as::hw::StereoFrame& frame) {
     recorder.add(r, frame);

@@ -8,7 +8,7 @@
 // the moment the gripper closes. Prints our figures beside the paper's and writes them as JSON.
 //
 //   grip_experiment [--series 12] [--per-series 10] [--seed 1] [--threads N] [--trials 30]
-//                   [--models DIR] [--json FILE] [--out DIR]
+//                   [--models DIR] [--json FILE] [--out DIR] [--ideal head,lens,operator,judge]
 //
 // Runs are independent and seeded from (seed, series, run, attempt): the results are the same
 // whatever the thread count.
@@ -100,8 +100,9 @@ double nearest_grip_error(double pose_rad, const std::vector<double>& grip_poses
 }
 
 Outcome run_experiment(const Experiment& e, const as::classify::PoseClassifier& classifier,
-                       const as::grip::GripPolicy<double>& policy) {
+                       const as::grip::GripPolicy<double>& policy, const demo::IdealParts& ideal) {
   as::sim::WorldParameters world;
+  ideal.apply(world);
   world.seed = e.seed;
   world.robot_start = e.start;
   world.object_pose = {0.0, 0.0, e.object_yaw_rad};
@@ -110,8 +111,8 @@ Outcome run_experiment(const Experiment& e, const as::classify::PoseClassifier& 
   parameters.vision.fixed_focal_px = world.robot.wide_focal_px;  // the paper's "fixed minimal zoom level"
   parameters.measure_pause_s = 2.0;
   as::sim::SimRobot robot(world);
-  as::task::GrippingTask task(demo::devices(robot), classifier, policy, demo::operator_selection(robot, parameters),
-                              parameters);
+  as::task::GrippingTask task(demo::devices(robot), classifier, policy,
+                              demo::operator_selection(robot, parameters, ideal.click), parameters);
   Outcome out;
   out.experiment = e;
   const auto& grip_poses = robot.world().parameters().object.grip_poses_rad;
@@ -316,11 +317,17 @@ int main(int argc, char** argv) {
   app.add_option("--models", models, "folder to load the trained models from, or to save them to");
   app.add_option("--json", json, "write the figures as JSON");
   app.add_option("--out", out, "folder for experiments.csv and figure8.png");
+  std::vector<std::string> ideal_names;
+  app.add_option("--ideal", ideal_names, demo::IdealParts::help)
+      ->delimiter(',')
+      ->check(CLI::IsMember(demo::IdealParts::names()));
   CLI11_PARSE(app, argc, argv);
+  const auto ideal = demo::IdealParts::from(ideal_names);
   const auto wall_start = std::chrono::steady_clock::now();
 
   // Training (section 3.1), once for all experiments.
   as::sim::WorldParameters world;
+  ideal.apply(world);
   world.seed = seed;
   const auto parameters = demo::task_parameters(world);
   as::classify::WaveletPoseClassifier classifier;
@@ -339,7 +346,8 @@ int main(int argc, char** argv) {
   if (!samples_file.empty() && fs::exists(samples_file)) {
     learner = as::grip::load_learner<double>(samples_file);
   } else {
-    learner = demo::train_grip(world, classifier, trials, seed + 100, false);
+    learner = demo::train_grip(world, classifier, trials, seed + 100, false, false, ideal.judge_parameters(),
+                               ideal.click);
     if (!samples_file.empty()) as::grip::save_learner(learner, samples_file);
   }
   const auto policy = learner.policy();
@@ -354,7 +362,7 @@ int main(int argc, char** argv) {
     for (int i = next++; i < int(slots.size()); i = next++) {
       const int s = i / per_series, r = i % per_series;
       for (int attempt = 0; attempt < max_attempts; ++attempt) {
-        auto o = run_experiment(make_experiment(seed, s, r, attempt, series), classifier, policy);
+        auto o = run_experiment(make_experiment(seed, s, r, attempt, series), classifier, policy, ideal);
         const bool repeat = o.early_loss;
         {
           std::lock_guard<std::mutex> lock(print);
@@ -449,6 +457,9 @@ int main(int argc, char** argv) {
     }
     fs << "experiments" << experiments << "seed" << int(seed) << "series" << series << "per_series" << per_series
        << "threads" << threads;
+    fs << "ideal" << "[";  // the parts of the world made ideal (--ideal)
+    for (const auto& part : ideal_names) fs << part;
+    fs << "]";
     fs << "early_loss" << "{";
     write_count(fs, "fixed_zoom", early_fixed, fixed);
     write_count(fs, "zoom_planning", early_planned, planned);
@@ -466,7 +477,7 @@ int main(int argc, char** argv) {
     fs << "training_s" << training_s << "wall_s" << wall_s;
     auto zoomed = parameters;
     zoomed.vision.zoom_planning = true;
-    write_world(fs, as::sim::WorldParameters{}, demo::operator_parameters(zoomed), as::sim::RatingOracleParameters{});
+    write_world(fs, world, demo::operator_parameters(zoomed, ideal.click), ideal.judge_parameters());
     fs.release();
     std::printf("figures written to %s\n", json.c_str());
   }
