@@ -10,6 +10,7 @@
 #include <cmath>
 #include <cstddef>
 #include <exception>
+#include <fstream>
 #include <limits>
 #include <string>
 #include <utility>
@@ -25,11 +26,35 @@ namespace activesense::core {
 /// a header that declares more is refused before OpenCV allocates it.
 inline constexpr std::size_t max_file_matrix_elements = std::size_t(1) << 24;
 
+namespace detail {
+
+/// The first line (1-based) that begins with YAML's document marker `---` and has more than a
+/// comment after it, 0 when there is none. OpenCV 4.6's YAML parser never returns on such a line
+/// carrying a directive (`--- %YAML:1.0`, then a plain scalar on a later line: a 37-byte file,
+/// found by fuzzing, tests/fuzz/corpus/lens_file/hang_directive_after_marker.yml); a marker
+/// stands alone on its line in the files OpenCV writes, and in YAML as people write it.
+inline std::size_t document_marker_with_content(const std::string& file) {
+  std::ifstream in(file, std::ios::binary);
+  std::string line;
+  for (std::size_t number = 1; std::getline(in, line); ++number) {
+    if (line.compare(0, 3, "---") != 0) continue;
+    const std::size_t rest = line.find_first_not_of(" \t\r", 3);
+    if (rest != std::string::npos && line[rest] != '#') return number;
+  }
+  return 0;
+}
+
+}  // namespace detail
+
 /// Opens `file` for reading and returns read(fs). A core::ParseError from `read` passes
 /// unchanged; any other exception (cv::Exception, std::length_error, std::bad_alloc, ...)
-/// becomes ParseError(file, 0, "malformed: <what>").
+/// becomes ParseError(file, 0, "malformed: <what>"). A line that OpenCV's parser would not
+/// return from (detail::document_marker_with_content) is refused before it parses.
 template <typename Read>
 auto read_file_storage(const std::string& file, Read&& read) {
+  if (const std::size_t line = detail::document_marker_with_content(file)) {
+    throw ParseError(file, line, "the document marker '---' must stand alone on its line");
+  }
   try {
     cv::FileStorage fs(file, cv::FileStorage::READ);
     if (!fs.isOpened()) throw ParseError(file, 0, "cannot be opened");
