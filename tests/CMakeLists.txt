@@ -36,6 +36,7 @@ activesense_add_test_module(core
   core/test_angles.cpp
   core/test_check.cpp
   core/test_error.cpp
+  core/test_file_storage.cpp
   core/test_gaussian.cpp
   core/test_monotone_cubic.cpp
   core/test_time.cpp)

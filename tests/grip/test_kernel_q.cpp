@@ -117,3 +117,38 @@ TEST_CASE("kernel regression in float", "[grip][kernel_q]") {
   REQUIRE(e.ok());
   CHECK(e.value == Approx(3.0f));
 }
+
+TEMPLATE_TEST_CASE("kernel regression: values up to the largest Scalar give a finite Q^, rescaled exactly",
+                   "[grip][kernel_q]", float, double) {
+  using Scalar = TestType;
+  KernelParameters<Scalar> kernel;
+  kernel.width_rad = deg_to_rad(Scalar(20));
+  std::mt19937_64 rng(7);
+  std::uniform_real_distribution<Scalar> angle(Scalar(0), deg_to_rad(Scalar(60))), value(Scalar(0.5), Scalar(1));
+  std::vector<ThetaSample<Scalar>> plain, huge;
+  // Values in [2^e / 2, 2^e] with 2^e the largest power of two: their plain sums overflow.
+  const int e = std::numeric_limits<Scalar>::max_exponent - 1;
+  for (int i = 0; i < 200; ++i) {
+    const Scalar theta = angle(rng), v = value(rng);
+    plain.push_back({0, theta, v});
+    huge.push_back({0, theta, std::ldexp(v, e)});
+  }
+  const KernelRegression<Scalar> q_plain(plain, kernel), q_huge(huge, kernel);
+  for (int i = 0; i < 60; ++i) {
+    const Scalar theta = deg_to_rad(Scalar(i));
+    const auto a = q_plain.evaluate(0, theta), b = q_huge.evaluate(0, theta);
+    REQUIRE(a.ok());
+    REQUIRE(b.ok());
+    REQUIRE(std::isfinite(b.value));
+    // The rescaling is by a power of two: exact, so the huge values' Q^ is the plain one's scaled.
+    CHECK(b.value == std::ldexp(a.value, e));
+    CHECK(std::isfinite(q_huge.evaluate_exact(0, theta).value));
+    CHECK(std::isfinite(b.error_bound));
+  }
+  // Both signs at full range: the mean of -max and +max is finite (0 when weighted equally).
+  const Scalar max = std::numeric_limits<Scalar>::max();
+  const KernelRegression<Scalar> q_both({{0, Scalar(0.1), max}, {0, Scalar(0.1), -max}, {0, Scalar(0.1), max}}, kernel);
+  const auto m = q_both.evaluate(0, Scalar(0.1));
+  REQUIRE(m.ok());
+  CHECK(m.value == Approx(max / Scalar(3)).epsilon(1e-5));
+}

@@ -5,6 +5,9 @@
 template struct activesense::grip::MovementCost<float>;
 template struct activesense::grip::MovementCost<double>;
 
+#include <cmath>
+#include <limits>
+
 #include <catch2/catch.hpp>
 
 using activesense::core::deg_to_rad;
@@ -23,4 +26,18 @@ TEMPLATE_TEST_CASE("movement cost follows eq. (8)", "[grip][movement_cost]", flo
   CHECK(MovementCost<S>{S(0), S(10)}(S(2)) == S(0));
   CHECK_THROWS_AS((MovementCost<S>{S(1.5), S(10)}.validate()), activesense::core::InvalidArgument);
   CHECK_THROWS_AS((MovementCost<S>{S(0.1), S(0)}.validate()), activesense::core::InvalidArgument);
+}
+
+TEMPLATE_TEST_CASE("movement cost is finite, at most MAX / 2, for the largest MAX", "[grip][movement_cost]", float,
+                   double) {
+  using S = TestType;
+  const S max = std::numeric_limits<S>::max();
+  const MovementCost<S> cost{S(1), max};
+  for (int d = 0; d <= 360; d += 15) {
+    INFO(d << " degrees");
+    const S c = cost(deg_to_rad(S(d)));
+    CHECK(std::isfinite(c));
+    CHECK(c <= max / S(2));
+  }
+  CHECK(cost(deg_to_rad(S(180))) == Approx(max / S(2)).epsilon(1e-5));
 }

@@ -189,6 +189,30 @@ TEMPLATE_TEST_CASE("policy: ties go to the smaller movement", "[grip][policy]", 
   }
 }
 
+TEST_CASE("policy: values near the largest double decide as their rescaled originals", "[grip][policy]") {
+  // One peak at 100 degrees; the same ratings times 2^1000, whose plain kernel sums overflow.
+  std::vector<activesense::grip::ThetaSample<double>> plain, huge;
+  for (int i = 0; i < 360; ++i) {
+    const double d = std::abs(i - 100);
+    plain.push_back({0, deg_to_rad(double(i)), 5.0 * std::exp(-d * d / 800.0)});
+    huge.push_back({0, deg_to_rad(double(i)), std::ldexp(plain.back().value, 1000)});
+  }
+  const auto policy_of = [](const std::vector<activesense::grip::ThetaSample<double>>& samples) {
+    return GripPolicy<double>(ActionValueFunction<double>(KernelRegression<double>(samples, {}),
+                                                          MovementCost<double>{0.0, 10.0}, CostHandling::in_returns));
+  };
+  const auto plain_policy = policy_of(plain), huge_policy = policy_of(huge);
+  for (double pose_deg : {0.0, 37.5, 200.0}) {
+    INFO("pose " << pose_deg << " degrees");
+    const auto a = plain_policy.decide({0, deg_to_rad(pose_deg)});
+    const auto b = huge_policy.decide({0, deg_to_rad(pose_deg)});
+    REQUIRE(a.ok());
+    REQUIRE(b.ok());
+    CHECK(b.action_rad == a.action_rad);
+    CHECK(b.value == std::ldexp(a.value, 1000));
+  }
+}
+
 TEST_CASE("policy: unknown classes, unsupported states and NaN are statuses", "[grip][policy]") {
   activesense::grip::KernelParameters<double> narrow;
   narrow.width_rad = deg_to_rad(0.05);  // narrower than the grid: most grid points lack support

@@ -28,20 +28,59 @@ inline constexpr std::size_t max_file_matrix_elements = std::size_t(1) << 24;
 
 namespace detail {
 
-/// The first line (1-based) that begins with YAML's document marker `---` and has more than a
-/// comment after it, 0 when there is none. OpenCV 4.6's YAML parser never returns on such a line
-/// carrying a directive (`--- %YAML:1.0`, then a plain scalar on a later line: a 37-byte file,
-/// found by fuzzing, tests/fuzz/corpus/lens_file/hang_directive_after_marker.yml); a marker
-/// stands alone on its line in the files OpenCV writes, and in YAML as people write it.
-inline std::size_t document_marker_with_content(const std::string& file) {
+/// A line that OpenCV 4.6's YAML parser never returns from, found by fuzzing; a file that has
+/// one is refused before it parses.
+struct UnparsableLine {
+  std::size_t number = 0;  ///< 1-based; 0 when there is none
+  std::string reason;
+};
+
+/// Finds the first line of `file` that
+/// - holds a NUL byte (no YAML, JSON or XML text does): the parser never returns on one inside a
+///   key (tests/fuzz/corpus/wavelet_model/hang_nul_bytes.yml);
+/// and, in a YAML file (JSON and XML files have no such rules), that
+/// - begins with a document marker, `---` or `...`, and has more than a comment after it: the
+///   parser never returns when such a line carries a directive (`---%YAML:1.0`, then a plain
+///   scalar on a later line: 37 bytes, tests/fuzz/corpus/lens_file/hang_directive_after_marker.yml)
+///   or more markers (`...--...`, tests/fuzz/corpus/lens_file/hang_document_end_with_content.yml);
+/// - is indented less than the document's first content line: in YAML that line can belong to
+///   no node (the root's keys share one indentation), and the parser never returns when a
+///   sequence follows it (`  b: 6`, ` c:`, ` - 1`: tests/fuzz/corpus/run_metadata/
+///   hang_root_dedent.yml).
+/// A marker stands alone on its line and the root's keys begin in column 0 in the files OpenCV
+/// writes, and in YAML as people write it. All found by fuzzing OpenCV 4.6.
+inline UnparsableLine unparsable_line(const std::string& file) {
   std::ifstream in(file, std::ios::binary);
   std::string line;
+  std::size_t root_indent = std::string::npos;  // of the document's first content line
+  bool first = true;
+  bool yaml = true;
   for (std::size_t number = 1; std::getline(in, line); ++number) {
-    if (line.compare(0, 3, "---") != 0) continue;
-    const std::size_t rest = line.find_first_not_of(" \t\r", 3);
-    if (rest != std::string::npos && line[rest] != '#') return number;
+    if (line.find('\0') != std::string::npos) return {number, "holds a NUL byte: not a text file"};
+    if (!yaml || line.find_first_not_of(" \t\r") == std::string::npos) continue;  // blank
+    const std::size_t indent = line.find_first_not_of(' ');
+    if (first) {
+      first = false;
+      yaml = line[indent] != '{' && line[indent] != '[' && line[indent] != '<';  // JSON, XML
+      if (!yaml) continue;
+    }
+    if (line.compare(0, 3, "---") == 0 || line.compare(0, 3, "...") == 0) {
+      const std::size_t rest = line.find_first_not_of(" \t\r", 3);
+      if (rest != std::string::npos && line[rest] != '#') {
+        return {number, "the document marker '" + line.substr(0, 3) + "' must stand alone on its line"};
+      }
+      root_indent = std::string::npos;  // a new document
+      continue;
+    }
+    if (line[indent] == '#' || line[indent] == '%') continue;  // a comment, a directive
+    if (root_indent == std::string::npos) {
+      root_indent = indent;
+    } else if (indent < root_indent) {
+      return {number, "is indented less than the document's first line (" + std::to_string(root_indent) +
+                          " spaces): it belongs to no node"};
+    }
   }
-  return 0;
+  return {};
 }
 
 }  // namespace detail
@@ -49,11 +88,11 @@ inline std::size_t document_marker_with_content(const std::string& file) {
 /// Opens `file` for reading and returns read(fs). A core::ParseError from `read` passes
 /// unchanged; any other exception (cv::Exception, std::length_error, std::bad_alloc, ...)
 /// becomes ParseError(file, 0, "malformed: <what>"). A line that OpenCV's parser would not
-/// return from (detail::document_marker_with_content) is refused before it parses.
+/// return from (detail::unparsable_line) is refused before it parses.
 template <typename Read>
 auto read_file_storage(const std::string& file, Read&& read) {
-  if (const std::size_t line = detail::document_marker_with_content(file)) {
-    throw ParseError(file, line, "the document marker '---' must stand alone on its line");
+  if (const detail::UnparsableLine bad = detail::unparsable_line(file); bad.number != 0) {
+    throw ParseError(file, bad.number, bad.reason);
   }
   try {
     cv::FileStorage fs(file, cv::FileStorage::READ);

@@ -15,6 +15,10 @@
 /// [y_min, y_max] the range of the class' values, then
 ///   |Q^_truncated - Q^_exact| <= (y_max - y_min) n_out eps / (W + n_out eps).
 /// evaluate_exact() sums over every sample of the class, for tests and references.
+///
+/// Range: each class' values are summed in units of a power of two near their largest magnitude
+/// (an exact rescaling, so the results are those of the plain sums), so that values up to the
+/// largest Scalar give a finite Q^ instead of overflowing sums.
 
 #include <algorithm>
 #include <cmath>
@@ -77,7 +81,9 @@ struct Estimate {
 /// The raw sums behind an estimate at theta, with their derivatives in theta: the numerator
 /// sum K_i y_i, the denominator sum K_i, and d/dtheta of both (K_i' = -2 x_i K_i / D with
 /// x_i = (theta - theta_i) / D, signed the shorter way round). Used to interpolate Q^ between
-/// grid points (cubic Hermite) in the policy search.
+/// grid points (cubic Hermite) in the policy search. `weighted` and `d_weighted` are in units of
+/// 2^value_exponent (see the range note above): a ratio of the sums is a value after
+/// `std::ldexp(ratio, value_exponent)`.
 template <typename Scalar>
 struct KernelSums {
   Scalar weighted = Scalar(0);
@@ -85,6 +91,7 @@ struct KernelSums {
   Scalar d_weighted = Scalar(0);
   Scalar d_weight = Scalar(0);
   std::size_t neighbours = 0;
+  int value_exponent = 0;
 };
 
 /// Nadaraya-Watson regression on the circle, per class. Immutable after construction; safe to
@@ -109,6 +116,9 @@ class KernelRegression {
         c.min_value = std::min(c.min_value, p.value);
         c.max_value = std::max(c.max_value, p.value);
       }
+      const Scalar largest = std::fmax(std::abs(c.min_value), std::abs(c.max_value));
+      c.exponent = largest > Scalar(1) ? std::ilogb(largest) : 0;
+      for (auto& p : c.points) p.value = std::ldexp(p.value, -c.exponent);
     }
   }
 
@@ -148,9 +158,10 @@ class KernelRegression {
     Scalar value;
   };
   struct ClassSamples {
-    std::vector<Point> points;  // sorted by theta
-    Scalar min_value = Scalar(0);
+    std::vector<Point> points;  // sorted by theta; values in units of 2^exponent
+    Scalar min_value = Scalar(0);  // in units of 1
     Scalar max_value = Scalar(0);
+    int exponent = 0;  // the values' scale: |value| < 2^(exponent + 1)
   };
 
   Estimate<Scalar> estimate(int object_class, Scalar theta_rad, bool truncated) const {
@@ -166,12 +177,15 @@ class KernelRegression {
     e.neighbours = k.neighbours;
     // Every sample left out has a kernel weight below eps.
     const Scalar eps_mass = Scalar(it->second.points.size() - k.neighbours) * parameters_.weight_floor;
-    e.error_bound = (it->second.max_value - it->second.min_value) * eps_mass / (k.weight + eps_mass);
+    const ClassSamples& c = it->second;
+    const Scalar range = std::ldexp(c.max_value, -c.exponent) - std::ldexp(c.min_value, -c.exponent);
+    e.error_bound = std::ldexp(range * eps_mass / (k.weight + eps_mass), c.exponent);
     if (!(k.weight > Scalar(0))) {
       e.status = EvaluationStatus::no_support;
       return e;
     }
-    e.value = k.weighted / k.weight;
+    // A weighted mean lies within the values' range; the clamp only removes rounding past it.
+    e.value = std::clamp(std::ldexp(k.weighted / k.weight, c.exponent), c.min_value, c.max_value);
     e.status = EvaluationStatus::ok;
     return e;
   }
@@ -179,6 +193,7 @@ class KernelRegression {
   KernelSums<Scalar> accumulate(const ClassSamples& samples, Scalar theta, bool truncated) const {
     const auto& points = samples.points;
     KernelSums<Scalar> k;
+    k.value_exponent = samples.exponent;
     const auto add = [&](const Point& p) {
       const Scalar x = core::circular_difference(theta, p.theta) / parameters_.width_rad;
       const Scalar w = std::exp(-x * x);

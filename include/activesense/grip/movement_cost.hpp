@@ -23,10 +23,11 @@ struct MovementCost {
     core::require_positive("max_reward", max_reward);
   }
 
-  /// m MAX min(delta, 2 pi - delta) / (2 pi) for a move of delta_phi_rad (any real; wrapped).
+  /// m MAX min(delta, 2 pi - delta) / (2 pi) for a move of delta_phi_rad (any real; wrapped):
+  /// finite, at most MAX / 2, for every finite MAX (the share of the circle is taken first).
   Scalar operator()(Scalar delta_phi_rad) const {
-    const Scalar shorter = core::circular_distance(delta_phi_rad, Scalar(0));
-    return weight * max_reward * shorter / core::two_pi<Scalar>;
+    const Scalar share = core::circular_distance(delta_phi_rad, Scalar(0)) / core::two_pi<Scalar>;
+    return weight * max_reward * share;
   }
 };
 

@@ -1,0 +1,5 @@
+%YAML:1.0
+---
+format: ac%tiveE---
+...--...ctA
+-se-
