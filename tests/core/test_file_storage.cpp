@@ -45,13 +45,21 @@ TEST_CASE("FileStorage files OpenCV's parser would never return from are refused
   CHECK_THAT(read_a("nul.yml", std::string("%YAML:1.0\na: 1\nformat: a\0\0s:\n   -\n", 34)),
              Catch::Contains(":3") && Catch::Contains("NUL byte"));
   CHECK_THAT(read_a("nul.json", std::string("{\n  \"a\": 1\0\n}\n", 14)), Catch::Contains(":2") && Catch::Contains("NUL byte"));
-  // A new document may start at another indentation.
-  CHECK_THAT(read_a("dedent_after_marker.yml", "%YAML:1.0\n  b: 6\n---\nc:\n - 1\n"), !Catch::Contains("indented less"));
+  CHECK_THAT(read_a("after_end.yml", "%YAML:1.0\na: 1\n...\n-\n"),
+             Catch::Contains(":4") && Catch::Contains("follows the document end marker '...' of line 3"));
+  // The indentation rule counts from the document's first line, after the marker.
+  CHECK(read_a("indented_document.yml", "%YAML:1.0\n---\n  a: 2\n  b: 6\n") == "2");
+  CHECK_THAT(read_a("second_document.yml", "%YAML:1.0\n---\n -L:1.0\n---\n -\n"),
+             Catch::Contains(":4") && Catch::Contains("starts a second document"));
+  CHECK_THAT(read_a("second_document_implicit.yml", "%YAML:1.0\na: 1\n---\nb: 2\n"), Catch::Contains(":3"));
+  CHECK_THAT(read_a("second_document_after_end.yml", "%YAML:1.0\na: 1\n...\n---\nb: 2\n"),
+             Catch::Contains(":4") && Catch::Contains("starts a second document"));
 }
 
 TEST_CASE("FileStorage files as OpenCV and people write them pass the checks", "[core][file_storage]") {
   CHECK(read_a("plain.yml", "%YAML:1.0\na: 3\nb:\n  - 1\n  - 2\n") == "3");
   CHECK(read_a("marker_comment.yml", "%YAML:1.0\n--- # the lens\na: 4\n") == "4");
+  CHECK(read_a("document_end.yml", "%YAML:1.0\n---\na: 9\n...\n# the end\n") == "9");
   CHECK(read_a("comments.yml", "%YAML:1.0\n# a comment\n  # an indented comment\na: 5\n\n   \nc: [1,\n  2]\n") == "5");
   CHECK(read_a("indented_root.yml", "%YAML:1.0\n  a: 6\n  b: 7\n") == "6");
   // JSON has no indentation rule.

@@ -43,6 +43,12 @@ struct UnparsableLine {
 ///   parser never returns when such a line carries a directive (`---%YAML:1.0`, then a plain
 ///   scalar on a later line: 37 bytes, tests/fuzz/corpus/lens_file/hang_directive_after_marker.yml)
 ///   or more markers (`...--...`, tests/fuzz/corpus/lens_file/hang_document_end_with_content.yml);
+/// - follows the document end marker `...` with content, or starts a second document (a second
+///   `---`): the files hold one document, and the parser never returns when a sequence follows
+///   a document's end (`a: 1`, `...`, `-`:
+///   tests/fuzz/corpus/head_config/hang_sequence_after_document_end.yml) or begins an indented
+///   second document (`---`, ` -L:1.0`, `---`, ` -`:
+///   tests/fuzz/corpus/head_config/hang_second_document.yml);
 /// - is indented less than the document's first content line: in YAML that line can belong to
 ///   no node (the root's keys share one indentation), and the parser never returns when a
 ///   sequence follows it (`  b: 6`, ` c:`, ` - 1`: tests/fuzz/corpus/run_metadata/
@@ -53,6 +59,8 @@ inline UnparsableLine unparsable_line(const std::string& file) {
   std::ifstream in(file, std::ios::binary);
   std::string line;
   std::size_t root_indent = std::string::npos;  // of the document's first content line
+  std::size_t document_start = 0;                 // the line of the '---'
+  std::size_t document_end = 0;                   // the line of the '...'
   bool first = true;
   bool yaml = true;
   for (std::size_t number = 1; std::getline(in, line); ++number) {
@@ -69,10 +77,21 @@ inline UnparsableLine unparsable_line(const std::string& file) {
       if (rest != std::string::npos && line[rest] != '#') {
         return {number, "the document marker '" + line.substr(0, 3) + "' must stand alone on its line"};
       }
-      root_indent = std::string::npos;  // a new document
+      if (line[0] == '.') {
+        document_end = number;
+        continue;
+      }
+      if (document_start != 0 || document_end != 0 || root_indent != std::string::npos) {
+        return {number, "starts a second document: a file holds one"};
+      }
+      document_start = number;
       continue;
     }
     if (line[indent] == '#' || line[indent] == '%') continue;  // a comment, a directive
+    if (document_end != 0) {
+      return {number, "follows the document end marker '...' of line " + std::to_string(document_end) +
+                          ": a file holds one document"};
+    }
     if (root_indent == std::string::npos) {
       root_indent = indent;
     } else if (indent < root_indent) {

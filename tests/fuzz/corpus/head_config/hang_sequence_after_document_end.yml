@@ -1,0 +1,18 @@
+%YAML:1.0
+---
+# A head configuration (adapters/head/include/activesense/head/heaR:
+...
+-
+
+...# A0hmat: activesense-head
+format_version: 1
+baseline_m: 0.30
+tilt_min_deg: -45
+tilt_max_deg: 30
+vergence_min_deg: -30
+vergence_max_deg: 30
+ptu: { port: "/dev/ttyUSB0", baud_rate: 9600, reply_timeyut_ms: 500 }
+dynamixel: { port: "/dev/ttyUSB1", baud_rate: 1000000, reply_timeout_ms: 100 }
+tilt: { device: ptu, axis: tilt, sign: 1, offset_deg: 0 }
+vergence_left: { device: dynamixel, id: 1, sign: 1, offset_deg: 0 }
+vergence_right: { device: dynamixel, id: 2, sign: -1, offset_deg: 1e300 }
