@@ -8,8 +8,11 @@ if(ACTIVESENSE_WARNINGS_AS_ERRORS)
   target_compile_options(activesense_project_options INTERFACE -Werror)
 endif()
 if(ACTIVESENSE_SANITIZE)
-  set(_activesense_sanitizers -fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer)
-  target_compile_options(activesense_project_options INTERFACE ${_activesense_sanitizers})
+  # A target whose property ACTIVESENSE_UNINSTRUMENTED is on compiles without instrumentation
+  # (the header checks, which test compiling and linking); it still links the runtimes.
+  set(_activesense_sanitizers -fsanitize=address$<COMMA>undefined -fno-sanitize-recover=all -fno-omit-frame-pointer)
+  target_compile_options(activesense_project_options INTERFACE
+    "$<$<NOT:$<BOOL:$<TARGET_PROPERTY:ACTIVESENSE_UNINSTRUMENTED>>>:${_activesense_sanitizers}>")
   target_link_options(activesense_project_options INTERFACE ${_activesense_sanitizers})
   # GCC's flow analysis under -fsanitize reports false maybe-uninitialized positives in
   # libstdc++'s <regex> (used by Catch2); the Release build keeps the warning on.
@@ -18,5 +21,4 @@ if(ACTIVESENSE_SANITIZE)
   endif()
 endif()
 # libFuzzer's coverage instrumentation goes only on the fuzz targets and the adapter libraries
-# they link (tests/fuzz/CMakeLists.txt), not on every test: on all of them it made the sanitizer
-# build and its tests slower for no finding.
+# they link (tests/fuzz/CMakeLists.txt): the tests have no use for it.

@@ -37,6 +37,18 @@ if(MODE STREQUAL "package")
     endif()
   endforeach()
   list(APPEND configure_args "-DCMAKE_PREFIX_PATH=${prefix}" -DCMAKE_FIND_PACKAGE_NO_PACKAGE_REGISTRY=ON)
+  # pkg-config: the headers' flags from the installed activesense.pc, a unit compiled with them.
+  set(ENV{PKG_CONFIG_PATH} "${prefix}/share/pkgconfig")
+  execute_process(COMMAND pkg-config --cflags activesense RESULT_VARIABLE rc OUTPUT_VARIABLE cflags
+                  ERROR_VARIABLE err OUTPUT_STRIP_TRAILING_WHITESPACE)
+  if(NOT rc EQUAL 0 OR NOT cflags MATCHES "-I${prefix}/share/pkgconfig/../../include")
+    message(FATAL_ERROR "consumer test: pkg-config --cflags activesense gave '${cflags}' (${rc}): ${err}")
+  endif()
+  separate_arguments(cflags UNIX_COMMAND "${cflags}")
+  file(WRITE "${WORK_DIR}/pkg_config.cpp"
+       "#include \"activesense/geometry/triangulation.hpp\"\n#include \"activesense/version.hpp\"\n"
+       "int main() { return activesense::version.major == ACTIVESENSE_VERSION_MAJOR ? 0 : 1; }\n")
+  run_step("compile with pkg-config's flags" "${CMAKE_CXX_COMPILER}" ${cflags} -fsyntax-only "${WORK_DIR}/pkg_config.cpp")
 elseif(MODE STREQUAL "subdirectory")
   list(APPEND configure_args "-DACTIVESENSE_SOURCE_DIR=${ACTIVESENSE_SOURCE_DIR}")
 else()

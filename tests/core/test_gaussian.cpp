@@ -1,10 +1,5 @@
 #include "activesense/core/gaussian.hpp"
 
-// Every member compiles for both scalars, also those no test calls; instantiated right after
-// the header, so that the header alone must provide what they use.
-template struct activesense::core::ScalarResult<float>;
-template struct activesense::core::ScalarResult<double>;
-
 #include <cmath>
 #include <limits>
 #include <random>

@@ -1,10 +1,5 @@
 #include "activesense/core/monotone_cubic.hpp"
 
-// Every member compiles for both scalars, also those no test calls; instantiated right after
-// the header, so that the header alone must provide what they use.
-template class activesense::core::MonotoneCubic<float>;
-template class activesense::core::MonotoneCubic<double>;
-
 #include <cmath>
 #include <limits>
 #include <vector>

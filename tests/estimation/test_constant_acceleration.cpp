@@ -1,10 +1,5 @@
 #include "activesense/estimation/constant_acceleration.hpp"
 
-// Every member compiles for both scalars, also those no test calls; instantiated right after
-// the header, so that the header alone must provide what they use.
-template struct activesense::estimation::ConstantAccelerationModel<float>;
-template struct activesense::estimation::ConstantAccelerationModel<double>;
-
 #include <cmath>
 #include <limits>
 #include <random>

@@ -1,12 +1,5 @@
 #include "activesense/estimation/stereo_measurement.hpp"
 
-// Every member compiles for both scalars, also those no test calls; instantiated right after
-// the header, so that the header alone must provide what they use.
-template struct activesense::estimation::ImageMeasurement<float, 2>;
-template struct activesense::estimation::ImageMeasurement<double, 2>;
-template struct activesense::estimation::ImageMeasurement<float, 4>;
-template struct activesense::estimation::ImageMeasurement<double, 4>;
-
 #include <random>
 #include <vector>
 

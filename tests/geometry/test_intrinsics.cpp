@@ -1,10 +1,5 @@
 #include "activesense/geometry/intrinsics.hpp"
 
-// Every member compiles for both scalars, also those no test calls; instantiated right after
-// the header, so that the header alone must provide what they use.
-template struct activesense::geometry::PinholeIntrinsics<float>;
-template struct activesense::geometry::PinholeIntrinsics<double>;
-
 #include <limits>
 
 #include <catch2/catch.hpp>

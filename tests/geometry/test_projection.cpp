@@ -1,12 +1,5 @@
 #include "activesense/geometry/projection.hpp"
 
-// Every member compiles for both scalars, also those no test calls; instantiated right after
-// the header, so that the header alone must provide what they use.
-template struct activesense::geometry::Projection<float>;
-template struct activesense::geometry::Projection<double>;
-template struct activesense::geometry::StereoProjection<float>;
-template struct activesense::geometry::StereoProjection<double>;
-
 #include <limits>
 #include <random>
 

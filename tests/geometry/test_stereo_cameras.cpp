@@ -1,12 +1,5 @@
 #include "activesense/geometry/stereo_cameras.hpp"
 
-// Every member compiles for both scalars, also those no test calls; instantiated right after
-// the header, so that the header alone must provide what they use.
-template struct activesense::geometry::CameraView<float>;
-template struct activesense::geometry::CameraView<double>;
-template struct activesense::geometry::StereoCameras<float>;
-template struct activesense::geometry::StereoCameras<double>;
-
 #include <catch2/catch.hpp>
 
 #include "activesense/geometry/projection.hpp"

@@ -1,16 +1,5 @@
 #include "activesense/geometry/stereo_head.hpp"
 
-// Every member compiles for both scalars, also those no test calls; instantiated right after
-// the header, so that the header alone must provide what they use.
-template struct activesense::geometry::HeadJointState<float>;
-template struct activesense::geometry::HeadJointState<double>;
-template struct activesense::geometry::HeadJointLimits<float>;
-template struct activesense::geometry::HeadJointLimits<double>;
-template struct activesense::geometry::Fixation<float>;
-template struct activesense::geometry::Fixation<double>;
-template class activesense::geometry::StereoHead<float>;
-template class activesense::geometry::StereoHead<double>;
-
 #include <random>
 
 #include <catch2/catch.hpp>

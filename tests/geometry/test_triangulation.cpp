@@ -1,10 +1,5 @@
 #include "activesense/geometry/triangulation.hpp"
 
-// Every member compiles for both scalars, also those no test calls; instantiated right after
-// the header, so that the header alone must provide what they use.
-template struct activesense::geometry::Triangulation<float>;
-template struct activesense::geometry::Triangulation<double>;
-
 #include <limits>
 #include <random>
 

@@ -1,12 +1,5 @@
 #include "activesense/geometry/zoom_lens.hpp"
 
-// Every member compiles for both scalars, also those no test calls; instantiated right after
-// the header, so that the header alone must provide what they use.
-template struct activesense::geometry::ZoomCalibrationPoint<float>;
-template struct activesense::geometry::ZoomCalibrationPoint<double>;
-template class activesense::geometry::ZoomLensModel<float>;
-template class activesense::geometry::ZoomLensModel<double>;
-
 #include <vector>
 
 #include <catch2/catch.hpp>

@@ -1,18 +1,5 @@
 #include "activesense/grip/kernel_q.hpp"
 
-// Every member compiles for both scalars, also those no test calls; instantiated right after
-// the header, so that the header alone must provide what they use.
-template struct activesense::grip::ThetaSample<float>;
-template struct activesense::grip::ThetaSample<double>;
-template struct activesense::grip::KernelParameters<float>;
-template struct activesense::grip::KernelParameters<double>;
-template struct activesense::grip::Estimate<float>;
-template struct activesense::grip::Estimate<double>;
-template struct activesense::grip::KernelSums<float>;
-template struct activesense::grip::KernelSums<double>;
-template class activesense::grip::KernelRegression<float>;
-template class activesense::grip::KernelRegression<double>;
-
 #include <cmath>
 #include <limits>
 #include <random>

@@ -1,18 +1,5 @@
 #include "activesense/grip/monte_carlo.hpp"
 
-// Every member compiles for both scalars, also those no test calls; instantiated right after
-// the header, so that the header alone must provide what they use.
-template struct activesense::grip::GripStep<float>;
-template struct activesense::grip::GripStep<double>;
-template struct activesense::grip::StateActionValue<float>;
-template struct activesense::grip::StateActionValue<double>;
-template struct activesense::grip::LearnerParameters<float>;
-template struct activesense::grip::LearnerParameters<double>;
-template struct activesense::grip::BandwidthScore<float>;
-template struct activesense::grip::BandwidthScore<double>;
-template class activesense::grip::MonteCarloLearner<float>;
-template class activesense::grip::MonteCarloLearner<double>;
-
 #include <algorithm>
 #include <cmath>
 #include <random>

@@ -1,10 +1,5 @@
 #include "activesense/grip/movement_cost.hpp"
 
-// Every member compiles for both scalars, also those no test calls; instantiated right after
-// the header, so that the header alone must provide what they use.
-template struct activesense::grip::MovementCost<float>;
-template struct activesense::grip::MovementCost<double>;
-
 #include <cmath>
 #include <limits>
 

@@ -1,18 +1,5 @@
 #include "activesense/grip/policy.hpp"
 
-// Every member compiles for both scalars, also those no test calls; instantiated right after
-// the header, so that the header alone must provide what they use.
-template struct activesense::grip::GripState<float>;
-template struct activesense::grip::GripState<double>;
-template class activesense::grip::ActionValueFunction<float>;
-template class activesense::grip::ActionValueFunction<double>;
-template struct activesense::grip::PolicyParameters<float>;
-template struct activesense::grip::PolicyParameters<double>;
-template struct activesense::grip::Decision<float>;
-template struct activesense::grip::Decision<double>;
-template class activesense::grip::GripPolicy<float>;
-template class activesense::grip::GripPolicy<double>;
-
 #include <algorithm>
 #include <cmath>
 #include <limits>

@@ -1,11 +1,5 @@
 #include "activesense/grip/sample_file.hpp"
 
-// The file functions for a float learner, which no test saves or loads; instantiated right after
-// the header, so that the header alone must provide what they use.
-template void activesense::grip::save_learner<float>(const activesense::grip::MonteCarloLearner<float>&,
-                                                     const std::string&);
-template activesense::grip::MonteCarloLearner<float> activesense::grip::load_learner<float>(const std::string&);
-
 #include <cstdio>
 #include <filesystem>
 #include <fstream>

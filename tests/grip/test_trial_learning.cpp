@@ -49,6 +49,3 @@ TEST_CASE("trial learning: other candidates and cost weights are used and no tri
   p.candidate_widths_rad.clear();
   CHECK_THROWS_AS(as::grip::learn_from_trials(trials, p), as::core::InvalidArgument);
 }
-
-template struct activesense::grip::TrialLearningParameters<float>;
-template struct activesense::grip::TrialLearningParameters<double>;

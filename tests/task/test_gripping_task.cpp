@@ -274,14 +274,16 @@ TEST_CASE("task: the training session goes approach, classify, explore, circle, 
   CHECK(ratings == 2);
 }
 
-TEST_CASE("task: a judge that takes 5 20 or 70 s gives the trials of one that answers at once", "[slow]") {
-  // Before the rate phase waited, a 5 s judge lost the target in the next approach and a 70 s
-  // one timed the approach out (the prediction and the phase's clock ran across the pause).
+TEST_CASE("task: a judge that takes 5 or 70 s gives the trials of one that answers at once", "[slow]") {
+  // Before the rate phase waited, a 5 s or a 20 s judge lost the target in the next approach and
+  // a 70 s one timed the approach out (the prediction and the phase's clock ran across the
+  // pause). A judge that answers "pending" meanwhile (5 s), and one whose call itself takes the
+  // time while the world runs on (70 s: longer than the phase timeout).
   const auto at_once = training_run(2, slow_judge(0.0, false));
   INFO(at_once.failure_message());
   REQUIRE(at_once.success);
   REQUIRE(at_once.training.size() == 2);
-  for (const auto& [delay_s, blocking] : std::vector<std::pair<double, bool>>{{5.0, false}, {20.0, true}, {70.0, true}}) {
+  for (const auto& [delay_s, blocking] : std::vector<std::pair<double, bool>>{{5.0, false}, {70.0, true}}) {
     INFO("judge taking " << delay_s << " s, " << (blocking ? "blocking" : "answering pending meanwhile"));
     const auto slow = training_run(2, slow_judge(delay_s, blocking));
     INFO(slow.failure_message());

@@ -1,18 +1,5 @@
 #include "activesense/zoom/planner.hpp"
 
-// Every member compiles for both scalars, also those no test calls; instantiated right after
-// the header, so that the header alone must provide what they use.
-template struct activesense::zoom::ZoomPlannerParameters<float>;
-template struct activesense::zoom::ZoomPlannerParameters<double>;
-template struct activesense::zoom::ZoomPlanningInput<float>;
-template struct activesense::zoom::ZoomPlanningInput<double>;
-template struct activesense::zoom::ZoomEvaluation<float>;
-template struct activesense::zoom::ZoomEvaluation<double>;
-template struct activesense::zoom::ZoomDecision<float>;
-template struct activesense::zoom::ZoomDecision<double>;
-template class activesense::zoom::ZoomPlanner<float>;
-template class activesense::zoom::ZoomPlanner<double>;
-
 #include <algorithm>
 #include <cmath>
 #include <limits>

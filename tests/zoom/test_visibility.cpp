@@ -1,16 +1,5 @@
 #include "activesense/zoom/visibility.hpp"
 
-// Every member compiles for both scalars, also those no test calls; instantiated right after
-// the header, so that the header alone must provide what they use.
-template struct activesense::zoom::SensorWindow<float>;
-template struct activesense::zoom::SensorWindow<double>;
-template struct activesense::zoom::ObservationPrediction<float>;
-template struct activesense::zoom::ObservationPrediction<double>;
-template struct activesense::zoom::Visibility<float>;
-template struct activesense::zoom::Visibility<double>;
-template class activesense::zoom::VisibilityEstimator<float>;
-template class activesense::zoom::VisibilityEstimator<double>;
-
 #include <cmath>
 #include <random>
 
