@@ -19,9 +19,14 @@ if(ACTIVESENSE_COMPONENTS)
 else()
   set(_activesense_arch_independent ARCH_INDEPENDENT)
 endif()
+# Before 1.0 a minor version may break the interface: find_package(ActiveSense 0.1) takes 0.1.x only.
 write_basic_package_version_file("${PROJECT_BINARY_DIR}/ActiveSenseConfigVersion.cmake"
-  VERSION "${PROJECT_VERSION}" COMPATIBILITY SameMajorVersion ${_activesense_arch_independent})
+  VERSION "${PROJECT_VERSION}" COMPATIBILITY SameMinorVersion ${_activesense_arch_independent})
 
 install(FILES "${PROJECT_BINARY_DIR}/ActiveSenseConfig.cmake"
               "${PROJECT_BINARY_DIR}/ActiveSenseConfigVersion.cmake"
         DESTINATION "${ACTIVESENSE_CMAKE_INSTALL_DIR}")
+
+# pkg-config (`pkg-config --cflags activesense`), for builds without CMake: the headers only.
+configure_file("${PROJECT_SOURCE_DIR}/cmake/activesense.pc.in" "${PROJECT_BINARY_DIR}/activesense.pc" @ONLY)
+install(FILES "${PROJECT_BINARY_DIR}/activesense.pc" DESTINATION "${CMAKE_INSTALL_DATADIR}/pkgconfig")

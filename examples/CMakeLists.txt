@@ -1,9 +1,11 @@
-# Programs a user runs. activesense_add_example(<name> <sources...>)
+# Programs a user runs. activesense_add_example(<name> <sources...>). Each has --version and
+# ends with 0 (success), 1 (the run failed) or 2 (a usage error): program.hpp.
 find_package(CLI11 2 REQUIRED)
 
 function(activesense_add_example name)
   add_executable(${name} ${ARGN})
   target_link_libraries(${name} PRIVATE activesense CLI11::CLI11 activesense_project_options)
+  target_include_directories(${name} PRIVATE "${CMAKE_CURRENT_SOURCE_DIR}")  # program.hpp
 endfunction()
 
 activesense_add_example(stereo_tracking stereo_tracking.cpp)
@@ -30,6 +32,41 @@ endif()
 if(TARGET activesense_head)
   activesense_add_example(head_bringup head_bringup.cpp)
   target_link_libraries(head_bringup PRIVATE activesense_head)
+endif()
+
+# The bring-up tools a real robot needs go into the prefix's bin/ (the simulated programs are run
+# from the build tree).
+if(ACTIVESENSE_INSTALL)
+  foreach(tool calibrate_zoom head_bringup track_sequence)
+    if(TARGET ${tool})
+      install(TARGETS ${tool} RUNTIME DESTINATION "${CMAKE_INSTALL_BINDIR}")
+    endif()
+  endforeach()
+endif()
+
+# The programs' exit statuses (program.hpp): --version, a usage error, a corrupt model file.
+function(activesense_add_exit_status_test name program status)
+  cmake_parse_arguments(PARSE_ARGV 3 arg "" "MATCH;SETUP" "ARGS")
+  add_test(NAME "examples: ${name}"
+           COMMAND ${CMAKE_COMMAND} -DPROGRAM=$<TARGET_FILE:${program}> "-DARGS=${arg_ARGS}" -DSTATUS=${status}
+                   "-DMATCH=${arg_MATCH}" "-DSETUP=${arg_SETUP}"
+                   -DWORK=${CMAKE_CURRENT_BINARY_DIR}/exit_status/${program}
+                   -P ${CMAKE_CURRENT_SOURCE_DIR}/check_exit_status.cmake)
+endfunction()
+if(ACTIVESENSE_BUILD_TESTS AND TARGET grip_demo)
+  activesense_add_exit_status_test("grip_demo --version prints the version and ends with 0" grip_demo 0
+                                   ARGS --version MATCH "ActiveSense [0-9]+\\.[0-9]+\\.[0-9]+")
+  activesense_add_exit_status_test("grip_demo with an unknown option ends with 2" grip_demo 2 ARGS --no-such-option)
+  activesense_add_exit_status_test("grip_demo with --trials out of range ends with 2" grip_demo 2 ARGS --trials 1)
+  activesense_add_exit_status_test("grip_demo with a corrupt --models file says which and ends with 1" grip_demo 1
+                                   ARGS --models corrupt_models SETUP "corrupt_models/classifier.yml=%YAML:1.0\nformat: 7\n"
+                                   MATCH "classifier.yml")
+endif()
+if(ACTIVESENSE_BUILD_TESTS AND TARGET train_grip)
+  activesense_add_exit_status_test("train_grip --version prints the version and ends with 0" train_grip 0
+                                   ARGS --version MATCH "ActiveSense")
+  activesense_add_exit_status_test("train_grip with a missing --classifier file ends with 1" train_grip 1
+                                   ARGS --classifier no_such_classifier.yml MATCH "no_such_classifier.yml")
 endif()
 
 # Smoke tests of the programs: they run, and end with success.

@@ -19,10 +19,13 @@
 #include "activesense/geometry/zoom_lens_file.hpp"
 #include "activesense/v4l2/lens_calibration.hpp"
 #include "activesense/v4l2/sequence_camera.hpp"
+#include "program.hpp"
 
 namespace as = activesense;
 
-int main(int argc, char** argv) {
+namespace {
+
+int run(int argc, char** argv) {
   CLI::App app{"Calibrate a zoom lens from chessboard views at several zoom settings and write its lens table"};
   std::vector<std::string> setting_arguments;
   std::string board_text = "9x6", out;
@@ -33,13 +36,13 @@ int main(int argc, char** argv) {
   app.add_option("--square-m", square_m, "side of one square, metres")->check(CLI::PositiveNumber);
   app.add_option("--sigma-px", sigma_px, "tracker pixel noise written into every row")->check(CLI::PositiveNumber);
   app.add_option("--out", out, "write the lens table here (needs at least two settings)");
-  CLI11_PARSE(app, argc, argv);
+  if (const auto status = program::parse(app, argc, argv)) return *status;
 
   as::v4l2::Chessboard board;
   board.square_m = square_m;
   if (std::sscanf(board_text.c_str(), "%dx%d", &board.inner_corners.width, &board.inner_corners.height) != 2) {
     std::fprintf(stderr, "calibrate_zoom: --board must be COLUMNSxROWS, got '%s'\n", board_text.c_str());
-    return 2;
+    return program::usage_error;
   }
   std::vector<as::v4l2::ZoomSettingCalibration> settings;
   std::printf("%10s %6s %10s %10s %9s %9s %8s %9s\n", "position", "views", "fx", "fy", "cx", "cy", "rms px", "k1");
@@ -49,7 +52,7 @@ int main(int argc, char** argv) {
     const double position = equals == std::string::npos ? 0.0 : std::strtod(argument.c_str(), &end);
     if (equals == std::string::npos || end != argument.c_str() + equals) {
       std::fprintf(stderr, "calibrate_zoom: --setting must be POSITION=VIEWS, got '%s'\n", argument.c_str());
-      return 2;
+      return program::usage_error;
     }
     const std::string source = argument.substr(equals + 1);
     std::vector<cv::Mat> views;
@@ -82,4 +85,10 @@ int main(int argc, char** argv) {
   }
   std::printf("lens table with %zu rows written to %s\n", settings.size(), out.c_str());
   return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  return program::guarded("calibrate_zoom", [&] { return run(argc, argv); });
 }

@@ -16,6 +16,7 @@
 #include <CLI/CLI.hpp>
 
 #include "activesense/grip.hpp"
+#include "program.hpp"
 
 namespace grip = activesense::grip;
 using activesense::core::deg_to_rad;
@@ -69,9 +70,7 @@ double planned_grip_deg(const grip::GripPolicy<double>& policy, double pose) {
   return d.ok() ? rad_to_deg(wrap_two_pi(pose + d.action_rad)) : std::nan("");
 }
 
-}  // namespace
-
-int main(int argc, char** argv) {
+int run(int argc, char** argv) {
   CLI::App app{"Planning bias of the movement cost (the paper's Fig. 9), both cost handlings"};
   std::uint64_t seed = 1;
   int episodes = 3000;
@@ -81,7 +80,7 @@ int main(int argc, char** argv) {
   app.add_option("--episodes", episodes, "training episodes")->check(CLI::Range(10, 1000000));
   app.add_option("--csv", csv, "write the Fig. 9 curves (action, rating, Q^ both ways) to this file");
   app.add_option("--plot-m", plot_m, "cost weight m of the curves")->check(CLI::Range(0.0, 1.0));
-  CLI11_PARSE(app, argc, argv);
+  if (const auto status = program::parse(app, argc, argv)) return *status;
 
   std::printf("grip_cost_bias: %d episodes, training poses 38 +- 20 deg, judge noise sd 1, seed %llu\n", episodes,
               static_cast<unsigned long long>(seed));
@@ -111,4 +110,10 @@ int main(int argc, char** argv) {
     std::printf("wrote %s (m = %.2f)\n", csv.c_str(), plot_m);
   }
   return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  return program::guarded("grip_cost_bias", [&] { return run(argc, argv); });
 }

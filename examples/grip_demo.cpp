@@ -16,11 +16,14 @@
 
 #include "grip_common.hpp"
 #include "grip_report.hpp"
+#include "program.hpp"
 
 namespace as = activesense;
 namespace fs = std::filesystem;
 
-int main(int argc, char** argv) {
+namespace {
+
+int run(int argc, char** argv) {
   CLI::App app{"The simulated gripping demo (the paper's section 3 in one run)"};
   std::uint64_t seed = 1;
   std::vector<double> start{-2.6, 0.5, -5.0};
@@ -39,7 +42,7 @@ int main(int argc, char** argv) {
   app.add_flag("--trace", trace, "print every frame: phase, estimate, focal lengths, tracker positions, joints");
   std::vector<std::string> ideal;
   app.add_option("--ideal", ideal, demo::IdealParts::help)->delimiter(',')->check(CLI::IsMember(demo::IdealParts::names()));
-  CLI11_PARSE(app, argc, argv);
+  if (const auto status = program::parse(app, argc, argv)) return *status;
   const auto wall_start = std::chrono::steady_clock::now();
 
   as::sim::WorldParameters world;
@@ -74,6 +77,11 @@ int main(int argc, char** argv) {
   if (!samples_file.empty() && fs::exists(samples_file)) {
     learner = as::grip::load_learner<double>(samples_file);
     std::printf("grip planner: loaded %zu trials from %s\n", learner.episodes().size(), samples_file.c_str());
+    if (app.count("--trials") != 0 || app.count("--seed") != 0 || !ideal.empty()) {
+      std::printf("grip planner: --trials, --seed and --ideal do not change the loaded models: delete %s (or use "
+                  "another --models folder) to train again\n",
+                  models.c_str());
+    }
   } else {
     std::printf("grip planner: training, %d trials rated by the oracle\n", trials);
     learner = demo::train_grip(world, classifier, trials, seed + 100, true, trace, ideal_parts.judge_parameters(),
@@ -108,6 +116,13 @@ int main(int argc, char** argv) {
   recorder.finish(report);
   const double wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
   demo::print_summary(report, truth, recorder, wall_s);
+  demo::write_summary_json(out, report, truth, recorder, wall_s);
   std::printf("report folder: %s\n", out.c_str());
-  return report.success ? 0 : 2;
+  return report.success ? program::success : program::run_failed;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  return program::guarded("grip_demo", [&] { return run(argc, argv); });
 }

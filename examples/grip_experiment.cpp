@@ -27,6 +27,7 @@
 #include <opencv2/imgproc.hpp>
 
 #include "grip_common.hpp"
+#include "program.hpp"
 
 namespace as = activesense;
 namespace fs = std::filesystem;
@@ -298,9 +299,7 @@ void write_count(cv::FileStorage& fs, const std::string& key, int count, int of)
   fs << key << "[" << count << of << "]";
 }
 
-}  // namespace
-
-int main(int argc, char** argv) {
+int run(int argc, char** argv) {
   CLI::App app{"The paper's gripping experiments (section 3) repeated in the simulated world"};
   int series = 12, per_series = 10, threads = int(std::max(1u, std::thread::hardware_concurrency())), trials = 30;
   int max_attempts = 3;
@@ -321,7 +320,7 @@ int main(int argc, char** argv) {
   app.add_option("--ideal", ideal_names, demo::IdealParts::help)
       ->delimiter(',')
       ->check(CLI::IsMember(demo::IdealParts::names()));
-  CLI11_PARSE(app, argc, argv);
+  if (const auto status = program::parse(app, argc, argv)) return *status;
   const auto ideal = demo::IdealParts::from(ideal_names);
   const auto wall_start = std::chrono::steady_clock::now();
 
@@ -501,4 +500,10 @@ int main(int argc, char** argv) {
     std::printf("experiments.csv and figure8.png written to %s\n", out.c_str());
   }
   return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  return program::guarded("grip_experiment", [&] { return run(argc, argv); });
 }

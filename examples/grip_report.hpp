@@ -3,10 +3,12 @@
 // zoom levels and position uncertainty over time, as PNG pictures, frames.csv and summary.json.
 #pragma once
 
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <map>
+#include <string>
 
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
@@ -246,6 +248,47 @@ inline void print_summary(const as::task::TaskReport& report, const as::sim::Gro
   if (report.gripper.holding || std::isfinite(report.gripper.grip_position_m)) {
     std::printf("grip position %.1f mm (ideal 80 mm)\n", 1000.0 * report.gripper.grip_position_m);
   }
+}
+
+// summary.json in the report folder: the figures print_summary prints, for scripts (numbers in
+// degrees, millimetres and seconds; null where the run has none).
+inline void write_summary_json(const std::string& folder, const as::task::TaskReport& report,
+                               const as::sim::GroundTruth& truth, const RunRecorder& recorder, double wall_s) {
+  const auto number = [](double v) {
+    if (!std::isfinite(v)) return std::string("null");
+    char text[32];
+    std::snprintf(text, sizeof text, "%.6g", v);
+    return std::string(text);
+  };
+  const auto quoted = [](const std::string& text) {
+    std::string out = "\"";
+    for (const char c : text) {
+      if (c == '"' || c == '\\') out += '\\';
+      if (static_cast<unsigned char>(c) >= 0x20) out += c;
+    }
+    return out + "\"";
+  };
+  const auto deg = [](double rad) { return as::core::rad_to_deg(rad); };
+  std::ofstream out(folder + "/summary.json");
+  out << "{\n  \"success\": " << (report.success ? "true" : "false")
+      << ",\n  \"failure\": " << (report.failure ? quoted(report.failure_message()) : "null")
+      << ",\n  \"frames\": " << report.frames
+      << ",\n  \"simulated_s\": " << number(recorder.rows().empty() ? 0.0 : recorder.rows().back().record.stamp.seconds())
+      << ",\n  \"wall_s\": " << number(wall_s) << ",\n  \"phases\": [";
+  for (std::size_t i = 0; i < report.phases.size(); ++i) {
+    const auto& span = report.phases[i];
+    out << (i ? ", " : "") << "{\"phase\": " << quoted(as::task::to_string(span.phase))
+        << ", \"duration_s\": " << number(as::core::seconds_between(span.start, span.end)) << "}";
+  }
+  out << "],\n  \"target_lost_in\": "
+      << (report.target_lost() ? quoted(as::task::to_string(report.failure->phase)) : "null")
+      << ",\n  \"classified_pose_deg\": " << number(deg(report.classified_pose_rad))
+      << ",\n  \"object_class\": " << report.object_class
+      << ",\n  \"planned_move_deg\": " << number(deg(as::core::wrap_pi(report.planned_action_rad)))
+      << ",\n  \"moved_deg\": " << number(-deg(report.circled_rad))
+      << ",\n  \"grip_angle_error_deg\": " << number(deg(truth.grip_angle_error_rad))
+      << ",\n  \"axis_in_mouth_mm\": " << number(1000.0 * truth.grip_position_m)
+      << ",\n  \"grip_position_mm\": " << number(1000.0 * report.gripper.grip_position_m) << "\n}\n";
 }
 
 }  // namespace demo

@@ -13,10 +13,13 @@
 #include "activesense/core/error.hpp"
 #include "activesense/head/head_config.hpp"
 #include "activesense/head/limit_sweep.hpp"
+#include "program.hpp"
 
 namespace as = activesense;
 
-int main(int argc, char** argv) {
+namespace {
+
+int run(int argc, char** argv) {
   CLI::App app{"Bring up a configured stereo head: sweep each joint through its limits and print the readings"};
   std::string config_file;
   double fraction = 0.8, tilt_speed_deg_s = 0.0, vergence_speed_deg_s = 0.0, settle_timeout_s = 10.0;
@@ -27,14 +30,14 @@ int main(int argc, char** argv) {
   app.add_option("--vergence-speed-deg-s", vergence_speed_deg_s, "vergence speed (0: the device's default)")
       ->check(CLI::NonNegativeNumber);
   app.add_option("--settle-timeout-s", settle_timeout_s, "longest wait for one stop")->check(CLI::PositiveNumber);
-  CLI11_PARSE(app, argc, argv);
+  if (const auto status = program::parse(app, argc, argv)) return *status;
 
   as::head::HeadConfig config;
   try {
     config = as::head::load_head_config(config_file);
   } catch (const as::core::ParseError& e) {
     std::fprintf(stderr, "head_bringup: %s\n", e.what());
-    return 2;
+    return program::run_failed;
   }
   as::head::ConfiguredHead configured(config);
   as::hw::Head& head = configured.head();
@@ -68,4 +71,10 @@ int main(int argc, char** argv) {
   }
   std::printf("sweep complete: every stop reached\n");
   return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  return program::guarded("head_bringup", [&] { return run(argc, argv); });
 }

@@ -13,6 +13,7 @@
 #include <CLI/CLI.hpp>
 
 #include "activesense/activesense.hpp"
+#include "program.hpp"
 
 namespace as = activesense;
 using Vec3 = Eigen::Vector3d;
@@ -27,9 +28,7 @@ as::geometry::HeadJointState<double> step_toward(const as::geometry::HeadJointSt
           clamp(from.vergence_right_rad, to.vergence_right_rad)};
 }
 
-}  // namespace
-
-int main(int argc, char** argv) {
+int run(int argc, char** argv) {
   CLI::App app{"Stereo EKF tracking of a simulated approaching target (paper section 2.1)"};
   std::uint64_t seed = 1;
   double seconds = 12.0, focal_px = 1200.0, sigma_px = 0.5;
@@ -40,7 +39,7 @@ int main(int argc, char** argv) {
   app.add_option("--focal-px", focal_px, "focal length of both cameras (fixed zoom, and at the start), pixels")
       ->check(CLI::Range(500.0, 5000.0));
   app.add_option("--sigma-px", sigma_px, "pixel noise of the trackers")->check(CLI::Range(0.01, 10.0));
-  CLI11_PARSE(app, argc, argv);
+  if (const auto status = program::parse(app, argc, argv)) return *status;
 
   const double dt = 0.04;  // 25 Hz
   const as::geometry::StereoHead<double> head(0.3);
@@ -143,4 +142,10 @@ int main(int argc, char** argv) {
   std::printf("frames %d: %d stereo updates, %d one-camera updates, %d gated out; RMS position error %.2f mm\n",
               frames, stereo_updates, mono_updates, gated, 1000.0 * std::sqrt(squared_error_sum / frames));
   return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  return program::guarded("stereo_tracking", [&] { return run(argc, argv); });
 }

@@ -17,9 +17,12 @@
 
 #include "activesense/v4l2/sequence_camera.hpp"
 #include "activesense/vision/hierarchical_tracker.hpp"
+#include "program.hpp"
 
 
-int main(int argc, char** argv) {
+namespace {
+
+int run(int argc, char** argv) {
   CLI::App app{"Track a region through an image sequence with the hierarchical region tracker"};
   std::string input, init, csv, overlay;
   int levels = 3;
@@ -28,12 +31,12 @@ int main(int argc, char** argv) {
   app.add_option("--levels", levels, "pyramid levels k")->check(CLI::Range(1, 6));
   app.add_option("--csv", csv, "write the CSV here instead of standard output");
   app.add_option("--overlay", overlay, "write each frame with the tracked region drawn into this folder");
-  CLI11_PARSE(app, argc, argv);
+  if (const auto status = program::parse(app, argc, argv)) return *status;
 
   cv::Rect2d region;
   if (std::sscanf(init.c_str(), "%lf,%lf,%lf,%lf", &region.x, &region.y, &region.width, &region.height) != 4) {
     std::cerr << "track_sequence: --init must be x,y,w,h, got '" << init << "'\n";
-    return 2;
+    return program::usage_error;
   }
   // The frames through the recording camera of the v4l2 component (grey, any folder, glob or video).
   activesense::v4l2::SequenceCamera source({input});
@@ -89,4 +92,10 @@ int main(int argc, char** argv) {
   }
   std::cerr << "track_sequence: " << index << " frames tracked, " << lost << " with a loss status\n";
   return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  return program::guarded("track_sequence", [&] { return run(argc, argv); });
 }

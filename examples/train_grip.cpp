@@ -10,10 +10,13 @@
 #include <CLI/CLI.hpp>
 
 #include "grip_common.hpp"
+#include "program.hpp"
 
 namespace as = activesense;
 
-int main(int argc, char** argv) {
+namespace {
+
+int run(int argc, char** argv) {
   CLI::App app{"Grip training with the rating oracle (the paper's section 3.1)"};
   std::uint64_t seed = 1;
   int trials = 30;
@@ -26,7 +29,7 @@ int main(int argc, char** argv) {
   app.add_option("--classifier", classifier_file, "a saved classifier to use (trained on the turntable otherwise)");
   app.add_option("--out", out, "the sample file to write");
   app.add_flag("--trace", trace, "print every frame: phase, estimate against the truth, focal lengths, tracker positions");
-  CLI11_PARSE(app, argc, argv);
+  if (const auto status = program::parse(app, argc, argv)) return *status;
 
   as::sim::WorldParameters world;
   world.seed = seed;
@@ -41,5 +44,11 @@ int main(int argc, char** argv) {
   as::grip::save_learner(learner, out);
   std::printf("train_grip: %zu rated trials saved to %s; kernel width by leave-one-out %.1f deg\n",
               learner.episodes().size(), out.c_str(), as::core::rad_to_deg(learner.parameters().kernel.width_rad));
-  return learner.episodes().size() == std::size_t(trials) ? 0 : 2;
+  return learner.episodes().size() == std::size_t(trials) ? program::success : program::run_failed;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  return program::guarded("train_grip", [&] { return run(argc, argv); });
 }

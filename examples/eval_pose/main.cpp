@@ -22,6 +22,7 @@
 
 #include "activesense/classify.hpp"
 #include "activesense/classify/parametric_eigenspace.hpp"
+#include "program.hpp"
 
 namespace as = activesense;
 namespace fs = std::filesystem;
@@ -161,9 +162,7 @@ std::string json(const Scores& s) {
   return out + "]}";
 }
 
-}  // namespace
-
-int main(int argc, char** argv) {
+int run(int argc, char** argv) {
   CLI::App app{"Pose classification on turntable images (obj<O>__<deg>.png)"};
   std::string data, objects_text, method = "wavelet", json_file;
   int step = 10;
@@ -173,7 +172,7 @@ int main(int argc, char** argv) {
       ->check(CLI::IsMember({"wavelet", "eigenspace", "both"}));
   app.add_option("--train-step-deg", step, "train on the views at multiples of this angle")->check(CLI::Range(1, 180));
   app.add_option("--json", json_file, "write the results as JSON");
-  CLI11_PARSE(app, argc, argv);
+  if (const auto status = program::parse(app, argc, argv)) return *status;
 
   const std::set<int> wanted = objects_text.empty() ? std::set<int>{} : parse_objects(objects_text);
   const std::regex name(R"(obj(\d+)__(\d+)\.png)");
@@ -231,4 +230,10 @@ int main(int argc, char** argv) {
     }
   }
   return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  return program::guarded("eval_pose", [&] { return run(argc, argv); });
 }

@@ -14,7 +14,7 @@ if(TARGET track_sequence)
 endif()
 
 set(_python_test_files test_package test_core test_geometry test_vision test_estimation test_zoom test_grip
-                       test_classify)
+                       test_classify test_plot_figures)
 if(TARGET activesense_sim)
   list(APPEND _python_test_files test_sim)
 endif()

@@ -1,0 +1,25 @@
+# Runs PROGRAM with ARGS (a ;-list) and checks its exit status against STATUS (program.hpp: 0
+# success, 1 the run failed, 2 a usage error) and, when given, its output against MATCH. WORK, when
+# given, is the working directory; SETUP, when given, a file written there first: "NAME=TEXT".
+if(WORK)
+  file(MAKE_DIRECTORY "${WORK}")
+  if(SETUP)
+    string(FIND "${SETUP}" "=" equals)
+    string(SUBSTRING "${SETUP}" 0 ${equals} name)
+    math(EXPR from "${equals} + 1")
+    string(SUBSTRING "${SETUP}" ${from} -1 text)
+    get_filename_component(folder "${WORK}/${name}" DIRECTORY)
+    file(MAKE_DIRECTORY "${folder}")
+    file(WRITE "${WORK}/${name}" "${text}")
+  endif()
+else()
+  set(WORK "${CMAKE_CURRENT_BINARY_DIR}")
+endif()
+execute_process(COMMAND ${PROGRAM} ${ARGS} WORKING_DIRECTORY "${WORK}" RESULT_VARIABLE result
+                OUTPUT_VARIABLE output ERROR_VARIABLE output)
+if(NOT result STREQUAL STATUS)
+  message(FATAL_ERROR "${PROGRAM} ${ARGS}: exit status ${result}, expected ${STATUS}; it printed:\n${output}")
+endif()
+if(MATCH AND NOT output MATCHES "${MATCH}")
+  message(FATAL_ERROR "${PROGRAM} ${ARGS}: the output does not match '${MATCH}':\n${output}")
+endif()

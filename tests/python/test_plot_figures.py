@@ -1,0 +1,93 @@
+"""examples/python/plot_figures.py: the figures' axes hold the bulk of the data whatever one value
+does, the run's uncertainty axis ends at the grip, and bad files give a message and status 1."""
+import csv
+import importlib.util
+import os
+
+
+SOURCE_DIR = os.environ.get("ACTIVESENSE_SOURCE_DIR", os.path.join(os.path.dirname(__file__), "..", ".."))
+spec = importlib.util.spec_from_file_location(
+    "plot_figures", os.path.join(SOURCE_DIR, "examples", "python", "plot_figures.py"))
+plot_figures = importlib.util.module_from_spec(spec)
+spec.loader.exec_module(plot_figures)
+
+EXPERIMENT_COLUMNS = ("series,run,attempt,zoom_planning,start_x_m,start_y_m,start_yaw_deg,object_yaw_deg,success,"
+                      "early_loss,late_loss,lost_in,true_distance_m,measured_distance_m,pose_error_deg,"
+                      "planning_error_deg,grip_angle_error_deg,grip_position_mm,frames,failure").split(",")
+FRAME_COLUMNS = ("t_s,phase,target,est_x_m,est_y_m,est_z_m,true_x_m,true_y_m,true_z_m,error_mm,sd_mm,distance_est_m,"
+                 "distance_true_m,focal_left_px,focal_right_px,robot_x_m,robot_y_m,robot_yaw_deg,zoom_bound").split(",")
+
+
+def write_csv(path, columns, rows):
+    with open(path, "w", newline="") as f:
+        writer = csv.DictWriter(f, fieldnames=columns)
+        writer.writeheader()
+        for row in rows:
+            writer.writerow({c: row.get(c, "") for c in columns})
+
+
+def test_robust_range_keeps_the_bulk_and_names_the_outliers():
+    values = [80.0 + (i % 7) for i in range(100)] + [2971.0, float("nan"), float("inf")]
+    low, high, outliers = plot_figures.robust_range(values)
+    assert low == 80.0 and 86.0 <= high < 200.0
+    assert outliers == [2971.0]
+    assert plot_figures.robust_range([float("nan")]) == (None, None, [])
+    # Without outliers the range is the data's own.
+    assert plot_figures.robust_range([1.0, 2.0, 3.0])[:2] == (1.0, 3.0)
+
+
+def test_fig8_axis_is_not_flattened_by_one_run(tmp_path):
+    rows = []
+    for i in range(40):
+        distance = 2.0 + 0.03 * i
+        rows.append({"zoom_planning": str(i % 2), "true_distance_m": distance,
+                     "measured_distance_m": distance + 0.05 + 0.05 * (distance - 2.0),
+                     "grip_position_mm": 80.0 + (i % 5)})
+    rows[7]["grip_position_mm"] = 2971.0
+    rows[8]["measured_distance_m"] = ""  # a run without a distance measurement
+    path = tmp_path / "experiments.csv"
+    write_csv(path, EXPERIMENT_COLUMNS, rows)
+    figure, error_axis, grip_axis = plot_figures.experiment_figure(plot_figures.read_rows(path))
+    low, high = grip_axis.get_ylim()
+    assert high < 200.0, "the 2971 mm run sets the axis"
+    assert low < 80.0 < high
+    labels = [text.get_text() for text in grip_axis.get_legend().get_texts()]
+    assert any("2971" in label for label in labels), labels
+    low, high = error_axis.get_ylim()
+    assert low < 0.0 + 1e-9 and 50.0 < high < 200.0
+
+
+def test_run_uncertainty_axis_ends_at_the_grip(tmp_path):
+    rows = []
+    phases = ["approach"] * 30 + ["final_approach"] * 10 + ["grip"] * 5 + ["lift"] * 20 + ["done"]
+    for i, phase in enumerate(phases):
+        after = phase in ("lift", "done")
+        rows.append({"t_s": 0.04 * i, "phase": phase, "target": "tracking", "error_mm": 5.0,
+                     "sd_mm": 1e4 * i if after else 10.0 - 0.1 * i, "distance_est_m": 2.0 - 0.02 * i,
+                     "distance_true_m": 2.0 - 0.02 * i, "focal_left_px": 800.0, "focal_right_px": 810.0})
+    path = tmp_path / "frames.csv"
+    write_csv(path, FRAME_COLUMNS, rows)
+    _, zoom_axis, sd_axis, _ = plot_figures.run_figure(plot_figures.read_rows(path))
+    assert sd_axis.get_ylim()[1] < 20.0, "the post-grip divergence sets the axis"
+    assert [line.get_label() for line in zoom_axis.get_lines()][:2] == ["left", "right"]
+
+
+def test_files_it_cannot_use_give_a_message_and_status_1(tmp_path, capsys):
+    empty = tmp_path / "empty.csv"
+    write_csv(empty, FRAME_COLUMNS, [])
+    assert plot_figures.main(["run", str(empty), "--out", str(tmp_path / "x.png")]) == 1
+    wrong = tmp_path / "wrong.csv"
+    write_csv(wrong, ["a", "b"], [{"a": 1, "b": 2}])
+    assert plot_figures.main(["experiment", str(wrong), "--out", str(tmp_path / "x.png")]) == 1
+    assert "lacks the column" in capsys.readouterr().err
+    assert plot_figures.main(["run", str(tmp_path / "missing.csv"), "--out", str(tmp_path / "x.png")]) == 1
+
+
+def test_it_writes_the_picture(tmp_path):
+    rows = [{"zoom_planning": "1", "true_distance_m": 2.0 + 0.1 * i, "measured_distance_m": 2.1 + 0.1 * i,
+             "grip_position_mm": 81.0} for i in range(5)]
+    path = tmp_path / "experiments.csv"
+    write_csv(path, EXPERIMENT_COLUMNS, rows)
+    out = tmp_path / "figure8.png"
+    assert plot_figures.main(["experiment", str(path), "--out", str(out)]) == 0
+    assert out.stat().st_size > 10000
