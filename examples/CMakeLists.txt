@@ -89,6 +89,10 @@ if(ACTIVESENSE_BUILD_TESTS AND TARGET calibrate_zoom AND ACTIVESENSE_DATA_DIR AN
            COMMAND calibrate_zoom --setting "0=${ACTIVESENSE_DATA_DIR}/opencv-stereo/left*.jpg" --board 9x6)
   set_tests_properties("examples: calibrate_zoom calibrates one setting from the OpenCV chessboard samples"
                        PROPERTIES PASS_REGULAR_EXPRESSION "13/13 +53[0-9]\\.")
+  activesense_add_exit_status_test("calibrate_zoom writes a setting as a ROS camera_info file" calibrate_zoom 0
+                                   ARGS --setting "0=${ACTIVESENSE_DATA_DIR}/opencv-stereo/left*.jpg" --board 9x6
+                                        --camera-info zoom_
+                                   MATCH "camera_info written to zoom_0.yaml")
 endif()
 if(ACTIVESENSE_BUILD_TESTS AND ACTIVESENSE_DATA_DIR AND EXISTS "${ACTIVESENSE_DATA_DIR}/coil20")
   add_test(NAME "examples: eval_pose on COIL-20 objects 1-4 writes its JSON"

@@ -1,10 +1,12 @@
 // calibrate_zoom: calibrates a zoom lens from chessboard views taken at several zoom settings
 // (docs/bring-up.md): per setting, the focal lengths and principal point by OpenCV's
 // calibrateCamera; together, the lens table (geometry::ZoomLensModel) that the V4L2 lens and
-// the zoom planner use, written as an activesense-lens file.
+// the zoom planner use, written as an activesense-lens file. With --camera-info PREFIX, each
+// setting's intrinsics and distortion also as a ROS camera_info file PREFIX<POSITION>.yaml
+// (geometry/camera_info_file.hpp), for camera_info_manager and the tools that undistort.
 //
 //   calibrate_zoom --setting POSITION=VIEWS [--setting POSITION=VIEWS ...] [--board 9x6]
-//                  [--square-m 0.025] [--sigma-px 0.5] [--out lens.yml]
+//                  [--square-m 0.025] [--sigma-px 0.5] [--out lens.yml] [--camera-info PREFIX]
 //
 // VIEWS is a folder of images or a glob; POSITION is the lens' zoom in the device's units (the
 // V4L2 zoom_absolute value at which the views were taken). With one setting it only reports.
@@ -16,6 +18,7 @@
 #include <opencv2/imgcodecs.hpp>
 
 #include "activesense/core/error.hpp"
+#include "activesense/geometry/camera_info_file.hpp"
 #include "activesense/geometry/zoom_lens_file.hpp"
 #include "activesense/v4l2/lens_calibration.hpp"
 #include "activesense/v4l2/sequence_camera.hpp"
@@ -28,7 +31,7 @@ namespace {
 int run(int argc, char** argv) {
   CLI::App app{"Calibrate a zoom lens from chessboard views at several zoom settings and write its lens table"};
   std::vector<std::string> setting_arguments;
-  std::string board_text = "9x6", out;
+  std::string board_text = "9x6", out, camera_info_prefix;
   double square_m = 0.025, sigma_px = 0.5;
   app.add_option("--setting", setting_arguments, "POSITION=VIEWS: zoom position and a folder or glob of views")
       ->required();
@@ -36,6 +39,8 @@ int run(int argc, char** argv) {
   app.add_option("--square-m", square_m, "side of one square, metres")->check(CLI::PositiveNumber);
   app.add_option("--sigma-px", sigma_px, "tracker pixel noise written into every row")->check(CLI::PositiveNumber);
   app.add_option("--out", out, "write the lens table here (needs at least two settings)");
+  app.add_option("--camera-info", camera_info_prefix,
+                 "write each setting as a ROS camera_info file PREFIX<POSITION>.yaml, with its distortion");
   if (const auto status = program::parse(app, argc, argv)) return *status;
 
   as::v4l2::Chessboard board;
@@ -70,6 +75,13 @@ int run(int argc, char** argv) {
                   setting.views_given, setting.intrinsics.fx, setting.intrinsics.fy, setting.intrinsics.cx,
                   setting.intrinsics.cy, setting.rms_px, setting.distortion.at<double>(0));
       settings.push_back(setting);
+      if (!camera_info_prefix.empty()) {
+        auto info = as::geometry::CameraInfo::pinhole(setting.intrinsics, "zoom_" + argument.substr(0, equals));
+        info.distortion.assign(setting.distortion.begin<double>(), setting.distortion.end<double>());
+        const std::string file = camera_info_prefix + argument.substr(0, equals) + ".yaml";
+        as::geometry::save_camera_info(file, info);
+        std::printf("%10s camera_info written to %s\n", "", file.c_str());
+      }
     } catch (const as::core::InvalidArgument& e) {
       std::fprintf(stderr, "calibrate_zoom: setting %s (%zu views from '%s'): %s\n", argument.substr(0, equals).c_str(),
                    views.size(), source.c_str(), e.what());

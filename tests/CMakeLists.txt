@@ -55,6 +55,7 @@ if(ACTIVESENSE_UNIT_TESTS)
     core/test_time.cpp)
 
   activesense_add_test_module(geometry
+    geometry/test_camera_info_file.cpp
     geometry/test_intrinsics.cpp
     geometry/test_projection.cpp
     geometry/test_stereo_cameras.cpp
@@ -125,7 +126,11 @@ if(ACTIVESENSE_UNIT_TESTS)
   # Tests on the real data beside the project, registered only when it is found.
   if(ACTIVESENSE_DATA_DIR AND EXISTS "${ACTIVESENSE_DATA_DIR}/opencv-stereo")
     find_package(OpenCV 4 REQUIRED COMPONENTS calib3d)
-    activesense_add_test_module(geometry_data geometry/data_opencv_stereo.cpp)
+    set(_geometry_data_sources geometry/data_opencv_stereo.cpp)
+    if(EXISTS "${ACTIVESENSE_DATA_DIR}/rtabmap-stereo/stereo_rect")
+      list(APPEND _geometry_data_sources geometry/data_camera_info.cpp)
+    endif()
+    activesense_add_test_module(geometry_data ${_geometry_data_sources})
     target_link_libraries(test_geometry_data PRIVATE opencv_calib3d)
     activesense_add_test_module(vision_data vision/data_real_sequences.cpp)
     activesense_add_test_module(classify_data classify/data_coil.cpp)

@@ -37,6 +37,7 @@ endfunction()
 
 activesense_add_fuzzer(wavelet_model)
 activesense_add_fuzzer(lens_file)
+activesense_add_fuzzer(camera_info)
 activesense_add_fuzzer(grip_samples)
 if(TARGET activesense_replay)
   activesense_add_fuzzer(run_metadata activesense_replay)

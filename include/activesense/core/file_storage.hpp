@@ -11,9 +11,12 @@
 #include <cstddef>
 #include <exception>
 #include <fstream>
+#include <istream>
 #include <limits>
+#include <sstream>
 #include <string>
 #include <utility>
+#include <vector>
 
 #include <opencv2/core.hpp>
 
@@ -55,8 +58,7 @@ struct UnparsableLine {
 ///   hang_root_dedent.yml).
 /// A marker stands alone on its line and the root's keys begin in column 0 in the files OpenCV
 /// writes, and in YAML as people write it. All found by fuzzing OpenCV 4.6.
-inline UnparsableLine unparsable_line(const std::string& file) {
-  std::ifstream in(file, std::ios::binary);
+inline UnparsableLine unparsable_line(std::istream& in) {
   std::string line;
   std::size_t root_indent = std::string::npos;  // of the document's first content line
   std::size_t document_start = 0;                 // the line of the '---'
@@ -102,6 +104,27 @@ inline UnparsableLine unparsable_line(const std::string& file) {
   return {};
 }
 
+inline UnparsableLine unparsable_line(const std::string& file) {
+  std::ifstream in(file, std::ios::binary);
+  return unparsable_line(in);
+}
+
+/// read(open()), every exception but a ParseError turned into ParseError(name, 0, "malformed").
+template <typename Open, typename Read>
+auto parse_storage(const std::string& name, Open&& open, Read&& read) {
+  try {
+    cv::FileStorage fs = std::forward<Open>(open)();
+    if (!fs.isOpened()) throw ParseError(name, 0, "cannot be opened");
+    return std::forward<Read>(read)(fs);
+  } catch (const ParseError&) {
+    throw;
+  } catch (const cv::Exception& e) {
+    throw ParseError(name, 0, "malformed: " + e.msg);
+  } catch (const std::exception& e) {
+    throw ParseError(name, 0, std::string("malformed: ") + e.what());
+  }
+}
+
 }  // namespace detail
 
 /// Opens `file` for reading and returns read(fs). A core::ParseError from `read` passes
@@ -113,17 +136,29 @@ auto read_file_storage(const std::string& file, Read&& read) {
   if (const detail::UnparsableLine bad = detail::unparsable_line(file); bad.number != 0) {
     throw ParseError(file, bad.number, bad.reason);
   }
-  try {
-    cv::FileStorage fs(file, cv::FileStorage::READ);
-    if (!fs.isOpened()) throw ParseError(file, 0, "cannot be opened");
-    return std::forward<Read>(read)(fs);
-  } catch (const ParseError&) {
-    throw;
-  } catch (const cv::Exception& e) {
-    throw ParseError(file, 0, "malformed: " + e.msg);
-  } catch (const std::exception& e) {
-    throw ParseError(file, 0, std::string("malformed: ") + e.what());
+  return detail::parse_storage(
+      file, [&] { return cv::FileStorage(file, cv::FileStorage::READ); }, std::forward<Read>(read));
+}
+
+/// Reads the YAML file `file` as read_file_storage() does, also when it lacks OpenCV's
+/// `%YAML:1.0` directive (which OpenCV's parser requires and YAML as other tools write it, ROS's
+/// camera_info files for one, does not have): the directive is added in memory.
+template <typename Read>
+auto read_yaml_file(const std::string& file, Read&& read) {
+  std::ifstream in(file, std::ios::binary);
+  if (!in) throw ParseError(file, 0, "cannot be opened");
+  std::ostringstream content;
+  content << in.rdbuf();
+  std::string text = content.str();
+  std::istringstream lines(text);
+  if (const detail::UnparsableLine bad = detail::unparsable_line(lines); bad.number != 0) {
+    throw ParseError(file, bad.number, bad.reason);
   }
+  if (text.compare(0, 5, "%YAML") != 0) text = "%YAML:1.0\n" + text;
+  return detail::parse_storage(
+      file,
+      [&] { return cv::FileStorage(text, cv::FileStorage::READ | cv::FileStorage::MEMORY | cv::FileStorage::FORMAT_YAML); },
+      std::forward<Read>(read));
 }
 
 /// Where a key is read: the file, and the path of the enclosing map ("ptu." or "") that the
@@ -172,6 +207,28 @@ struct FileKey {
     if (!value.isString()) fail(key, "must be a string");
     std::string result(value);
     if (non_empty && result.empty()) fail(key, "must not be empty");
+    return result;
+  }
+  /// The `rows` x `cols` numbers, row-major, of the plain matrix map at `key` ({rows, cols,
+  /// data}, as ROS's camera_info files hold K, D, R and P), each finite; `cols` < 0: any count of
+  /// columns (at most 64) in one row.
+  std::vector<double> numbers(const cv::FileNode& node, const std::string& key, int rows, int cols) const {
+    const cv::FileNode value = child(node, key);
+    if (!value.isMap()) fail(key, "must be a map of rows, cols and data");
+    const FileKey inner{file, where + key + "."};
+    const int r = inner.integer(value, "rows", rows, rows);
+    const int c = cols >= 0 ? inner.integer(value, "cols", cols, cols) : inner.integer(value, "cols", 0, 64);
+    const cv::FileNode data = inner.child(value, "data");
+    if (!data.isSeq() || data.size() != std::size_t(r) * std::size_t(c)) {
+      fail(key, "declares " + std::to_string(r) + " x " + std::to_string(c) + " numbers, its data holds " +
+                    std::to_string(data.isSeq() ? data.size() : 0));
+    }
+    std::vector<double> result;
+    for (const cv::FileNode& element : data) {
+      if (!element.isReal() && !element.isInt()) fail(key, "must hold numbers");
+      result.push_back(double(element));
+      if (!std::isfinite(result.back())) fail(key, "must hold finite numbers");
+    }
     return result;
   }
   /// The matrix at `key` (an !!opencv-matrix of element type `type`: CV_8U, CV_32F or CV_64F,
