@@ -77,9 +77,9 @@ int run(int argc, char** argv) {
   if (!samples_file.empty() && fs::exists(samples_file)) {
     learner = as::grip::load_learner<double>(samples_file);
     std::printf("grip planner: loaded %zu trials from %s\n", learner.episodes().size(), samples_file.c_str());
-    if (app.count("--trials") != 0 || app.count("--seed") != 0 || !ideal.empty()) {
-      std::printf("grip planner: --trials, --seed and --ideal do not change the loaded models: delete %s (or use "
-                  "another --models folder) to train again\n",
+    if (app.count("--trials") != 0) {
+      std::printf("grip planner: --trials does not change the loaded models (nor do --seed and --ideal, which change "
+                  "the run): delete %s or use another --models folder to train again\n",
                   models.c_str());
     }
   } else {

@@ -48,7 +48,7 @@ if(MODE STREQUAL "package")
   file(WRITE "${WORK_DIR}/pkg_config.cpp"
        "#include \"activesense/geometry/triangulation.hpp\"\n#include \"activesense/version.hpp\"\n"
        "int main() { return activesense::version.major == ACTIVESENSE_VERSION_MAJOR ? 0 : 1; }\n")
-  run_step("compile with pkg-config's flags" "${CMAKE_CXX_COMPILER}" ${cflags} -fsyntax-only "${WORK_DIR}/pkg_config.cpp")
+  run_step("compile with pkg-config's flags" "${CMAKE_CXX_COMPILER}" -std=c++17 ${cflags} -fsyntax-only "${WORK_DIR}/pkg_config.cpp")
 elseif(MODE STREQUAL "subdirectory")
   list(APPEND configure_args "-DACTIVESENSE_SOURCE_DIR=${ACTIVESENSE_SOURCE_DIR}")
 else()

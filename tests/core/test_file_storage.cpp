@@ -9,6 +9,7 @@
 
 using activesense::core::ParseError;
 using activesense::core::read_file_storage;
+using activesense::core::read_yaml_file;
 
 namespace {
 
@@ -62,6 +63,12 @@ TEST_CASE("FileStorage files as OpenCV and people write them pass the checks", "
   CHECK(read_a("document_end.yml", "%YAML:1.0\n---\na: 9\n...\n# the end\n") == "9");
   CHECK(read_a("comments.yml", "%YAML:1.0\n# a comment\n  # an indented comment\na: 5\n\n   \nc: [1,\n  2]\n") == "5");
   CHECK(read_a("indented_root.yml", "%YAML:1.0\n  a: 6\n  b: 7\n") == "6");
+  // A UTF-8 byte order mark: OpenCV 4.6 refuses it in a file (a ParseError, not a hang);
+  // read_yaml_file strips it. Tabs OpenCV refuses in YAML, also before a comment.
+  CHECK_THAT(read_a("bom.yml", "\xEF\xBB\xBF%YAML:1.0\n---\na: 10\n"), Catch::Contains("malformed"));
+  CHECK(read_yaml_file(written("bom_text.yml", "\xEF\xBB\xBF" "a: 11\n"),
+                       [](const cv::FileStorage& fs) { return int(fs["a"]); }) == 11);
+  CHECK_THAT(read_a("tab_comment.yml", "%YAML:1.0\n---\na: 10\n\t# a comment\n"), Catch::Contains("Tabs"));
   // JSON has no indentation rule.
   CHECK(read_a("dedent.json", "{\n    \"b\": 1,\n  \"a\": 7\n}\n") == "7");
   // A file OpenCV writes.

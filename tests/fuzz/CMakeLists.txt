@@ -2,8 +2,9 @@
 # (label fuzz) replays each target's committed corpus (its seeds and every reproducer found), then
 # fuzzes it for ACTIVESENSE_FUZZ_RUNS inputs from that corpus with a fixed seed, from an emptied
 # work corpus: the same inputs on every machine, so that a test fails for a change of the code,
-# never for a draw (scripts/fuzz fuzzes with fresh seeds for as long as asked). New inputs go to
-# the build tree, never into the source tree.
+# never for a draw (-max_total_time only guards against a run that hangs; scripts/fuzz fuzzes
+# with fresh seeds for as long as asked). New inputs go to the build tree, never into the source
+# tree.
 set(ACTIVESENSE_FUZZ_RUNS 10000 CACHE STRING "How many inputs ctest fuzzes each target with (seed 1)")
 set(_activesense_fuzz_flags -fsanitize=fuzzer,address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer)
 
@@ -27,7 +28,7 @@ function(activesense_add_fuzzer name)
   add_test(NAME "fuzz: ${name} work corpus emptied"
            COMMAND sh -c "rm -rf \"$1\" && mkdir -p \"$1\"" sh "${work}/corpus")
   add_test(NAME "${fuzzes}"
-           COMMAND fuzz_${name} -seed=1 -runs=${ACTIVESENSE_FUZZ_RUNS} -max_total_time=120 -timeout=20
+           COMMAND fuzz_${name} -seed=1 -runs=${ACTIVESENSE_FUZZ_RUNS} -max_total_time=900 -timeout=20
                    -print_final_stats=1 "-artifact_prefix=${work}/" "${work}/corpus" "${corpus}")
   set_tests_properties("fuzz: ${name} work corpus emptied" PROPERTIES FIXTURES_SETUP fuzz_${name}_work)
   set_tests_properties("${fuzzes}" PROPERTIES FIXTURES_REQUIRED fuzz_${name}_work)

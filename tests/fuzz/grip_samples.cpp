@@ -1,6 +1,6 @@
 // The grip sample file (grip/sample_file.hpp): only ParseError leaves load_learner(); a learner
 // that loads has finite mean returns over pairs visited at least once, with poses and actions
-// wrapped into [0, 2 pi), and its Q^ is finite (or reports why not) across the circle.
+// wrapped into [0, 2 pi), and its Q^ and its policy's decision are finite (or report why not).
 #include <cmath>
 #include <optional>
 
@@ -26,5 +26,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     const auto e = q({values.front().object_class, values.front().pose_rad}, as::core::two_pi<double> * k / 16.0);
     ACTIVESENSE_FUZZ_REQUIRE(e.status != as::grip::EvaluationStatus::ok || std::isfinite(e.value));
   }
+  const auto decision = learner->policy().decide({values.front().object_class, values.front().pose_rad});
+  ACTIVESENSE_FUZZ_REQUIRE(!decision.ok() || (std::isfinite(decision.value) && std::isfinite(decision.action_rad)));
   return 0;
 }

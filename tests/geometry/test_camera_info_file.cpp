@@ -85,7 +85,7 @@ TEST_CASE("camera_info: saved files read back exactly and are plain YAML", "[geo
   CameraInfo info = CameraInfo::pinhole({1234.5678901234567, 1230.25, 320.125, 239.875, 1280, 960}, "left \"zoom\" \\ 1");
   CHECK(info.projection.leftCols<3>() == info.intrinsics.camera_matrix());
   CHECK(info.projection.col(3).isZero());
-  info.distortion = {-0.1234567890123456789, 0.05, 1e-4, -2e-4, 0.001};
+  info.distortion = {-0.1234567890123456789, 0.05, 1e-4, -2e-4, 1e20};  // 1e20: written "1.0e+20", a float in YAML 1.1
   info.rectification(0, 1) = 0.001;
   info.projection(0, 3) = -0.1197 * 1234.5678901234567;
   const std::string file = camera_info_path("roundtrip.yaml");
@@ -105,6 +105,9 @@ TEST_CASE("camera_info: saved files read back exactly and are plain YAML", "[geo
   std::string first;
   std::getline(in, first);
   CHECK(first == "image_width: 1280");  // no %YAML directive: PyYAML and yaml-cpp read it
+  std::string line, text;
+  while (std::getline(in, line)) text += line + "\n";
+  CHECK_THAT(text, Catch::Contains("1.0e+20]"));
   // Bad values are refused before anything is written.
   CameraInfo bad = info;
   bad.intrinsics.fx = 0.0;
@@ -114,6 +117,15 @@ TEST_CASE("camera_info: saved files read back exactly and are plain YAML", "[geo
   CHECK_THROWS_AS(save_camera_info(camera_info_path("bad.yaml"), bad), InvalidArgument);
   bad = info;
   bad.distortion_model = "plumb bob";
+  CHECK_THROWS_AS(save_camera_info(camera_info_path("bad.yaml"), bad), InvalidArgument);
+  bad = info;
+  bad.distortion_model = "1st";
+  CHECK_THROWS_AS(save_camera_info(camera_info_path("bad.yaml"), bad), InvalidArgument);
+  bad = info;
+  bad.distortion.pop_back();  // 4 coefficients for plumb_bob
+  CHECK_THROWS_AS(save_camera_info(camera_info_path("bad.yaml"), bad), InvalidArgument);
+  bad = info;
+  bad.intrinsics.width = 70000;
   CHECK_THROWS_AS(save_camera_info(camera_info_path("bad.yaml"), bad), InvalidArgument);
   bad = info;
   bad.camera_name = "line\nbreak";
@@ -148,6 +160,14 @@ TEST_CASE("camera_info: files with mistakes are refused, naming the key", "[geom
     CHECK_THROWS_AS(load_camera_info(file), ParseError);
     CHECK_THROWS_WITH(load_camera_info(file), Catch::Contains(message));
   }
+  // Without distortion_model, plumb_bob (as camera_calibration_parsers assumes); without
+  // camera_name, "".
+  const CameraInfo bare = load_camera_info(written("bare.yaml", replaced(replaced(ros_file, "distortion_model: plumb_bob\n", ""),
+                                                                         "camera_name: narrow_stereo\n", "")));
+  CHECK(bare.distortion_model == "plumb_bob");
+  CHECK(bare.camera_name.empty());
+  CHECK_THROWS_WITH(load_camera_info(written("name.yaml", replaced(ros_file, "camera_name: narrow_stereo", "camera_name: 7"))),
+                    Catch::Contains("'camera_name' must be a string"));
   // Another model keeps its coefficients, however many.
   const CameraInfo other = load_camera_info(written("other.yaml", replaced(ros_file, "distortion_model: plumb_bob",
                                                                            "distortion_model: my_model")));

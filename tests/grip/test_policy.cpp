@@ -198,6 +198,19 @@ TEST_CASE("policy: values near the largest double decide as their rescaled origi
     CHECK(b.action_rad == a.action_rad);
     CHECK(b.value == std::ldexp(a.value, 1000));
   }
+  // At the largest double itself, where an interpolation's overshoot would overflow.
+  std::vector<activesense::grip::ThetaSample<double>> top;
+  for (int i = 0; i < 360; ++i) {
+    const double d = std::abs(i - 100);
+    top.push_back({0, deg_to_rad(double(i)), std::numeric_limits<double>::max() * (0.5 + 0.5 * std::exp(-d * d / 800.0))});
+  }
+  const auto top_policy = policy_of(top);
+  for (double pose_deg : {0.0, 37.5, 200.0}) {
+    const auto d = top_policy.decide({0, deg_to_rad(pose_deg)});
+    REQUIRE(d.ok());
+    CHECK(std::isfinite(d.value));
+    CHECK(std::abs(rad_to_deg(circular_difference(deg_to_rad(pose_deg) + d.action_rad, deg_to_rad(100.0)))) < 1.0);
+  }
 }
 
 TEST_CASE("policy: unknown classes, unsupported states and NaN are statuses", "[grip][policy]") {

@@ -57,7 +57,9 @@ struct UnparsableLine {
 ///   sequence follows it (`  b: 6`, ` c:`, ` - 1`: tests/fuzz/corpus/run_metadata/
 ///   hang_root_dedent.yml).
 /// A marker stands alone on its line and the root's keys begin in column 0 in the files OpenCV
-/// writes, and in YAML as people write it. All found by fuzzing OpenCV 4.6.
+/// writes, and in YAML as people write it. All found by fuzzing OpenCV 4.6. Not accepted either:
+/// a file OpenCV appended to (FileStorage::APPEND writes a second document after `...`). A UTF-8
+/// byte order mark is skipped here (OpenCV 4.6 then refuses it; read_yaml_file strips it).
 inline UnparsableLine unparsable_line(std::istream& in) {
   std::string line;
   std::size_t root_indent = std::string::npos;  // of the document's first content line
@@ -66,6 +68,7 @@ inline UnparsableLine unparsable_line(std::istream& in) {
   bool first = true;
   bool yaml = true;
   for (std::size_t number = 1; std::getline(in, line); ++number) {
+    if (number == 1 && line.compare(0, 3, "\xEF\xBB\xBF") == 0) line.erase(0, 3);  // a UTF-8 BOM
     if (line.find('\0') != std::string::npos) return {number, "holds a NUL byte: not a text file"};
     if (!yaml || line.find_first_not_of(" \t\r") == std::string::npos) continue;  // blank
     const std::size_t indent = line.find_first_not_of(' ');
@@ -89,7 +92,7 @@ inline UnparsableLine unparsable_line(std::istream& in) {
       document_start = number;
       continue;
     }
-    if (line[indent] == '#' || line[indent] == '%') continue;  // a comment, a directive
+    if (line[line.find_first_not_of(" \t")] == '#' || line[indent] == '%') continue;  // a comment, a directive
     if (document_end != 0) {
       return {number, "follows the document end marker '...' of line " + std::to_string(document_end) +
                           ": a file holds one document"};
@@ -104,7 +107,9 @@ inline UnparsableLine unparsable_line(std::istream& in) {
   return {};
 }
 
+/// The checks of a file; none for a gzip-compressed one (`.gz`, which OpenCV decompresses).
 inline UnparsableLine unparsable_line(const std::string& file) {
+  if (file.size() >= 3 && file.compare(file.size() - 3, 3, ".gz") == 0) return {};
   std::ifstream in(file, std::ios::binary);
   return unparsable_line(in);
 }
@@ -154,6 +159,7 @@ auto read_yaml_file(const std::string& file, Read&& read) {
   if (const detail::UnparsableLine bad = detail::unparsable_line(lines); bad.number != 0) {
     throw ParseError(file, bad.number, bad.reason);
   }
+  if (text.compare(0, 3, "\xEF\xBB\xBF") == 0) text.erase(0, 3);  // a UTF-8 BOM
   if (text.compare(0, 5, "%YAML") != 0) text = "%YAML:1.0\n" + text;
   return detail::parse_storage(
       file,

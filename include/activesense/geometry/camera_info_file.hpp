@@ -9,6 +9,7 @@
 /// yaml-cpp read. The pinhole part of section 2.1's observation function is K; D is kept for
 /// the tools that undistort (the task's trackers work on the raw image).
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <fstream>
@@ -63,11 +64,12 @@ inline CameraInfo load_camera_info(const std::string& file) {
     const core::FileKey key{file, ""};
     const cv::FileNode root = fs.root();
     CameraInfo info;
-    info.camera_name = root["camera_name"].isString() ? std::string(root["camera_name"]) : std::string();
+    // camera_name may be left out (camera_calibration_parsers takes "" then).
+    if (!root["camera_name"].empty()) info.camera_name = key.text(root, "camera_name");
     info.intrinsics.width = key.integer(root, "image_width", 1, 1 << 16);
     info.intrinsics.height = key.integer(root, "image_height", 1, 1 << 16);
     const std::vector<double> k = key.numbers(root, "camera_matrix", 3, 3);
-    if (k[1] != 0.0) key.fail("camera_matrix", "has a skew (K[0][1] = " + std::to_string(k[1]) + "): not supported");
+    if (k[1] != 0.0) key.fail("camera_matrix", "has a skew (K[0][1] is not 0): not supported");
     if (k[3] != 0.0 || k[6] != 0.0 || k[7] != 0.0 || k[8] != 1.0) {
       key.fail("camera_matrix", "must have the pinhole form [fx 0 cx; 0 fy cy; 0 0 1]");
     }
@@ -76,7 +78,8 @@ inline CameraInfo load_camera_info(const std::string& file) {
     info.intrinsics.cx = k[2];
     info.intrinsics.fy = k[4];
     info.intrinsics.cy = k[5];
-    info.distortion_model = key.text(root, "distortion_model", true);
+    // Without a model camera_calibration_parsers assumes plumb_bob, and so does this reader.
+    info.distortion_model = root["distortion_model"].empty() ? "plumb_bob" : key.text(root, "distortion_model", true);
     info.distortion = key.numbers(root, "distortion_coefficients", 1, -1);
     const int expected = distortion_coefficient_count(info.distortion_model);
     // ROS leaves D empty for a camera without distortion.
@@ -109,22 +112,33 @@ inline void save_camera_info(const std::string& file, const CameraInfo& info) {
   for (const auto* values : {&info.distortion, &rectification, &projection}) {
     for (const double v : *values) core::require_finite("camera_info number", v);
   }
-  core::require(!info.distortion_model.empty() &&
-                    info.distortion_model.find_first_of(" \t\n\r:#\"'") == std::string::npos,
-                "distortion_model", info.distortion_model, "must be one plain word");
+  core::require(info.intrinsics.width <= 1 << 16 && info.intrinsics.height <= 1 << 16, "image size",
+                info.intrinsics.width, "must be at most 65536 x 65536");
+  const bool plain_word = !info.distortion_model.empty() &&
+                          std::all_of(info.distortion_model.begin(), info.distortion_model.end(), [](char c) {
+                            return (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9') || c == '_';
+                          }) &&
+                          !(info.distortion_model[0] >= '0' && info.distortion_model[0] <= '9');
+  core::require(plain_word, "distortion_model", info.distortion_model, "must be a word of letters, digits and _");
+  const int expected = distortion_coefficient_count(info.distortion_model);
+  core::require(expected == 0 || info.distortion.empty() || int(info.distortion.size()) == expected,
+                "distortion", info.distortion.size(), "must hold as many coefficients as its model has");
   std::string name;  // double-quoted: ", \ escaped, control characters refused
   for (const char c : info.camera_name) {
-    core::require(static_cast<unsigned char>(c) >= 0x20, "camera_name", info.camera_name,
+    core::require(static_cast<unsigned char>(c) >= 0x20 && c != 0x7f, "camera_name", info.camera_name,
                   "must not hold control characters");
     if (c == '"' || c == '\\') name += '\\';
     name += c;
   }
   std::ofstream out(file);
   if (!out) throw core::ParseError(file, 0, "cannot be written");
-  const auto number = [](double v) {
-    char text[32];
+  const auto number = [](double v) {  // YAML 1.1 (PyYAML) reads "1e+20" as a string: "1.0e+20"
+    char text[40];
     std::snprintf(text, sizeof text, "%.17g", v);
-    return std::string(text);
+    std::string result(text);
+    const auto exponent = result.find('e');
+    if (exponent != std::string::npos && result.find('.') == std::string::npos) result.insert(exponent, ".0");
+    return result;
   };
   const auto matrix = [&](const char* key, int rows, int cols, const std::vector<double>& data) {
     out << key << ":\n  rows: " << rows << "\n  cols: " << cols << "\n  data: [";

@@ -17,8 +17,9 @@
 /// evaluate_exact() sums over every sample of the class, for tests and references.
 ///
 /// Range: each class' values are summed in units of a power of two near their largest magnitude
-/// (an exact rescaling, so the results are those of the plain sums), so that values up to the
-/// largest Scalar give a finite Q^ instead of overflowing sums.
+/// (an exact rescaling, so the results are those of the plain sums, unless the rescaled values
+/// become subnormal: a class whose values span about 2^1000), so that values up to the largest
+/// Scalar give a finite Q^ instead of overflowing sums.
 
 #include <algorithm>
 #include <cmath>
@@ -92,6 +93,18 @@ struct KernelSums {
   Scalar d_weight = Scalar(0);
   std::size_t neighbours = 0;
   int value_exponent = 0;
+  Scalar lowest = Scalar(0);   ///< the class's smallest value, in units of 2^value_exponent
+  Scalar highest = Scalar(0);  ///< the class's largest value, in units of 2^value_exponent
+
+  /// A ratio of the sums (in units of 2^value_exponent) as a value, clamped to the class's
+  /// values: a weighted mean lies within them, the clamp removes rounding past them.
+  Scalar value(Scalar ratio) const { return std::ldexp(std::clamp(ratio, lowest, highest), value_exponent); }
+  /// A ratio as a value, clamped only where it would overflow past the largest Scalar (the
+  /// policy's interpolated ratios may overshoot the values a little; elsewhere they are kept).
+  Scalar finite_value(Scalar ratio) const {
+    const Scalar v = std::ldexp(ratio, value_exponent);
+    return std::isfinite(v) ? v : value(ratio);
+  }
 };
 
 /// Nadaraya-Watson regression on the circle, per class. Immutable after construction; safe to
@@ -184,8 +197,7 @@ class KernelRegression {
       e.status = EvaluationStatus::no_support;
       return e;
     }
-    // A weighted mean lies within the values' range; the clamp only removes rounding past it.
-    e.value = std::clamp(std::ldexp(k.weighted / k.weight, c.exponent), c.min_value, c.max_value);
+    e.value = k.value(k.weighted / k.weight);
     e.status = EvaluationStatus::ok;
     return e;
   }
@@ -194,6 +206,8 @@ class KernelRegression {
     const auto& points = samples.points;
     KernelSums<Scalar> k;
     k.value_exponent = samples.exponent;
+    k.lowest = std::ldexp(samples.min_value, -samples.exponent);
+    k.highest = std::ldexp(samples.max_value, -samples.exponent);
     const auto add = [&](const Point& p) {
       const Scalar x = core::circular_difference(theta, p.theta) / parameters_.width_rad;
       const Scalar w = std::exp(-x * x);

@@ -93,7 +93,7 @@ class GripPolicy {
     const auto action_at = [&](int j) { return core::wrap_two_pi(Scalar(j) * step_ - s.pose_rad); };
     const auto grid_value = [&](int j) {
       const auto& k = table[std::size_t(j)];
-      return k.weight > Scalar(0) ? std::ldexp(k.weighted / k.weight, k.value_exponent) + q_.action_term(action_at(j))
+      return k.weight > Scalar(0) ? k.finite_value(k.weighted / k.weight) + q_.action_term(action_at(j))
                                   : std::numeric_limits<Scalar>::quiet_NaN();
     };
     // Local maxima of the grid (NaN = no support), best first, ties to the smaller movement.
@@ -147,7 +147,7 @@ class GripPolicy {
     const Scalar weighted = h00 * k0.weighted + h10 * k0.d_weighted + h01 * k1.weighted + h11 * k1.d_weighted;
     const Scalar weight = h00 * k0.weight + h10 * k0.d_weight + h01 * k1.weight + h11 * k1.d_weight;
     if (!(weight > Scalar(0))) return -std::numeric_limits<Scalar>::infinity();
-    return std::ldexp(weighted / weight, k0.value_exponent) + q_.action_term(action);
+    return k0.finite_value(weighted / weight) + q_.action_term(action);
   }
 
   // Brent's method on -Q^ over [centre - step, centre + step]; keeps the centre if no better.
