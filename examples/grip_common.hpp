@@ -54,24 +54,29 @@ inline as::task::TargetSelector operator_selection(as::sim::SimRobot& robot,
   return as::sim::operator_selection(robot, operator_parameters(parameters, ideal_click));
 }
 
-// The parts of the simulated world a program makes ideal (`--ideal head,lens,operator,judge`), to
-// tell what the world costs from what the method does (docs/sim.md): the head's and lenses'
-// calibration error, the operator's click error, the judge's noise, biases and wrong ratings.
+// The parts of the simulated world a program makes ideal (`--ideal head,lens,time,operator,judge`),
+// to tell what the world costs from what the method does (docs/sim.md): the head's and lenses'
+// calibration error, the task computer's processing time and the exposure's motion blur, the
+// operator's click error, the judge's noise, biases and wrong ratings.
 struct IdealParts {
-  bool head = false, lens = false, click = false, judge = false;
+  bool head = false, lens = false, time = false, click = false, judge = false;
 
   static constexpr const char* help =
-      "parts of the world made ideal: head and lens (no calibration error), operator (no click error), judge (the "
-      "oracle without noise, biases or wrong ratings)";
-  static std::vector<std::string> names() { return {"head", "lens", "operator", "judge"}; }
+      "parts of the world made ideal: head and lens (no calibration error), time (lock-step: no processing time, "
+      "no motion blur), operator (no click error), judge (the oracle without noise, biases or wrong ratings)";
+  static std::vector<std::string> names() { return {"head", "lens", "time", "operator", "judge"}; }
 
   static IdealParts from(const std::vector<std::string>& parts) {
     const auto has = [&](const char* part) { return std::find(parts.begin(), parts.end(), part) != parts.end(); };
-    return {has("head"), has("lens"), has("operator"), has("judge")};
+    return {has("head"), has("lens"), has("time"), has("operator"), has("judge")};
   }
   void apply(as::sim::WorldParameters& world) const {
     if (head) world.head_error = as::sim::HeadCalibrationError::ideal();
     if (lens) world.lens_error = as::sim::LensCalibrationError::ideal();
+    if (time) {
+      world.robot.processing_s = 0.0;
+      world.render.exposure_s = 0.0;
+    }
   }
   as::sim::RatingOracleParameters judge_parameters() const {
     return judge ? as::sim::RatingOracleParameters::ideal() : as::sim::RatingOracleParameters{};

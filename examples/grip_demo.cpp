@@ -4,7 +4,8 @@
 // runs, a summary at the end, and a report folder with pictures (--out).
 //
 //   grip_demo [--seed N] [--start x,y,yaw_deg] [--object-yaw-deg D] [--fixed-zoom]
-//             [--trials N] [--models DIR] [--out DIR] [--trace] [--ideal head,lens,operator,judge]
+//             [--trials N] [--models DIR] [--out DIR] [--trace] [--processing-s S]
+//             [--ideal head,lens,time,operator,judge]
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
@@ -30,6 +31,7 @@ int run(int argc, char** argv) {
   double object_yaw_deg = 30.0;
   bool fixed_zoom = false, trace = false;
   int trials = 30;
+  double processing_s = as::sim::RobotParameters{}.processing_s;
   std::string models, out = "grip_demo_report";
   app.add_option("--seed", seed, "random seed of the world");
   app.add_option("--start", start, "the robot's start pose x_m,y_m,yaw_deg (the object is at the origin)")
@@ -40,6 +42,10 @@ int run(int argc, char** argv) {
   app.add_option("--models", models, "folder to load the trained models from, or to save them to");
   app.add_option("--out", out, "the report folder");
   app.add_flag("--trace", trace, "print every frame: phase, estimate, focal lengths, tracker positions, joints");
+  app.add_option("--processing-s", processing_s,
+                 "the task computer's time per frame: its commands act that much later, frames meanwhile are "
+                 "dropped (0.16: the paper's 6 estimates per second)")
+      ->check(CLI::Range(0.0, 5.0));
   std::vector<std::string> ideal;
   app.add_option("--ideal", ideal, demo::IdealParts::help)->delimiter(',')->check(CLI::IsMember(demo::IdealParts::names()));
   if (const auto status = program::parse(app, argc, argv)) return *status;
@@ -49,6 +55,7 @@ int run(int argc, char** argv) {
   world.seed = seed;
   world.robot_start = {start[0], start[1], as::core::deg_to_rad(start[2])};
   world.object_pose = {0.0, 0.0, as::core::deg_to_rad(object_yaw_deg)};
+  world.robot.processing_s = processing_s;
   const auto ideal_parts = demo::IdealParts::from(ideal);
   ideal_parts.apply(world);
   auto parameters = demo::task_parameters(world);

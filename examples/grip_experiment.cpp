@@ -8,7 +8,8 @@
 // the moment the gripper closes. Prints our figures beside the paper's and writes them as JSON.
 //
 //   grip_experiment [--series 12] [--per-series 10] [--seed 1] [--threads N] [--trials 30]
-//                   [--models DIR] [--json FILE] [--out DIR] [--ideal head,lens,operator,judge]
+//                   [--models DIR] [--json FILE] [--out DIR] [--processing-s S]
+//                   [--ideal head,lens,time,operator,judge]
 //
 // Runs are independent and seeded from (seed, series, run, attempt): the results are the same
 // whatever the thread count.
@@ -101,9 +102,9 @@ double nearest_grip_error(double pose_rad, const std::vector<double>& grip_poses
 }
 
 Outcome run_experiment(const Experiment& e, const as::classify::PoseClassifier& classifier,
-                       const as::grip::GripPolicy<double>& policy, const demo::IdealParts& ideal) {
-  as::sim::WorldParameters world;
-  ideal.apply(world);
+                       const as::grip::GripPolicy<double>& policy, const as::sim::WorldParameters& base_world,
+                       const demo::IdealParts& ideal) {
+  as::sim::WorldParameters world = base_world;
   world.seed = e.seed;
   world.robot_start = e.start;
   world.object_pose = {0.0, 0.0, e.object_yaw_rad};
@@ -193,11 +194,11 @@ void write_world(cv::FileStorage& fs, const as::sim::WorldParameters& w, const a
      << r.calibrated_sigma_px << "gripper_mouth_x_m" << r.gripper_mouth_x_m << "gripper_palm_x_m" << r.gripper_palm_x_m
      << "gripper_max_lateral_m" << r.gripper_max_lateral_m << "gripper_min_intrusion_m" << r.gripper_min_intrusion_m
      << "gripper_motion_s" << r.gripper_motion_s << "lift_motion_s" << r.lift_motion_s << "lift_height_m"
-     << r.lift_height_m << "}";
+     << r.lift_height_m << "processing_s" << r.processing_s << "}";
   const auto& v = w.render;
   fs << "render" << "{" << "frame_period_s" << v.frame_period_s << "noise_sd" << v.noise_sd << "blur_sigma_px"
      << v.blur_sigma_px << "lighting_amplitude" << v.lighting_amplitude << "lighting_period_s" << v.lighting_period_s
-     << "}";
+     << "exposure_s" << v.exposure_s << "}";
   const auto& h = w.head_error;
   fs << "head_error" << "{" << "vergence_toe_in_deg" << deg(h.vergence_toe_in_rad) << "vergence_offset_sd_deg"
      << deg(h.vergence_offset_sd_rad) << "tilt_offset_sd_deg" << deg(h.tilt_offset_sd_rad)
@@ -316,6 +317,11 @@ int run(int argc, char** argv) {
   app.add_option("--models", models, "folder to load the trained models from, or to save them to");
   app.add_option("--json", json, "write the figures as JSON");
   app.add_option("--out", out, "folder for experiments.csv and figure8.png");
+  double processing_s = as::sim::RobotParameters{}.processing_s;
+  app.add_option("--processing-s", processing_s,
+                 "the task computer's time per frame: its commands act that much later, frames meanwhile are "
+                 "dropped (0.16: the paper's 6 estimates per second)")
+      ->check(CLI::Range(0.0, 5.0));
   std::vector<std::string> ideal_names;
   app.add_option("--ideal", ideal_names, demo::IdealParts::help)
       ->delimiter(',')
@@ -326,7 +332,9 @@ int run(int argc, char** argv) {
 
   // Training (section 3.1), once for all experiments.
   as::sim::WorldParameters world;
+  world.robot.processing_s = processing_s;
   ideal.apply(world);
+  const as::sim::WorldParameters experiment_world = world;
   world.seed = seed;
   const auto parameters = demo::task_parameters(world);
   as::classify::WaveletPoseClassifier classifier;
@@ -361,7 +369,8 @@ int run(int argc, char** argv) {
     for (int i = next++; i < int(slots.size()); i = next++) {
       const int s = i / per_series, r = i % per_series;
       for (int attempt = 0; attempt < max_attempts; ++attempt) {
-        auto o = run_experiment(make_experiment(seed, s, r, attempt, series), classifier, policy, ideal);
+        auto o = run_experiment(make_experiment(seed, s, r, attempt, series), classifier, policy,
+                                experiment_world, ideal);
         const bool repeat = o.early_loss;
         {
           std::lock_guard<std::mutex> lock(print);

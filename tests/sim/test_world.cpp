@@ -251,6 +251,7 @@ TEST_CASE("sim: the base follows velocity commands closed on its odometry, the t
 
 TEST_CASE("sim: head and lens commands act after their latency, at their speed") {
   as::sim::WorldParameters p = quiet_world();
+  p.robot.processing_s = 0.0;  // the motors' own latency (the task's processing: test_timing.cpp)
   as::sim::World world(p);
   world.command_head({0.0, as::core::deg_to_rad(-20.0), as::core::deg_to_rad(20.0)}, {});
   world.command_lens(Side::left, 1000.0);

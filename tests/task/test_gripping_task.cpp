@@ -218,10 +218,17 @@ TEST_CASE("task: a whole run in the sim passes the phases of Fig. 6 in order and
 
 namespace {
 
+// A training session's report, and where the robot stood (the truth) when each classification
+// ended.
+struct TrainingRun {
+  as::task::TaskReport report;
+  std::vector<as::hw::Pose2> classified_from;
+};
+
 // A training session of `trials` trials (world seed 6, 1.5 m in front of the object, the
 // classifier trained every 20 degrees) rated by `judge(robot, trial)`.
 template <typename MakeJudge>
-as::task::TaskReport training_run(int trials, MakeJudge make_judge) {
+TrainingRun training_run(int trials, MakeJudge make_judge) {
   as::sim::WorldParameters w;
   w.seed = 6;
   w.robot_start = {-1.5, 0.0, 0.0};
@@ -232,7 +239,14 @@ as::task::TaskReport training_run(int trials, MakeJudge make_judge) {
   as::task::GrippingTask task({robot.rig(), robot.base(), robot.gripper()}, classifier,
                               as::task::TrainingSession(trials, make_judge(robot), 11),
                               operator_selection(robot, parameters), parameters);
-  return task.run(3000 + 2000 * trials);
+  TrainingRun run;
+  Phase previous = Phase::select_target;
+  task.on_frame = [&](const as::task::FrameRecord& r, const as::hw::StereoFrame&) {
+    if (previous == Phase::classify && r.phase != Phase::classify) run.classified_from.push_back(robot.world().truth().robot);
+    previous = r.phase;
+  };
+  run.report = task.run(3000 + 2000 * trials);
+  return run;
 }
 
 // Rates trial k with 3 k, after `delay_s` of the world's time; `blocking`: the call itself
@@ -262,7 +276,7 @@ TEST_CASE("task: the training session goes approach, classify, explore, circle, 
   int ratings = 0;
   const auto report = training_run(2, [&](as::sim::SimRobot&) -> as::task::Judge {
     return [&](int) { return as::task::JudgeAnswer::rated(++ratings * 3); };
-  });
+  }).report;
   INFO(report.failure_message());
   REQUIRE(report.success);
   CHECK(phases_of(report) == std::vector<Phase>{Phase::select_target, Phase::approach, Phase::classify, Phase::explore,
@@ -279,13 +293,15 @@ TEST_CASE("task: a judge that takes 5 or 70 s gives the trials of one that answe
   // a 70 s one timed the approach out (the prediction and the phase's clock ran across the
   // pause). A judge that answers "pending" meanwhile (5 s), and one whose call itself takes the
   // time while the world runs on (70 s: longer than the phase timeout).
-  const auto at_once = training_run(2, slow_judge(0.0, false));
+  const auto at_once_run = training_run(2, slow_judge(0.0, false));
+  const auto& at_once = at_once_run.report;
   INFO(at_once.failure_message());
   REQUIRE(at_once.success);
   REQUIRE(at_once.training.size() == 2);
   for (const auto& [delay_s, blocking] : std::vector<std::pair<double, bool>>{{5.0, false}, {70.0, true}}) {
     INFO("judge taking " << delay_s << " s, " << (blocking ? "blocking" : "answering pending meanwhile"));
-    const auto slow = training_run(2, slow_judge(delay_s, blocking));
+    const auto slow_run = training_run(2, slow_judge(delay_s, blocking));
+    const auto& slow = slow_run.report;
     INFO(slow.failure_message());
     REQUIRE(slow.success);
     CHECK(phases_of(slow) == phases_of(at_once));
@@ -293,9 +309,17 @@ TEST_CASE("task: a judge that takes 5 or 70 s gives the trials of one that answe
     for (std::size_t k = 0; k < 2; ++k) {
       CHECK(slow.training[k].action_rad == at_once.training[k].action_rad);  // the session's own draws
       CHECK(slow.training[k].rating == at_once.training[k].rating);
-      // The classification sees the object from (nearly) the same place after the pause.
+      // The classification sees the object from the same place after the pause (within 1 cm and
+      // 1 degree), and classifies it alike: the light has changed meanwhile, and the classifier,
+      // trained every 20 degrees, may then answer the neighbouring view.
+      REQUIRE(slow_run.classified_from.size() == 2);
+      REQUIRE(at_once_run.classified_from.size() == 2);
+      const auto& here = slow_run.classified_from[k];
+      const auto& there = at_once_run.classified_from[k];
+      CHECK(std::hypot(here.x_m - there.x_m, here.y_m - there.y_m) < 0.01);
+      CHECK(std::abs(as::core::wrap_pi(here.yaw_rad - there.yaw_rad)) < as::core::deg_to_rad(1.0));
       CHECK(std::abs(as::core::wrap_pi(slow.training[k].pose_rad - at_once.training[k].pose_rad)) <
-            as::core::deg_to_rad(5.0));
+            as::core::deg_to_rad(25.0));
     }
   }
 }
@@ -303,7 +327,7 @@ TEST_CASE("task: a judge that takes 5 or 70 s gives the trials of one that answe
 TEST_CASE("task: a judge that stops the session ends it as done with the trials so far", "[slow]") {
   const auto report = training_run(5, [](as::sim::SimRobot&) -> as::task::Judge {
     return [](int) { return as::task::JudgeAnswer::stopped(); };
-  });
+  }).report;
   CHECK(report.last_phase == Phase::done);
   CHECK(report.training.empty());
   CHECK_FALSE(report.success);

@@ -250,6 +250,9 @@ int main(int argc, char** argv) {
   world.seed = std::uint64_t(seed);
   world.robot_start = {start_x, start_y, as::core::deg_to_rad(start_yaw_deg)};
   world.object_pose.yaw_rad = as::core::deg_to_rad(object_yaw_deg);
+  // The task runs in another node: its computing and ROS's transport are the real latency, and
+  // the bridge publishes every frame.
+  world.robot.processing_s = 0.0;
   try {
     SimBridge bridge(node, private_node, world);
     ros::AsyncSpinner spinner(1);  // commands arrive while the world renders

@@ -26,7 +26,11 @@ DeviceStatus read_world(const World& world, hw::ReadingTime when, std::chrono::n
 
 DeviceStatus SimCamera::grab(hw::Frame& frame, std::chrono::nanoseconds) {
   ACTIVESENSE_SIM_GUARD();
-  if (delivered_ == world_.frame()) world_.step();
+  // The task's computer was busy for processing_s since the last frame it took: the camera
+  // hands it the newest frame, the ones between are dropped.
+  if (delivered_ == world_.frame()) {
+    for (int i = 0; i < world_.frames_per_estimate(); ++i) world_.step();
+  }
   frame.image = world_.image(side_);
   frame.stamp = world_.now();
   frame.sequence = world_.frame();

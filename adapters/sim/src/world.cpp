@@ -21,6 +21,14 @@ hw::Pose2 compose(const hw::Pose2& pose, const hw::Pose2& d) {
           core::wrap_pi(pose.yaw_rad + d.yaw_rad)};
 }
 
+// The base's frame in the world at `pose` (z up, on the floor).
+Eigen::Isometry3d world_from(const hw::Pose2& pose) {
+  Eigen::Isometry3d t = Eigen::Isometry3d::Identity();
+  t.translation() = Eigen::Vector3d(pose.x_m, pose.y_m, 0.0);
+  t.linear() = Eigen::AngleAxisd(pose.yaw_rad, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+  return t;
+}
+
 // The ideal lens of the design, both sides: the focal length geometric in the motor position.
 geometry::ZoomLensModel<double> design_lens(const RobotParameters& r) {
   r.validate();
@@ -44,7 +52,7 @@ void RobotParameters::validate() const {
   }
   for (const auto& [name, value] : {std::pair{"slip_sd", slip_sd}, {"motion_noise_sd", motion_noise_sd},
                                     {"head_latency_s", head_latency_s}, {"encoder_noise_rad", encoder_noise_rad},
-                                    {"lens_latency_s", lens_latency_s},
+                                    {"lens_latency_s", lens_latency_s}, {"processing_s", processing_s},
                                     {"gripper_min_intrusion_m", gripper_min_intrusion_m}}) {
     core::require(std::isfinite(value) && value >= 0.0, name, value, "must be finite and non-negative");
   }
@@ -59,10 +67,16 @@ World::World(const WorldParameters& parameters)
       true_head_(draw_true_head(head_, parameters.head_error, rng_)),
       lenses_{{draw_lens(design_lens(parameters.robot), parameters.lens_error, rng_),
                draw_lens(design_lens(parameters.robot), parameters.lens_error, rng_)}},
-      period_ns_(std::llround(parameters.render.frame_period_s * 1e9)) {
+      period_ns_(std::llround(parameters.render.frame_period_s * 1e9)),
+      processing_ns_(std::llround(parameters.robot.processing_s * 1e9)) {
   const auto& render = parameters_.render;
   core::require(render.frame_period_s > 1e-4 && render.frame_period_s < 1.0, "frame_period_s",
                 render.frame_period_s, "must be in (1e-4, 1) s");
+  core::require(render.exposure_s >= 0.0 && render.exposure_s <= render.frame_period_s, "exposure_s",
+                render.exposure_s, "must be in [0, frame_period_s]");
+  core::require(parameters_.robot.processing_s < 10.0, "processing_s", parameters_.robot.processing_s,
+                "must be below 10 s");
+  frames_per_estimate_ = std::max<int>(1, int(processing_ns_ / period_ns_));
   core::require(render.noise_sd >= 0.0 && render.noise_sd < 50.0, "noise_sd", render.noise_sd, "must be in [0, 50)");
   core::require(render.blur_sigma_px >= 0.0 && render.blur_sigma_px < 10.0, "blur_sigma_px", render.blur_sigma_px,
                 "must be in [0, 10)");
@@ -77,12 +91,14 @@ World::World(const WorldParameters& parameters)
   slip_scale_ = 1.0 + robot.slip_sd * unit(rng_);
   noise_.resize(std::size_t(1) << 20);
   for (auto& n : noise_) n = std::int8_t(std::clamp(std::lround(render.noise_sd * unit(rng_)), -127L, 127L));
-  pose_ = parameters_.robot_start;
+  pose_ = previous_pose_ = parameters_.robot_start;
 }
 
 void World::step() {
   // The interval [now, now + dt] runs with the commands that have arrived by now.
   const double dt = parameters_.render.frame_period_s;
+  previous_joints_ = joints_;
+  previous_pose_ = pose_;
   step_head(dt);
   step_lenses(dt);
   step_base(dt);
@@ -92,19 +108,58 @@ void World::step() {
 
 // ---------------------------------------------------------------- images
 
-Eigen::Isometry3d World::world_from_base() const {
-  Eigen::Isometry3d t = Eigen::Isometry3d::Identity();
-  t.translation() = Eigen::Vector3d(pose_.x_m, pose_.y_m, 0.0);
-  t.linear() = Eigen::AngleAxisd(pose_.yaw_rad, Eigen::Vector3d::UnitZ()).toRotationMatrix();
-  return t;
-}
+Eigen::Isometry3d World::world_from_base() const { return world_from(pose_); }
 
-WorldCamera World::camera(Side side) const {
+WorldCamera World::camera(Side side) const { return camera(side, pose_, joints_); }
+
+WorldCamera World::camera(Side side, const hw::Pose2& base, const geometry::HeadJointState<double>& joints) const {
   Eigen::Isometry3d base_from_head = Eigen::Isometry3d::Identity();
   base_from_head.translation() = parameters_.robot.head_in_base_m;
   const int i = index(side);
-  return {world_from_base() * base_from_head * true_head_.head.head_from_camera(side, joints_),
+  return {world_from(base) * base_from_head * true_head_.head.head_from_camera(side, joints),
           lenses_[i].truth.intrinsics(lens_position_[i]), distortion_k1(i)};
+}
+
+// The exposure [now - e, now]: the head and the base move linearly between the previous frame
+// and this one, so the camera at the exposure's start is the fraction e / period back toward the
+// previous frame's. The point the image centre shows at the end appears at p0 at the start; the
+// image integrates the scene moving from p0 to the centre, a box blur along that motion (the
+// image motion of the fixated point; a rotation moves the whole image nearly alike, a translation
+// the nearer surfaces more). The zoom's change over the exposure is not modelled.
+void World::motion_blur(Side side, cv::Mat& image) const {
+  const double a = parameters_.render.exposure_s / parameters_.render.frame_period_s;
+  if (!(a > 0.0) || frame_ == 0) return;
+  const auto back = [a](double now, double before) { return now + a * (before - now); };
+  const hw::Pose2 base{back(pose_.x_m, previous_pose_.x_m), back(pose_.y_m, previous_pose_.y_m),
+                       pose_.yaw_rad + a * core::wrap_pi(previous_pose_.yaw_rad - pose_.yaw_rad)};
+  const geometry::HeadJointState<double> joints{back(joints_.tilt_rad, previous_joints_.tilt_rad),
+                                                back(joints_.vergence_left_rad, previous_joints_.vergence_left_rad),
+                                                back(joints_.vergence_right_rad, previous_joints_.vergence_right_rad)};
+  const WorldCamera end = camera(side), start = camera(side, base, joints);
+  const Eigen::Vector2d centre(end.intrinsics.cx, end.intrinsics.cy);
+  const Hit hit = scene_.trace(end, centre.x(), centre.y());
+  const Eigen::Vector3d in_start = start.world_from_camera.inverse() * hit.point;
+  if (!(in_start.z() > 0.0)) return;
+  const Eigen::Vector2d motion = centre - start.pixel(in_start);  // from p0 to the centre
+  const double length = motion.norm();
+  if (!(length >= 0.5) || !(length < 0.5 * std::max(image.cols, image.rows))) return;
+  // I(x) = mean over u in [0, 1] of S(x + u motion): a line kernel anchored at its start, the
+  // line's samples splatted bilinearly (one pixel of margin all round).
+  const int reach_x = int(std::ceil(std::abs(motion.x()))) + 1, reach_y = int(std::ceil(std::abs(motion.y()))) + 1;
+  cv::Mat kernel = cv::Mat::zeros(2 * reach_y + 1, 2 * reach_x + 1, CV_32F);
+  const int samples = 4 * int(std::ceil(length)) + 1;
+  for (int k = 0; k < samples; ++k) {
+    const Eigen::Vector2d p = (double(k) / (samples - 1)) * motion;
+    const double x = reach_x + p.x(), y = reach_y + p.y();
+    const int x0 = int(std::floor(x)), y0 = int(std::floor(y));
+    const float fx = float(x - x0), fy = float(y - y0);
+    kernel.at<float>(y0, x0) += (1 - fx) * (1 - fy);
+    kernel.at<float>(y0, x0 + 1) += fx * (1 - fy);
+    kernel.at<float>(y0 + 1, x0) += (1 - fx) * fy;
+    kernel.at<float>(y0 + 1, x0 + 1) += fx * fy;
+  }
+  kernel /= cv::sum(kernel)[0];
+  cv::filter2D(image, image, -1, kernel, cv::Point(reach_x, reach_y), 0.0, cv::BORDER_REPLICATE);
 }
 
 double World::distortion_k1(int i) const {
@@ -136,6 +191,7 @@ const cv::Mat& World::image(Side side) {
   if (rendered_frame_[i] != frame_) {
     images_[i] = cv::Mat();  // a new buffer: frames handed out earlier stay valid
     scene_.render(camera(side), lighting_gain(), images_[i]);
+    motion_blur(side, images_[i]);
     finish_image(images_[i]);
     rendered_frame_[i] = frame_;
   }
@@ -182,7 +238,8 @@ cv::Mat World::turntable_mask(double pose_rad, const TurntableView& view, const 
 // ---------------------------------------------------------------- head and lenses
 
 void World::command_head(const geometry::HeadJointState<double>& goal, const hw::HeadSpeeds& speeds) {
-  head_goals_.push_back({now().ns() + std::llround(parameters_.robot.head_latency_s * 1e9), goal, speeds});
+  head_goals_.push_back(
+      {now().ns() + processing_ns_ + std::llround(parameters_.robot.head_latency_s * 1e9), goal, speeds});
 }
 
 void World::step_head(double dt) {
@@ -219,8 +276,8 @@ hw::HeadState World::head_reading() {
 }
 
 void World::command_lens(Side side, double position) {
-  lens_goals_[index(side)].push_back(
-      {now().ns() + std::llround(parameters_.robot.lens_latency_s * 1e9), lenses_[index(side)].calibration.clamp_position(position)});
+  lens_goals_[index(side)].push_back({now().ns() + processing_ns_ + std::llround(parameters_.robot.lens_latency_s * 1e9),
+                                      lenses_[index(side)].calibration.clamp_position(position)});
 }
 
 bool World::lens_moving(Side side) const {
@@ -240,9 +297,13 @@ void World::step_lenses(double dt) {
 
 // ---------------------------------------------------------------- base
 
-void World::command_base_velocity(const hw::BaseVelocity& velocity) { commanded_velocity_ = velocity; }
+void World::command_base_velocity(const hw::BaseVelocity& velocity) {
+  base_goals_.push_back({now().ns() + processing_ns_, velocity});
+}
 
+// The motors' brake: at once, and the velocity commands on their way are dropped.
 void World::stop_base() {
+  base_goals_.clear();
   commanded_velocity_ = {};
   velocity_ = {};
 }
@@ -254,6 +315,10 @@ hw::Odometry World::odometry() const {
 
 void World::step_base(double dt) {
   const auto& r = parameters_.robot;
+  while (!base_goals_.empty() && base_goals_.front().apply_ns <= now().ns()) {
+    commanded_velocity_ = base_goals_.front().velocity;
+    base_goals_.pop_front();
+  }
   // Acceleration limits, then the speed limits.
   hw::BaseVelocity target = commanded_velocity_;
   const double linear = std::hypot(target.vx_m_s, target.vy_m_s);
@@ -290,7 +355,7 @@ void World::command_gripper(GripperAction action) {
   const auto& r = parameters_.robot;
   const double duration =
       action == GripperAction::open || action == GripperAction::close ? r.gripper_motion_s : r.lift_motion_s;
-  gripper_busy_until_ns_ = now().ns() + std::llround(duration * 1e9);
+  gripper_busy_until_ns_ = now().ns() + processing_ns_ + std::llround(duration * 1e9);
   pending_ = action;
   pending_valid_ = true;
 }

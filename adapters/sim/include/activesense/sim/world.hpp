@@ -3,10 +3,12 @@
 /// The simulated robot world (issue #8): the scene, a holonomic base with odometry noise and
 /// slip, the stereo head with speed-limited, delayed tilt and vergence motors and noisy encoders,
 /// two 10x zoom lenses with motor speed and latency, a lift-like gripper, and the cameras' images
-/// with pixel noise, blur and lighting change. The head and lenses the renderer uses differ from
-/// the nominal models the devices report by a calibration error drawn per run
-/// (calibration_error.hpp). Time advances one frame period per step(); everything is
-/// deterministic for a seed. docs/sim.md describes the noise, latency and calibration model.
+/// with pixel noise, blur, motion blur over the exposure and lighting change. The head and lenses
+/// the renderer uses differ from the nominal models the devices report by a calibration error
+/// drawn per run (calibration_error.hpp). Time advances one frame period per step(); the task's
+/// computer takes RobotParameters::processing_s per frame: its commands act that much later, and
+/// the frames that arrive meanwhile are dropped. Everything is deterministic for a seed (no wall
+/// clock). docs/sim.md describes the noise, latency, timing and calibration model.
 
 #include <array>
 #include <cstdint>
@@ -56,6 +58,12 @@ struct RobotParameters {
   double gripper_motion_s = 0.6;          ///< open or close
   double lift_motion_s = 1.0;             ///< lift or lower
   double lift_height_m = 0.10;
+  // The task's computer (issue #19, item 4): the world time from a frame's instant until the
+  // commands computed from it reach the devices (their own latencies come on top). The task
+  // takes the newest frame when it is done: it sees every frames_per_estimate()-th frame. One
+  // frame period (the default) is a pipelined computer that keeps up with the camera; 0.16 s
+  // gives the paper's robot's rate (6.25 position estimates per second at 25 Hz); 0 is lock-step.
+  double processing_s = 0.04;
 
   void validate() const;
 };
@@ -67,6 +75,10 @@ struct RenderParameters {
   double blur_sigma_px = 0.6;        ///< optics; 0 disables
   double lighting_amplitude = 0.10;  ///< the light's gain varies by +-this over lighting_period_s
   double lighting_period_s = 30.0;
+  /// The exposure ends at the frame's instant and lasts this long (at most a frame period): the
+  /// head's and base's motion over it blur the image along the image motion of the point seen at
+  /// the image centre. 0 is a still image.
+  double exposure_s = 0.01;
 };
 
 /// The whole world.
@@ -123,6 +135,8 @@ class World {
   std::uint64_t frame() const { return frame_; }
   /// Advances the world by one frame period.
   void step();
+  /// The task sees every this many frames: max(1, floor(processing_s / frame_period_s)).
+  int frames_per_estimate() const { return frames_per_estimate_; }
 
   /// The image of one camera at the current frame (rendered on first request).
   const cv::Mat& image(geometry::Side side);
@@ -162,6 +176,8 @@ class World {
  private:
   static int index(geometry::Side side) { return side == geometry::Side::left ? 0 : 1; }
   WorldCamera camera(geometry::Side side) const;
+  WorldCamera camera(geometry::Side side, const hw::Pose2& base, const geometry::HeadJointState<double>& joints) const;
+  void motion_blur(geometry::Side side, cv::Mat& image) const;
   void finish_image(cv::Mat& image);
   void step_base(double dt);
   void step_head(double dt);
@@ -177,21 +193,25 @@ class World {
   geometry::StereoHead<double> head_;  // nominal
   TrueHead true_head_;
   std::array<LensDraw, 2> lenses_;
-  std::int64_t period_ns_;
+  std::int64_t period_ns_, processing_ns_;
+  int frames_per_estimate_ = 1;
   std::uint64_t frame_ = 0;
   std::vector<std::int8_t> noise_;  // a pool of pixel noise, read from a random offset per image
   std::array<cv::Mat, 2> images_;
   std::array<std::uint64_t, 2> rendered_frame_{{~0ull, ~0ull}};
 
-  // Base: true pose in the world, odometry pose, velocity, and a relative-motion goal.
-  hw::Pose2 pose_, odometry_;
+  // Base: true pose in the world (and at the previous frame), odometry pose, velocity, and the
+  // velocity commands on their way (applied at apply_ns).
+  struct BaseGoal { std::int64_t apply_ns; hw::BaseVelocity velocity; };
+  hw::Pose2 pose_, previous_pose_, odometry_;
   hw::BaseVelocity velocity_, commanded_velocity_;
+  std::deque<BaseGoal> base_goals_;
   double slip_scale_ = 1.0;
 
   // Head and lenses: true states and delayed goals.
   struct HeadGoal { std::int64_t apply_ns; geometry::HeadJointState<double> goal; hw::HeadSpeeds speeds; };
   struct LensGoal { std::int64_t apply_ns; double position; };
-  geometry::HeadJointState<double> joints_, joint_goal_;
+  geometry::HeadJointState<double> joints_, previous_joints_, joint_goal_;
   hw::HeadSpeeds joint_speeds_;
   std::deque<HeadGoal> head_goals_;
   std::array<double, 2> lens_position_{}, lens_goal_{};
