@@ -9,8 +9,6 @@
 
 #include <catch2/catch.hpp>
 
-#include <limits>
-
 #include "activesense/classify/wavelet_classifier.hpp"
 #include "activesense/sim/devices.hpp"
 #include "activesense/sim/operator.hpp"
@@ -396,12 +394,6 @@ TEST_CASE("task: bad parameters are refused with the parameter named") {
   p.circle.speed_gain_per_s = -1.0;
   CHECK_THROWS_WITH(as::task::GrippingTask(s.devices(), s.classifier, small_policy(), {}, p),
                     Catch::Contains("circle.speed_gain_per_s"));
-  p = s.parameters;
-  p.recentre_max_offset_m = std::numeric_limits<double>::quiet_NaN();
-  CHECK_THROWS_WITH(as::task::GrippingTask(s.devices(), s.classifier, small_policy(), {}, p),
-                    Catch::Contains("recentre_max_offset_m"));
-  p.recentre_max_offset_m = std::numeric_limits<double>::infinity();  // the guard off
-  CHECK_NOTHROW(as::task::GrippingTask(s.devices(), s.classifier, small_policy(), {}, p));
   p = s.parameters;
   p.vision.tracking.template_px = 4;
   CHECK_THROWS_AS(as::task::GrippingTask(s.devices(), s.classifier, small_policy(), {}, p), as::core::InvalidArgument);

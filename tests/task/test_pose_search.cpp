@@ -3,8 +3,6 @@
 // and reports the classifier's failures and an axis out of view.
 #include <catch2/catch.hpp>
 
-#include <limits>
-
 #include <opencv2/imgproc.hpp>
 
 #include "activesense/geometry/stereo_head.hpp"
@@ -113,22 +111,4 @@ TEST_CASE("pose search: regions at the image border are replicated to the classi
   CHECK(region.size() == cv::Size(31, 31));
   CHECK(cv::countNonZero(region != 7) == 0);
   CHECK(as::task::region_around(image, {-100.0, 10.0}, {31, 31}).empty());
-}
-
-TEST_CASE("pose search: a best region off the tracked object by more than its radius is not the tracked object") {
-  // At 800 px and 1 m, 32 px are 40 mm: the object's nominal radius.
-  const Scene scene;
-  const CentringClassifier classifier;
-  const double r = 0.04;
-  const Eigen::Vector3d axis(1.0, 0.0, 0.0);
-  for (const auto& [offset_px, near] : {std::pair{0.0, true}, {20.0, true}, {-28.0, true}, {40.0, false}, {-52.0, false}}) {
-    CAPTURE(offset_px);
-    const auto found =
-        as::task::search_pose(classifier, scene.image(axis, {offset_px, 0.0}), scene.camera(), axis, {});
-    REQUIRE(found.ok());
-    CHECK(as::task::shows_tracked_object(found, axis, r) == near);
-    CHECK(as::task::shows_tracked_object(found, axis, std::numeric_limits<double>::infinity()));  // the switch off
-  }
-  // A failed search shows nothing.
-  CHECK_FALSE(as::task::shows_tracked_object({}, axis, r));
 }

@@ -83,7 +83,6 @@ struct GrippingTaskParameters {
   double classifier_focal_px = 1000.0;      ///< the left focal length the classifier was trained at
   double classifier_focal_tolerance = 0.01; ///< classify once the left lens is still and within this fraction of it
   double locate_tolerance_rad = 0.5;        ///< locate: the pose seen vs the one expected after circling
-  double recentre_max_offset_m = 0.04;      ///< classify, locate: the tracker moves to the best region only within this, sideways (infinity: always)
   int recentre_every_frames = 8;            ///< while circling, the tracked point goes back to the front
   double back_off_m = 0.5;                  ///< backing off with the object, straight back
   double measure_pause_s = 0.0;             ///< > 0: the measure phase (the paper's distance measurement)
@@ -103,8 +102,6 @@ struct GrippingTaskParameters {
     core::require_positive("classifier_focal_px", classifier_focal_px);
     core::require_positive("classifier_focal_tolerance", classifier_focal_tolerance);
     core::require_positive("locate_tolerance_rad", locate_tolerance_rad);
-    core::require(recentre_max_offset_m > 0.0, "recentre_max_offset_m", recentre_max_offset_m,
-                  "must be positive (infinity: always)");
     core::require(recentre_every_frames >= 1, "recentre_every_frames", recentre_every_frames, "must be at least 1");
     core::require(back_off_m >= 0.0, "back_off_m", back_off_m, "must not be negative");
     core::require(measure_pause_s >= 0.0, "measure_pause_s", measure_pause_s, "must not be negative");
@@ -331,16 +328,12 @@ class GrippingTask {
       fail(failure);
       return;
     }
-    // The tracker moves to the best region only where that region can be the tracked object:
-    // its axis within recentre_max_offset_m of the tracked axis, sideways (the tracked point was
-    // on the object, so a region farther off shows something else or half the object), and
-    // after circling, the pose seen as the classified pose and the circle predict (within
-    // locate_tolerance_rad). Otherwise the tracking is left as it is.
-    const bool trusted =
-        shows_tracked_object(found, axis_behind(target, r), parameters_.recentre_max_offset_m) &&
-        (phase_ == Phase::classify ||
-                 std::abs(core::wrap_pi(found.pose_rad - (report_.classified_pose_rad - report_.circled_rad))) <=
-                     parameters_.locate_tolerance_rad);
+    // After circling, the object must look as the classified pose and the circle predict
+    // (within locate_tolerance_rad); otherwise the best region is not the object, and the
+    // tracking is left as it is.
+    const bool trusted = phase_ == Phase::classify ||
+                         std::abs(core::wrap_pi(found.pose_rad - (report_.classified_pose_rad - report_.circled_rad))) <=
+                             parameters_.locate_tolerance_rad;
     if (trusted) vision_.tracker().recentre(frame, head, surface_in_front(found.axis, r));
     if (phase_ == Phase::locate) {
       report_.located_pose_rad = found.pose_rad;

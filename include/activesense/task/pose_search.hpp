@@ -89,15 +89,4 @@ inline PoseSearchResult search_pose(const classify::PoseClassifier& classifier, 
   return out;
 }
 
-/// Whether the search's best region can show the tracked object (ours, docs/paper_map.md): its
-/// axis within `max_offset_m` (for example the object's nominal radius) of the tracked axis,
-/// horizontally. The tracked point lies on the object, so a region whose axis is farther off
-/// shows something else or only part of the object (a pose 180 degrees off, say), and the
-/// tracker must not be moved there. An infinite `max_offset_m` accepts every ok() result.
-inline bool shows_tracked_object(const PoseSearchResult& found, const Eigen::Vector3d& tracked_axis,
-                                 double max_offset_m) {
-  return found.ok() &&
-         std::hypot(found.axis.x() - tracked_axis.x(), found.axis.y() - tracked_axis.y()) <= max_offset_m;
-}
-
 }  // namespace activesense::task
