@@ -53,6 +53,29 @@ void BM_Sim_RenderStereo(benchmark::State& state) {
 }
 BENCHMARK(BM_Sim_RenderStereo)->Arg(0)->Arg(500)->Arg(1000)->Unit(benchmark::kMillisecond)->UseRealTime();
 
+// One stereo frame while the base turns at 0.3 rad/s, the head still (zoom as range(0)):
+// the exposure's motion blur on (range(1): exposure in ms) or off, side by side.
+void BM_Sim_RenderStereoTurning(benchmark::State& state) {
+  as::sim::WorldParameters parameters;
+  parameters.render.exposure_s = 1e-3 * double(state.range(1));
+  as::sim::World world(parameters);
+  world.command_head(world.head_model().fixate(world.truth().object_in_head).joints, {});
+  world.command_lens(Side::left, double(state.range(0)));
+  world.command_lens(Side::right, double(state.range(0)));
+  for (int i = 0; i < 100; ++i) world.step();
+  world.command_base_velocity({0.0, 0.0, 0.3});
+  for (int i = 0; i < 10; ++i) world.step();  // up to speed
+  for (auto _ : state) {
+    world.step();
+    benchmark::DoNotOptimize(world.image(Side::left).data);
+    benchmark::DoNotOptimize(world.image(Side::right).data);
+  }
+  state.counters["stereo_fps"] = benchmark::Counter(double(state.iterations()), benchmark::Counter::kIsRate);
+}
+BENCHMARK(BM_Sim_RenderStereoTurning)
+    ->Args({0, 0})->Args({0, 10})->Args({500, 0})->Args({500, 10})->Args({1000, 0})->Args({1000, 10})
+    ->Unit(benchmark::kMillisecond)->UseRealTime();
+
 // The scene's shading of one image alone (no blur, no noise).
 void BM_Sim_SceneRender(benchmark::State& state) {
   auto& world = fixated_world(500.0);
