@@ -50,7 +50,7 @@ std::pair<double, double> gradient_energy(const cv::Mat& image) {
 }  // namespace
 
 TEST_CASE("sim timing: the camera hands the task every frames_per_estimate-th frame") {
-  for (const auto& [processing_s, frames] : {std::pair{0.0, 1}, {0.02, 1}, {0.04, 1}, {0.1, 2}, {0.16, 4}, {0.199, 4}}) {
+  for (const auto& [processing_s, frames] : {std::pair{0.0, 1}, {0.02, 1}, {0.04, 1}, {0.1, 3}, {0.16, 4}, {0.199, 5}}) {
     CAPTURE(processing_s);
     as::sim::SimRobot robot(still_world(processing_s, 0.0));
     CHECK(robot.world().frames_per_estimate() == frames);
@@ -105,38 +105,44 @@ TEST_CASE("sim timing: every command acts the processing time later than in lock
 }
 
 TEST_CASE("sim timing: the exposure blurs the image along the head's motion, a still head stays sharp") {
-  // The left camera turns inward (vergence) at the head's full speed: the image moves sideways.
-  const auto turning = [](double exposure_s) {
+  // The left camera turns inward (vergence) at the head's full speed: the image moves sideways,
+  // about 31 px per frame at 500 px. The image of frame `frame` with the exposure set.
+  const auto turning = [](double exposure_s, int frame) {
     as::sim::World world(still_world(0.0, exposure_s));
     world.command_head({0.0, as::core::deg_to_rad(-30.0), 0.0}, {});
-    for (int i = 0; i < 5; ++i) world.step();
+    for (int i = 0; i < frame; ++i) world.step();
     REQUIRE(world.truth().joints.vergence_left_rad < as::core::deg_to_rad(-3.0));
     return world.image(Side::left).clone();
   };
-  const cv::Mat sharp = turning(0.0), blurred = turning(0.02);
+  // 30 ms of the 40 ms period: the camera at the exposure's start is 3/4 of the way back.
+  const double exposure_s = 0.03, back = exposure_s / 0.04;
+  const cv::Mat before = turning(0.0, 4), sharp = turning(0.0, 5), blurred = turning(exposure_s, 5);
   const auto [sharp_x, sharp_y] = gradient_energy(sharp);
   const auto [blurred_x, blurred_y] = gradient_energy(blurred);
-  // 90 deg/s over 20 ms at 500 px is about 16 px: the horizontal detail goes, much more of the
+  // 90 deg/s over 30 ms at 500 px is about 24 px: the horizontal detail goes, much more of the
   // vertical stays (a sideways smear also lowers the vertical gradients of small texture).
   CAPTURE(sharp_x, sharp_y, blurred_x, blurred_y);
   CHECK(blurred_x < 0.3 * sharp_x);
   CHECK(blurred_x / sharp_x < 0.5 * (blurred_y / sharp_y));
-  // The image integrates the exposure: its content lies half the motion back toward where the
-  // scene was at the exposure's start.
-  cv::Mat shifted;
+  // The image integrates the exposure: b(x) shows what a shows at x + dx, for the best dx. From
+  // frame 4 to 5 the scene moves by `full`; the blurred image's content lies half the exposure's
+  // motion (back x full) back toward where it was, with full's sign.
   const auto best_shift = [&](const cv::Mat& a, const cv::Mat& b) {
     double best = 1e300;
     int at = 0;
-    for (int dx = -20; dx <= 20; ++dx) {
-      const cv::Rect ra(100 + dx, 100, 440, 280), rb(100, 100, 440, 280);
+    for (int dx = -45; dx <= 45; ++dx) {
+      const cv::Rect ra(120 + dx, 100, 400, 280), rb(120, 100, 400, 280);
       const double d = cv::norm(a(ra), b(rb), cv::NORM_L1);
       if (d < best) best = d, at = dx;
     }
     return at;
   };
-  const int shift = best_shift(sharp, blurred);
-  CHECK(std::abs(shift) >= 4);
-  CHECK(std::abs(shift) <= 12);
+  const int full = best_shift(sharp, before), shift = best_shift(sharp, blurred);
+  CAPTURE(full, shift);
+  CHECK(std::abs(full) >= 25);
+  CHECK(std::abs(full) <= 40);
+  CHECK(shift * full > 0);
+  CHECK(std::abs(shift - 0.5 * back * full) <= 2.0);
 
   // A still head and base: the exposure changes nothing, pixel for pixel.
   const auto still = [](double exposure_s) {

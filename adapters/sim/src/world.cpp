@@ -56,6 +56,7 @@ void RobotParameters::validate() const {
                                     {"gripper_min_intrusion_m", gripper_min_intrusion_m}}) {
     core::require(std::isfinite(value) && value >= 0.0, name, value, "must be finite and non-negative");
   }
+  core::require(processing_s < 10.0, "processing_s", processing_s, "must be below 10 s");
   core::require(gripper_mouth_x_m > gripper_palm_x_m, "gripper_mouth_x_m", gripper_mouth_x_m,
                 "must be ahead of gripper_palm_x_m");
   core::require(zoom_ratio > 1.0, "zoom_ratio", zoom_ratio, "must be above 1");
@@ -74,9 +75,8 @@ World::World(const WorldParameters& parameters)
                 render.frame_period_s, "must be in (1e-4, 1) s");
   core::require(render.exposure_s >= 0.0 && render.exposure_s <= render.frame_period_s, "exposure_s",
                 render.exposure_s, "must be in [0, frame_period_s]");
-  core::require(parameters_.robot.processing_s < 10.0, "processing_s", parameters_.robot.processing_s,
-                "must be below 10 s");
-  frames_per_estimate_ = std::max<int>(1, int(processing_ns_ / period_ns_));
+  // The task takes the first frame that arrives once it is done with the last one.
+  frames_per_estimate_ = std::max<int>(1, int((processing_ns_ + period_ns_ - 1) / period_ns_));
   core::require(render.noise_sd >= 0.0 && render.noise_sd < 50.0, "noise_sd", render.noise_sd, "must be in [0, 50)");
   core::require(render.blur_sigma_px >= 0.0 && render.blur_sigma_px < 10.0, "blur_sigma_px", render.blur_sigma_px,
                 "must be in [0, 10)");
@@ -140,9 +140,12 @@ void World::motion_blur(Side side, cv::Mat& image) const {
   const Hit hit = scene_.trace(end, centre.x(), centre.y());
   const Eigen::Vector3d in_start = start.world_from_camera.inverse() * hit.point;
   if (!(in_start.z() > 0.0)) return;
-  const Eigen::Vector2d motion = centre - start.pixel(in_start);  // from p0 to the centre
-  const double length = motion.norm();
-  if (!(length >= 0.5) || !(length < 0.5 * std::max(image.cols, image.rows))) return;
+  Eigen::Vector2d motion = centre - start.pixel(in_start);  // from p0 to the centre
+  // Motions beyond half the image (a fast turn at full zoom) are blurred by half the image.
+  const double most = 0.5 * std::max(image.cols, image.rows);
+  const double length = std::min(motion.norm(), most);
+  if (!(length >= 0.5)) return;
+  motion *= length / motion.norm();
   // I(x) = mean over u in [0, 1] of S(x + u motion): a line kernel anchored at its start, the
   // line's samples splatted bilinearly (one pixel of margin all round).
   const int reach_x = int(std::ceil(std::abs(motion.x()))) + 1, reach_y = int(std::ceil(std::abs(motion.y()))) + 1;

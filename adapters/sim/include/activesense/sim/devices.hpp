@@ -2,7 +2,7 @@
 /// \file
 /// The simulated robot's devices: implementations of the hw/ interfaces on a sim::World, so that
 /// the task code cannot tell the simulation from a robot. Grabbing a camera's frame advances the
-/// world to its next frame the task can take (World::frames_per_estimate() periods: the frames
+/// world to the next frame the task can take (World::frames_per_estimate() periods: the frames
 /// that arrive while the task's computer is busy are dropped) when that camera has already
 /// delivered the current one, so both cameras of a StereoRig get the frame of the same instant. The world's time is the devices'
 /// only clock: they sample on request (hw::read_on_request on World::now()), answering a reading

@@ -59,10 +59,11 @@ struct RobotParameters {
   double lift_motion_s = 1.0;             ///< lift or lower
   double lift_height_m = 0.10;
   // The task's computer (issue #19, item 4): the world time from a frame's instant until the
-  // commands computed from it reach the devices (their own latencies come on top). The task
-  // takes the newest frame when it is done: it sees every frames_per_estimate()-th frame. One
-  // frame period (the default) is a pipelined computer that keeps up with the camera; 0.16 s
-  // gives the paper's robot's rate (6.25 position estimates per second at 25 Hz); 0 is lock-step.
+  // commands computed from it reach the devices (their own latencies come on top; a command acts
+  // from the first frame at or after that time). The task then takes the first frame that
+  // arrives: it sees every frames_per_estimate()-th frame. One frame period (the default) is a
+  // pipelined computer that keeps up with the camera; 0.16 s gives the paper's robot's rate
+  // (6.25 position estimates per second at 25 Hz); 0 is lock-step.
   double processing_s = 0.04;
 
   void validate() const;
@@ -135,7 +136,7 @@ class World {
   std::uint64_t frame() const { return frame_; }
   /// Advances the world by one frame period.
   void step();
-  /// The task sees every this many frames: max(1, floor(processing_s / frame_period_s)).
+  /// The task sees every this many frames: max(1, ceil(processing_s / frame_period_s)).
   int frames_per_estimate() const { return frames_per_estimate_; }
 
   /// The image of one camera at the current frame (rendered on first request).
