@@ -54,6 +54,11 @@ inline as::task::TargetSelector operator_selection(as::sim::SimRobot& robot,
   return as::sim::operator_selection(robot, operator_parameters(parameters, ideal_click));
 }
 
+// The help of the programs' `--processing-s` (sim::RobotParameters::processing_s).
+inline constexpr const char* processing_help =
+    "the task computer's time per frame: its commands act that much later, frames meanwhile are dropped "
+    "(0.16: the paper's 6 estimates per second)";
+
 // The parts of the simulated world a program makes ideal (`--ideal head,lens,time,operator,judge`),
 // to tell what the world costs from what the method does (docs/sim.md): the head's and lenses'
 // calibration error, the task computer's processing time and the exposure's motion blur, the

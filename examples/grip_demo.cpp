@@ -42,10 +42,7 @@ int run(int argc, char** argv) {
   app.add_option("--models", models, "folder to load the trained models from, or to save them to");
   app.add_option("--out", out, "the report folder");
   app.add_flag("--trace", trace, "print every frame: phase, estimate, focal lengths, tracker positions, joints");
-  app.add_option("--processing-s", processing_s,
-                 "the task computer's time per frame: its commands act that much later, frames meanwhile are "
-                 "dropped (0.16: the paper's 6 estimates per second)")
-      ->check(CLI::Range(0.0, 5.0));
+  app.add_option("--processing-s", processing_s, demo::processing_help)->check(CLI::Range(0.0, 5.0));
   std::vector<std::string> ideal;
   app.add_option("--ideal", ideal, demo::IdealParts::help)->delimiter(',')->check(CLI::IsMember(demo::IdealParts::names()));
   if (const auto status = program::parse(app, argc, argv)) return *status;

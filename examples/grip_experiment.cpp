@@ -318,10 +318,7 @@ int run(int argc, char** argv) {
   app.add_option("--json", json, "write the figures as JSON");
   app.add_option("--out", out, "folder for experiments.csv and figure8.png");
   double processing_s = as::sim::RobotParameters{}.processing_s;
-  app.add_option("--processing-s", processing_s,
-                 "the task computer's time per frame: its commands act that much later, frames meanwhile are "
-                 "dropped (0.16: the paper's 6 estimates per second)")
-      ->check(CLI::Range(0.0, 5.0));
+  app.add_option("--processing-s", processing_s, demo::processing_help)->check(CLI::Range(0.0, 5.0));
   std::vector<std::string> ideal_names;
   app.add_option("--ideal", ideal_names, demo::IdealParts::help)
       ->delimiter(',')

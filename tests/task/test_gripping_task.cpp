@@ -226,10 +226,15 @@ struct TrainingRun {
 };
 
 // A training session of `trials` trials (world seed 6, 1.5 m in front of the object, the
-// classifier trained every 20 degrees) rated by `judge(robot, trial)`.
+// classifier trained every 20 degrees) rated by `judge(robot, trial)`; `lock_step`: without the
+// task computer's processing time and the exposure.
 template <typename MakeJudge>
-TrainingRun training_run(int trials, MakeJudge make_judge) {
+TrainingRun training_run(int trials, MakeJudge make_judge, bool lock_step = false) {
   as::sim::WorldParameters w;
+  if (lock_step) {
+    w.robot.processing_s = 0.0;
+    w.render.exposure_s = 0.0;
+  }
   w.seed = 6;
   w.robot_start = {-1.5, 0.0, 0.0};
   as::sim::SimRobot robot(w);
@@ -293,14 +298,15 @@ TEST_CASE("task: a judge that takes 5 or 70 s gives the trials of one that answe
   // a 70 s one timed the approach out (the prediction and the phase's clock ran across the
   // pause). A judge that answers "pending" meanwhile (5 s), and one whose call itself takes the
   // time while the world runs on (70 s: longer than the phase timeout).
-  const auto at_once_run = training_run(2, slow_judge(0.0, false));
+  // The judge's pause is under test, not the world's time: lock-step, as when this test was written.
+  const auto at_once_run = training_run(2, slow_judge(0.0, false), true);
   const auto& at_once = at_once_run.report;
   INFO(at_once.failure_message());
   REQUIRE(at_once.success);
   REQUIRE(at_once.training.size() == 2);
   for (const auto& [delay_s, blocking] : std::vector<std::pair<double, bool>>{{5.0, false}, {70.0, true}}) {
     INFO("judge taking " << delay_s << " s, " << (blocking ? "blocking" : "answering pending meanwhile"));
-    const auto slow_run = training_run(2, slow_judge(delay_s, blocking));
+    const auto slow_run = training_run(2, slow_judge(delay_s, blocking), true);
     const auto& slow = slow_run.report;
     INFO(slow.failure_message());
     REQUIRE(slow.success);
@@ -310,8 +316,7 @@ TEST_CASE("task: a judge that takes 5 or 70 s gives the trials of one that answe
       CHECK(slow.training[k].action_rad == at_once.training[k].action_rad);  // the session's own draws
       CHECK(slow.training[k].rating == at_once.training[k].rating);
       // The classification sees the object from the same place after the pause (within 1 cm and
-      // 1 degree), and classifies it alike: the light has changed meanwhile, and the classifier,
-      // trained every 20 degrees, may then answer the neighbouring view.
+      // 1 degree), and classifies it alike.
       REQUIRE(slow_run.classified_from.size() == 2);
       REQUIRE(at_once_run.classified_from.size() == 2);
       const auto& here = slow_run.classified_from[k];
@@ -319,7 +324,7 @@ TEST_CASE("task: a judge that takes 5 or 70 s gives the trials of one that answe
       CHECK(std::hypot(here.x_m - there.x_m, here.y_m - there.y_m) < 0.01);
       CHECK(std::abs(as::core::wrap_pi(here.yaw_rad - there.yaw_rad)) < as::core::deg_to_rad(1.0));
       CHECK(std::abs(as::core::wrap_pi(slow.training[k].pose_rad - at_once.training[k].pose_rad)) <
-            as::core::deg_to_rad(25.0));
+            as::core::deg_to_rad(5.0));
     }
   }
 }

@@ -27,7 +27,7 @@ DeviceStatus read_world(const World& world, hw::ReadingTime when, std::chrono::n
 DeviceStatus SimCamera::grab(hw::Frame& frame, std::chrono::nanoseconds) {
   ACTIVESENSE_SIM_GUARD();
   // The task's computer was busy for processing_s since the last frame it took: the camera
-  // hands it the newest frame, the ones between are dropped.
+  // hands it the first frame that arrives once it is done, the ones between are dropped.
   if (delivered_ == world_.frame()) {
     for (int i = 0; i < world_.frames_per_estimate(); ++i) world_.step();
   }
