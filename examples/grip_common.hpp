@@ -88,14 +88,56 @@ struct IdealParts {
   }
 };
 
+// Our additions beyond the paper's method that a program can switch off (`--without ...`; `all`
+// leaves the paper's method), for the ablations of docs/experiment.md; docs/paper_map.md lists
+// them with their parameters.
+struct Without {
+  bool confirm = false, height = false, turn = false, recentre = false, refresh = false, search = false,
+       texture = false, visibility = false;
+
+  static constexpr const char* help =
+      "our additions switched off (all: the paper's method): confirm (relocations confirmed by the right image), "
+      "height (relocations at the selected height), turn (the circle's recentring with the turned surface point), "
+      "recentre (the templates re-taken while circling), refresh "
+      "(templates re-taken when their match drops), search (the classification searched over shifts), texture "
+      "(the zoom's texture limit), visibility (the zoom's visibility floor)";
+  static std::vector<std::string> names() {
+    return {"all", "confirm", "height", "turn", "recentre", "refresh", "search", "texture", "visibility"};
+  }
+
+  static Without from(const std::vector<std::string>& parts) {
+    const auto has = [&](const char* part) {
+      return std::find(parts.begin(), parts.end(), part) != parts.end() ||
+             std::find(parts.begin(), parts.end(), "all") != parts.end();
+    };
+    return {has("confirm"), has("height"),  has("turn"),    has("recentre"),
+            has("refresh"), has("search"), has("texture"), has("visibility")};
+  }
+  void apply(as::task::GrippingTaskParameters& p) const {
+    if (confirm) p.confirm_relocation = false;
+    if (height) {
+      p.keep_selected_height = false;
+      p.pose_search.reach_y_px = as::task::PoseSearchParameters{}.reach_y_px;  // the drifted height searched too
+    }
+    if (turn) p.turn_with_object = false;
+    if (recentre) p.recentre_while_circling = false;
+    if (refresh) p.vision.tracking.refresh_zncc = -1.0f;  // a correlation is never below -1
+    if (search) p.pose_search = {0, 0};
+    if (texture) p.vision.texture_limit = false;
+    if (visibility) p.vision.planner.min_visibility = 0.0;
+  }
+};
+
 // The robot's devices for the task.
 inline as::task::TaskDevices devices(as::sim::SimRobot& robot) {
   return {robot.rig(), robot.base(), robot.gripper()};
 }
 
-inline as::task::GrippingTaskParameters task_parameters(const as::sim::WorldParameters& world) {
+inline as::task::GrippingTaskParameters task_parameters(const as::sim::WorldParameters& world,
+                                                        const Without& without = {}) {
   as::task::GrippingTaskParameters p;
   p.head_in_base_m = world.robot.head_in_base_m;
+  without.apply(p);
   return p;
 }
 
@@ -106,12 +148,12 @@ inline as::grip::MonteCarloLearner<double> train_grip(const as::sim::WorldParame
                                                       const as::classify::PoseClassifier& classifier, int trials,
                                                       std::uint64_t seed, bool verbose, bool trace = false,
                                                       const as::sim::RatingOracleParameters& judge_parameters = {},
-                                                      bool ideal_click = false) {
+                                                      bool ideal_click = false, const Without& without = {}) {
   as::sim::WorldParameters p = world_parameters;
   p.seed = seed;
   p.robot_start = {-1.5, 0.0, 0.0};
   as::sim::SimRobot robot(p);
-  auto parameters = task_parameters(p);
+  auto parameters = task_parameters(p, without);
   parameters.phase_timeout_s = 120.0;
   std::mt19937_64 judge_rng(seed + 7);
   const as::sim::RatingOracle oracle(judge_parameters, judge_rng);

@@ -5,7 +5,7 @@
 //
 //   grip_demo [--seed N] [--start x,y,yaw_deg] [--object-yaw-deg D] [--fixed-zoom]
 //             [--trials N] [--models DIR] [--out DIR] [--trace] [--processing-s S]
-//             [--ideal head,lens,time,operator,judge]
+//             [--ideal head,lens,time,operator,judge] [--without confirm,height,...|all]
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
@@ -45,6 +45,9 @@ int run(int argc, char** argv) {
   app.add_option("--processing-s", processing_s, demo::processing_help)->check(CLI::Range(0.0, 5.0));
   std::vector<std::string> ideal;
   app.add_option("--ideal", ideal, demo::IdealParts::help)->delimiter(',')->check(CLI::IsMember(demo::IdealParts::names()));
+  std::vector<std::string> without_names;
+  app.add_option("--without", without_names, demo::Without::help)
+      ->delimiter(',')->check(CLI::IsMember(demo::Without::names()));
   if (const auto status = program::parse(app, argc, argv)) return *status;
   const auto wall_start = std::chrono::steady_clock::now();
 
@@ -55,7 +58,8 @@ int run(int argc, char** argv) {
   world.robot.processing_s = processing_s;
   const auto ideal_parts = demo::IdealParts::from(ideal);
   ideal_parts.apply(world);
-  auto parameters = demo::task_parameters(world);
+  const auto without = demo::Without::from(without_names);
+  auto parameters = demo::task_parameters(world, without);
   parameters.vision.zoom_planning = !fixed_zoom;
   fs::create_directories(out);
 
@@ -89,7 +93,7 @@ int run(int argc, char** argv) {
   } else {
     std::printf("grip planner: training, %d trials rated by the oracle\n", trials);
     learner = demo::train_grip(world, classifier, trials, seed + 100, true, trace, ideal_parts.judge_parameters(),
-                               ideal_parts.click);
+                               ideal_parts.click, without);
     if (!samples_file.empty()) as::grip::save_learner(learner, samples_file);
   }
   std::printf("grip planner: kernel width %.1f deg\n", as::core::rad_to_deg(learner.parameters().kernel.width_rad));

@@ -9,7 +9,7 @@
 //
 //   grip_experiment [--series 12] [--per-series 10] [--seed 1] [--threads N] [--trials 30]
 //                   [--models DIR] [--json FILE] [--out DIR] [--processing-s S]
-//                   [--ideal head,lens,time,operator,judge]
+//                   [--ideal head,lens,time,operator,judge] [--without confirm,height,...|all]
 //
 // Runs are independent and seeded from (seed, series, run, attempt): the results are the same
 // whatever the thread count.
@@ -103,12 +103,12 @@ double nearest_grip_error(double pose_rad, const std::vector<double>& grip_poses
 
 Outcome run_experiment(const Experiment& e, const as::classify::PoseClassifier& classifier,
                        const as::grip::GripPolicy<double>& policy, const as::sim::WorldParameters& base_world,
-                       const demo::IdealParts& ideal) {
+                       const demo::IdealParts& ideal, const demo::Without& without) {
   as::sim::WorldParameters world = base_world;
   world.seed = e.seed;
   world.robot_start = e.start;
   world.object_pose = {0.0, 0.0, e.object_yaw_rad};
-  auto parameters = demo::task_parameters(world);
+  auto parameters = demo::task_parameters(world, without);
   parameters.vision.zoom_planning = e.zoom_planning;
   parameters.vision.fixed_focal_px = world.robot.wide_focal_px;  // the paper's "fixed minimal zoom level"
   parameters.measure_pause_s = 2.0;
@@ -323,8 +323,13 @@ int run(int argc, char** argv) {
   app.add_option("--ideal", ideal_names, demo::IdealParts::help)
       ->delimiter(',')
       ->check(CLI::IsMember(demo::IdealParts::names()));
+  std::vector<std::string> without_names;
+  app.add_option("--without", without_names, demo::Without::help)
+      ->delimiter(',')
+      ->check(CLI::IsMember(demo::Without::names()));
   if (const auto status = program::parse(app, argc, argv)) return *status;
   const auto ideal = demo::IdealParts::from(ideal_names);
+  const auto without = demo::Without::from(without_names);
   const auto wall_start = std::chrono::steady_clock::now();
 
   // Training (section 3.1), once for all experiments.
@@ -333,7 +338,7 @@ int run(int argc, char** argv) {
   ideal.apply(world);
   const as::sim::WorldParameters experiment_world = world;
   world.seed = seed;
-  const auto parameters = demo::task_parameters(world);
+  const auto parameters = demo::task_parameters(world, without);
   as::classify::WaveletPoseClassifier classifier;
   const std::string classifier_file = models.empty() ? "" : models + "/classifier.yml";
   const std::string samples_file = models.empty() ? "" : models + "/grip_samples.txt";
@@ -351,7 +356,7 @@ int run(int argc, char** argv) {
     learner = as::grip::load_learner<double>(samples_file);
   } else {
     learner = demo::train_grip(world, classifier, trials, seed + 100, false, false, ideal.judge_parameters(),
-                               ideal.click);
+                               ideal.click, without);
     if (!samples_file.empty()) as::grip::save_learner(learner, samples_file);
   }
   const auto policy = learner.policy();
@@ -367,7 +372,7 @@ int run(int argc, char** argv) {
       const int s = i / per_series, r = i % per_series;
       for (int attempt = 0; attempt < max_attempts; ++attempt) {
         auto o = run_experiment(make_experiment(seed, s, r, attempt, series), classifier, policy,
-                                experiment_world, ideal);
+                                experiment_world, ideal, without);
         const bool repeat = o.early_loss;
         {
           std::lock_guard<std::mutex> lock(print);
@@ -464,6 +469,9 @@ int run(int argc, char** argv) {
        << "threads" << threads;
     fs << "ideal" << "[";  // the parts of the world made ideal (--ideal)
     for (const auto& part : ideal_names) fs << part;
+    fs << "]";
+    fs << "without" << "[";  // our additions switched off (--without)
+    for (const auto& part : without_names) fs << part;
     fs << "]";
     fs << "early_loss" << "{";
     write_count(fs, "fixed_zoom", early_fixed, fixed);

@@ -10,6 +10,9 @@ using namespace std::chrono_literals;
 
 namespace test_operator {
 
+// The square covers this much of the object (of 0.09 m, as the operator knows it).
+const double footprint_m = as::sim::OperatorParameters{}.template_footprint_m;
+
 // Where the object's centre appears in the true left image, and how wide the object appears.
 std::pair<Eigen::Vector2d, double> seen_in_left(const as::sim::World& world) {
   const auto t = world.truth();
@@ -30,6 +33,7 @@ cv::Rect2d select_once(as::sim::SimRobot& robot, const as::sim::OperatorParamete
 
 }  // namespace test_operator
 
+using test_operator::footprint_m;
 using test_operator::seen_in_left;
 using test_operator::select_once;
 
@@ -44,13 +48,13 @@ TEST_CASE("operator: centres the object by the image, zooms by the width seen, c
   // The zoom: 40 px wanted, read with a click's size error (sd 10 %).
   CHECK(width > 40.0 * 0.6);
   CHECK(width < 40.0 * 1.4);
-  // The click: within 4 sd of the centre, the square 0.07 / 0.09 of the width seen, +-4 sd.
+  // The click: within 4 sd of the centre, the square footprint_m / 0.09 of the width seen, +-4 sd.
   const Eigen::Vector2d clicked(region.x + 0.5 * (region.width - 1.0), region.y + 0.5 * (region.height - 1.0));
   CHECK((clicked - centre).norm() < 4.0 * 2.0 * std::sqrt(2.0));
   CHECK(region.width == region.height);
   CHECK(region.width >= 16.0);
   CHECK(region.width <= 48.0);
-  CHECK(std::abs(region.width - 0.07 / 0.09 * width) < 0.4 * 0.07 / 0.09 * width + 1.0);
+  CHECK(std::abs(region.width - footprint_m / 0.09 * width) < 0.4 * footprint_m / 0.09 * width + 1.0);
 }
 
 TEST_CASE("operator: the ideal operator clicks the object's centre with the templates' size") {
@@ -62,7 +66,7 @@ TEST_CASE("operator: the ideal operator clicks the object's centre with the temp
   const auto [centre, width] = seen_in_left(robot.world());
   CHECK(region.x + 0.5 * (region.width - 1.0) == Approx(centre.x()).margin(1e-9));
   CHECK(region.y + 0.5 * (region.height - 1.0) == Approx(centre.y()).margin(1e-9));
-  CHECK(region.width == std::clamp(std::round(0.07 / 0.09 * width), 16.0, 48.0));
+  CHECK(region.width == std::clamp(std::round(footprint_m / 0.09 * width), 16.0, 48.0));
 }
 
 TEST_CASE("operator: the click errors have the set spread over runs", "[slow]") {
@@ -80,7 +84,7 @@ TEST_CASE("operator: the click errors have the set spread over runs", "[slow]") 
     const cv::Rect2d region = select_once(robot, o);
     const auto [centre, width] = seen_in_left(robot.world());
     dx.push_back(region.x + 0.5 * (region.width - 1.0) - centre.x());
-    size_ratio.push_back(region.width / (0.07 / 0.09 * width));
+    size_ratio.push_back(region.width / (footprint_m / 0.09 * width));
   }
   const auto sd = [](const std::vector<double>& v) {
     double m = 0.0, s = 0.0;

@@ -50,7 +50,7 @@ TEST_CASE("active vision: the selected region is matched in the right image and 
   // The tracked point is on the object's surface, up to its semi-axes from the centre.
   CHECK((s.vision->target() - s.robot.world().truth().object_in_head).norm() < 0.06);
   // The templates cover template_footprint_m at 1200 px and the target's distance.
-  const double expected = 0.07 * 1200.0 / s.vision->target().norm();
+  const double expected = s.vision->parameters().template_footprint_m * 1200.0 / s.vision->target().norm();
   CHECK(s.vision->tracker().parameters().template_px ==
         std::clamp(int(std::lround(expected)), 16, s.vision->parameters().tracking.template_px));
 }

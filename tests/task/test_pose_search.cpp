@@ -77,12 +77,47 @@ TEST_CASE("pose search: the best region is found around the projection and its p
   CHECK(classifier.calls == 90);
 }
 
+TEST_CASE("pose search: the check refuses regions, the best accepted one is kept, and it is asked only for better ones") {
+  const Scene scene;
+  const CentringClassifier classifier;
+  const Eigen::Vector3d axis(1.0, 0.2, 0.0);
+  const Eigen::Vector2d offset(-13.0, 7.0);
+  const cv::Mat image = scene.image(axis, offset);
+  const Eigen::Vector2d disc = as::geometry::project(scene.camera(), axis).pixel + offset;
+  // Refused: every region whose axis point projects within 8 px of the disc (as the right image
+  // would refuse a region on the background, here the best ones).
+  int asked = 0;
+  const as::task::PoseCandidateCheck far_from_disc = [&](const Eigen::Vector3d& a) {
+    ++asked;
+    return (as::geometry::project(scene.camera(), a).pixel - disc).norm() > 8.0;
+  };
+  const auto found = as::task::search_pose(classifier, image, scene.camera(), axis, {}, far_from_disc);
+  REQUIRE(found.ok());
+  CHECK(found.accepted);
+  const double kept = (found.centre_px - disc).norm();
+  CHECK(kept > 8.0);
+  CHECK(kept < 14.0);  // the best of those beyond 8 px (the fine grid's step is 3 px)
+  CHECK(asked < 90);   // not every region: only those that beat the best accepted one
+  CHECK(asked > 1);
+  // Its axis is the point seen at its centre.
+  CHECK((as::geometry::project(scene.camera(), found.axis).pixel - found.centre_px).norm() < 1e-6);
+
+  // A check that refuses everything: the best region all the same, marked not accepted.
+  const auto none = as::task::search_pose(classifier, image, scene.camera(), axis, {},
+                                          [](const Eigen::Vector3d&) { return false; });
+  REQUIRE(none.ok());
+  CHECK_FALSE(none.accepted);
+  CHECK((none.centre_px - disc).norm() <= 1.5);
+  // Without a check every region is accepted.
+  CHECK(as::task::search_pose(classifier, image, scene.camera(), axis, {}).accepted);
+}
+
 TEST_CASE("pose search: a reach of zero classifies one region and the classifier's failure is reported") {
   const Scene scene;
   CentringClassifier classifier;
   const Eigen::Vector3d axis(1.0, 0.0, 0.1);
   as::task::PoseSearchParameters one;
-  one.reach_x_px = 0;
+  one.reach_x_px = one.reach_y_px = 0;
   auto found = as::task::search_pose(classifier, scene.image(axis, {0, 0}), scene.camera(), axis, one);
   CHECK(found.ok());
   CHECK(classifier.calls == 1);

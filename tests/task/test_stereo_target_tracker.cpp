@@ -89,6 +89,44 @@ TEST_CASE("stereo target tracker: re-centring moves the tracked point to the one
             .norm() < 1e-6);
 }
 
+TEST_CASE("stereo target tracker: the right image confirms a point on the object and refuses one beside it") {
+  Tracked s;
+  const auto& head = s.robot.head().geometry();
+  const Eigen::Matrix<double, 9, 1> x = s.tracker.filter().state();
+  const Eigen::Vector3d on = x.head<3>();
+  const Eigen::Vector3d object = s.robot.world().truth().object_in_head;
+  const auto confirmed = s.tracker.confirm(s.frame, head, on, 0.1);
+  REQUIRE(confirmed);
+  CHECK(s.tracker.filter().state() == x);  // confirming changes nothing
+  // Triangulated on the object's visible surface (between its semi-axes, 3 and 4.5 cm, in front
+  // of the centre), seen in the left image where the point projects.
+  CHECK(object.norm() - confirmed->position.norm() > 0.02);
+  CHECK(object.norm() - confirmed->position.norm() < 0.05);
+  const auto cameras = s.frame.cameras(head);
+  CHECK((confirmed->left_px - as::geometry::project(cameras.left, on).pixel).norm() < 1e-9);
+  // 10 cm to either side at the same range (the object is 6 to 9 cm across): the patch there
+  // shows the room behind the object, metres away, which the right image does not put at the
+  // point's range.
+  const Eigen::Vector3d side = Eigen::Vector3d::UnitZ().cross(on).normalized();
+  CHECK_FALSE(s.tracker.confirm(s.frame, head, on + 0.10 * side, 0.1));
+  CHECK_FALSE(s.tracker.confirm(s.frame, head, on - 0.10 * side, 0.1));
+  // 3 cm behind the surface along the line of sight: the match puts it on the surface, within
+  // 10 cm of the range asked but not within 1 cm. Bad input is refused.
+  const Eigen::Vector3d behind = on + 0.03 * on.normalized();
+  CHECK(s.tracker.confirm(s.frame, head, behind, 0.1));
+  CHECK_FALSE(s.tracker.confirm(s.frame, head, behind, 0.01));
+  CHECK_FALSE(s.tracker.confirm(s.frame, head, on, std::nan("")));
+  CHECK_FALSE(s.tracker.confirm(s.frame, head, Eigen::Vector3d(std::nan(""), 0.0, 1.0), 0.1));
+  CHECK_FALSE(s.tracker.confirm(s.frame, head, Eigen::Vector3d(-1.0, 0.0, 0.0), 0.1));
+  // Re-centring on the confirmed point: the templates where it is seen, the filter's position
+  // its triangulation, the velocity kept.
+  REQUIRE(s.tracker.recentre(s.frame, *confirmed));
+  CHECK((s.tracker.filter().state().head<3>() - confirmed->position).norm() < 1e-12);
+  CHECK(s.tracker.filter().state().segment<3>(3) == x.segment<3>(3));
+  CHECK((s.tracker.tracker(as::geometry::Side::left).position() - confirmed->left_px).norm() < 1e-6);
+  CHECK((s.tracker.tracker(as::geometry::Side::right).position() - confirmed->right_px).norm() < 1e-6);
+}
+
 TEST_CASE("stereo target tracker: re-centring on a point that does not project, or NaN, changes nothing") {
   Tracked s;
   const Eigen::Matrix<double, 9, 1> x = s.tracker.filter().state();

@@ -309,7 +309,14 @@ void bind_task(py::module_& m) {
       .def_readwrite("classifier_focal_px", &P::classifier_focal_px, "the left focal length the classifier was trained at")
       .def_readwrite("classifier_focal_tolerance", &P::classifier_focal_tolerance, "a fraction of it")
       .def_readwrite("locate_tolerance_rad", &P::locate_tolerance_rad)
+      .def_readwrite("recentre_while_circling", &P::recentre_while_circling, "ours: the templates re-taken while circling")
       .def_readwrite("recentre_every_frames", &P::recentre_every_frames)
+      .def_readwrite("confirm_relocation", &P::confirm_relocation,
+                     "ours: relocations only where the right image confirms the object's range")
+      .def_readwrite("confirm_range_m", &P::confirm_range_m, "within this of the expected range, m")
+      .def_readwrite("keep_selected_height", &P::keep_selected_height, "ours: relocations at the selection's height")
+      .def_readwrite("turn_with_object", &P::turn_with_object,
+                     "ours: the circle's recentring with the tracked point turned with the object")
       .def_readwrite("back_off_m", &P::back_off_m)
       .def_readwrite("measure_pause_s", &P::measure_pause_s, "> 0: the measure phase")
       .def_readwrite("phase_timeout_s", &P::phase_timeout_s)

@@ -48,7 +48,7 @@ struct ActiveVisionParameters {
   bool zoom_planning = true;         ///< eq. (5)/(16) every frame; otherwise fixed_focal_px
   double fixed_focal_px = 1000.0;    ///< both lenses without zoom planning (the right one also while classifying)
   bool texture_limit = true;         ///< no focal length at which a full template covers less than template_footprint_m (ours)
-  double template_footprint_m = 0.07;  ///< a template covers at most this much of the target (ours)
+  double template_footprint_m = 0.04;  ///< a template covers at most this much of the target (ours)
   int min_template_px = 16;          ///< ... and is never smaller than this
   double selection_min_zncc = 0.6;   ///< the selected left region's match in the right image must reach this
   double lens_deadband = 0.5;        ///< a lens goal closer than this (motor units) to its position is not sent

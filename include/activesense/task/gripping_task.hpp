@@ -76,14 +76,28 @@ struct GrippingTaskParameters {
   CircleParameters circle;
   FinalApproachParameters final_approach;
   RelativeMoveParameters back_off;          ///< the motion back with the object
-  PoseSearchParameters pose_search;
+  /// +-12 px vertically: the relocations keep the selection's height (keep_selected_height; the
+  /// operator clicks the object's centre), so the object's centre is searched mostly sideways.
+  PoseSearchParameters pose_search{48, 12};
   Eigen::Vector3d head_in_base_m = Eigen::Vector3d(0.10, 0.0, 0.80);  ///< the head frame's origin on the base
   double object_radius_m = 0.04;            ///< from the tracked surface to the object's axis, nominal
   double classification_distance_m = 1.0;   ///< head to axis, horizontally (the classifier's training distance)
   double classifier_focal_px = 1000.0;      ///< the left focal length the classifier was trained at
   double classifier_focal_tolerance = 0.01; ///< classify once the left lens is still and within this fraction of it
   double locate_tolerance_rad = 0.5;        ///< locate: the pose seen vs the one expected after circling
-  int recentre_every_frames = 8;            ///< while circling, the tracked point goes back to the front
+  bool recentre_while_circling = true;      ///< ours: while circling, the templates are taken again ...
+  int recentre_every_frames = 8;            ///< ... every this many frames, at the front of the object
+  /// Ours: the pose search's region and the circle's recentring move the tracked point only where
+  /// the right image confirms a surface within confirm_range_m of the expected range (a region
+  /// beside the object, on the background, would give two trackers on different things).
+  bool confirm_relocation = true;
+  double confirm_range_m = 0.05;
+  /// Ours: those relocations put the tracked point back at the height it was selected at (the
+  /// object stands still and the base moves on the floor; the templates' re-takes let it drift).
+  bool keep_selected_height = true;
+  /// Ours: the circle's recentring takes the tracked point as a material point of the surface,
+  /// turned with the object by the angle travelled since it was at the front.
+  bool turn_with_object = true;
   double back_off_m = 0.5;                  ///< backing off with the object, straight back
   double measure_pause_s = 0.0;             ///< > 0: the measure phase (the paper's distance measurement)
   double phase_timeout_s = 60.0;            ///< a phase that takes longer fails the run
@@ -103,6 +117,7 @@ struct GrippingTaskParameters {
     core::require_positive("classifier_focal_tolerance", classifier_focal_tolerance);
     core::require_positive("locate_tolerance_rad", locate_tolerance_rad);
     core::require(recentre_every_frames >= 1, "recentre_every_frames", recentre_every_frames, "must be at least 1");
+    core::require_positive("confirm_range_m", confirm_range_m);
     core::require(back_off_m >= 0.0, "back_off_m", back_off_m, "must not be negative");
     core::require(measure_pause_s >= 0.0, "measure_pause_s", measure_pause_s, "must not be negative");
     core::require_positive("phase_timeout_s", phase_timeout_s);
@@ -173,6 +188,7 @@ class GrippingTask {
     if (phase_ == Phase::select_target) {
       const auto left = selector_ ? selector_(frame) : std::nullopt;
       if (!left || !vision_.select(frame, *left, odometry.pose)) return fail(FailureCause::no_target);
+      selected_height_m_ = vision_.target().z();
       enter(Phase::approach, frame.stamp);
     } else {
       const auto observation = vision_.track(frame, odometry.pose);
@@ -317,8 +333,15 @@ class GrippingTask {
     }
     const auto& head = devices_.rig.head().geometry();
     const double r = parameters_.object_radius_m;
-    const auto found =
-        search_pose(classifier_, frame.left, frame.cameras(head).left, axis_behind(target, r), parameters_.pose_search);
+    // With confirm_relocation only regions whose front the right image confirms are candidates.
+    PoseCandidateCheck check;
+    if (parameters_.confirm_relocation) {
+      check = [&](const Eigen::Vector3d& axis) {
+        return vision_.tracker().confirm(frame, head, surface_in_front(axis, r), parameters_.confirm_range_m).has_value();
+      };
+    }
+    const auto found = search_pose(classifier_, frame.left, frame.cameras(head).left,
+                                   at_selected_height(axis_behind(target, r)), parameters_.pose_search, check);
     if (!found.in_view) return;
     if (!found.ok()) {
       if (phase_ == Phase::classify) report_.classification = found.classification;
@@ -330,11 +353,12 @@ class GrippingTask {
     }
     // After circling, the object must look as the classified pose and the circle predict
     // (within locate_tolerance_rad); otherwise the best region is not the object, and the
-    // tracking is left as it is.
+    // tracking is left as it is. So it is when no region was confirmed (the classification is
+    // then the best region's all the same).
     const bool trusted = phase_ == Phase::classify ||
                          std::abs(core::wrap_pi(found.pose_rad - (report_.classified_pose_rad - report_.circled_rad))) <=
                              parameters_.locate_tolerance_rad;
-    if (trusted) vision_.tracker().recentre(frame, head, surface_in_front(found.axis, r));
+    if (trusted && found.accepted) relocate(frame, surface_in_front(found.axis, r));
     if (phase_ == Phase::locate) {
       report_.located_pose_rad = found.pose_rad;
       enter(Phase::final_approach, frame.stamp);
@@ -350,6 +374,7 @@ class GrippingTask {
                     core::Stamp stamp) {
     circle_.emplace(parameters_.circle, core::wrap_pi(action_rad), yaw_rad, bearing_rad,
                     std::hypot(in_base.x(), in_base.y()));
+    front_travelled_rad_ = 0.0;  // the classification or the last trial left the point at the front
     enter(Phase::circle, stamp);
   }
 
@@ -362,13 +387,36 @@ class GrippingTask {
       stop_and_enter(training() ? Phase::rate : Phase::locate, frame.stamp);
       return;
     }
-    // The tracked surface point turns away as the robot circles the object: every few frames it
-    // is moved back to the object's front, the axis being the point plus the nominal radius.
-    if (++circle_frames_ % parameters_.recentre_every_frames == 0) {
+    // The tracked surface point turns away with the object as the robot circles it: every few
+    // frames it is moved back to the object's front, the axis found behind the point turned
+    // back by the angle travelled since it was last at the front (turn_with_object; otherwise
+    // the axis straight behind the point). Confirmed by the right image (confirm_relocation), or
+    // else left as it is until the next time.
+    if (parameters_.recentre_while_circling && ++circle_frames_ % parameters_.recentre_every_frames == 0) {
       const double r = parameters_.object_radius_m;
-      vision_.tracker().recentre(frame, devices_.rig.head().geometry(), surface_in_front(axis_behind(target, r), r));
+      const double travelled = circle_->travelled_rad(odometry.pose.yaw_rad, bearing);
+      const Eigen::Vector3d axis = parameters_.turn_with_object
+                                       ? axis_behind_turned(target, r, front_travelled_rad_ - travelled)
+                                       : axis_behind(target, r);
+      if (relocate(frame, at_selected_height(surface_in_front(axis, r)))) front_travelled_rad_ = travelled;
     }
     drive(c.velocity);
+  }
+
+  // Moves the tracked point to `point`: only where the right image confirms it
+  // (confirm_relocation), else as recentre() does. False: not moved.
+  bool relocate(const hw::StereoFrame& frame, const Eigen::Vector3d& point) {
+    auto& tracker = vision_.tracker();
+    const auto& head = devices_.rig.head().geometry();
+    if (!parameters_.confirm_relocation) return tracker.recentre(frame, head, point);
+    const auto confirmed = tracker.confirm(frame, head, point, parameters_.confirm_range_m);
+    return confirmed && tracker.recentre(frame, *confirmed);
+  }
+
+  // A relocation's point at the selection's height (keep_selected_height).
+  Eigen::Vector3d at_selected_height(Eigen::Vector3d point) const {
+    if (parameters_.keep_selected_height) point.z() = selected_height_m_;
+    return point;
   }
 
   void gripper_step(const hw::StereoFrame& frame, const hw::Odometry& odometry) {
@@ -494,6 +542,8 @@ class GrippingTask {
   std::optional<CircleController> circle_;
   std::optional<RelativeMove> back_off_;
   int circle_frames_ = 0;
+  double front_travelled_rad_ = 0.0;  // the circle's angle travelled when the point was last at the front
+  double selected_height_m_ = 0.0;  // the target's height in the head frame when selected
   bool measured_ = false;
   double measured_sum_m_ = 0.0;
   bool place_opened_ = false;

@@ -6,9 +6,12 @@
 /// the surface as the robot circles), so the best region's centre also says where the object's
 /// centre is seen: its axis lies on the viewing ray through it, at the estimate's range. The
 /// classifier's pose is relative to the left camera's line of sight; the grip policy wants it
-/// relative to the base's heading (the head frame is not rotated against the base).
+/// relative to the base's heading (the head frame is not rotated against the base). A check
+/// may refuse candidate regions (the task refuses those the right image does not confirm on the
+/// object, ours): the best accepted region is kept.
 
 #include <cmath>
+#include <functional>
 
 #include <opencv2/core.hpp>
 
@@ -19,17 +22,27 @@
 
 namespace activesense::task {
 
-/// The search's extent: +-reach_x_px horizontally, +-reach_x_px / 2 vertically, first in steps
-/// of reach_x_px / 4, then around the best in steps of a quarter of that.
+/// The search's extent: +-reach_x_px horizontally and +-reach_y_px vertically, first in steps of
+/// reach_x_px / 4, then around the best over one such step (+-half of it vertically) in steps of
+/// a quarter of that.
 struct PoseSearchParameters {
   int reach_x_px = 48;
+  int reach_y_px = 24;
 
-  void validate() const { core::require(reach_x_px >= 0, "reach_x_px", reach_x_px, "must not be negative"); }
+  void validate() const {
+    core::require(reach_x_px >= 0, "reach_x_px", reach_x_px, "must not be negative");
+    core::require(reach_y_px >= 0, "reach_y_px", reach_y_px, "must not be negative");
+  }
 };
+
+/// Decides whether a candidate region shows the object, from the axis point seen at its centre
+/// (head frame): true accepts it.
+using PoseCandidateCheck = std::function<bool(const Eigen::Vector3d& axis)>;
 
 /// The search's result.
 struct PoseSearchResult {
   bool in_view = false;  ///< the axis projects into the camera (otherwise nothing was searched)
+  bool accepted = false; ///< the region passed the check (without a check: every region); false: the best refused one
   classify::Classification classification;        ///< the best region's (its status when none was ok)
   Eigen::Vector2d centre_px = Eigen::Vector2d::Zero();  ///< the best region's centre, left image
   Eigen::Vector3d axis = Eigen::Vector3d::Zero();       ///< the object's axis point seen there, head frame
@@ -51,39 +64,56 @@ inline cv::Mat region_around(const cv::Mat& image, const Eigen::Vector2d& centre
 }
 
 /// Searches the object's pose in the left image around the projection of `axis_guess` (head
-/// frame). A result that is not ok() carries the classifier's status, unless the axis does not
-/// project into the camera (in_view false).
+/// frame): the best-scoring region that `check` accepts (every region without a check), or the
+/// best refused one when none is accepted (`accepted` false). The check is called only for a
+/// region that scores better than the best accepted so far. A result that is not ok() carries the
+/// classifier's status, unless the axis does not project into the camera (in_view false).
 inline PoseSearchResult search_pose(const classify::PoseClassifier& classifier, const cv::Mat& image,
                                     const geometry::CameraView<double>& camera, const Eigen::Vector3d& axis_guess,
-                                    const PoseSearchParameters& parameters) {
+                                    const PoseSearchParameters& parameters, const PoseCandidateCheck& check = {}) {
   PoseSearchResult out;
   const auto projected = geometry::project(camera, axis_guess);
   if (!projected.ok()) return out;
   out.in_view = true;
   const cv::Size size = classifier.region_size();
-  const auto classify_at = [&](const Eigen::Vector2d& centre) {
-    const cv::Mat region = region_around(image, centre, size);
-    return region.empty() ? classify::Classification{} : classifier.classify(region);
+  const Eigen::Vector3d c = camera.centre();
+  const double range = (axis_guess - c).norm();
+  const auto axis_at = [&](const Eigen::Vector2d& centre) -> Eigen::Vector3d {
+    return c + range * camera.viewing_ray(centre);
   };
-  out.centre_px = projected.pixel;
-  const auto search = [&](const Eigen::Vector2d around, int reach_x, int step) {
-    for (int dy = -reach_x / 2; dy <= reach_x / 2; dy += step) {
+  // The best region of all and the best accepted one.
+  struct Best {
+    classify::Classification classification;
+    Eigen::Vector2d centre_px;
+    bool ok() const { return classification.ok(); }
+  };
+  Best any{{}, projected.pixel}, accepted{{}, projected.pixel};
+  const auto better = [](const classify::Classification& a, const Best& b) {
+    return a.ok() && (!b.ok() || a.best().score > b.classification.best().score);
+  };
+  const auto search = [&](const Eigen::Vector2d around, int reach_x, int reach_y, int step) {
+    for (int dy = -reach_y; dy <= reach_y; dy += step) {
       for (int dx = -reach_x; dx <= reach_x; dx += step) {
         const Eigen::Vector2d centre = around + Eigen::Vector2d(dx, dy);
-        auto c = classify_at(centre);
-        if ((c.ok() && (!out.ok() || c.best().score > out.classification.best().score)) || (!c.ok() && !out.ok())) {
-          out.classification = std::move(c);
-          out.centre_px = centre;
-        }
+        const cv::Mat region = region_around(image, centre, size);
+        auto found = region.empty() ? classify::Classification{} : classifier.classify(region);
+        if (!found.ok() && !any.ok()) any = {found, centre};  // no region ok yet: keep a status
+        if (better(found, accepted) && (!check || check(axis_at(centre)))) accepted = {found, centre};
+        if (better(found, any)) any = {std::move(found), centre};
       }
     }
   };
   const int coarse = std::max(1, parameters.reach_x_px / 4);
-  search(projected.pixel, parameters.reach_x_px, coarse);
-  if (coarse > 1) search(out.centre_px, coarse, std::max(1, coarse / 4));
+  search(projected.pixel, parameters.reach_x_px, parameters.reach_y_px, coarse);
+  if (coarse > 1) {
+    search(accepted.ok() ? accepted.centre_px : any.centre_px, coarse, coarse / 2, std::max(1, coarse / 4));
+  }
+  const Best& best = accepted.ok() ? accepted : any;
+  out.accepted = accepted.ok();
+  out.classification = best.classification;
+  out.centre_px = best.centre_px;
   if (!out.ok()) return out;
-  const Eigen::Vector3d c = camera.centre();
-  out.axis = c + (axis_guess - c).norm() * camera.viewing_ray(out.centre_px);
+  out.axis = axis_at(out.centre_px);
   const double sight = std::atan2(out.axis.y() - c.y(), out.axis.x() - c.x());
   out.pose_rad = core::wrap_two_pi(out.classification.best().pose_rad + sight);
   return out;

@@ -48,6 +48,7 @@ struct StereoTrackerParameters {
   int lost_after_frames = 8;            ///< frames without any update before the target is lost
   int match_reach_px = 40;              ///< recentre(): the right match is searched +-this along the rows
   double recentre_min_zncc = 0.7;       ///< recentre(): a right match must correlate at least this well
+  double confirm_min_zncc = 0.5;        ///< confirm(): so must its match (the range check decides; views differ at 1 m)
 
   void validate() const {
     tracker.validate();
@@ -61,6 +62,8 @@ struct StereoTrackerParameters {
     core::require(lost_after_frames >= 1, "lost_after_frames", lost_after_frames, "must be at least 1");
     core::require(match_reach_px >= 0, "match_reach_px", match_reach_px, "must not be negative");
     core::require(recentre_min_zncc > -1.0 && recentre_min_zncc <= 1.0, "recentre_min_zncc", recentre_min_zncc,
+                  "must be in (-1, 1]");
+    core::require(confirm_min_zncc > -1.0 && confirm_min_zncc <= 1.0, "confirm_min_zncc", confirm_min_zncc,
                   "must be in (-1, 1]");
   }
 };
@@ -123,6 +126,39 @@ class StereoTargetTracker {
     return true;
   }
 
+  /// A point the right image confirms (confirm()): where it is seen in each image and the
+  /// triangulation of the two, head frame.
+  struct ConfirmedPoint {
+    Eigen::Vector2d left_px, right_px;
+    Eigen::Vector3d position;
+  };
+
+  /// Whether the right image confirms that `point` (head frame) is a surface at its range: the
+  /// left image's patch at its projection (the template's size) matches in the right image
+  /// (confirm_min_zncc, +-match_reach_px along the rows around its right projection) and the
+  /// two views triangulate within `range_tolerance_m` of the point's range. A point beside the
+  /// object, whose patch shows the background metres behind it, is refused. Changes nothing.
+  std::optional<ConfirmedPoint> confirm(const hw::StereoFrame& frame, const geometry::StereoHead<double>& head,
+                                        const Eigen::Vector3d& point, double range_tolerance_m) const {
+    if (!initialised_ || !point.allFinite() || !(range_tolerance_m >= 0.0)) return std::nullopt;
+    const auto cameras = frame.cameras(head);
+    const auto l = geometry::project(cameras.left, point), r = geometry::project(cameras.right, point);
+    if (!l.ok() || !r.ok()) return std::nullopt;
+    const auto right_px = match_in_right(frame, l.pixel, r.pixel, parameters_.confirm_min_zncc);
+    if (!right_px) return std::nullopt;
+    const auto t = geometry::triangulate(cameras, l.pixel, *right_px, parameters_.sigma_px, parameters_.sigma_px);
+    if (!t.ok() || std::abs(t.point.norm() - point.norm()) > range_tolerance_m) return std::nullopt;
+    return ConfirmedPoint{l.pixel, *right_px, t.point};
+  }
+
+  /// Moves the tracked point to a confirmed one: both templates are taken again where it is
+  /// seen and the filter's position is set to its triangulation (velocity, acceleration and
+  /// covariance are kept). False, changing nothing, when a template there has no texture.
+  bool recentre(const hw::StereoFrame& frame, const ConfirmedPoint& point) {
+    if (!initialised_ || !point.position.allFinite()) return false;
+    return retake(frame, point.left_px, point.right_px, point.position);
+  }
+
   /// Moves the tracked point to `point` (head frame), e.g. back to the front of an object the
   /// robot circles: the left template is taken again at its projection, the right one where
   /// that patch matches best near the point's right projection (normalised cross-correlation on
@@ -136,18 +172,10 @@ class StereoTargetTracker {
     const auto cameras = frame.cameras(head);
     const auto l = geometry::project(cameras.left, point), r = geometry::project(cameras.right, point);
     if (!l.ok() || !r.ok()) return false;
-    const Eigen::Vector2d right_px = match_in_right(frame, l.pixel, r.pixel).value_or(r.pixel);
-    std::array<vision::HierarchicalTracker, 2> trackers{vision::HierarchicalTracker(parameters_.tracker),
-                                                        vision::HierarchicalTracker(parameters_.tracker)};
-    if (!trackers[0].initialise(frame.left, region_at(l.pixel)) || !trackers[1].initialise(frame.right, region_at(right_px))) {
-      return false;
-    }
+    const Eigen::Vector2d right_px =
+        match_in_right(frame, l.pixel, r.pixel, parameters_.recentre_min_zncc).value_or(r.pixel);
     const auto t = geometry::triangulate(cameras, l.pixel, right_px, parameters_.sigma_px, parameters_.sigma_px);
-    trackers_ = std::move(trackers);
-    Eigen::Matrix<double, 9, 1> x = filter_.state();
-    x.head<3>() = t.ok() ? t.point : point;
-    filter_.reset(x, filter_.covariance());
-    return true;
+    return retake(frame, l.pixel, right_px, t.ok() ? t.point : point);
   }
 
   /// The head moved rigidly since the last frame: a point p of the old head frame is
@@ -271,13 +299,29 @@ class StereoTargetTracker {
     return out;
   }
 
+  // Both templates taken again at the given pixels and the filter's position set to `position`;
+  // false, nothing changed, when either region cannot be tracked.
+  bool retake(const hw::StereoFrame& frame, const Eigen::Vector2d& left_px, const Eigen::Vector2d& right_px,
+              const Eigen::Vector3d& position) {
+    std::array<vision::HierarchicalTracker, 2> trackers{vision::HierarchicalTracker(parameters_.tracker),
+                                                        vision::HierarchicalTracker(parameters_.tracker)};
+    if (!trackers[0].initialise(frame.left, region_at(left_px)) || !trackers[1].initialise(frame.right, region_at(right_px))) {
+      return false;
+    }
+    trackers_ = std::move(trackers);
+    Eigen::Matrix<double, 9, 1> x = filter_.state();
+    x.head<3>() = position;
+    filter_.reset(x, filter_.covariance());
+    return true;
+  }
+
   static int index(geometry::Side side) { return side == geometry::Side::left ? 0 : 1; }
   static geometry::Side side(int i) { return i == 0 ? geometry::Side::left : geometry::Side::right; }
 
   // Where the left image's patch around `left_px` is seen in the right image, searched around
-  // `right_guess`; none when nothing correlates to recentre_min_zncc.
+  // `right_guess`; none when nothing correlates to `min_zncc`.
   std::optional<Eigen::Vector2d> match_in_right(const hw::StereoFrame& frame, const Eigen::Vector2d& left_px,
-                                                const Eigen::Vector2d& right_guess) const {
+                                                const Eigen::Vector2d& right_guess, double min_zncc) const {
     const cv::Rect patch_box = cv::Rect(region_at(left_px)) & cv::Rect(0, 0, frame.left.cols, frame.left.rows);
     const double scale = frame.right_lens.intrinsics.fx / frame.left_lens.intrinsics.fx;
     if (!(scale > 0.0) || !(scale < 1e3)) return std::nullopt;
@@ -287,7 +331,7 @@ class StereoTargetTracker {
                           int(std::lround(right_guess.y() - 0.5 * height)) - reach_y, int(width) + 2 * reach_x,
                           int(height) + 2 * reach_y);
     const auto match =
-        vision::match_patch(frame.left, patch_box, scale, frame.right, window, parameters_.recentre_min_zncc);
+        vision::match_patch(frame.left, patch_box, scale, frame.right, window, min_zncc);
     if (!match) return std::nullopt;
     // The patch's centre relative to its box, scaled, at the best place.
     return Eigen::Vector2d(match->top_left.x, match->top_left.y) +

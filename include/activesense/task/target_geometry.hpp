@@ -7,6 +7,7 @@
 #include <cmath>
 
 #include <Eigen/Core>
+#include <Eigen/Geometry>
 
 namespace activesense::task {
 
@@ -19,6 +20,14 @@ inline Eigen::Vector3d horizontal_unit(const Eigen::Vector3d& p) {
 /// The point on the object's axis behind a surface point seen from the origin.
 inline Eigen::Vector3d axis_behind(const Eigen::Vector3d& surface, double radius_m) {
   return surface + radius_m * horizontal_unit(surface);
+}
+
+/// The axis behind a material point of the surface that faced the origin before the object
+/// turned by `turned_rad` about its vertical axis (counter-clockwise seen from above, in this
+/// frame): the point-to-axis vector turned with it. A robot that circled the object
+/// counter-clockwise by alpha, facing it, sees it turned by -alpha.
+inline Eigen::Vector3d axis_behind_turned(const Eigen::Vector3d& surface, double radius_m, double turned_rad) {
+  return surface + radius_m * (Eigen::AngleAxisd(turned_rad, Eigen::Vector3d::UnitZ()) * horizontal_unit(surface));
 }
 
 /// The surface point facing the origin in front of a point on the object's axis.

@@ -29,7 +29,7 @@ struct OperatorParameters {
   std::optional<double> focal_px;
   double object_width_px = 40.0;
   double object_width_m = 0.09;        ///< the object's width, as the operator knows it ...
-  double template_footprint_m = 0.07;  ///< ... and the square covers this much of it, in the image
+  double template_footprint_m = 0.04;  ///< ... and the square covers this much of it (the task's templates)
   int min_region_px = 16;  ///< ... clamped to [min_region_px, max_region_px]
   int max_region_px = 48;
   int centring_steps = 3;     ///< look-and-turn steps that bring the object near the image centre
