@@ -89,14 +89,15 @@ struct IdealParts {
 };
 
 // Our additions beyond the paper's method that a program can switch off (`--without ...`; `all`
-// leaves the paper's method), for the ablations of docs/experiment.md; docs/paper_map.md lists
-// them with their parameters.
+// switches off every one of these: the paper's method but for the additions without a switch
+// here, such as the locate phase and the re-take after one-camera frames), for the ablations;
+// docs/paper_map.md lists them with their parameters.
 struct Without {
   bool confirm = false, height = false, turn = false, recentre = false, refresh = false, search = false,
        texture = false, visibility = false;
 
   static constexpr const char* help =
-      "our additions switched off (all: the paper's method): confirm (relocations confirmed by the right image), "
+      "our additions switched off (all: every one of these): confirm (relocations confirmed by the right image), "
       "height (relocations at the selected height), turn (the circle's recentring with the turned surface point), "
       "recentre (the templates re-taken while circling), refresh "
       "(templates re-taken when their match drops), search (the classification searched over shifts), texture "

@@ -53,6 +53,8 @@ TEST_CASE("active vision: the selected region is matched in the right image and 
   const double expected = s.vision->parameters().template_footprint_m * 1200.0 / s.vision->target().norm();
   CHECK(s.vision->tracker().parameters().template_px ==
         std::clamp(int(std::lround(expected)), 16, s.vision->parameters().tracking.template_px));
+  // The operator's square covers what the task's templates cover.
+  CHECK(as::sim::OperatorParameters{}.template_footprint_m == as::task::ActiveVisionParameters{}.template_footprint_m);
 }
 
 TEST_CASE("active vision: a region without a right match is not selected") {

@@ -223,7 +223,7 @@ namespace {
 struct TrainingRun {
   as::task::TaskReport report;
   std::vector<as::hw::Pose2> classified_from;
-  std::vector<double> true_pose_rad;  // the object's pose relative to the line of sight then
+  std::vector<double> true_pose_rad;  // the object's pose relative to the base's heading then
 };
 
 // A training session of `trials` trials (world seed 6, 1.5 m in front of the object, the
@@ -250,7 +250,7 @@ TrainingRun training_run(int trials, MakeJudge make_judge, bool lock_step = fals
   task.on_frame = [&](const as::task::FrameRecord& r, const as::hw::StereoFrame&) {
     if (previous == Phase::classify && r.phase != Phase::classify) {
       run.classified_from.push_back(robot.world().truth().robot);
-      run.true_pose_rad.push_back(robot.world().truth().object_pose_rad);
+      run.true_pose_rad.push_back(robot.world().truth().gripper_pose_rad);
     }
     previous = r.phase;
   };
@@ -316,11 +316,12 @@ CircleDrift circle_drift(bool turn_with_object) {
   parameters.turn_with_object = turn_with_object;
   const as::task::Judge judge = [](int) { return as::task::JudgeAnswer::rated(5); };
   std::uint64_t seed = 1;
-  for (;; ++seed) {
+  for (; seed < 100; ++seed) {
     as::task::TrainingSession probe(1, judge, seed);
     const double a = std::abs(as::core::wrap_pi(probe.explore()));
     if (a > as::core::deg_to_rad(100.0) && a < as::core::deg_to_rad(170.0)) break;
   }
+  REQUIRE(seed < 100);
   as::classify::WaveletPoseClassifier classifier;
   classifier.train(turntable_views(w, 20));
   as::task::GrippingTask task({robot.rig(), robot.base(), robot.gripper()}, classifier,
@@ -348,7 +349,7 @@ CircleDrift circle_drift(bool turn_with_object) {
 
 }  // namespace
 
-TEST_CASE("task: circling, the tracked point turned with the object stays at its front; straight behind it drifts away") {
+TEST_CASE("task: circling the tracked point turned with the object stays at its front and straight behind it drifts away") {
   // The template follows the label's texture as the object turns in view: taken as a material
   // point, the point goes back to the front every few frames; taken as the front itself, it
   // slides toward the object's edge (half its 6 to 9 cm width).

@@ -92,8 +92,9 @@ struct GrippingTaskParameters {
   /// beside the object, on the background, would give two trackers on different things).
   bool confirm_relocation = true;
   double confirm_range_m = 0.05;
-  /// Ours: those relocations put the tracked point back at the height it was selected at (the
-  /// object stands still and the base moves on the floor; the templates' re-takes let it drift).
+  /// Ours: the circle's recentring puts the tracked point back at the height it was selected at,
+  /// and the pose search looks around that height (the object stands still and the base moves
+  /// on the floor; the templates' re-takes let the point drift).
   bool keep_selected_height = true;
   /// Ours: the circle's recentring takes the tracked point as a material point of the surface,
   /// turned with the object by the angle travelled since it was at the front.
@@ -358,7 +359,7 @@ class GrippingTask {
     const bool trusted = phase_ == Phase::classify ||
                          std::abs(core::wrap_pi(found.pose_rad - (report_.classified_pose_rad - report_.circled_rad))) <=
                              parameters_.locate_tolerance_rad;
-    if (trusted && found.accepted) relocate(frame, surface_in_front(found.axis, r));
+    if (trusted && found.accepted && relocate(frame, surface_in_front(found.axis, r))) turned_since_front_rad_ = 0.0;
     if (phase_ == Phase::locate) {
       report_.located_pose_rad = found.pose_rad;
       enter(Phase::final_approach, frame.stamp);
@@ -374,7 +375,8 @@ class GrippingTask {
                     core::Stamp stamp) {
     circle_.emplace(parameters_.circle, core::wrap_pi(action_rad), yaw_rad, bearing_rad,
                     std::hypot(in_base.x(), in_base.y()));
-    front_travelled_rad_ = 0.0;  // the classification or the last trial left the point at the front
+    // The point was last at the front before the turn carried over (none after a relocation).
+    front_travelled_rad_ = -turned_since_front_rad_;
     enter(Phase::circle, stamp);
   }
 
@@ -384,6 +386,7 @@ class GrippingTask {
     const BaseCommand c = circle_->step(odometry.pose.yaw_rad, bearing, std::hypot(in_base.x(), in_base.y()));
     if (c.done) {
       report_.circled_rad = circle_->travelled_rad(odometry.pose.yaw_rad, bearing);
+      turned_since_front_rad_ = report_.circled_rad - front_travelled_rad_;
       stop_and_enter(training() ? Phase::rate : Phase::locate, frame.stamp);
       return;
     }
@@ -543,6 +546,7 @@ class GrippingTask {
   std::optional<RelativeMove> back_off_;
   int circle_frames_ = 0;
   double front_travelled_rad_ = 0.0;  // the circle's angle travelled when the point was last at the front
+  double turned_since_front_rad_ = 0.0;  // the angle circled since then, carried from one circle to the next
   double selected_height_m_ = 0.0;  // the target's height in the head frame when selected
   bool measured_ = false;
   double measured_sum_m_ = 0.0;

@@ -42,7 +42,7 @@ using PoseCandidateCheck = std::function<bool(const Eigen::Vector3d& axis)>;
 /// The search's result.
 struct PoseSearchResult {
   bool in_view = false;  ///< the axis projects into the camera (otherwise nothing was searched)
-  bool accepted = false; ///< the region passed the check (without a check: every region); false: the best refused one
+  bool accepted = false; ///< the region passed the check (without a check: every ok region); false also when none is ok
   classify::Classification classification;        ///< the best region's (its status when none was ok)
   Eigen::Vector2d centre_px = Eigen::Vector2d::Zero();  ///< the best region's centre, left image
   Eigen::Vector3d axis = Eigen::Vector3d::Zero();       ///< the object's axis point seen there, head frame

@@ -135,7 +135,8 @@ class StereoTargetTracker {
 
   /// Whether the right image confirms that `point` (head frame) is a surface at its range: the
   /// left image's patch at its projection (the template's size) matches in the right image
-  /// (confirm_min_zncc, +-match_reach_px along the rows around its right projection) and the
+  /// (confirm_min_zncc, +-match_reach_px along the rows and a few rows up and down around its
+  /// right projection) and the
   /// two views triangulate within `range_tolerance_m` of the point's range. A point beside the
   /// object, whose patch shows the background metres behind it, is refused. Changes nothing.
   std::optional<ConfirmedPoint> confirm(const hw::StereoFrame& frame, const geometry::StereoHead<double>& head,
@@ -147,7 +148,7 @@ class StereoTargetTracker {
     const auto right_px = match_in_right(frame, l.pixel, r.pixel, parameters_.confirm_min_zncc);
     if (!right_px) return std::nullopt;
     const auto t = geometry::triangulate(cameras, l.pixel, *right_px, parameters_.sigma_px, parameters_.sigma_px);
-    if (!t.ok() || std::abs(t.point.norm() - point.norm()) > range_tolerance_m) return std::nullopt;
+    if (!t.ok() || !(std::abs(t.point.norm() - point.norm()) <= range_tolerance_m)) return std::nullopt;
     return ConfirmedPoint{l.pixel, *right_px, t.point};
   }
 
