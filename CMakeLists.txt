@@ -47,6 +47,7 @@ set(ACTIVESENSE_DATA_DIR "${_activesense_default_data}" CACHE PATH
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc imgcodecs)
 find_package(Boost 1.71 REQUIRED)  # header-only: Boost.Math (chi-square quantiles)
+find_package(yaml-cpp 0.6 REQUIRED)  # the project's YAML files (core/yaml_file.hpp)
 
 # --- the header-only library --------------------------------------------------------------
 add_library(activesense INTERFACE)
@@ -56,7 +57,7 @@ target_include_directories(activesense INTERFACE
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 target_compile_features(activesense INTERFACE cxx_std_17)
 target_link_libraries(activesense INTERFACE Eigen3::Eigen Boost::headers opencv_core opencv_imgproc
-                                            opencv_imgcodecs)
+                                            opencv_imgcodecs yaml-cpp)
 set_target_properties(activesense PROPERTIES EXPORT_NAME activesense)
 
 include(ActiveSenseProjectOptions)  # activesense_project_options: warnings and sanitizers

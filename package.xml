@@ -11,6 +11,7 @@
   <depend>eigen</depend>
   <depend>libopencv-dev</depend>
   <depend>boost</depend>
+  <depend>yaml-cpp</depend>
   <!-- The ros component (adapters/ros): the devices on topics, bags, the node and the sim bridge -->
   <depend>roscpp</depend>
   <depend>rosbag</depend>

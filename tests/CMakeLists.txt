@@ -49,7 +49,7 @@ if(ACTIVESENSE_UNIT_TESTS)
     core/test_angles.cpp
     core/test_check.cpp
     core/test_error.cpp
-    core/test_file_storage.cpp
+    core/test_yaml_file.cpp
     core/test_gaussian.cpp
     core/test_monotone_cubic.cpp
     core/test_time.cpp)

@@ -76,9 +76,9 @@ TEST_CASE("Lens calibration files: hostile headers are refused before allocation
                    "table_position_fx_fy_cx_cy_sigma: !!opencv-matrix\n  rows: 100000000\n  cols: 6\n  dt: d\n"
                    "  data: [0, 500, 500, 320, 240, 0.5, 100, 900, 900, 320, 240, 0.5]\n");
   CHECK_THROWS_WITH(load_lens_calibration(file), Catch::Contains("declares 600000000 elements"));
-  // A directive after the document marker: OpenCV 4.6's parser would never return (fuzzing).
+  // A directive after the document marker: OpenCV 4.6's parser never returned (fuzzing).
   write_text(file, "%YAML:1.0\n---%YAML:1.0\n\nfo---\nforrma");
-  CHECK_THROWS_WITH(load_lens_calibration(file), Catch::Contains(":2") && Catch::Contains("must stand alone"));
+  CHECK_THROWS_WITH(load_lens_calibration(file), Catch::Contains("'format' is missing"));
   write_text(file, "%YAML:1.0\n--- # a comment\n" + head.substr(10) + "width: 640\nheight: 480\n" + table);
   CHECK(load_lens_calibration(file).width() == 640);
   write_text(file, head + "width: 640\nheight: 480\n"

@@ -84,7 +84,7 @@ TEST_CASE("Head configurations with mistakes are refused with the key named", "[
       {{"reply_timeout_ms: 500", "reply_timeout_ms: 0"}, "'ptu.reply_timeout_ms' must be a finite number in [1, 600000], got 0"},
       {{"format_version: 1", "format_version: 2"}, "format_version must be 1"},
       {{"---\n", "---\n[[[ : :\n"}, "malformed"},
-      {{"%YAML:1.0", "%YAML:1.0\n[[[ : :"}, "starts a second document"},  // the '---' after content
+      {{"%YAML:1.0", "%YAML:1.0\n[[[ : :"}, ":3: malformed"},
       // Hostile values (issue #24): each refused by name before a conversion or a later failure.
       {{"baud_rate: 9600", "baud_rate: 1e20"}, "'ptu.baud_rate' must be a finite number in [1, 100000000], got 1e+20"},
       {{"baud_rate: 9600", "baud_rate: 9600.5"}, "'ptu.baud_rate' must be an integer"},

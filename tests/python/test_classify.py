@@ -4,6 +4,7 @@ import os
 
 import numpy as np
 import pytest
+import yaml
 from PIL import Image
 
 from conftest import data_dir
@@ -44,6 +45,15 @@ def test_coil20_poses_between_the_training_views_and_a_saved_model(tmp_path):
     loaded.load(path)
     a, b = classifier.classify(coil(2, 130)), loaded.classify(coil(2, 130))
     assert [(h.object_class, h.pose_rad) for h in a.hypotheses] == [(h.object_class, h.pose_rad) for h in b.hypotheses]
+    # The model is plain YAML: PyYAML reads it, each pose's matrices as {rows, cols, dt, data}.
+    with open(path) as f:
+        model = yaml.safe_load(f)
+    assert model["format"] == "activesense-wavelet-model" and [c["class"] for c in model["classes"]] == [1, 2]
+    pose = model["classes"][0]["poses"][1]
+    assert pose["pose_rad"] == pytest.approx(math.radians(20), abs=1e-15)
+    cells = (128 >> 3) ** 2
+    assert (pose["mean"]["rows"], pose["mean"]["dt"], len(pose["mean"]["data"])) == (2 * cells, "f", 2 * cells)
+    assert set(pose["object"]["data"]) <= {0, 1} and pose["object"]["dt"] == "u"
 
 
 def test_bad_views_and_regions():

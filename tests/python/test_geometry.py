@@ -1,6 +1,7 @@
 """activesense.geometry: projection, fixation, triangulation and the lens file from Python."""
 import numpy as np
 import pytest
+import yaml
 
 from activesense import geometry, InvalidArgument, ParseError
 
@@ -47,6 +48,26 @@ def test_lens_calibration_survives_a_file_round_trip(tmp_path):
         a, b = lens.intrinsics(position), loaded.intrinsics(position)
         assert (a.fx, a.fy, a.cx, a.cy) == (b.fx, b.fy, b.cx, b.cy)
     assert lens.focal_to_position(lens.intrinsics(400.0).fx) == pytest.approx(400.0, abs=1e-9)
+
+
+def test_lens_file_is_plain_yaml_that_pyyaml_reads_and_writes(tmp_path):
+    lens = geometry.ZoomLensModel.parametric(geometry.PinholeIntrinsics(), 10.0)
+    path = tmp_path / "lens.yml"
+    geometry.save_lens_calibration(str(path), lens)
+    document = yaml.safe_load(path.read_text())
+    assert document["format"] == "activesense-lens" and document["format_version"] == 1
+    assert (document["width"], document["height"]) == (lens.width(), lens.height())
+    table = document["table_position_fx_fy_cx_cy_sigma"]
+    assert (table["cols"], table["dt"]) == (6, "d")
+    rows = np.array(table["data"], dtype=float).reshape(table["rows"], 6)
+    expected = [[r.motor_position, r.fx, r.fy, r.cx, r.cy, r.sigma_px] for r in lens.table()]
+    np.testing.assert_array_equal(rows, expected)  # 17 digits: the same doubles
+    # A table PyYAML writes (one row of the focal lengths scaled) is read by the library.
+    table["data"] = [v * (1.5 if i % 6 in (1, 2) else 1.0) for i, v in enumerate(table["data"])]
+    edited = tmp_path / "edited.yml"
+    edited.write_text(yaml.safe_dump(document))
+    loaded = geometry.load_lens_calibration(str(edited))
+    assert loaded.min_focal_px() == pytest.approx(1.5 * lens.min_focal_px(), rel=1e-15)
 
 
 def test_bad_geometry_raises():

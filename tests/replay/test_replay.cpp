@@ -453,14 +453,14 @@ TEST_CASE("replay: hostile records are refused while reading so that replaying c
 TEST_CASE("replay: a head geometry ReplayHead could not build is a ParseError of metadata.yml") {
   using test_replay_hostile::metadata_with;
   const fs::path folder = fresh_folder("hostile_metadata");
-  CHECK_THAT(metadata_with(folder, "tilt_min_rad: -1.0471975511965976e+00", "tilt_min_rad: 2.0"),
+  CHECK_THAT(metadata_with(folder, "tilt_min_rad: -1.0471975511965976", "tilt_min_rad: 2.0"),
              Catch::Contains("heads[0].head geometry"));
-  CHECK_THAT(metadata_with(folder, "tilt_min_rad: -1.0471975511965976e+00", "tilt_min_rad: .nan"),
+  CHECK_THAT(metadata_with(folder, "tilt_min_rad: -1.0471975511965976", "tilt_min_rad: .nan"),
              Catch::Contains("'heads[0].tilt_min_rad' must be a finite number"));
-  CHECK_THAT(metadata_with(folder, "baseline_m: 2.9999999999999999e-01", "baseline_m: .inf"),
+  CHECK_THAT(metadata_with(folder, "baseline_m: 0.29999999999999999", "baseline_m: .inf"),
              Catch::Contains("'heads[0].baseline_m' must be a finite number"));
-  CHECK_THAT(metadata_with(folder, "data: [ 1., 0., 0., 0., 0., 1., 0., 0., 0., 0., 1., 0.,",
-                           "data: [ 5., 0., 0., 0., 0., 5., 0., 0., 0., 0., 5., 0.,"),
+  CHECK_THAT(metadata_with(folder, "data: [1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0,",
+                           "data: [5, 0, 0, 0, 0, 5, 0, 0, 0, 0, 5, 0,"),
              Catch::Contains("'heads[0].mount_left' must be a rigid transform"));
   CHECK_THAT(metadata_with(folder, "rows: 11", "rows: 100000"), Catch::Contains("declares 600000 elements"));
   CHECK_THAT(metadata_with(folder, "width: 640", "width: 1e20"), Catch::Contains("'lenses[0].width'"));

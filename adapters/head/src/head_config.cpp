@@ -4,11 +4,9 @@
 #include <set>
 #include <utility>
 
-#include <opencv2/core.hpp>
-
 #include "activesense/core/angles.hpp"
 #include "activesense/core/error.hpp"
-#include "activesense/core/file_storage.hpp"
+#include "activesense/core/yaml_file.hpp"
 
 namespace activesense::head {
 namespace {
@@ -25,8 +23,8 @@ class Reader {
   [[noreturn]] void fail(const std::string& reason) const { throw core::ParseError(file_, 0, reason); }
   core::FileKey at(const std::string& where) const { return {file_, where}; }
 
-  SerialDeviceConfig device(const cv::FileNode& node, const std::string& name, int default_timeout_ms) const {
-    if (!node.isMap()) fail("'" + name + "' must be a map with port and baud_rate");
+  SerialDeviceConfig device(const YAML::Node& node, const std::string& name, int default_timeout_ms) const {
+    if (!node.IsMap()) fail("'" + name + "' must be a map with port and baud_rate");
     const core::FileKey key = at(name + ".");
     SerialDeviceConfig config;
     config.port.path = key.text(node, "port", true);
@@ -36,13 +34,13 @@ class Reader {
     }
     config.port.baud_rate = baud;
     config.reply_timeout = std::chrono::milliseconds(
-        node["reply_timeout_ms"].empty() ? default_timeout_ms : key.integer(node, "reply_timeout_ms", 1, int(max_timeout_ms)));
+        key.has(node, "reply_timeout_ms") ? key.integer(node, "reply_timeout_ms", 1, int(max_timeout_ms)) : default_timeout_ms);
     return config;
   }
 
-  JointConfig joint(const cv::FileNode& root, const std::string& name) const {
-    const cv::FileNode node = at("").child(root, name);
-    if (!node.isMap()) fail("'" + name + "' must be a map with device, sign and offset_deg");
+  JointConfig joint(const YAML::Node& root, const std::string& name) const {
+    const YAML::Node node = at("").child(root, name);
+    if (!node.IsMap()) fail("'" + name + "' must be a map with device, sign and offset_deg");
     const core::FileKey key = at(name + ".");
     JointConfig config;
     const std::string device = key.text(node, "device");
@@ -62,7 +60,7 @@ class Reader {
     } else {
       key.fail("device", "must be ptu or dynamixel, got '" + device + "'");
     }
-    config.mapping.sign = node["sign"].empty() ? 1.0 : key.finite(node, "sign");
+    config.mapping.sign = key.has(node, "sign") ? key.finite(node, "sign") : 1.0;
     if (config.mapping.sign != 1.0 && config.mapping.sign != -1.0) key.fail("sign", "must be 1 or -1");
     config.mapping.offset_rad = core::deg_to_rad(key.number_or(node, "offset_deg", 0.0, -max_angle_deg, max_angle_deg));
     return config;
@@ -72,10 +70,10 @@ class Reader {
   const std::string& file_;
 };
 
-HeadConfig read_head_config(const cv::FileNode& root, const std::string& file) {
+HeadConfig read_head_config(const YAML::Node& root, const std::string& file) {
   const Reader read(file);
   const core::FileKey top = read.at("");
-  if (root["format"].empty() || top.text(root, "format") != "activesense-head") read.fail("not an activesense-head file");
+  if (!top.has(root, "format") || top.text(root, "format") != "activesense-head") read.fail("not an activesense-head file");
   if (top.number(root, "format_version", -1e9, 1e9) != 1) read.fail("format_version must be 1");
   HeadConfig config;
   config.baseline_m = top.finite(root, "baseline_m");
@@ -89,8 +87,8 @@ HeadConfig read_head_config(const cv::FileNode& root, const std::string& file) {
   } catch (const core::InvalidArgument& e) {
     read.fail(std::string("head geometry: ") + e.what());
   }
-  if (!root["ptu"].empty()) config.ptu = read.device(root["ptu"], "ptu", 500);
-  if (!root["dynamixel"].empty()) config.dynamixel = read.device(root["dynamixel"], "dynamixel", 100);
+  if (top.has(root, "ptu")) config.ptu = read.device(root["ptu"], "ptu", 500);
+  if (top.has(root, "dynamixel")) config.dynamixel = read.device(root["dynamixel"], "dynamixel", 100);
   config.tilt = read.joint(root, "tilt");
   config.vergence_left = read.joint(root, "vergence_left");
   config.vergence_right = read.joint(root, "vergence_right");
@@ -111,7 +109,7 @@ HeadConfig read_head_config(const cv::FileNode& root, const std::string& file) {
 }  // namespace
 
 HeadConfig load_head_config(const std::string& file) {
-  return core::read_file_storage(file, [&](cv::FileStorage& fs) { return read_head_config(fs.root(), file); });
+  return core::read_yaml_file(file, [&](const YAML::Node& root) { return read_head_config(root, file); });
 }
 
 ConfiguredHead::ConfiguredHead(const HeadConfig& config) {

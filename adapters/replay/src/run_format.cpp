@@ -8,10 +8,8 @@
 #include <system_error>
 #include <sstream>
 
-#include <opencv2/core.hpp>
-
 #include "activesense/core/error.hpp"
-#include "activesense/core/file_storage.hpp"
+#include "activesense/core/yaml_file.hpp"
 #include "activesense/geometry/zoom_lens_file.hpp"
 #include "activesense/version.hpp"
 
@@ -82,20 +80,20 @@ double number_field(const Record& record, std::size_t i, const std::string& file
 
 namespace {
 
-cv::Mat isometry_to_mat(const Eigen::Isometry3d& t) {
-  cv::Mat m(4, 4, CV_64F);
+std::vector<double> isometry_rows(const Eigen::Isometry3d& t) {
+  std::vector<double> rows;
   for (int r = 0; r < 4; ++r)
-    for (int c = 0; c < 4; ++c) m.at<double>(r, c) = t.matrix()(r, c);
-  return m;
+    for (int c = 0; c < 4; ++c) rows.push_back(t.matrix()(r, c));
+  return rows;
 }
 
 // A camera mount: a rigid transform, its rotation orthonormal with determinant 1 (to 1e-6, what a
 // calibration's rotation keeps) and its last row 0 0 0 1.
-Eigen::Isometry3d mat_to_isometry(const cv::Mat& m, const core::FileKey& key, const std::string& what) {
-  if (m.rows != 4 || m.cols != 4) key.fail(what, "must be a 4x4 matrix");
+Eigen::Isometry3d read_isometry(const YAML::Node& node, const core::FileKey& key, const std::string& what) {
+  const core::FileMatrix m = key.matrix(node, what, core::FileMatrixElement::f64, 4);
+  if (m.rows != 4) key.fail(what, "must be a 4x4 matrix");
   Eigen::Isometry3d t;
-  for (int r = 0; r < 4; ++r)
-    for (int c = 0; c < 4; ++c) t.matrix()(r, c) = m.at<double>(r, c);
+  t.matrix() = Eigen::Map<const Eigen::Matrix<double, 4, 4, Eigen::RowMajor>>(m.data.data());
   const Eigen::Matrix3d rotation = t.linear();
   const bool rigid = t.matrix().allFinite() && t.matrix().row(3) == Eigen::RowVector4d(0, 0, 0, 1) &&
                      (rotation.transpose() * rotation - Eigen::Matrix3d::Identity()).cwiseAbs().maxCoeff() <= 1e-6 &&
@@ -107,34 +105,53 @@ Eigen::Isometry3d mat_to_isometry(const cv::Mat& m, const core::FileKey& key, co
 }  // namespace
 
 void write_metadata(const std::filesystem::path& file, const RunMetadata& metadata) {
-  cv::FileStorage fs(file.string(), cv::FileStorage::WRITE);
-  if (!fs.isOpened()) throw core::ParseError(file.string(), 0, "cannot be written");
-  fs << "format" << "activesense-run" << "format_version" << run_format_version;
-  fs << "software_version" << metadata.software_version;
-  fs << "lenses" << "[";
+  YAML::Emitter out;
+  // Strings double-quoted, so that a device named "1" reads back as a string, numbers plain.
+  const auto text = [&](const std::string& key, const std::string& value) {
+    out << YAML::Key << key << YAML::Value << YAML::DoubleQuoted << value;
+  };
+  const auto number = [&](const char* key, double value) {
+    out << YAML::Key << key << YAML::Value << core::yaml_number(value);
+  };
+  const auto mount = [&](const char* key, const Eigen::Isometry3d& t) {
+    out << YAML::Key << key << YAML::Value;
+    core::emit_matrix(out, 4, 4, core::FileMatrixElement::f64, isometry_rows(t));
+  };
+  out << YAML::BeginMap;
+  text("format", "activesense-run");
+  out << YAML::Key << "format_version" << YAML::Value << run_format_version;
+  text("software_version", metadata.software_version);
+  out << YAML::Key << "lenses" << YAML::Value << YAML::BeginSeq;
   for (const auto& [name, lens] : metadata.lenses) {
-    fs << "{" << "device" << name;
-    geometry::write_lens_fields(fs, lens);
-    fs << "}";
+    out << YAML::BeginMap;
+    text("device", name);
+    geometry::write_lens_fields(out, lens);
+    out << YAML::EndMap;
   }
-  fs << "]" << "heads" << "[";
+  out << YAML::EndSeq << YAML::Key << "heads" << YAML::Value << YAML::BeginSeq;
   for (const auto& [name, head] : metadata.heads) {
-    fs << "{" << "device" << name << "baseline_m" << head.baseline_m << "tilt_min_rad" << head.limits.tilt_min_rad
-       << "tilt_max_rad" << head.limits.tilt_max_rad << "vergence_min_rad" << head.limits.vergence_min_rad
-       << "vergence_max_rad" << head.limits.vergence_max_rad << "mount_left" << isometry_to_mat(head.mount_left)
-       << "mount_right" << isometry_to_mat(head.mount_right) << "}";
+    out << YAML::BeginMap;
+    text("device", name);
+    number("baseline_m", head.baseline_m);
+    number("tilt_min_rad", head.limits.tilt_min_rad);
+    number("tilt_max_rad", head.limits.tilt_max_rad);
+    number("vergence_min_rad", head.limits.vergence_min_rad);
+    number("vergence_max_rad", head.limits.vergence_max_rad);
+    mount("mount_left", head.mount_left);
+    mount("mount_right", head.mount_right);
+    out << YAML::EndMap;
   }
-  fs << "]" << "configuration" << "{";
-  for (const auto& [key, value] : metadata.configuration) fs << key << value;
-  fs << "}";
+  out << YAML::EndSeq << YAML::Key << "configuration" << YAML::Value << YAML::BeginMap;
+  for (const auto& [key, value] : metadata.configuration) text(key, value);
+  out << YAML::EndMap << YAML::EndMap;
+  core::write_yaml_file(file.string(), out);
 }
 
 RunMetadata read_metadata(const std::filesystem::path& file) {
   const std::string name = file.string();
   std::error_code error;
   if (!std::filesystem::exists(file, error)) throw core::ParseError(name, 0, "missing");
-  return core::read_file_storage(name, [&](cv::FileStorage& fs) {
-    const cv::FileNode root = fs.root();
+  return core::read_yaml_file(name, [&](const YAML::Node& root) {
     const core::FileKey key{name, ""};
     if (key.text(root, "format") != "activesense-run") throw core::ParseError(name, 0, "not an activesense-run file");
     const int version = key.integer(root, "format_version", std::numeric_limits<int>::min(),
@@ -146,13 +163,8 @@ RunMetadata read_metadata(const std::filesystem::path& file) {
     }
     RunMetadata metadata;
     metadata.software_version = key.text(root, "software_version");
-    const auto sequence = [&](const char* what) {
-      const cv::FileNode node = root[what];
-      if (!node.empty() && !node.isSeq()) key.fail(what, "must be a sequence");
-      return node;
-    };
     std::size_t i = 0;
-    for (const auto& node : sequence("lenses")) {
+    for (const auto& node : key.sequence_or_none(root, "lenses")) {
       const core::FileKey lens{name, "lenses[" + std::to_string(i++) + "]."};
       const std::string device = lens.text(node, "device", true);
       if (!metadata.lenses.emplace(device, geometry::read_lens_fields(node, name, lens.where)).second) {
@@ -160,7 +172,7 @@ RunMetadata read_metadata(const std::filesystem::path& file) {
       }
     }
     i = 0;
-    for (const auto& node : sequence("heads")) {
+    for (const auto& node : key.sequence_or_none(root, "heads")) {
       const core::FileKey at{name, "heads[" + std::to_string(i++) + "]."};
       const std::string device = at.text(node, "device", true);
       RunMetadata::HeadGeometry head;
@@ -168,8 +180,8 @@ RunMetadata read_metadata(const std::filesystem::path& file) {
       head.limits = {at.finite(node, "tilt_min_rad"), at.finite(node, "tilt_max_rad"),
                      at.finite(node, "vergence_min_rad"),
                      at.finite(node, "vergence_max_rad")};
-      head.mount_left = mat_to_isometry(at.matrix(node, "mount_left", CV_64F, 4), at, "mount_left");
-      head.mount_right = mat_to_isometry(at.matrix(node, "mount_right", CV_64F, 4), at, "mount_right");
+      head.mount_left = read_isometry(node, at, "mount_left");
+      head.mount_right = read_isometry(node, at, "mount_right");
       try {  // what ReplayHead will build: refused here, with the file, not later
         geometry::StereoHead<double> check(head.baseline_m, head.limits, head.mount_left, head.mount_right);
       } catch (const core::InvalidArgument& e) {
@@ -177,11 +189,15 @@ RunMetadata read_metadata(const std::filesystem::path& file) {
       }
       if (!metadata.heads.emplace(device, head).second) at.fail("device", "'" + device + "' is listed twice");
     }
-    const cv::FileNode configuration = root["configuration"];
-    if (!configuration.empty() && !configuration.isMap()) key.fail("configuration", "must be a map");
-    for (auto it = configuration.begin(); it != configuration.end(); ++it) {
-      if (!(*it).isString()) key.fail("configuration." + (*it).name(), "must be a string");
-      metadata.configuration[(*it).name()] = std::string(*it);
+    if (key.has(root, "configuration")) {
+      const YAML::Node configuration = root["configuration"];
+      if (!configuration.IsMap()) key.fail("configuration", "must be a map");
+      for (const auto& entry : configuration) {
+        if (!entry.first.IsScalar()) key.fail("configuration", "must have strings as keys");
+        const std::string& entry_key = entry.first.Scalar();
+        if (!entry.second.IsScalar()) key.fail("configuration." + entry_key, "must be a string");
+        metadata.configuration[entry_key] = entry.second.Scalar();
+      }
     }
     return metadata;
   });

@@ -27,7 +27,7 @@
 #include "activesense/core/angles.hpp"
 #include "activesense/core/check.hpp"
 #include "activesense/core/error.hpp"
-#include "activesense/core/file_storage.hpp"
+#include "activesense/core/yaml_file.hpp"
 
 namespace activesense::classify {
 
@@ -157,26 +157,45 @@ class WaveletPoseClassifier final : public PoseClassifier {
     return result;
   }
 
-  /// Saves the trained model (OpenCV FileStorage YAML, format "activesense-wavelet-model",
-  /// version 1; docs/classify.md). Throws core::ParseError when the file cannot be written.
+  /// Saves the trained model (plain YAML, format "activesense-wavelet-model", version 1;
+  /// docs/classify.md). Throws core::ParseError when the file cannot be written.
   void save(const std::string& file) const {
-    cv::FileStorage fs(file, cv::FileStorage::WRITE);
-    if (!fs.isOpened()) throw core::ParseError(file, 0, "cannot be written");
     const auto& p = parameters_;
-    fs << "format" << "activesense-wavelet-model" << "format_version" << 1;
-    fs << "region_px" << p.region_px << "scale" << p.scale << "augment_shift_px" << p.augment_shift_px
-       << "min_sigma" << p.min_sigma << "object_fraction" << p.object_fraction << "refine_steps" << p.refine_steps
-       << "max_hypotheses" << p.max_hypotheses << "confidence_cells" << p.confidence_cells;
-    fs << "log_background" << log_background_ << "classes" << "[";
+    YAML::Emitter out;
+    const auto field = [&](const char* key, const auto& value) { out << YAML::Key << key << YAML::Value << value; };
+    const auto vector = [&](const char* key, const auto& values, core::FileMatrixElement element) {
+      out << YAML::Key << key << YAML::Value;
+      core::emit_matrix(out, int(values.size()), 1, element, std::vector<double>(values.begin(), values.end()));
+    };
+    out << YAML::BeginMap;
+    field("format", "activesense-wavelet-model");
+    field("format_version", 1);
+    field("region_px", p.region_px);
+    field("scale", p.scale);
+    field("augment_shift_px", p.augment_shift_px);
+    field("min_sigma", core::yaml_number(p.min_sigma, 9));
+    field("object_fraction", core::yaml_number(p.object_fraction, 9));
+    field("refine_steps", p.refine_steps);
+    field("max_hypotheses", p.max_hypotheses);
+    field("confidence_cells", core::yaml_number(p.confidence_cells));
+    field("log_background", core::yaml_number(log_background_));
+    out << YAML::Key << "classes" << YAML::Value << YAML::BeginSeq;
     for (const auto& c : classes_) {
-      fs << "{" << "class" << c.object_class << "poses" << "[";
+      out << YAML::BeginMap;
+      field("class", c.object_class);
+      out << YAML::Key << "poses" << YAML::Value << YAML::BeginSeq;
       for (const auto& pose : c.poses) {
-        fs << "{" << "pose_rad" << pose.pose_rad << "mean" << cv::Mat(pose.mean, false) << "sigma"
-           << cv::Mat(pose.sigma, false) << "object" << cv::Mat(pose.object, false) << "}";
+        out << YAML::BeginMap;
+        field("pose_rad", core::yaml_number(pose.pose_rad));
+        vector("mean", pose.mean, core::FileMatrixElement::f32);
+        vector("sigma", pose.sigma, core::FileMatrixElement::f32);
+        vector("object", pose.object, core::FileMatrixElement::u8);
+        out << YAML::EndMap;
       }
-      fs << "]" << "}";
+      out << YAML::EndSeq << YAML::EndMap;
     }
-    fs << "]";
+    out << YAML::EndSeq << YAML::EndMap;
+    core::write_yaml_file(file, out);
   }
 
   /// Loads a model saved by save(). Throws core::ParseError (file, key, reason) for a missing or
@@ -184,7 +203,7 @@ class WaveletPoseClassifier final : public PoseClassifier {
   /// sizes, a deviation below min_sigma, a feature mean or deviation beyond +-max_feature_abs,
   /// or poses not strictly increasing in [0, 2 pi]; the classifier is left as it was.
   void load(const std::string& file) {
-    core::read_file_storage(file, [&](cv::FileStorage& fs) { load_from(fs.root(), file); });
+    core::read_yaml_file(file, [&](const YAML::Node& root) { load_from(root, file); });
   }
 
   /// The largest magnitude a loaded feature mean or deviation may have: the features are natural
@@ -192,7 +211,7 @@ class WaveletPoseClassifier final : public PoseClassifier {
   static constexpr double max_feature_abs = 1000.0;
 
  private:
-  void load_from(const cv::FileNode& root, const std::string& file) {
+  void load_from(const YAML::Node& root, const std::string& file) {
     const core::FileKey key{file, ""};
     if (key.text(root, "format") != "activesense-wavelet-model") {
       throw core::ParseError(file, 0, "not an activesense-wavelet-model file");
@@ -220,9 +239,9 @@ class WaveletPoseClassifier final : public PoseClassifier {
     }
     // ln p_b = -ln(range of low + 2) - ln(range of high + 2) <= -2 ln 2 (train()).
     const double log_background = key.number(root, "log_background", -max_feature_abs, -2.0 * std::log(2.0));
-    const int n = (p.region_px >> p.scale) * (p.region_px >> p.scale);
-    const cv::FileNode class_nodes = key.child(root, "classes");
-    if (!class_nodes.isSeq()) throw core::ParseError(file, 0, "'classes' must be a sequence");
+    const std::size_t n = std::size_t(p.region_px >> p.scale) * std::size_t(p.region_px >> p.scale);
+    const YAML::Node class_nodes = key.child(root, "classes");
+    if (!class_nodes.IsSequence()) throw core::ParseError(file, 0, "'classes' must be a sequence");
     std::vector<ClassModel> classes;
     for (const auto& cls : class_nodes) {
       ClassModel model{key.integer(cls, "class", std::numeric_limits<int>::min(), std::numeric_limits<int>::max()),
@@ -231,8 +250,8 @@ class WaveletPoseClassifier final : public PoseClassifier {
         throw core::ParseError(file, 0, "classes must be listed in increasing order");
       }
       const core::FileKey pose_key{file, "classes[" + std::to_string(classes.size()) + "].poses[]."};
-      const cv::FileNode pose_nodes = key.child(cls, "poses");
-      if (!pose_nodes.isSeq()) throw core::ParseError(file, 0, "a class's 'poses' must be a sequence");
+      const YAML::Node pose_nodes = key.child(cls, "poses");
+      if (!pose_nodes.IsSequence()) throw core::ParseError(file, 0, "a class's 'poses' must be a sequence");
       for (const auto& node : pose_nodes) {
         PoseModel pose;
         pose.pose_rad = pose_key.number(node, "pose_rad", 0.0, core::two_pi<double>);
@@ -240,16 +259,16 @@ class WaveletPoseClassifier final : public PoseClassifier {
           pose_key.fail("pose_rad", "of class " + std::to_string(model.object_class) +
                                         " must increase strictly from pose to pose");
         }
-        const cv::Mat mean = pose_key.matrix(node, "mean", CV_32F);
-        const cv::Mat sigma = pose_key.matrix(node, "sigma", CV_32F);
-        const cv::Mat object = pose_key.matrix(node, "object", CV_8U);
-        if (int(mean.total()) != 2 * n || int(sigma.total()) != 2 * n || int(object.total()) != n) {
+        const core::FileMatrix mean = pose_key.matrix(node, "mean", core::FileMatrixElement::f32);
+        const core::FileMatrix sigma = pose_key.matrix(node, "sigma", core::FileMatrixElement::f32);
+        const core::FileMatrix object = pose_key.matrix(node, "object", core::FileMatrixElement::u8);
+        if (mean.data.size() != 2 * n || sigma.data.size() != 2 * n || object.data.size() != n) {
           throw core::ParseError(file, 0, "class " + std::to_string(model.object_class) +
                                               ": a pose's mean, sigma or object has the wrong size");
         }
-        pose.mean.assign(mean.begin<float>(), mean.end<float>());
-        pose.sigma.assign(sigma.begin<float>(), sigma.end<float>());
-        pose.object.assign(object.begin<std::uint8_t>(), object.end<std::uint8_t>());
+        pose.mean.assign(mean.data.begin(), mean.data.end());
+        pose.sigma.assign(sigma.data.begin(), sigma.data.end());
+        pose.object.assign(object.data.begin(), object.data.end());
         const float limit = float(max_feature_abs);
         if (std::any_of(pose.mean.begin(), pose.mean.end(), [&](float v) { return !(std::fabs(v) <= limit); })) {
           pose_key.fail("mean", "must be finite and within +-" + std::to_string(int(max_feature_abs)));

@@ -11,17 +11,15 @@
 
 #include <algorithm>
 #include <cmath>
-#include <cstdio>
 #include <fstream>
 #include <string>
 #include <vector>
 
 #include <Eigen/Core>
-#include <opencv2/core.hpp>
 
 #include "activesense/core/check.hpp"
 #include "activesense/core/error.hpp"
-#include "activesense/core/file_storage.hpp"
+#include "activesense/core/yaml_file.hpp"
 #include "activesense/geometry/intrinsics.hpp"
 
 namespace activesense::geometry {
@@ -60,12 +58,11 @@ inline int distortion_coefficient_count(const std::string& model) {
 /// pinhole form [fx 0 cx; 0 fy cy; 0 0 1], focal lengths that are not positive, an image side
 /// outside [1, 65536], or a coefficient count that does not fit the known distortion model.
 inline CameraInfo load_camera_info(const std::string& file) {
-  return core::read_yaml_file(file, [&](const cv::FileStorage& fs) {
+  return core::read_yaml_file(file, [&](const YAML::Node& root) {
     const core::FileKey key{file, ""};
-    const cv::FileNode root = fs.root();
     CameraInfo info;
     // camera_name may be left out (camera_calibration_parsers takes "" then).
-    if (!root["camera_name"].empty()) info.camera_name = key.text(root, "camera_name");
+    if (key.has(root, "camera_name")) info.camera_name = key.text(root, "camera_name");
     info.intrinsics.width = key.integer(root, "image_width", 1, 1 << 16);
     info.intrinsics.height = key.integer(root, "image_height", 1, 1 << 16);
     const std::vector<double> k = key.numbers(root, "camera_matrix", 3, 3);
@@ -79,7 +76,7 @@ inline CameraInfo load_camera_info(const std::string& file) {
     info.intrinsics.fy = k[4];
     info.intrinsics.cy = k[5];
     // Without a model camera_calibration_parsers assumes plumb_bob, and so does this reader.
-    info.distortion_model = root["distortion_model"].empty() ? "plumb_bob" : key.text(root, "distortion_model", true);
+    info.distortion_model = key.has(root, "distortion_model") ? key.text(root, "distortion_model", true) : "plumb_bob";
     info.distortion = key.numbers(root, "distortion_coefficients", 1, -1);
     const int expected = distortion_coefficient_count(info.distortion_model);
     // ROS leaves D empty for a camera without distortion.
@@ -132,17 +129,9 @@ inline void save_camera_info(const std::string& file, const CameraInfo& info) {
   }
   std::ofstream out(file);
   if (!out) throw core::ParseError(file, 0, "cannot be written");
-  const auto number = [](double v) {  // YAML 1.1 (PyYAML) reads "1e+20" as a string: "1.0e+20"
-    char text[40];
-    std::snprintf(text, sizeof text, "%.17g", v);
-    std::string result(text);
-    const auto exponent = result.find('e');
-    if (exponent != std::string::npos && result.find('.') == std::string::npos) result.insert(exponent, ".0");
-    return result;
-  };
   const auto matrix = [&](const char* key, int rows, int cols, const std::vector<double>& data) {
     out << key << ":\n  rows: " << rows << "\n  cols: " << cols << "\n  data: [";
-    for (std::size_t i = 0; i < data.size(); ++i) out << (i ? ", " : "") << number(data[i]);
+    for (std::size_t i = 0; i < data.size(); ++i) out << (i ? ", " : "") << core::yaml_number(data[i]);
     out << "]\n";
   };
   const auto& k = info.intrinsics;

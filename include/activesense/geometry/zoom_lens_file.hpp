@@ -1,31 +1,26 @@
 #pragma once
 /// \file
-/// A zoom lens calibration table on disk (OpenCV FileStorage, YAML or JSON): width, height and
-/// an N x 6 matrix `table_position_fx_fy_cx_cy_sigma`, one row per calibrated motor position.
+/// A zoom lens calibration table on disk (plain YAML; JSON and OpenCV FileStorage files are read
+/// too, core/yaml_file.hpp): width, height and an N x 6 matrix `table_position_fx_fy_cx_cy_sigma`, one row per calibrated motor position.
 /// The lens calibration tool (examples/calibrate_zoom) writes it, the V4L2 lens reads it, and
 /// recorded runs (adapters/replay) embed the same node per lens.
 
 #include <string>
 #include <vector>
 
-#include <opencv2/core.hpp>
-
 #include "activesense/core/error.hpp"
-#include "activesense/core/file_storage.hpp"
+#include "activesense/core/yaml_file.hpp"
 #include "activesense/geometry/zoom_lens.hpp"
 
 namespace activesense::geometry {
 
-/// Writes width, height and the table into the open map of `fs`.
-inline void write_lens_fields(cv::FileStorage& fs, const ZoomLensModel<double>& lens) {
-  const auto rows = lens.table();
-  cv::Mat table(int(rows.size()), 6, CV_64F);
-  for (int i = 0; i < table.rows; ++i) {
-    const auto& r = rows[std::size_t(i)];
-    const double values[6] = {r.motor_position, r.fx, r.fy, r.cx, r.cy, r.sigma_px};
-    for (int j = 0; j < 6; ++j) table.at<double>(i, j) = values[j];
-  }
-  fs << "width" << lens.width() << "height" << lens.height() << "table_position_fx_fy_cx_cy_sigma" << table;
+/// Writes width, height and the table into the open map of `out`.
+inline void write_lens_fields(YAML::Emitter& out, const ZoomLensModel<double>& lens) {
+  std::vector<double> table;
+  for (const auto& r : lens.table()) table.insert(table.end(), {r.motor_position, r.fx, r.fy, r.cx, r.cy, r.sigma_px});
+  out << YAML::Key << "width" << YAML::Value << lens.width() << YAML::Key << "height" << YAML::Value << lens.height()
+      << YAML::Key << "table_position_fx_fy_cx_cy_sigma" << YAML::Value;
+  core::emit_matrix(out, int(table.size() / 6), 6, core::FileMatrixElement::f64, table);
 }
 
 /// The largest image side a lens file may declare, in pixels.
@@ -35,14 +30,14 @@ inline constexpr int max_lens_image_px = 1 << 16;
 /// the key for a missing or malformed table (checked before it is allocated), an image side
 /// outside [1, max_lens_image_px] or a calibration the model rejects (focal lengths not
 /// increasing, ...). `where` prefixes the keys in messages ("lenses[0].").
-inline ZoomLensModel<double> read_lens_fields(const cv::FileNode& node, const std::string& file,
+inline ZoomLensModel<double> read_lens_fields(const YAML::Node& node, const std::string& file,
                                               const std::string& where = "") {
   const core::FileKey key{file, where};
-  const cv::Mat table = key.matrix(node, "table_position_fx_fy_cx_cy_sigma", CV_64F, 6);
+  const core::FileMatrix table = key.matrix(node, "table_position_fx_fy_cx_cy_sigma", core::FileMatrixElement::f64, 6);
   if (table.rows < 2) key.fail("table_position_fx_fy_cx_cy_sigma", "must have at least 2 rows");
   std::vector<ZoomCalibrationPoint<double>> rows;
-  for (int i = 0; i < table.rows; ++i) {
-    const double* r = table.ptr<double>(i);
+  for (std::size_t i = 0; i < table.data.size(); i += 6) {
+    const double* r = table.data.data() + i;
     rows.push_back({r[0], r[1], r[2], r[3], r[4], r[5]});
   }
   const int width = key.integer(node, "width", 1, max_lens_image_px);
@@ -56,20 +51,22 @@ inline ZoomLensModel<double> read_lens_fields(const cv::FileNode& node, const st
 
 /// Saves a lens calibration as a file of its own (format "activesense-lens", version 1).
 inline void save_lens_calibration(const std::string& file, const ZoomLensModel<double>& lens) {
-  cv::FileStorage fs(file, cv::FileStorage::WRITE);
-  if (!fs.isOpened()) throw core::ParseError(file, 0, "cannot be written");
-  fs << "format" << "activesense-lens" << "format_version" << 1;
-  write_lens_fields(fs, lens);
+  YAML::Emitter out;
+  out << YAML::BeginMap << YAML::Key << "format" << YAML::Value << "activesense-lens" << YAML::Key << "format_version"
+      << YAML::Value << 1;
+  write_lens_fields(out, lens);
+  out << YAML::EndMap;
+  core::write_yaml_file(file, out);
 }
 
 /// Loads a file written by save_lens_calibration(). Throws core::ParseError for a missing,
 /// unreadable or malformed file.
 inline ZoomLensModel<double> load_lens_calibration(const std::string& file) {
-  return core::read_file_storage(file, [&](cv::FileStorage& fs) {
+  return core::read_yaml_file(file, [&](const YAML::Node& root) {
     const core::FileKey key{file, ""};
-    if (key.text(fs.root(), "format") != "activesense-lens") throw core::ParseError(file, 0, "not an activesense-lens file");
-    if (key.number(fs.root(), "format_version", -1e9, 1e9) != 1) throw core::ParseError(file, 0, "format_version must be 1");
-    return read_lens_fields(fs.root(), file);
+    if (key.text(root, "format") != "activesense-lens") throw core::ParseError(file, 0, "not an activesense-lens file");
+    if (key.number(root, "format_version", -1e9, 1e9) != 1) throw core::ParseError(file, 0, "format_version must be 1");
+    return read_lens_fields(root, file);
   });
 }
 

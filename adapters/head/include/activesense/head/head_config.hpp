@@ -2,10 +2,8 @@
 /// \file
 /// The head configuration file: which device drives the paper's tilt and each vergence axis
 /// (section 2.1, Fig. 1), on which serial port, with which direction and zero, and the head's
-/// geometry and limits. OpenCV FileStorage (YAML or JSON), units in the keys:
+/// geometry and limits. Plain YAML (or JSON; core/yaml_file.hpp), units in the keys:
 ///
-///     %YAML:1.0
-///     ---
 ///     format: activesense-head
 ///     format_version: 1
 ///     baseline_m: 0.30
