@@ -50,7 +50,7 @@ def test_coil20_poses_between_the_training_views_and_a_saved_model(tmp_path):
         model = yaml.safe_load(f)
     assert model["format"] == "activesense-wavelet-model" and [c["class"] for c in model["classes"]] == [1, 2]
     pose = model["classes"][0]["poses"][1]
-    assert pose["pose_rad"] == pytest.approx(math.radians(20), abs=1e-15)
+    assert pose["pose_rad"] == pytest.approx(math.radians(20), abs=1e-6)  # trained at a float pose
     cells = (128 >> 3) ** 2
     assert (pose["mean"]["rows"], pose["mean"]["dt"], len(pose["mean"]["data"])) == (2 * cells, "f", 2 * cells)
     assert set(pose["object"]["data"]) <= {0, 1} and pose["object"]["dt"] == "u"
