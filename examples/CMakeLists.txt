@@ -59,14 +59,27 @@ if(ACTIVESENSE_BUILD_TESTS AND TARGET grip_demo)
   activesense_add_exit_status_test("grip_demo with an unknown option ends with 2" grip_demo 2 ARGS --no-such-option)
   activesense_add_exit_status_test("grip_demo with --trials out of range ends with 2" grip_demo 2 ARGS --trials 1)
   activesense_add_exit_status_test("grip_demo with a corrupt --models file says which and ends with 1" grip_demo 1
-                                   ARGS --models corrupt_models SETUP "corrupt_models/classifier.yml=%YAML:1.0\nformat: 7\n"
-                                   MATCH "classifier.yml")
+                                   ARGS --models corrupt_models SETUP "corrupt_models/training.yml=world_seed: [\n"
+                                   MATCH "training.yml")
+  activesense_add_exit_status_test("grip_demo with --ideal time and --processing-s ends with 2" grip_demo 2
+                                   ARGS --ideal time --processing-s 0.16 MATCH "cannot be given with --ideal time")
 endif()
 if(ACTIVESENSE_BUILD_TESTS AND TARGET train_grip)
   activesense_add_exit_status_test("train_grip --version prints the version and ends with 0" train_grip 0
                                    ARGS --version MATCH "ActiveSense")
   activesense_add_exit_status_test("train_grip with a missing --classifier file ends with 1" train_grip 1
                                    ARGS --classifier no_such_classifier.yml MATCH "no_such_classifier.yml")
+  activesense_add_exit_status_test("train_grip with a corrupt --classifier file says which and ends with 1" train_grip 1
+                                   ARGS --classifier bad_classifier.yml SETUP "bad_classifier.yml=format: 7\n"
+                                   MATCH "bad_classifier.yml:0: 'format' must be a string")
+  activesense_add_exit_status_test("train_grip with --ideal time and --processing-s ends with 2" train_grip 2
+                                   ARGS --processing-s 0.1 --ideal head,time MATCH "cannot be given with --ideal time")
+  activesense_add_exit_status_test("train_grip with an unknown --without part ends with 2" train_grip 2
+                                   ARGS --without nothing)
+endif()
+if(ACTIVESENSE_BUILD_TESTS AND TARGET grip_experiment)
+  activesense_add_exit_status_test("grip_experiment with --ideal time and --processing-s ends with 2" grip_experiment 2
+                                   ARGS --ideal time --processing-s 0.0 MATCH "cannot be given with --ideal time")
 endif()
 
 # Smoke tests of the programs: they run, and end with success.
@@ -76,10 +89,10 @@ if(ACTIVESENSE_BUILD_TESTS AND TARGET train_grip)
   set_tests_properties("examples: train_grip runs two rated trials and writes the sample file" PROPERTIES TIMEOUT 300)
 endif()
 if(ACTIVESENSE_BUILD_TESTS AND TARGET grip_experiment)
-  set(name "examples: grip_experiment, 2 series x 2, writes sane JSON figures")
+  set(name "examples: grip_experiment, 2 series x 2, loads train_grip's models and writes sane JSON figures")
   add_test(NAME "${name}"
            COMMAND ${CMAKE_COMMAND} -DPROGRAM=$<TARGET_FILE:grip_experiment>
-                   -DOUT=${CMAKE_CURRENT_BINARY_DIR}/smoke_grip_experiment
+                   -DTRAIN_GRIP=$<TARGET_FILE:train_grip> -DOUT=${CMAKE_CURRENT_BINARY_DIR}/smoke_grip_experiment
                    -P ${CMAKE_CURRENT_SOURCE_DIR}/check_grip_experiment.cmake)
   set_tests_properties("${name}" PROPERTIES TIMEOUT 600)
 endif()

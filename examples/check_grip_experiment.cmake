@@ -1,11 +1,23 @@
 # Runs grip_experiment with a small count and checks its JSON: every key of the issue's form is
 # there, counts are [count, out of] with count <= out of, and the numbers are sane (finite where
-# they must be, within physical ranges) - not that they equal the paper's.
-execute_process(COMMAND ${PROGRAM} --series 2 --per-series 2 --trials 6 --threads 2 --seed 3
-                        --json ${OUT}/figures.json --out ${OUT}
-                RESULT_VARIABLE result)
+# they must be, within physical ranges) - not that they equal the paper's. The models come from
+# TRAIN_GRIP (train_grip) run first with the same settings into a --models folder: the experiment
+# must load them, not train its own.
+file(REMOVE_RECURSE ${OUT}/models)
+execute_process(COMMAND ${TRAIN_GRIP} --seed 3 --trials 6 --object-yaw-deg 0 --models ${OUT}/models
+                        --out ${OUT}/grip_samples.txt
+                RESULT_VARIABLE result OUTPUT_VARIABLE output ERROR_VARIABLE output)
 if(NOT result EQUAL 0)
-  message(FATAL_ERROR "grip_experiment exited with ${result}")
+  message(FATAL_ERROR "train_grip exited with ${result}:\n${output}")
+endif()
+execute_process(COMMAND ${PROGRAM} --series 2 --per-series 2 --trials 6 --threads 2 --seed 3 --models ${OUT}/models
+                        --json ${OUT}/figures.json --out ${OUT}
+                RESULT_VARIABLE result OUTPUT_VARIABLE output ERROR_VARIABLE output)
+if(NOT result EQUAL 0)
+  message(FATAL_ERROR "grip_experiment exited with ${result}:\n${output}")
+endif()
+if(NOT output MATCHES "models: loaded [^\n]*classifier.yml and [^\n]*grip_samples.txt \\(6 rated trials\\)")
+  message(FATAL_ERROR "grip_experiment did not load train_grip's models:\n${output}")
 endif()
 file(READ ${OUT}/figures.json json)
 

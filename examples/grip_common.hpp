@@ -7,15 +7,21 @@
 #include <algorithm>
 #include <cstdio>
 #include <filesystem>
+#include <map>
+#include <optional>
 #include <random>
 #include <string>
 #include <vector>
 
+#include <CLI/CLI.hpp>
+
 #include "activesense/activesense.hpp"
+#include "activesense/core/yaml_file.hpp"
 #include "activesense/sim/devices.hpp"
 #include "activesense/sim/operator.hpp"
 #include "activesense/sim/rating_oracle.hpp"
 #include "activesense/sim/turntable_training.hpp"
+#include "program.hpp"
 
 namespace demo {
 
@@ -129,6 +135,35 @@ struct Without {
   }
 };
 
+// The options of the simulated world and the task that grip_demo, train_grip and grip_experiment
+// share: --processing-s, --ideal and --without. `--ideal time` (lock-step, no processing time)
+// with `--processing-s` contradict each other: a usage error, not one silently overriding the
+// other.
+struct WorldOptions {
+  double processing_s = as::sim::RobotParameters{}.processing_s;
+  std::vector<std::string> ideal_names, without_names;
+
+  /// Adds the three options to `app`; the lifetime of *this must span app.parse().
+  void add_to(CLI::App& app) {
+    CLI::Option* processing =
+        app.add_option("--processing-s", processing_s, processing_help)->check(CLI::Range(0.0, 5.0));
+    app.add_option("--ideal", ideal_names, IdealParts::help)->delimiter(',')->check(CLI::IsMember(IdealParts::names()));
+    app.add_option("--without", without_names, Without::help)->delimiter(',')->check(CLI::IsMember(Without::names()));
+    app.callback([this, processing] {
+      if (ideal().time && processing->count() > 0) {
+        throw CLI::ValidationError("--processing-s", "cannot be given with --ideal time (lock-step: no processing time)");
+      }
+    });
+  }
+  IdealParts ideal() const { return IdealParts::from(ideal_names); }
+  Without without() const { return Without::from(without_names); }
+  /// The processing time, then the ideal parts, applied to `world`.
+  void apply(as::sim::WorldParameters& world) const {
+    world.robot.processing_s = processing_s;
+    ideal().apply(world);
+  }
+};
+
 // The robot's devices for the task.
 inline as::task::TaskDevices devices(as::sim::SimRobot& robot) {
   return {robot.rig(), robot.base(), robot.gripper()};
@@ -197,4 +232,119 @@ inline as::grip::MonteCarloLearner<double> train_grip(const as::sim::WorldParame
   return as::grip::learn_from_trials(report.training);
 }
 
+// The trained models of a `--models` folder: the classifier (classifier.yml), the grip planner's
+// rated trials (grip_samples.txt), and what they were trained with (training.yml: the settings
+// that change the training, and the software version). Models trained with other settings or
+// unknown ones (a folder without training.yml) are never used for a run they were not made for:
+// they are trained again and replace the folder's files, with a message that says why.
+struct TrainedModels {
+  as::classify::WaveletPoseClassifier classifier;
+  as::grip::MonteCarloLearner<double> learner;
+};
+
+using TrainingSettings = std::map<std::string, std::string>;
+
+/// What changes the training of the models for `world` (its seed, the object's yaw, the
+/// processing time and exposure, the calibration errors and judge made ideal, our additions
+/// switched off) with `trials` rated trials from `training_seed`; `classifier`: "turntable"
+/// (trained on the sim's turntable) or the file it was loaded from.
+inline TrainingSettings training_settings(const as::sim::WorldParameters& world, int trials,
+                                          std::uint64_t training_seed, const WorldOptions& options,
+                                          const std::string& classifier = "turntable") {
+  const auto joined = [](std::vector<std::string> names) {
+    std::sort(names.begin(), names.end());
+    names.erase(std::unique(names.begin(), names.end()), names.end());
+    std::string text;
+    for (const auto& name : names) text += (text.empty() ? "" : ",") + name;
+    return text;
+  };
+  return {{"classifier", classifier},
+          {"world_seed", std::to_string(world.seed)},
+          {"training_seed", std::to_string(training_seed)},
+          {"trials", std::to_string(trials)},
+          {"object_yaw_rad", as::core::yaml_number(world.object_pose.yaw_rad)},
+          {"processing_s", as::core::yaml_number(world.robot.processing_s)},
+          {"exposure_s", as::core::yaml_number(world.render.exposure_s)},
+          {"ideal", joined(options.ideal_names)},
+          {"without", joined(options.without_names)},
+          {"software_version", program::version_text()}};
+}
+
+/// The differences of `found` from `wanted`, as "trials 30, not 12; ..."; empty when they agree.
+inline std::string settings_difference(const TrainingSettings& found, const TrainingSettings& wanted) {
+  std::string result;
+  for (const auto& [key, value] : wanted) {
+    const auto it = found.find(key);
+    const std::string difference =
+        it == found.end() ? key + " not recorded"
+        : it->second != value ? key + " " + (it->second.empty() ? "none" : it->second) + ", not " +
+                                    (value.empty() ? "none" : value)
+                              : "";
+    if (!difference.empty()) result += (result.empty() ? "" : "; ") + difference;
+  }
+  return result;
+}
+
+/// The models in `folder` when they were trained with `settings`; nothing (and a message that
+/// says why) when the folder has none, or models trained with other or unknown settings. A file
+/// of the folder that cannot be read (training.yml, a model) is a core::ParseError naming it.
+inline std::optional<TrainedModels> find_trained(const std::string& folder, const TrainingSettings& settings) {
+  namespace fs = std::filesystem;
+  const std::string classifier_file = folder + "/classifier.yml", samples_file = folder + "/grip_samples.txt",
+                    settings_file = folder + "/training.yml";
+  if (folder.empty()) return std::nullopt;
+  const bool have_models = fs::exists(classifier_file) && fs::exists(samples_file);
+  std::string difference = "no training.yml: the settings they were trained with are unknown";
+  if (fs::exists(settings_file)) {
+    const TrainingSettings found = as::core::read_yaml_file(settings_file, [&](const YAML::Node& root) {
+      if (!root.IsMap()) throw as::core::ParseError(settings_file, 0, "must be a map of settings");
+      TrainingSettings result;
+      for (const auto& entry : root) {
+        if (!entry.first.IsScalar() || !entry.second.IsScalar()) {
+          throw as::core::ParseError(settings_file, 0, "settings must be strings");
+        }
+        result[entry.first.Scalar()] = entry.second.Scalar();
+      }
+      return result;
+    });
+    difference = settings_difference(found, settings);
+  }
+  if (!have_models) return std::nullopt;
+  if (!difference.empty()) {
+    std::printf("models: %s were trained with other settings (%s): training again\n", folder.c_str(),
+                difference.c_str());
+    return std::nullopt;
+  }
+  TrainedModels models;
+  models.classifier.load(classifier_file);
+  models.learner = as::grip::load_learner<double>(samples_file);
+  std::printf("models: loaded %s and %s (%zu rated trials)\n", classifier_file.c_str(), samples_file.c_str(),
+              models.learner.episodes().size());
+  return models;
+}
+
+/// Saves `models` and the `settings` they were trained with into `folder` (created if missing).
+inline void save_trained(const std::string& folder, const TrainingSettings& settings, const TrainedModels& models) {
+  std::filesystem::create_directories(folder);
+  models.classifier.save(folder + "/classifier.yml");
+  as::grip::save_learner(models.learner, folder + "/grip_samples.txt");
+  YAML::Emitter out;
+  out << YAML::BeginMap;
+  for (const auto& [key, value] : settings) out << YAML::Key << key << YAML::Value << YAML::DoubleQuoted << value;
+  out << YAML::EndMap;
+  as::core::write_yaml_file(folder + "/training.yml", out);
+}
+
+/// The models of find_trained(folder, settings), else train_classifier(classifier) and
+/// train_learner(classifier), saved into `folder` with the settings (`folder` empty: not saved).
+template <typename TrainClassifier, typename TrainLearner>
+TrainedModels load_or_train(const std::string& folder, const TrainingSettings& settings,
+                            TrainClassifier&& train_classifier, TrainLearner&& train_learner) {
+  if (auto found = find_trained(folder, settings)) return std::move(*found);
+  TrainedModels models;
+  train_classifier(models.classifier);
+  models.learner = train_learner(models.classifier);
+  if (!folder.empty()) save_trained(folder, settings, models);
+  return models;
+}
 }  // namespace demo

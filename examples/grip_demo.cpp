@@ -31,7 +31,6 @@ int run(int argc, char** argv) {
   double object_yaw_deg = 30.0;
   bool fixed_zoom = false, trace = false;
   int trials = 30;
-  double processing_s = as::sim::RobotParameters{}.processing_s;
   std::string models, out = "grip_demo_report";
   app.add_option("--seed", seed, "random seed of the world");
   app.add_option("--start", start, "the robot's start pose x_m,y_m,yaw_deg (the object is at the origin)")
@@ -42,12 +41,8 @@ int run(int argc, char** argv) {
   app.add_option("--models", models, "folder to load the trained models from, or to save them to");
   app.add_option("--out", out, "the report folder");
   app.add_flag("--trace", trace, "print every frame: phase, estimate, focal lengths, tracker positions, joints");
-  app.add_option("--processing-s", processing_s, demo::processing_help)->check(CLI::Range(0.0, 5.0));
-  std::vector<std::string> ideal;
-  app.add_option("--ideal", ideal, demo::IdealParts::help)->delimiter(',')->check(CLI::IsMember(demo::IdealParts::names()));
-  std::vector<std::string> without_names;
-  app.add_option("--without", without_names, demo::Without::help)
-      ->delimiter(',')->check(CLI::IsMember(demo::Without::names()));
+  demo::WorldOptions options;
+  options.add_to(app);
   if (const auto status = program::parse(app, argc, argv)) return *status;
   const auto wall_start = std::chrono::steady_clock::now();
 
@@ -55,47 +50,30 @@ int run(int argc, char** argv) {
   world.seed = seed;
   world.robot_start = {start[0], start[1], as::core::deg_to_rad(start[2])};
   world.object_pose = {0.0, 0.0, as::core::deg_to_rad(object_yaw_deg)};
-  world.robot.processing_s = processing_s;
-  const auto ideal_parts = demo::IdealParts::from(ideal);
-  ideal_parts.apply(world);
-  const auto without = demo::Without::from(without_names);
+  options.apply(world);
+  const auto ideal_parts = options.ideal();
+  const auto without = options.without();
   auto parameters = demo::task_parameters(world, without);
   parameters.vision.zoom_planning = !fixed_zoom;
   fs::create_directories(out);
 
-  // 1. The pose classifier, trained on the turntable (the paper's section 3.1).
-  as::classify::WaveletPoseClassifier classifier;
-  const std::string classifier_file = models.empty() ? "" : models + "/classifier.yml";
-  const std::string samples_file = models.empty() ? "" : models + "/grip_samples.txt";
-  if (!classifier_file.empty() && fs::exists(classifier_file)) {
-    classifier.load(classifier_file);
-    std::printf("classifier: loaded %s\n", classifier_file.c_str());
-  } else {
-    const auto views = demo::turntable_views(world, parameters);
-    classifier.train(views);
-    std::printf("classifier: trained on %zu turntable views (every 10 degrees, 3 backgrounds, 2 lightings)\n", views.size());
-    if (!classifier_file.empty()) {
-      fs::create_directories(models);
-      classifier.save(classifier_file);
-    }
-  }
-
-  // 2. The grip planner, trained with the rating oracle (section 3.1).
-  as::grip::MonteCarloLearner<double> learner;
-  if (!samples_file.empty() && fs::exists(samples_file)) {
-    learner = as::grip::load_learner<double>(samples_file);
-    std::printf("grip planner: loaded %zu trials from %s\n", learner.episodes().size(), samples_file.c_str());
-    if (app.count("--trials") != 0) {
-      std::printf("grip planner: --trials does not change the loaded models (nor do --seed and --ideal, which change "
-                  "the run): delete %s or use another --models folder to train again\n",
-                  models.c_str());
-    }
-  } else {
-    std::printf("grip planner: training, %d trials rated by the oracle\n", trials);
-    learner = demo::train_grip(world, classifier, trials, seed + 100, true, trace, ideal_parts.judge_parameters(),
-                               ideal_parts.click, without);
-    if (!samples_file.empty()) as::grip::save_learner(learner, samples_file);
-  }
+  // 1. The pose classifier, trained on the turntable, and 2. the grip planner, trained with the
+  // rating oracle (the paper's section 3.1); loaded from --models when trained there alike.
+  const demo::TrainedModels trained = demo::load_or_train(
+      models, demo::training_settings(world, trials, seed + 100, options),
+      [&](as::classify::WaveletPoseClassifier& c) {
+        const auto views = demo::turntable_views(world, parameters);
+        c.train(views);
+        std::printf("classifier: trained on %zu turntable views (every 10 degrees, 3 backgrounds, 2 lightings)\n",
+                    views.size());
+      },
+      [&](const as::classify::WaveletPoseClassifier& c) {
+        std::printf("grip planner: training, %d trials rated by the oracle\n", trials);
+        return demo::train_grip(world, c, trials, seed + 100, true, trace, ideal_parts.judge_parameters(),
+                                ideal_parts.click, without);
+      });
+  const auto& classifier = trained.classifier;
+  const auto& learner = trained.learner;
   std::printf("grip planner: kernel width %.1f deg\n", as::core::rad_to_deg(learner.parameters().kernel.width_rad));
 
   // 3. The gripping run.

@@ -317,48 +317,28 @@ int run(int argc, char** argv) {
   app.add_option("--models", models, "folder to load the trained models from, or to save them to");
   app.add_option("--json", json, "write the figures as JSON");
   app.add_option("--out", out, "folder for experiments.csv and figure8.png");
-  double processing_s = as::sim::RobotParameters{}.processing_s;
-  app.add_option("--processing-s", processing_s, demo::processing_help)->check(CLI::Range(0.0, 5.0));
-  std::vector<std::string> ideal_names;
-  app.add_option("--ideal", ideal_names, demo::IdealParts::help)
-      ->delimiter(',')
-      ->check(CLI::IsMember(demo::IdealParts::names()));
-  std::vector<std::string> without_names;
-  app.add_option("--without", without_names, demo::Without::help)
-      ->delimiter(',')
-      ->check(CLI::IsMember(demo::Without::names()));
+  demo::WorldOptions options;
+  options.add_to(app);
   if (const auto status = program::parse(app, argc, argv)) return *status;
-  const auto ideal = demo::IdealParts::from(ideal_names);
-  const auto without = demo::Without::from(without_names);
+  const auto ideal = options.ideal();
+  const auto without = options.without();
   const auto wall_start = std::chrono::steady_clock::now();
 
   // Training (section 3.1), once for all experiments.
   as::sim::WorldParameters world;
-  world.robot.processing_s = processing_s;
-  ideal.apply(world);
+  options.apply(world);
   const as::sim::WorldParameters experiment_world = world;
   world.seed = seed;
   const auto parameters = demo::task_parameters(world, without);
-  as::classify::WaveletPoseClassifier classifier;
-  const std::string classifier_file = models.empty() ? "" : models + "/classifier.yml";
-  const std::string samples_file = models.empty() ? "" : models + "/grip_samples.txt";
-  if (!classifier_file.empty() && fs::exists(classifier_file)) {
-    classifier.load(classifier_file);
-  } else {
-    classifier.train(demo::turntable_views(world, parameters));
-    if (!classifier_file.empty()) {
-      fs::create_directories(models);
-      classifier.save(classifier_file);
-    }
-  }
-  as::grip::MonteCarloLearner<double> learner;
-  if (!samples_file.empty() && fs::exists(samples_file)) {
-    learner = as::grip::load_learner<double>(samples_file);
-  } else {
-    learner = demo::train_grip(world, classifier, trials, seed + 100, false, false, ideal.judge_parameters(),
-                               ideal.click, without);
-    if (!samples_file.empty()) as::grip::save_learner(learner, samples_file);
-  }
+  const demo::TrainedModels trained = demo::load_or_train(
+      models, demo::training_settings(world, trials, seed + 100, options),
+      [&](as::classify::WaveletPoseClassifier& c) { c.train(demo::turntable_views(world, parameters)); },
+      [&](const as::classify::WaveletPoseClassifier& c) {
+        return demo::train_grip(world, c, trials, seed + 100, false, false, ideal.judge_parameters(), ideal.click,
+                                without);
+      });
+  const auto& classifier = trained.classifier;
+  const auto& learner = trained.learner;
   const auto policy = learner.policy();
   const double training_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
   std::printf("training: %zu grip trials, %.1f s\n", learner.episodes().size(), training_s);
@@ -468,10 +448,10 @@ int run(int argc, char** argv) {
     fs << "experiments" << experiments << "seed" << int(seed) << "series" << series << "per_series" << per_series
        << "threads" << threads;
     fs << "ideal" << "[";  // the parts of the world made ideal (--ideal)
-    for (const auto& part : ideal_names) fs << part;
+    for (const auto& part : options.ideal_names) fs << part;
     fs << "]";
     fs << "without" << "[";  // our additions switched off (--without)
-    for (const auto& part : without_names) fs << part;
+    for (const auto& part : options.without_names) fs << part;
     fs << "]";
     fs << "early_loss" << "{";
     write_count(fs, "fixed_zoom", early_fixed, fixed);
