@@ -47,7 +47,7 @@ set(ACTIVESENSE_DATA_DIR "${_activesense_default_data}" CACHE PATH
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc imgcodecs)
 find_package(Boost 1.71 REQUIRED)  # header-only: Boost.Math (chi-square quantiles)
-find_package(yaml-cpp 0.6 REQUIRED)  # the project's YAML files (core/yaml_file.hpp)
+find_package(yaml-cpp 0.7 REQUIRED)  # the project's YAML files (core/yaml_file.hpp)
 
 # --- the header-only library --------------------------------------------------------------
 add_library(activesense INTERFACE)

@@ -309,7 +309,13 @@ inline std::optional<TrainedModels> find_trained(const std::string& folder, cons
     });
     difference = settings_difference(found, settings);
   }
-  if (!have_models) return std::nullopt;
+  if (!have_models) {
+    if (fs::exists(classifier_file) || fs::exists(samples_file)) {
+      std::printf("models: %s holds one of classifier.yml and grip_samples.txt, not both: training again\n",
+                  folder.c_str());
+    }
+    return std::nullopt;
+  }
   if (!difference.empty()) {
     std::printf("models: %s were trained with other settings (%s): training again\n", folder.c_str(),
                 difference.c_str());
@@ -326,6 +332,7 @@ inline std::optional<TrainedModels> find_trained(const std::string& folder, cons
 /// Saves `models` and the `settings` they were trained with into `folder` (created if missing).
 inline void save_trained(const std::string& folder, const TrainingSettings& settings, const TrainedModels& models) {
   std::filesystem::create_directories(folder);
+  std::filesystem::remove(folder + "/training.yml");  // no old settings beside half-written models
   models.classifier.save(folder + "/classifier.yml");
   as::grip::save_learner(models.learner, folder + "/grip_samples.txt");
   YAML::Emitter out;

@@ -1,7 +1,8 @@
 // train_grip: the grip-training phase of section 3.1 alone, in the simulated world. The robot
 // stands in front of the object, classifies its pose, moves around it by a random amount, and
 // the rating oracle (the paper's human judge) rates the result 0..10; the trials are saved as a
-// sample file (grip/sample_file.hpp) that grip_demo --models loads.
+// sample file (grip/sample_file.hpp), and with --models DIR as the models grip_demo --models DIR
+// loads.
 //
 //   train_grip [--seed N] [--trials N] [--object-yaw-deg D] [--classifier FILE] [--out FILE]
 //              [--models DIR] [--trace]

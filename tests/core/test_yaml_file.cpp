@@ -70,6 +70,13 @@ TEST_CASE("YAML files on which OpenCV's parser never returned are read or refuse
   // yaml-cpp 0.7's LoadAll never returned on this one (a stray ',' before the document).
   CHECK_THAT(read_a("stray_comma.yml", ",%YAMLmatri\n   rows: 1 0000\n   colc: 6\n   dt: d\nd t  aa: [ 2, 500, 500]\n"),
              Catch::Contains("starts a second document"));
+  // Aliases: one aliased matrix in many poses would make a small file claim gigabytes.
+  CHECK_THAT(read_a("alias.yml", "m: &m [1, 2]\na: 1\nposes:\n  - {mean: *m}\n  - {mean: *m}\n"),
+             Catch::Contains(":4: holds an alias"));
+  // A key twice in one map: yaml-cpp would take the first, PyYAML the last.
+  CHECK_THAT(read_a("repeated.yml", "a: 1\nb: 2\na: 3\n"), Catch::Contains(":3: repeats the key 'a' in one map"));
+  CHECK_THAT(read_a("repeated_inner.yml", "a: 1\nm: {x: 1, y: [{x: 2}], x: 3}\n"), Catch::Contains("repeats the key 'x'"));
+  CHECK(read_a("same_key_elsewhere.yml", "a: 1\nm: {a: 2}\nn: [{a: 3}, {a: 4}]\n") == "1");
   // Deep nesting is bounded (YAML::DeepRecursion).
   CHECK_THAT(read_a("deep.yml", std::string(100000, '[')), Catch::Contains("malformed"));
 }
@@ -129,6 +136,11 @@ TEST_CASE("file keys: numbers are plain scalars, finite and in range, and text i
   CHECK(x("x: !!float 2") == std::to_string(2.0));
   CHECK_THAT(x("x: \"5\""), Catch::Contains("'x' must be a number"));  // a quoted string
   CHECK_THAT(x("x: 0x10"), Catch::Contains("must be a number, got '0x10'"));
+  CHECK_THAT(x("x: 010"), Catch::Contains("must be a number, got '010'"));  // 10 or, in PyYAML, 8
+  CHECK(x("x: 0.25") == std::to_string(0.25));
+  CHECK(x("x: 1e-400") == std::to_string(0.0));  // below a double's range: 0, as strtod and PyYAML
+  CHECK_THAT(x("x: nan"), Catch::Contains("must be a number, got 'nan'"));  // YAML's NaN is .nan
+  CHECK_THAT(x("x: Infinity"), Catch::Contains("must be a number, got 'Infinity'"));
   CHECK_THAT(x("x: 1.5abc"), Catch::Contains("must be a number"));
   CHECK_THAT(x("x: --1"), Catch::Contains("must be a number"));
   CHECK_THAT(x("x: [1]"), Catch::Contains("must be a number"));
@@ -148,6 +160,7 @@ TEST_CASE("file keys: numbers are plain scalars, finite and in range, and text i
     return with_key(yaml, [](const FileKey& key, const YAML::Node& root) { return key.text(root, "x", true); });
   };
   CHECK(text("x: /dev/ttyUSB0") == "/dev/ttyUSB0");
+  CHECK(text("x: nan") == "nan");  // a word, not a number
   CHECK(text("x: \"a: b\"") == "a: b");
   CHECK(text("x: \"12\"") == "12");
   CHECK_THAT(text("x: 12"), Catch::Contains("'x' must be a string"));  // a number

@@ -17,13 +17,16 @@
 
 #include <cfloat>
 #include <charconv>
+#include <cctype>
 #include <cmath>
 #include <cstddef>
 #include <cstdio>
+#include <cstdlib>
 #include <exception>
 #include <algorithm>
 #include <fstream>
 #include <limits>
+#include <set>
 #include <sstream>
 #include <string>
 #include <utility>
@@ -46,31 +49,77 @@ namespace detail {
 /// The 1-based line of a parser's mark, 0 when it has none.
 inline std::size_t line_of(const YAML::Mark& mark) { return mark.is_null() ? 0 : std::size_t(mark.line) + 1; }
 
-/// Parser events, ignored but for where the last document started.
-class DocumentStarts : public YAML::EventHandler {
+/// What the parser reports of a document that the readers must not see: where the last
+/// document started, the first alias (`*name`: the project's files hold none, and an aliased
+/// matrix repeated in a thousand poses makes a small file claim gigabytes), and the first key
+/// repeated within a map (yaml-cpp's lookup takes the first, PyYAML the last).
+class DocumentCheck : public YAML::EventHandler {
  public:
-  YAML::Mark last;
-  void OnDocumentStart(const YAML::Mark& mark) override { last = mark; }
+  YAML::Mark last_document, first_alias, first_repeated_key;
+  std::string repeated_key;
+
+  void OnDocumentStart(const YAML::Mark& mark) override {
+    last_document = mark;
+    nodes_.clear();
+  }
   void OnDocumentEnd() override {}
-  void OnNull(const YAML::Mark&, YAML::anchor_t) override {}
-  void OnAlias(const YAML::Mark&, YAML::anchor_t) override {}
-  void OnScalar(const YAML::Mark&, const std::string&, YAML::anchor_t, const std::string&) override {}
-  void OnSequenceStart(const YAML::Mark&, const std::string&, YAML::anchor_t, YAML::EmitterStyle::value) override {}
-  void OnSequenceEnd() override {}
-  void OnMapStart(const YAML::Mark&, const std::string&, YAML::anchor_t, YAML::EmitterStyle::value) override {}
-  void OnMapEnd() override {}
+  void OnNull(const YAML::Mark&, YAML::anchor_t) override { node(); }
+  void OnAlias(const YAML::Mark& mark, YAML::anchor_t) override {
+    if (first_alias.is_null()) first_alias = mark;
+    node();
+  }
+  void OnScalar(const YAML::Mark& mark, const std::string&, YAML::anchor_t, const std::string& value) override {
+    if (node() && !nodes_.back().keys.insert(value).second && first_repeated_key.is_null()) {
+      first_repeated_key = mark;
+      repeated_key = value;
+    }
+  }
+  void OnSequenceStart(const YAML::Mark&, const std::string&, YAML::anchor_t, YAML::EmitterStyle::value) override {
+    node();
+    nodes_.push_back({false, true, {}});
+  }
+  void OnSequenceEnd() override { nodes_.pop_back(); }
+  void OnMapStart(const YAML::Mark&, const std::string&, YAML::anchor_t, YAML::EmitterStyle::value) override {
+    node();
+    nodes_.push_back({true, true, {}});
+  }
+  void OnMapEnd() override { nodes_.pop_back(); }
+
+ private:
+  struct Collection {
+    bool map;
+    bool at_key;  // a map's next node is a key
+    std::set<std::string> keys;
+  };
+  // A node in the innermost collection; whether it is a map's key.
+  bool node() {
+    if (nodes_.empty() || !nodes_.back().map) return false;
+    const bool key = nodes_.back().at_key;
+    nodes_.back().at_key = !key;
+    return key;
+  }
+  std::vector<Collection> nodes_;
 };
 
-/// The line where a second document of `text` starts, 0 when it holds at most one. The parser
-/// is asked for two documents and no more: yaml-cpp 0.7's YAML::LoadAll never returns on some
-/// malformed input (a stray ',' before a document makes every further call report one more,
-/// without reading on: tests/fuzz/corpus/lens_file/hang_load_all_stray_comma.yml).
-inline std::size_t second_document_line(const std::string& text) {
+/// The checks of DocumentCheck on the first document of `text`, and where a second one starts
+/// (its line, 0 when there is none). The parser is asked for two documents and no more:
+/// yaml-cpp 0.7's YAML::LoadAll never returns on some malformed input (a stray ',' before a
+/// document makes every further call report one more, without reading on:
+/// tests/fuzz/corpus/lens_file/hang_load_all_stray_comma.yml).
+struct DocumentFindings {
+  std::size_t second_document_line = 0;
+  DocumentCheck first;
+};
+inline DocumentFindings check_document(const std::string& text) {
   std::istringstream in(text);
   YAML::Parser parser(in);
-  DocumentStarts events;
-  if (!parser.HandleNextDocument(events) || !parser.HandleNextDocument(events)) return 0;
-  return std::max<std::size_t>(line_of(events.last), 1);
+  DocumentFindings findings;
+  if (!parser.HandleNextDocument(findings.first)) return findings;
+  DocumentCheck second;
+  if (parser.HandleNextDocument(second)) {
+    findings.second_document_line = std::max<std::size_t>(line_of(second.last_document), 1);
+  }
+  return findings;
 }
 
 }  // namespace detail
@@ -78,8 +127,8 @@ inline std::size_t second_document_line(const std::string& text) {
 /// Parses the YAML (or JSON) file `file` and returns read(root), root a const YAML::Node (null
 /// for an empty file). A core::ParseError from `read` passes unchanged; a file that cannot be
 /// opened, that does not parse (with the parser's line), that holds more than one document (a
-/// file OpenCV's FileStorage::APPEND wrote to), and any other exception of `read` become a
-/// ParseError(file, line, reason).
+/// file OpenCV's FileStorage::APPEND wrote to), an alias or a key twice in one map, and any other
+/// exception of `read` become a ParseError(file, line, reason).
 template <typename Read>
 auto read_yaml_file(const std::string& file, Read&& read) {
   std::ifstream in(file, std::ios::binary);
@@ -88,8 +137,16 @@ auto read_yaml_file(const std::string& file, Read&& read) {
   content << in.rdbuf();
   const std::string text = content.str();
   try {
-    if (const std::size_t line = detail::second_document_line(text); line != 0) {
-      throw ParseError(file, line, "starts a second document: a file holds one");
+    const detail::DocumentFindings findings = detail::check_document(text);
+    if (!findings.first.first_alias.is_null()) {
+      throw ParseError(file, detail::line_of(findings.first.first_alias), "holds an alias (*name): not supported");
+    }
+    if (!findings.first.first_repeated_key.is_null()) {
+      throw ParseError(file, detail::line_of(findings.first.first_repeated_key),
+                       "repeats the key '" + findings.first.repeated_key + "' in one map");
+    }
+    if (findings.second_document_line != 0) {
+      throw ParseError(file, findings.second_document_line, "starts a second document: a file holds one");
     }
     const YAML::Node root = YAML::Load(text);
     return std::forward<Read>(read)(root);
@@ -146,6 +203,7 @@ inline void write_yaml_file(const std::string& file, const YAML::Emitter& out) {
   if (!out.good()) throw ParseError(file, 0, "cannot be written: " + out.GetLastError());
   std::ofstream stream(file, std::ios::binary);
   stream << out.c_str() << '\n';
+  stream.close();  // the last bytes reach the disk here: a full disk fails here
   if (!stream) throw ParseError(file, 0, "cannot be written");
 }
 
@@ -269,11 +327,14 @@ struct FileKey {
       result = std::numeric_limits<double>::quiet_NaN();
       return true;
     }
-    if (text.empty() || text[0] == '-' || text[0] == '+') return false;
+    // Decimal only: a digit or '.' first (from_chars would take "nan", "inf", "Infinity"), and
+    // no leading zero before a digit ("010": 10 in YAML 1.2, 8 in PyYAML's YAML 1.1).
+    if (text.empty() || !(std::isdigit(static_cast<unsigned char>(text[0])) || text[0] == '.')) return false;
+    if (text.size() > 1 && text[0] == '0' && std::isdigit(static_cast<unsigned char>(text[1]))) return false;
     const char* end = text.data() + text.size();
     const auto [stop, error] = std::from_chars(text.data(), end, result);
     if (stop != end || error == std::errc::invalid_argument) return false;
-    if (error == std::errc::result_out_of_range) result = infinity;
+    if (error == std::errc::result_out_of_range) result = std::strtod(text.c_str(), nullptr);  // 0 or inf
     if (negative) result = -result;
     return true;
   }
