@@ -55,7 +55,8 @@ inline std::size_t line_of(const YAML::Mark& mark) { return mark.is_null() ? 0 :
 /// repeated within a map (yaml-cpp's lookup takes the first, PyYAML the last).
 class DocumentCheck : public YAML::EventHandler {
  public:
-  YAML::Mark last_document, first_alias, first_repeated_key;
+  YAML::Mark last_document = YAML::Mark::null_mark(), first_alias = YAML::Mark::null_mark(),
+             first_repeated_key = YAML::Mark::null_mark();
   std::string repeated_key;
 
   void OnDocumentStart(const YAML::Mark& mark) override {
