@@ -56,6 +56,7 @@ int run(int argc, char** argv) {
   trained.learner = demo::train_grip(world, trained.classifier, trials, seed + 100, true, trace,
                                      ideal.judge_parameters(), ideal.click, without);
   const auto& learner = trained.learner;
+  if (const auto folder = std::filesystem::path(out).parent_path(); !folder.empty()) std::filesystem::create_directories(folder);
   as::grip::save_learner(learner, out);
   if (!models.empty()) {
     const std::string source = classifier_file.empty() ? "turntable" : std::filesystem::absolute(classifier_file).string();
