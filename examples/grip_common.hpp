@@ -65,25 +65,32 @@ inline constexpr const char* processing_help =
     "the task computer's time per frame: its commands act that much later, frames meanwhile are dropped "
     "(0.16: the paper's 6 estimates per second)";
 
-// The parts of the simulated world a program makes ideal (`--ideal head,lens,time,operator,judge`),
-// to tell what the world costs from what the method does (docs/sim.md): the head's and lenses'
-// calibration error, the task computer's processing time and the exposure's motion blur, the
-// operator's click error, the judge's noise, biases and wrong ratings.
+// The parts of the simulated world a program makes ideal (`--ideal
+// head,lens,time,light,operator,judge`), to tell what the world costs from what the method does
+// (docs/sim.md): the head's and lenses' calibration error, the task computer's processing time and
+// the exposure's motion blur, the room's light and the auto-exposure, the operator's click error,
+// the judge's noise, biases and wrong ratings.
 struct IdealParts {
-  bool head = false, lens = false, time = false, click = false, judge = false;
+  bool head = false, lens = false, time = false, light = false, click = false, judge = false;
 
   static constexpr const char* help =
       "parts of the world made ideal: head and lens (no calibration error), time (lock-step: no processing time, "
-      "no motion blur), operator (no click error), judge (the oracle without noise, biases or wrong ratings)";
-  static std::vector<std::string> names() { return {"head", "lens", "time", "operator", "judge"}; }
+      "no motion blur), light (a headlight on each camera and a fixed exposure instead of the room's lamps and "
+      "window, shadows, highlights and auto-exposure), operator (no click error), judge (the oracle without noise, "
+      "biases or wrong ratings)";
+  static std::vector<std::string> names() { return {"head", "lens", "time", "light", "operator", "judge"}; }
 
   static IdealParts from(const std::vector<std::string>& parts) {
     const auto has = [&](const char* part) { return std::find(parts.begin(), parts.end(), part) != parts.end(); };
-    return {has("head"), has("lens"), has("time"), has("operator"), has("judge")};
+    return {has("head"), has("lens"), has("time"), has("light"), has("operator"), has("judge")};
   }
   void apply(as::sim::WorldParameters& world) const {
     if (head) world.head_error = as::sim::HeadCalibrationError::ideal();
     if (lens) world.lens_error = as::sim::LensCalibrationError::ideal();
+    if (light) {
+      world.lighting = as::sim::LightingParameters::headlight();
+      world.render.auto_exposure = as::sim::AutoExposure::fixed();
+    }
     if (time) {
       world.robot.processing_s = 0.0;
       world.render.exposure_s = 0.0;
@@ -100,16 +107,17 @@ struct IdealParts {
 // docs/paper_map.md lists them with their parameters.
 struct Without {
   bool confirm = false, height = false, turn = false, recentre = false, refresh = false, search = false,
-       texture = false, visibility = false;
+       shading = false, texture = false, visibility = false;
 
   static constexpr const char* help =
       "our additions switched off (all: every one of these): confirm (relocations confirmed by the right image), "
       "height (relocations at the selected height), turn (the circle's recentring with the turned surface point), "
       "recentre (the templates re-taken while circling), refresh "
-      "(templates re-taken when their match drops), search (the classification searched over shifts), texture "
-      "(the zoom's texture limit), visibility (the zoom's visibility floor)";
+      "(templates re-taken when their match drops), search (the classification searched over shifts), shading "
+      "(the classifier's features normalised against shading), texture (the zoom's texture limit), visibility "
+      "(the zoom's visibility floor)";
   static std::vector<std::string> names() {
-    return {"all", "confirm", "height", "turn", "recentre", "refresh", "search", "texture", "visibility"};
+    return {"all", "confirm", "height", "turn", "recentre", "refresh", "search", "shading", "texture", "visibility"};
   }
 
   static Without from(const std::vector<std::string>& parts) {
@@ -117,8 +125,13 @@ struct Without {
       return std::find(parts.begin(), parts.end(), part) != parts.end() ||
              std::find(parts.begin(), parts.end(), "all") != parts.end();
     };
-    return {has("confirm"), has("height"),  has("turn"),    has("recentre"),
-            has("refresh"), has("search"), has("texture"), has("visibility")};
+    return {has("confirm"), has("height"),  has("turn"),    has("recentre"),  has("refresh"),
+            has("search"),  has("shading"), has("texture"), has("visibility")};
+  }
+  as::classify::WaveletClassifierParameters classifier() const {
+    as::classify::WaveletClassifierParameters p;
+    if (shading) p.normalise_shading = false;
+    return p;
   }
   void apply(as::task::GrippingTaskParameters& p) const {
     if (confirm) p.confirm_relocation = false;
@@ -134,6 +147,17 @@ struct Without {
     if (visibility) p.vision.planner.min_visibility = 0.0;
   }
 };
+
+// The classifier `without` asks for (the paper's features with `shading`), trained on the
+// turntable views; returns their number.
+inline std::size_t train_classifier(as::classify::WaveletPoseClassifier& classifier,
+                                    const as::sim::WorldParameters& world_parameters,
+                                    const as::task::GrippingTaskParameters& task, const Without& without) {
+  const auto views = turntable_views(world_parameters, task);
+  classifier = as::classify::WaveletPoseClassifier(without.classifier());
+  classifier.train(views);
+  return views.size();
+}
 
 // The options of the simulated world and the task that grip_demo, train_grip and grip_experiment
 // share: --processing-s, --ideal and --without. `--ideal time` (lock-step, no processing time)

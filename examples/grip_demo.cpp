@@ -5,7 +5,7 @@
 //
 //   grip_demo [--seed N] [--start x,y,yaw_deg] [--object-yaw-deg D] [--fixed-zoom]
 //             [--trials N] [--models DIR] [--out DIR] [--trace] [--processing-s S]
-//             [--ideal head,lens,time,operator,judge] [--without confirm,height,...|all]
+//             [--ideal head,lens,time,light,operator,judge] [--without confirm,height,...|all]
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
@@ -62,10 +62,9 @@ int run(int argc, char** argv) {
   const demo::TrainedModels trained = demo::load_or_train(
       models, demo::training_settings(world, trials, seed + 100, options),
       [&](as::classify::WaveletPoseClassifier& c) {
-        const auto views = demo::turntable_views(world, parameters);
-        c.train(views);
-        std::printf("classifier: trained on %zu turntable views (every 10 degrees, 3 backgrounds, 2 lightings)\n",
-                    views.size());
+        const std::size_t views = demo::train_classifier(c, world, parameters, without);
+        std::printf("classifier: trained on %zu turntable views (every 10 degrees, 3 turns of the table, 2 gains)\n",
+                    views);
       },
       [&](const as::classify::WaveletPoseClassifier& c) {
         std::printf("grip planner: training, %d trials rated by the oracle\n", trials);

@@ -9,7 +9,7 @@
 //
 //   grip_experiment [--series 12] [--per-series 10] [--seed 1] [--threads N] [--trials 30]
 //                   [--models DIR] [--json FILE] [--out DIR] [--processing-s S]
-//                   [--ideal head,lens,time,operator,judge] [--without confirm,height,...|all]
+//                   [--ideal head,lens,time,light,operator,judge] [--without confirm,height,...|all]
 //
 // Runs are independent and seeded from (seed, series, run, attempt): the results are the same
 // whatever the thread count.
@@ -198,7 +198,20 @@ void write_world(cv::FileStorage& fs, const as::sim::WorldParameters& w, const a
   const auto& v = w.render;
   fs << "render" << "{" << "frame_period_s" << v.frame_period_s << "noise_sd" << v.noise_sd << "blur_sigma_px"
      << v.blur_sigma_px << "lighting_amplitude" << v.lighting_amplitude << "lighting_period_s" << v.lighting_period_s
-     << "exposure_s" << v.exposure_s << "}";
+     << "exposure_s" << v.exposure_s << "auto_exposure" << "{" << "target_grey" << v.auto_exposure.target_grey
+     << "time_constant_s" << v.auto_exposure.time_constant_s << "min_gain" << v.auto_exposure.min_gain << "max_gain"
+     << v.auto_exposure.max_gain << "}" << "}";
+  const auto& light = w.lighting;
+  fs << "lighting" << "{" << "ambient" << light.ambient << "specular" << light.specular << "shininess"
+     << light.shininess << "shadows" << int(light.shadows) << "sources" << "[";
+  for (const auto& source : light.sources) {
+    const char* kind = source.kind == as::sim::LightSource::Kind::lamp     ? "lamp"
+                       : source.kind == as::sim::LightSource::Kind::window ? "window"
+                                                                           : "camera";
+    fs << "{" << "kind" << kind << "where" << "[" << source.where.x() << source.where.y() << source.where.z() << "]"
+       << "intensity" << source.intensity << "}";
+  }
+  fs << "]" << "}";
   const auto& h = w.head_error;
   fs << "head_error" << "{" << "vergence_toe_in_deg" << deg(h.vergence_toe_in_rad) << "vergence_offset_sd_deg"
      << deg(h.vergence_offset_sd_rad) << "tilt_offset_sd_deg" << deg(h.tilt_offset_sd_rad)
@@ -332,7 +345,7 @@ int run(int argc, char** argv) {
   const auto parameters = demo::task_parameters(world, without);
   const demo::TrainedModels trained = demo::load_or_train(
       models, demo::training_settings(world, trials, seed + 100, options),
-      [&](as::classify::WaveletPoseClassifier& c) { c.train(demo::turntable_views(world, parameters)); },
+      [&](as::classify::WaveletPoseClassifier& c) { demo::train_classifier(c, world, parameters, without); },
       [&](const as::classify::WaveletPoseClassifier& c) {
         return demo::train_grip(world, c, trials, seed + 100, false, false, ideal.judge_parameters(), ideal.click,
                                 without);

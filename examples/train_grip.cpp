@@ -6,7 +6,7 @@
 //
 //   train_grip [--seed N] [--trials N] [--object-yaw-deg D] [--classifier FILE] [--out FILE]
 //              [--models DIR] [--trace]
-//              [--processing-s S] [--ideal head,lens,time,operator,judge] [--without confirm,height,...|all]
+//              [--processing-s S] [--ideal head,lens,time,light,operator,judge] [--without confirm,height,...|all]
 //
 // The world's options are grip_demo's: trained here with the same options, the models are the ones
 // grip_demo trains for itself, and `--models DIR` keeps them (with what they were trained with)
@@ -51,7 +51,7 @@ int run(int argc, char** argv) {
   if (!classifier_file.empty()) {
     trained.classifier.load(classifier_file);
   } else {
-    trained.classifier.train(demo::turntable_views(world, demo::task_parameters(world, without)));
+    demo::train_classifier(trained.classifier, world, demo::task_parameters(world, without), without);
   }
   trained.learner = demo::train_grip(world, trained.classifier, trials, seed + 100, true, trace,
                                      ideal.judge_parameters(), ideal.click, without);

@@ -1,7 +1,8 @@
 // COIL-20 (real turntable images): trained every 10 degrees, tested on the 5-degree views
 // between. Bounds: the targets (class accuracy >= 98 %, pose error p50 <= 3, p90 <= 10
 // degrees over the objects that are not rotationally symmetric); measured on this data: 100 %,
-// 0.46 / 1.78 degrees (docs/classify.md). And at least as accurate as the parametric eigenspace.
+// 0.46 / 1.78 degrees with the paper's features (docs/classify.md), and as accurate as the
+// parametric eigenspace; the shading-normalised features (the default) within 0.5 degree of it.
 #include <catch2/catch.hpp>
 
 #include <algorithm>
@@ -64,16 +65,28 @@ double percentile(const std::vector<double>& sorted, double p) {
 
 TEST_CASE("coil-20: class accuracy and pose error reach the targets and the eigenspace peer") {
   const Split split = coil20();
-  as::classify::WaveletPoseClassifier wavelet;
+  as::classify::WaveletClassifierParameters paper_features;
+  paper_features.normalise_shading = false;
+  as::classify::WaveletPoseClassifier paper(paper_features), normalised;
   activesense::classify::ParametricEigenspace eigenspace;
-  const Result w = evaluate(wavelet, split), e = evaluate(eigenspace, split);
-  INFO("wavelet accuracy " << w.accuracy << " p50 " << percentile(w.errors, 50) << " p90 " << percentile(w.errors, 90));
+  const Result w = evaluate(paper, split), n = evaluate(normalised, split), e = evaluate(eigenspace, split);
+  INFO("wavelet (the paper's features) accuracy " << w.accuracy << " p50 " << percentile(w.errors, 50) << " p90 "
+                                                  << percentile(w.errors, 90));
+  INFO("wavelet (shading-normalised) accuracy " << n.accuracy << " p50 " << percentile(n.errors, 50) << " p90 "
+                                                << percentile(n.errors, 90));
   INFO("eigenspace accuracy " << e.accuracy << " p50 " << percentile(e.errors, 50) << " p90 " << percentile(e.errors, 90));
-  CHECK(w.accuracy >= 0.98);
-  CHECK(percentile(w.errors, 50) <= 3.0);
-  CHECK(percentile(w.errors, 90) <= 10.0);
-  CHECK(w.accuracy >= e.accuracy);
-  // Measured 1.78 vs 1.80 degrees at p90 and 0.46 vs 0.47 at p50: equal within 0.1 degree.
+  for (const Result* r : {&w, &n}) {
+    CHECK(r->accuracy >= 0.98);
+    CHECK(percentile(r->errors, 50) <= 3.0);
+    CHECK(percentile(r->errors, 90) <= 10.0);
+    CHECK(r->accuracy >= e.accuracy);
+  }
+  // The paper's features, measured 1.78 vs 1.80 degrees at p90 and 0.46 vs 0.47 at p50: equal
+  // within 0.1 degree.
   CHECK(percentile(w.errors, 90) <= percentile(e.errors, 90) + 0.1);
   CHECK(percentile(w.errors, 50) <= percentile(e.errors, 50) + 0.1);
+  // The shading-normalised features give up some of the low-pass pattern under COIL's fixed
+  // light (eval_pose: p90 2.22 against 1.85 degrees): within 0.5 degree of the peer at p90.
+  CHECK(percentile(n.errors, 90) <= percentile(e.errors, 90) + 0.5);
+  CHECK(percentile(n.errors, 50) <= percentile(e.errors, 50) + 0.1);
 }

@@ -19,20 +19,23 @@ namespace {
 
 const as::test::CylinderTexture object_a{1, 360.0}, object_b{2, 360.0}, symmetric_c{3, 180.0};
 
-// Trained every 10 degrees on three objects (classes 1, 2 and 3).
+// A classifier trained every 10 degrees on three objects (classes 1, 2 and 3).
+as::classify::WaveletPoseClassifier train_on_objects(const as::classify::WaveletClassifierParameters& parameters) {
+  as::classify::WaveletPoseClassifier c(parameters);
+  std::vector<as::classify::TrainingView> views;
+  for (int deg = 0; deg < 360; deg += 10) {
+    const double pose = as::core::deg_to_rad(double(deg));
+    views.push_back({as::test::turntable_view(object_a, pose), 1, pose, {}});
+    views.push_back({as::test::turntable_view(object_b, pose), 2, pose, {}});
+    views.push_back({as::test::turntable_view(symmetric_c, pose), 3, pose, {}});
+  }
+  c.train(views);
+  return c;
+}
+
+// The default classifier (shading-normalised features) of train_on_objects.
 const as::classify::WaveletPoseClassifier& trained() {
-  static const as::classify::WaveletPoseClassifier classifier = [] {
-    as::classify::WaveletPoseClassifier c;
-    std::vector<as::classify::TrainingView> views;
-    for (int deg = 0; deg < 360; deg += 10) {
-      const double pose = as::core::deg_to_rad(double(deg));
-      views.push_back({as::test::turntable_view(object_a, pose), 1, pose, {}});
-      views.push_back({as::test::turntable_view(object_b, pose), 2, pose, {}});
-      views.push_back({as::test::turntable_view(symmetric_c, pose), 3, pose, {}});
-    }
-    c.train(views);
-    return c;
-  }();
+  static const as::classify::WaveletPoseClassifier classifier = train_on_objects({});
   return classifier;
 }
 
@@ -96,6 +99,71 @@ TEST_CASE("wavelet classifier: robust to a gain change of 20 %, pixel noise and 
   }
 }
 
+namespace {
+
+// The classifier of trained(), with the paper's features (no shading normalisation).
+const as::classify::WaveletPoseClassifier& trained_paper_features() {
+  static const as::classify::WaveletPoseClassifier classifier = [] {
+    as::classify::WaveletClassifierParameters parameters;
+    parameters.normalise_shading = false;
+    return train_on_objects(parameters);
+  }();
+  return classifier;
+}
+
+// `view` (8-bit) times `gain(x)` of its column x, in float (nothing clips).
+template <typename Gain>
+cv::Mat shaded(const cv::Mat& view, Gain gain) {
+  cv::Mat out;
+  view.convertTo(out, CV_32F);
+  for (int y = 0; y < out.rows; ++y) {
+    for (int x = 0; x < out.cols; ++x) out.at<float>(y, x) *= float(gain(x));
+  }
+  return out;
+}
+
+}  // namespace
+
+TEST_CASE("wavelet classifier: shading-normalised features ignore a gain of 3 and a shading ramp across the object") {
+  const auto& normalised = trained();
+  const auto& paper = trained_paper_features();
+  REQUIRE(normalised.parameters().normalise_shading);
+  REQUIRE_FALSE(paper.parameters().normalise_shading);
+  for (const double deg : {15.0, 95.0, 205.0}) {
+    CAPTURE(deg);
+    const double pose = as::core::deg_to_rad(deg);
+    const cv::Mat clean = as::test::turntable_view(object_a, pose);
+    const auto reference = normalised.classify(clean);
+    REQUIRE(reference.ok());
+    // A gain of 3, beyond the paper's features' 1/1.5..1.5: every feature is unchanged but for
+    // the logarithms' epsilon (1e-3 against coefficients of hundreds), so the answer is too.
+    const auto bright = normalised.classify(shaded(clean, [](int) { return 3.0; }));
+    REQUIRE(bright.ok());
+    CHECK(bright.best().object_class == 1);
+    CHECK(bright.best().pose_rad == Approx(reference.best().pose_rad).margin(1e-4));
+  }
+  // A lamp on one side: the light falls from 2 to 0.5 across the region, by 10 % a cell
+  // (exponentially). The gain within a cell changes its detail too, so the normalised features
+  // move a little (measured 4.9 to 11.1 degrees over these poses); the paper's features, one gain
+  // per hypothesis, lose the pose or the class (measured 4 of 7 beyond 20 degrees, 3 of them
+  // another class).
+  int normalised_wrong = 0, paper_wrong = 0;
+  for (const double deg : {15.0, 55.0, 95.0, 145.0, 205.0, 275.0, 325.0}) {
+    const double pose = as::core::deg_to_rad(deg);
+    const cv::Mat clean = as::test::turntable_view(object_a, pose);
+    const cv::Mat lit = shaded(clean, [&](int x) { return 2.0 * std::pow(0.25, double(x) / double(clean.cols - 1)); });
+    const auto wrong = [&](const as::classify::Classification& r) {
+      return !r.ok() || r.best().object_class != 1 || pose_error_deg(r.best().pose_rad, pose) > 20.0;
+    };
+    const auto with_normalised = normalised.classify(lit);
+    normalised_wrong += wrong(with_normalised);
+    CHECK(pose_error_deg(with_normalised.best().pose_rad, pose) < 15.0);
+    paper_wrong += wrong(paper.classify(lit));
+  }
+  CHECK(normalised_wrong == 0);
+  CHECK(paper_wrong >= 3);
+}
+
 TEST_CASE("wavelet classifier: an object that looks alike from opposite sides gives both poses") {
   const auto& classifier = trained();
   const double pose = as::core::deg_to_rad(40.0);
@@ -155,6 +223,24 @@ TEST_CASE("wavelet classifier: a saved model loads back to the same answers, mal
     CHECK(a.best().pose_rad == b.best().pose_rad);
     CHECK(a.best().score == b.best().score);
   }
+  CHECK(loaded.parameters().normalise_shading);
+  // A model saved before the switch (no normalise_shading key) holds the paper's features.
+  trained_paper_features().save(file);
+  {
+    std::ifstream in(file);
+    std::stringstream text;
+    text << in.rdbuf();
+    std::string yaml = text.str();
+    const auto at = yaml.find("normalise_shading: 0\n");
+    REQUIRE(at != std::string::npos);
+    yaml.erase(at, std::string("normalise_shading: 0\n").size());
+    std::ofstream(file, std::ios::trunc) << yaml;
+  }
+  as::classify::WaveletPoseClassifier old;
+  old.load(file);
+  CHECK_FALSE(old.parameters().normalise_shading);
+  const cv::Mat image = as::test::turntable_view(object_a, as::core::deg_to_rad(40.0));
+  CHECK(old.classify(image).best().score == trained_paper_features().classify(image).best().score);
   const auto rejects = [&](const std::string& text, const std::string& reason) {
     { std::ofstream(file, std::ios::trunc) << text; }
     as::classify::WaveletPoseClassifier c;

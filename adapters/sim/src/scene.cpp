@@ -76,9 +76,22 @@ float bilinear(const cv::Mat& texture, double x, double y) {
 // SSE4.1). x is clamped to +-1e9 first (NaN to -1e9), so that a ray that meets nothing (a camera
 // outside the room, t infinite) gives a defined texel instead of an overflowing conversion.
 inline int floor_to_int(float x) {
-  x = std::fmin(std::fmax(x, -1e9f), 1e9f);
+  x = !(x >= -1e9f) ? -1e9f : (x > 1e9f ? 1e9f : x);
   const int i = int(x);
   return i - int(x < float(i));
+}
+
+// atan2(y, x) within 2e-6 rad (a polynomial of atan on [0, 1]; its largest error over 2e6
+// points: 1.7e-6), without libm's call: the label's column (512 texels around) to 2e-4 texel.
+double fast_atan2(double y, double x) {
+  const double ax = std::abs(x), ay = std::abs(y), hi = std::max(ax, ay);
+  if (hi == 0.0) return 0.0;
+  const double z = std::min(ax, ay) / hi, z2 = z * z;
+  double a = z * (0.99997726 +
+                  z2 * (-0.33262347 + z2 * (0.19354346 + z2 * (-0.11643287 + z2 * (0.05265332 + z2 * -0.01172120)))));
+  if (ay > ax) a = 0.5 * core::pi<double> - a;
+  if (x < 0.0) a = core::pi<double> - a;
+  return y < 0.0 ? -a : a;
 }
 
 // The nearer positive root of a t^2 + 2 b t + c = 0, infinity if none.
@@ -88,6 +101,17 @@ double near_root(double a, double b, double c) {
   const double s = std::sqrt(disc), inv_a = 1.0 / a;
   const double t0 = (-b - s) * inv_a, t1 = (-b + s) * inv_a;
   return t0 > 1e-9 ? t0 : (t1 > 1e-9 ? t1 : inf);
+}
+
+// The inward normal of the room's surface at a point on it.
+Eigen::Vector3d room_normal(const Eigen::Vector3d& p) {
+  const double to_floor = std::abs(p.z()), to_ceiling = std::abs(room_height_m - p.z());
+  const double to_x = room_half_m - std::abs(p.x()), to_y = room_half_m - std::abs(p.y());
+  const double nearest = std::min({to_floor, to_ceiling, to_x, to_y});
+  if (nearest == to_floor) return Eigen::Vector3d::UnitZ();
+  if (nearest == to_ceiling) return -Eigen::Vector3d::UnitZ();
+  if (nearest == to_x) return Eigen::Vector3d(p.x() > 0.0 ? -1.0 : 1.0, 0.0, 0.0);
+  return Eigen::Vector3d(0.0, p.y() > 0.0 ? -1.0 : 1.0, 0.0);
 }
 
 }  // namespace
@@ -121,13 +145,26 @@ void ObjectParameters::validate() const {
                 grip_acceptance_rad, "must be in (0, pi)");
 }
 
-Scene::Scene(const ObjectParameters& object) : object_(object) {
+Scene::Scene(const ObjectParameters& object, const LightingParameters& lighting)
+    : object_(object), lighting_(lighting) {
   object_.validate();
+  lighting_.validate();
   cv::RNG rng(object_.texture_seed);
   floor_ = multiscale_noise({floor_size, floor_size}, rng, 110.0, 30.0, {64, 16, 4});
   wall_ = multiscale_noise({wall_width, wall_height}, rng, 150.0, 35.0, {64, 16, 4});
   ceiling_ = multiscale_noise({ceiling_size, ceiling_size}, rng, 200.0, 10.0, {32});
   label_ = make_label(rng);
+  // A highlight of intensity e adds 255 specular e (n.h)^shininess: below half a grey level for
+  // the brightest source at a facing irradiance of up to 4 when n.h is under the cutoff.
+  double brightest = 0.0;
+  for (const auto& source : lighting_.sources) brightest = std::max(brightest, source.intensity);
+  const double peak = 255.0 * lighting_.specular * 4.0 * brightest;
+  highlight_cutoff_ = peak > 0.5 ? std::pow(0.5 / peak, 1.0 / lighting_.shininess) : 1.0;
+  highlight_table_.resize(1025);
+  for (std::size_t k = 0; k < highlight_table_.size(); ++k) {
+    const double nh = highlight_cutoff_ + (1.0 - highlight_cutoff_) * double(k) / double(highlight_table_.size() - 1);
+    highlight_table_[k] = std::pow(nh, lighting_.shininess);
+  }
 }
 
 void Scene::set_object_pose(double x_m, double y_m, double yaw_rad) {
@@ -146,10 +183,9 @@ Eigen::Vector3d Scene::object_centre() const {
   return {object_xy_.x(), object_xy_.y(), object_.centre_height_m() + lift_m_};
 }
 
-// The ray o + t d (d of any length) against the object (elliptical cylinder and its top) and
-// the stand (cylinder and its top); on a hit, `hit` and the shaded albedo `shade` are set.
-bool Scene::hit_object(const Eigen::Vector3d& o, const Eigen::Vector3d& d, Hit& hit, float& shade) const {
-  double best = inf;
+// The ray o + t d (d of any length) against the object: its elliptical cylinder and its top.
+bool Scene::hit_object(const Eigen::Vector3d& o, const Eigen::Vector3d& d, SolidHit& hit) const {
+  hit.t = inf;
   const double z0 = object_.stand_height_m + lift_m_, z1 = z0 + object_.height_m;
   const double inv_a = 1.0 / object_.semi_axis_x_m, inv_b = 1.0 / object_.semi_axis_y_m;
   // In the object frame, scaled so that the cross-section is the unit circle.
@@ -158,62 +194,104 @@ bool Scene::hit_object(const Eigen::Vector3d& o, const Eigen::Vector3d& d, Hit& 
   const double ox = (c * px + s * py) * inv_a, oy = (-s * px + c * py) * inv_b;
   const double dx = (c * d.x() + s * d.y()) * inv_a, dy = (-s * d.x() + c * d.y()) * inv_b;
   double t = near_root(dx * dx + dy * dy, ox * dx + oy * dy, ox * ox + oy * oy - 1.0);
-  double inv_length = 0.0;  // 1 / |d|, computed on the first hit (shading wants the unit ray)
-  if (t < best) {
+  if (t < inf) {
     const double z = o.z() + t * d.z();
     if (z >= z0 && z <= z1) {
-      best = t;
-      inv_length = 1.0 / d.norm();
       const double X = ox + t * dx, Y = oy + t * dy;
-      // Normal of the ellipse (object frame, unscaled), rotated to the world; headlight shading.
+      // The ellipse's normal (object frame, unscaled), rotated to the world.
       const double nx0 = X * inv_a, ny0 = Y * inv_b, inv_norm = 1.0 / std::sqrt(nx0 * nx0 + ny0 * ny0);
-      const double nx = (c * nx0 - s * ny0) * inv_norm, ny = (s * nx0 + c * ny0) * inv_norm;
-      const double facing = std::max(0.0, -(nx * d.x() + ny * d.y()) * inv_length);
-      const double column = std::atan2(Y, X) * (label_.cols / (2.0 * core::pi<double>));
-      const double row = (z1 - z) / object_.height_m * (label_.rows - 1);
-      shade = float((0.45 + 0.55 * facing) * bilinear(label_, column, row));
-      hit.surface = Surface::object_side;
+      hit = {t, Surface::object_side, {(c * nx0 - s * ny0) * inv_norm, (s * nx0 + c * ny0) * inv_norm, 0.0},
+             fast_atan2(Y, X) * (label_.cols / (2.0 * core::pi<double>)),
+             (z1 - z) / object_.height_m * (label_.rows - 1)};
     }
   }
-  if (d.z() < 0.0 && o.z() > z1) {  // the top
+  if (d.z() < 0.0 && o.z() > z1) {
     t = (z1 - o.z()) / d.z();
     const double X = ox + t * dx, Y = oy + t * dy;
-    if (t < best && X * X + Y * Y <= 1.0) {
-      best = t;
-      if (inv_length == 0.0) inv_length = 1.0 / d.norm();
-      shade = float(200.0 * (0.45 - 0.55 * d.z() * inv_length));
-      hit.surface = Surface::object_top;
-    }
+    if (t < hit.t && X * X + Y * Y <= 1.0) hit = {t, Surface::object_top, Eigen::Vector3d::UnitZ(), 0.0, 0.0};
   }
-  // The stand: a circular cylinder from the floor to stand_height_m.
+  return hit.t < inf;
+}
+
+// The ray o + t d against the stand: a circular cylinder from the floor to stand_height_m.
+bool Scene::hit_stand(const Eigen::Vector3d& o, const Eigen::Vector3d& d, SolidHit& hit) const {
+  hit.t = inf;
   const double inv_r = 1.0 / object_.stand_radius_m, h = object_.stand_height_m;
   const double qx = (o.x() - stand_xy_.x()) * inv_r, qy = (o.y() - stand_xy_.y()) * inv_r;
   const double ex = d.x() * inv_r, ey = d.y() * inv_r;
-  t = near_root(ex * ex + ey * ey, qx * ex + qy * ey, qx * qx + qy * qy - 1.0);
-  if (t < best) {
+  double t = near_root(ex * ex + ey * ey, qx * ex + qy * ey, qx * qx + qy * qy - 1.0);
+  if (t < inf) {
     const double z = o.z() + t * d.z();
-    if (z >= 0.0 && z <= h) {
-      best = t;
-      if (inv_length == 0.0) inv_length = 1.0 / d.norm();
-      const double facing = std::max(0.0, -((qx + t * ex) * d.x() + (qy + t * ey) * d.y()) * inv_length);
-      shade = float(90.0 * (0.45 + 0.55 * facing));
-      hit.surface = Surface::stand;
-    }
+    if (z >= 0.0 && z <= h) hit = {t, Surface::stand, {qx + t * ex, qy + t * ey, 0.0}, 0.0, 0.0};
   }
   if (d.z() < 0.0 && o.z() > h) {
     t = (h - o.z()) / d.z();
     const double X = qx + t * ex, Y = qy + t * ey;
-    if (t < best && X * X + Y * Y <= 1.0) {
-      best = t;
-      if (inv_length == 0.0) inv_length = 1.0 / d.norm();
-      shade = float(70.0 * (0.45 - 0.55 * d.z() * inv_length));
-      hit.surface = Surface::stand;
+    if (t < hit.t && X * X + Y * Y <= 1.0) hit = {t, Surface::stand, Eigen::Vector3d::UnitZ(), 0.0, 0.0};
+  }
+  return hit.t < inf;
+}
+
+bool Scene::hit_solid(const Eigen::Vector3d& o, const Eigen::Vector3d& d, SolidHit& hit) const {
+  SolidHit stand;
+  hit_object(o, d, hit);
+  if (hit_stand(o, d, stand) && stand.t < hit.t) hit = stand;
+  return hit.t < inf;
+}
+
+bool Scene::shadowed(const Eigen::Vector3d& p, const Eigen::Vector3d& l, double distance_m, bool stand) const {
+  // From just off the surface, so that the surface does not hide itself.
+  const Eigen::Vector3d from = p + 1e-7 * l;
+  SolidHit hit;
+  if (hit_object(from, l, hit) && hit.t < distance_m) return true;
+  return stand && hit_stand(from, l, hit) && hit.t < distance_m;
+}
+
+double Scene::light(const Eigen::Vector3d& p, const Eigen::Vector3d& n, const Eigen::Vector3d& camera, Occluders occluders,
+                    const LightSource::Incidence* at_solids, const Eigen::Vector3d* view, double* highlight) const {
+  double e = lighting_.ambient;
+  for (std::size_t i = 0; i < lighting_.sources.size(); ++i) {
+    const auto& source = lighting_.sources[i];
+    const bool on_camera = source.kind == LightSource::Kind::camera;
+    const auto light = at_solids && !on_camera ? at_solids[i] : source.at(p, camera);
+    const double cosine = n.dot(light.direction);
+    if (!(cosine > 0.0)) continue;
+    if (occluders != Occluders::none && lighting_.shadows && !on_camera &&
+        shadowed(p, light.direction, light.distance_m, occluders == Occluders::object_and_stand)) {
+      continue;
+    }
+    e += light.irradiance * cosine;
+    if (highlight) {
+      const double nh = n.dot((light.direction - *view).normalized());
+      if (nh > highlight_cutoff_) {
+        // (n.h)^shininess from its table over [cutoff, 1], linearly interpolated.
+        const double x = (nh - highlight_cutoff_) * double(highlight_table_.size() - 1) / (1.0 - highlight_cutoff_);
+        const std::size_t k = std::min(std::size_t(x), highlight_table_.size() - 2);
+        const double f = x - double(k);
+        *highlight += light.irradiance * ((1.0 - f) * highlight_table_[k] + f * highlight_table_[k + 1]);
+      }
     }
   }
-  if (best == inf) return false;
-  hit.distance = best / inv_length;
-  hit.point = o + best * d;
-  return true;
+  return e;
+}
+
+double Scene::irradiance(const Eigen::Vector3d& p, const Eigen::Vector3d& n, const Eigen::Vector3d& camera) const {
+  return light(p, n, camera, Occluders::object_and_stand, nullptr, nullptr, nullptr);
+}
+
+float Scene::shade(const SolidHit& hit, const Eigen::Vector3d& p, const Eigen::Vector3d& d, const Eigen::Vector3d& camera,
+                   const LightSource::Incidence* at_solids) const {
+  if (hit.surface == Surface::stand) {
+    // Only the object shadows the stand (the object is convex and the sources are above the
+    // stand, so nothing shadows the object).
+    const double albedo = hit.normal.z() > 0.5 ? 70.0 : 90.0;
+    return float(albedo * light(p, hit.normal, camera, Occluders::object, at_solids, nullptr, nullptr));
+  }
+  const double albedo = hit.surface == Surface::object_side ? bilinear(label_, hit.column, hit.row) : 200.0;
+  double highlight = 0.0;
+  const double e = light(p, hit.normal, camera, Occluders::none, at_solids, &d,
+                         lighting_.specular > 0.0 ? &highlight : nullptr);
+  return float(albedo * e + 255.0 * lighting_.specular * highlight);
 }
 
 float Scene::room_texel(const Eigen::Vector3d& o, const Eigen::Vector3d& d, double& distance,
@@ -290,19 +368,81 @@ void Scene::render_room_row(const Eigen::Vector3d& o, const RowRays& rays, const
     const float t = std::min(std::min(tx, ty), tz);
     const float px = ox + t * dx, py = oy + t * dy;
     std::uint8_t texel;
+    int surface;  // the lit table's: floor, ceiling, the walls at x = +5, -5, y = +5, -5 m
     if (t == tz) {
+      surface = dz < 0.0f ? 0 : 1;
       texel = dz < 0.0f ? floor[(floor_to_int((py * float(1.0 / floor_texel_m))) & (floor_size - 1)) * floor_size +
                                 (floor_to_int((px * float(1.0 / floor_texel_m))) & (floor_size - 1))]
                         : ceiling[(floor_to_int((py * float(1.0 / ceiling_texel_m))) & (ceiling_size - 1)) * ceiling_size +
                                   (floor_to_int((px * float(1.0 / ceiling_texel_m))) & (ceiling_size - 1))];
     } else {
+      surface = t == tx ? (dx > 0.0f ? 2 : 3) : (dy > 0.0f ? 4 : 5);
       const float pz = oz + t * dz;
       const float along = t == tx ? py + (dx > 0.0f ? 0.0f : 3.0f) : px + (dy > 0.0f ? 6.0f : 9.0f);
       const int r = std::clamp(floor_to_int((top - pz) * float(1.0 / wall_texel_z_m)), 0, wall_height - 1);
       texel = wall[r * wall_width + (floor_to_int((along * float(1.0 / wall_texel_m))) & (wall_width - 1))];
     }
-    row[u] = lit[texel];
+    row[u] = lit[surface * 256 + texel];
   }
+}
+
+// Where on the floor the object and stand may shadow each source's light: their bounding
+// boxes' corners projected along the light onto the floor (the sources are above them).
+std::vector<Scene::FloorShadow> Scene::floor_shadows() const {
+  std::vector<FloorShadow> shadows;
+  if (!lighting_.shadows) return shadows;
+  const double reach = std::max(object_.semi_axis_x_m, object_.semi_axis_y_m);
+  const double z0 = object_.stand_height_m + lift_m_;
+  for (std::size_t i = 0; i < lighting_.sources.size(); ++i) {
+    const auto& source = lighting_.sources[i];
+    if (source.kind == LightSource::Kind::camera || !(source.intensity > 0.0)) continue;
+    FloorShadow shadow{i, Eigen::Vector2d::Constant(inf), Eigen::Vector2d::Constant(-inf)};
+    const auto add_box = [&](const Eigen::Vector2d& xy, double r, double bottom, double top) {
+      for (int k = 0; k < 8; ++k) {
+        const Eigen::Vector3d corner(xy.x() + (k & 1 ? r : -r), xy.y() + (k & 2 ? r : -r), k & 4 ? top : bottom);
+        const Eigen::Vector3d l = source.at(corner, corner).direction;
+        const Eigen::Vector2d on_floor = corner.head<2>() - (corner.z() / l.z()) * l.head<2>();
+        shadow.low = shadow.low.cwiseMin(on_floor).cwiseMin(corner.head<2>());
+        shadow.high = shadow.high.cwiseMax(on_floor).cwiseMax(corner.head<2>());
+      }
+    };
+    add_box(object_xy_, reach, z0, z0 + object_.height_m);
+    add_box(stand_xy_, object_.stand_radius_m, 0.0, object_.stand_height_m);
+    shadows.push_back(shadow);
+  }
+  return shadows;
+}
+
+// The image box of the floor rectangle [low, high]: its outline cut at the camera's near plane,
+// sampled along every edge (a distorted line bends) and projected.
+cv::Rect Scene::floor_box(const WorldCamera& camera, const Eigen::Vector2d& low, const Eigen::Vector2d& high) {
+  constexpr double near_m = 1e-3;
+  const Eigen::Isometry3d camera_from_world = camera.world_from_camera.inverse();
+  const std::array<Eigen::Vector3d, 4> corners{
+      camera_from_world * Eigen::Vector3d(low.x(), low.y(), 0.0), camera_from_world * Eigen::Vector3d(high.x(), low.y(), 0.0),
+      camera_from_world * Eigen::Vector3d(high.x(), high.y(), 0.0), camera_from_world * Eigen::Vector3d(low.x(), high.y(), 0.0)};
+  std::vector<Eigen::Vector3d> outline;  // Sutherland-Hodgman against z >= near_m
+  for (std::size_t i = 0; i < corners.size(); ++i) {
+    const Eigen::Vector3d& a = corners[i];
+    const Eigen::Vector3d& b = corners[(i + 1) % corners.size()];
+    if (a.z() >= near_m) outline.push_back(a);
+    if ((a.z() >= near_m) != (b.z() >= near_m)) outline.push_back(a + (near_m - a.z()) / (b.z() - a.z()) * (b - a));
+  }
+  double u0 = inf, v0 = inf, u1 = -inf, v1 = -inf;
+  for (std::size_t i = 0; i < outline.size(); ++i) {
+    const Eigen::Vector3d& a = outline[i];
+    const Eigen::Vector3d& b = outline[(i + 1) % outline.size()];
+    for (int k = 0; k < 16; ++k) {
+      const Eigen::Vector2d px = camera.pixel(a + (k / 16.0) * (b - a));
+      u0 = std::min(u0, px.x()), u1 = std::max(u1, px.x()), v0 = std::min(v0, px.y()), v1 = std::max(v1, px.y());
+    }
+  }
+  const auto& k = camera.intrinsics;
+  if (!(u0 <= u1) || !(v0 <= v1)) return {};
+  const auto clamp = [](double x, int n) { return int(std::clamp(x, -2.0, double(n) + 2.0)); };
+  return cv::Rect(cv::Point(clamp(std::floor(u0), k.width) - 2, clamp(std::floor(v0), k.height) - 2),
+                  cv::Point(clamp(std::ceil(u1), k.width) + 3, clamp(std::ceil(v1), k.height) + 3)) &
+         cv::Rect(0, 0, k.width, k.height);
 }
 
 void Scene::render(const WorldCamera& camera, double gain, cv::Mat& out) const {
@@ -312,17 +452,73 @@ void Scene::render(const WorldCamera& camera, double gain, cv::Mat& out) const {
   const Eigen::Matrix3d r = camera.world_from_camera.linear();
   const Eigen::Vector3d o = camera.world_from_camera.translation();
   const cv::Rect box = object_box(camera);
-  std::array<std::uint8_t, 256> lit;  // the room's texels under the light
-  for (int i = 0; i < 256; ++i) lit[std::size_t(i)] = cv::saturate_cast<std::uint8_t>(float(gain) * float(i));
-  Hit hit;
+  // The room's texels under the light, per surface: each surface lit as at its centre (the
+  // floor's under the stand), without shadows; a camera light lights the room as if facing it
+  // (the camera's position handed to light() is one metre along the surface's normal), so
+  // that the headlight shows the room's textures as they are.
+  static const std::array<Eigen::Vector3d, 6> normals{
+      Eigen::Vector3d::UnitZ(), -Eigen::Vector3d::UnitZ(), -Eigen::Vector3d::UnitX(),
+      Eigen::Vector3d::UnitX(), -Eigen::Vector3d::UnitY(), Eigen::Vector3d::UnitY()};
+  const std::array<Eigen::Vector3d, 6> centres{
+      Eigen::Vector3d(stand_xy_.x(), stand_xy_.y(), 0.0), Eigen::Vector3d(0.0, 0.0, room_height_m),
+      Eigen::Vector3d(room_half_m, 0.0, 0.5 * room_height_m), Eigen::Vector3d(-room_half_m, 0.0, 0.5 * room_height_m),
+      Eigen::Vector3d(0.0, room_half_m, 0.5 * room_height_m), Eigen::Vector3d(0.0, -room_half_m, 0.5 * room_height_m)};
+  std::array<std::uint8_t, 6 * 256> lit;
+  for (std::size_t surface = 0; surface < 6; ++surface) {
+    const double e = light(centres[surface], normals[surface], centres[surface] + normals[surface], Occluders::none,
+                           nullptr, nullptr, nullptr);
+    const float scale = float(gain * e);
+    for (int i = 0; i < 256; ++i) lit[surface * 256 + std::size_t(i)] = cv::saturate_cast<std::uint8_t>(scale * float(i));
+  }
+  // The room's sources light the object and stand as at the object's centre: they are 12 cm
+  // across, a lamp 2 m away or more (under 2 degrees and 6 % across them).
+  std::vector<LightSource::Incidence> at_solids;
+  for (const auto& source : lighting_.sources) at_solids.push_back(source.at(object_centre(), o));
+  const auto shadows = floor_shadows();
+  cv::Rect shadow_box;
+  for (const auto& shadow : shadows) shadow_box |= floor_box(camera, shadow.low, shadow.high);
   for (int v = 0; v < k.height; ++v) {
     std::uint8_t* row = out.ptr<std::uint8_t>(v);
     const RowRays rays{r.col(0), r.col(1), r.col(2), (v - k.cy) / k.fy, k.cx, 1.0 / k.fx, camera.distortion_k1};
     render_room_row(o, rays, lit.data(), row, k.width);
+    if (v >= shadow_box.y && v < shadow_box.y + shadow_box.height) {
+      // The floor's shadows: the point's light with its hidden sources left out, against the
+      // light the row was drawn with.
+      for (int u = shadow_box.x; u < shadow_box.x + shadow_box.width; ++u) {
+        const Eigen::Vector3d d = rays.at(u);
+        if (!(d.z() < 0.0)) continue;
+        const Eigen::Vector3d p = o - (o.z() / d.z()) * d;
+        if (!(std::abs(p.x()) < room_half_m && std::abs(p.y()) < room_half_m)) continue;  // a wall is nearer
+        // The light the point gets and the part of it the object and stand hide, from the
+        // sources whose shadow rectangle holds it.
+        double total = lighting_.ambient, lost = 0.0;
+        bool inside = false;
+        for (const auto& shadow : shadows) {
+          inside = inside || (p.x() >= shadow.low.x() && p.x() <= shadow.high.x() && p.y() >= shadow.low.y() &&
+                              p.y() <= shadow.high.y());
+        }
+        if (!inside) continue;
+        for (std::size_t i = 0, next = 0; i < lighting_.sources.size(); ++i) {
+          const auto light = lighting_.sources[i].at(p, o);
+          const double term = light.irradiance * std::max(0.0, light.direction.z());
+          total += term;
+          if (next == shadows.size() || shadows[next].source != i) continue;
+          const auto& shadow = shadows[next++];
+          if (term > 0.0 && p.x() >= shadow.low.x() && p.x() <= shadow.high.x() && p.y() >= shadow.low.y() &&
+              p.y() <= shadow.high.y() && shadowed(p, light.direction, light.distance_m, true)) {
+            lost += term;
+          }
+        }
+        if (lost > 0.0) row[u] = cv::saturate_cast<std::uint8_t>(row[u] * ((total - lost) / total));
+      }
+    }
     if (v < box.y || v >= box.y + box.height) continue;
+    SolidHit hit;
     for (int u = box.x; u < box.x + box.width; ++u) {
-      float shade = 0.0f;
-      if (hit_object(o, rays.at(u), hit, shade)) row[u] = cv::saturate_cast<std::uint8_t>(gain * shade);
+      const Eigen::Vector3d d = rays.at(u);
+      if (!hit_solid(o, d, hit)) continue;
+      const double length = d.norm();
+      row[u] = cv::saturate_cast<std::uint8_t>(gain * shade(hit, o + hit.t * d, d / length, o, at_solids.data()));
     }
   }
 }
@@ -334,10 +530,11 @@ Hit Scene::trace(const WorldCamera& camera, double u, double v) const {
   const Eigen::Vector3d d = rays.at(u).normalized();
   const Eigen::Vector3d o = camera.world_from_camera.translation();
   Hit hit;
-  float shade = 0.0f;
-  if (hit_object(o, d, hit, shade)) return hit;
+  SolidHit solid;
+  if (hit_solid(o, d, solid)) return {solid.surface, o + solid.t * d, solid.t, solid.normal};
   hit.surface = Surface::room;
   room_texel(o, d, hit.distance, hit.point);
+  hit.normal = room_normal(hit.point);
   return hit;
 }
 

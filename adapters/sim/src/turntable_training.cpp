@@ -13,6 +13,8 @@ void TurntableTraining::validate() const {
   core::require(!table_yaws_deg.empty(), "table_yaws_deg", table_yaws_deg.size(), "must not be empty");
   core::require(!gains.empty(), "gains", gains.size(), "must not be empty");
   for (const double gain : gains) core::require_positive("gains", gain);
+  core::require(place_m.allFinite(), "place_m", place_m.norm(), "must be finite");
+  for (const auto& lighting : lightings) lighting.validate();
 }
 
 std::vector<classify::TrainingView> turntable_views(const WorldParameters& world_parameters,
@@ -23,16 +25,23 @@ std::vector<classify::TrainingView> turntable_views(const WorldParameters& world
   core::require(size <= world_parameters.robot.width && size <= world_parameters.robot.height, "region_px", size,
                 "must fit into the image");
   const cv::Rect box((world_parameters.robot.width - size) / 2, (world_parameters.robot.height - size) / 2, size, size);
+  const std::vector<LightingParameters> lightings =
+      training.lightings.empty() ? std::vector<LightingParameters>{world_parameters.lighting} : training.lightings;
   std::vector<classify::TrainingView> views;
-  for (const double table_yaw_deg : training.table_yaws_deg) {
-    WorldParameters p = world_parameters;
-    p.object_pose = {0.0, 0.0, core::deg_to_rad(table_yaw_deg)};
-    p.seed = world_parameters.seed + 1000 + std::uint64_t(table_yaw_deg);
-    World world(p);
-    for (int deg = 0; deg < 360; deg += training.step_deg) {
-      const double pose = core::deg_to_rad(double(deg));
-      const cv::Mat mask = world.turntable_mask(pose, view, box);
-      for (const double gain : training.gains) views.push_back({world.turntable(pose, view, gain)(box).clone(), 1, pose, mask});
+  for (std::size_t l = 0; l < lightings.size(); ++l) {
+    for (const double table_yaw_deg : training.table_yaws_deg) {
+      WorldParameters p = world_parameters;
+      p.lighting = lightings[l];
+      p.object_pose = {training.place_m.x(), training.place_m.y(), core::deg_to_rad(table_yaw_deg)};
+      p.seed = world_parameters.seed + 1000 + 360 * l + std::uint64_t(table_yaw_deg);
+      World world(p);
+      for (int deg = 0; deg < 360; deg += training.step_deg) {
+        const double pose = core::deg_to_rad(double(deg));
+        const cv::Mat mask = world.turntable_mask(pose, view, box);
+        for (const double gain : training.gains) {
+          views.push_back({world.turntable(pose, view, gain)(box).clone(), 1, pose, mask});
+        }
+      }
     }
   }
   return views;

@@ -64,7 +64,7 @@ void RobotParameters::validate() const {
 }
 
 World::World(const WorldParameters& parameters)
-    : parameters_(parameters), scene_(parameters.object), rng_(parameters.seed), head_(parameters.robot.baseline_m),
+    : parameters_(parameters), scene_(parameters.object, parameters.lighting), rng_(parameters.seed), head_(parameters.robot.baseline_m),
       true_head_(draw_true_head(head_, parameters.head_error, rng_)),
       lenses_{{draw_lens(design_lens(parameters.robot), parameters.lens_error, rng_),
                draw_lens(design_lens(parameters.robot), parameters.lens_error, rng_)}},
@@ -83,6 +83,7 @@ World::World(const WorldParameters& parameters)
   core::require(std::abs(render.lighting_amplitude) < 0.9, "lighting_amplitude", render.lighting_amplitude,
                 "must be below 0.9");
   core::require_positive("lighting_period_s", render.lighting_period_s);
+  render.auto_exposure.validate();
   core::require(parameters_.robot_start.all_finite(), "robot_start", parameters_.robot_start.x_m, "must be finite");
   scene_.set_object_pose(parameters_.object_pose.x_m, parameters_.object_pose.y_m, parameters_.object_pose.yaw_rad);
 
@@ -176,6 +177,30 @@ double World::lighting_gain() const {
   return 1.0 + r.lighting_amplitude * std::sin(core::two_pi<double> * now().seconds() / r.lighting_period_s);
 }
 
+void AutoExposure::validate() const {
+  core::require(target_grey > 0.0 && target_grey < 255.0, "target_grey", target_grey, "must be in (0, 255)");
+  core::require(std::isfinite(time_constant_s) && time_constant_s >= 0.0, "time_constant_s", time_constant_s,
+                "must be finite and non-negative");
+  core::require(min_gain > 0.0 && min_gain <= 1.0 && max_gain >= 1.0 && std::isfinite(max_gain), "auto-exposure gains",
+                min_gain, "must hold 1: 0 < min_gain <= 1 <= max_gain, finite");
+}
+
+// The camera's exposure control after an image: the gain moves `fraction` of the way (in log
+// space) toward target_grey over the image's mean grey level (every fourth pixel of every fourth
+// row, before blur and noise).
+void World::adjust_exposure(int i, const cv::Mat& image, double fraction) {
+  const auto& control = parameters_.render.auto_exposure;
+  double sum = 0.0;
+  int count = 0;
+  for (int v = 1; v < image.rows; v += 4) {
+    const std::uint8_t* row = image.ptr<std::uint8_t>(v);
+    for (int u = 1; u < image.cols; u += 4, ++count) sum += row[u];
+  }
+  const double mean = std::max(sum / std::max(count, 1), 0.5);
+  exposure_gain_[i] = std::clamp(exposure_gain_[i] * std::pow(control.target_grey / mean, fraction), control.min_gain,
+                                 control.max_gain);
+}
+
 void World::finish_image(cv::Mat& image) {
   if (parameters_.render.blur_sigma_px > 0.0) {
     cv::GaussianBlur(image, image, cv::Size(0, 0), parameters_.render.blur_sigma_px);
@@ -193,7 +218,19 @@ const cv::Mat& World::image(Side side) {
   const int i = index(side);
   if (rendered_frame_[i] != frame_) {
     images_[i] = cv::Mat();  // a new buffer: frames handed out earlier stay valid
-    scene_.render(camera(side), lighting_gain(), images_[i]);
+    const WorldCamera view = camera(side);
+    const double tau = parameters_.render.auto_exposure.time_constant_s;
+    const bool first = rendered_frame_[i] == ~0ull;
+    if (first && tau > 0.0) {
+      // The first image at the settled gain: the camera's control ran before the run.
+      scene_.render(view, lighting_gain() * exposure_gain_[i], images_[i]);
+      adjust_exposure(i, images_[i], 1.0);
+    }
+    scene_.render(view, lighting_gain() * exposure_gain_[i], images_[i]);
+    if (tau > 0.0) {
+      const double dt = double(first ? 1 : frame_ - rendered_frame_[i]) * parameters_.render.frame_period_s;
+      adjust_exposure(i, images_[i], 1.0 - std::exp(-dt / tau));
+    }
     motion_blur(side, images_[i]);
     finish_image(images_[i]);
     rendered_frame_[i] = frame_;
@@ -439,6 +476,7 @@ GroundTruth World::truth() const {
     t.cameras[i] = {true_head_.head.head_from_camera(side, joints_), lenses_[i].truth.intrinsics(lens_position_[i])};
     t.focal_px[i] = t.cameras[i].intrinsics.fx;
     t.distortion_k1[i] = distortion_k1(i);
+    t.exposure_gain[i] = exposure_gain_[i];
   }
   t.holding = holding_;
   t.grip_position_m = parameters_.robot.gripper_mouth_x_m - (world_from_base().inverse() * t.object_world).x();

@@ -11,6 +11,11 @@
 /// between training poses the means and deviations are interpolated linearly, so the pose is
 /// refined continuously, not quantised to the training step. A gain change of the lighting adds
 /// ln g to every feature; each hypothesis is scored at its most likely g (within 1/1.5..1.5).
+/// Ours (issue #19, item 7; `normalise_shading`, on by default): each cell's features taken
+/// relative to its neighbourhood, c' = (ln |b_s| - the mean of ln |b_s| over the 3 x 3 cells
+/// around, ln sum |d_s| - ln |b_s|), which a gain that is constant over 3 x 3 cells leaves
+/// unchanged: the shading of a room's lamps and window, which varies across the object with where
+/// the robot stands, and any gain of the camera; no gain is then estimated.
 
 #include <algorithm>
 #include <cmath>
@@ -41,6 +46,9 @@ struct WaveletClassifierParameters {
   int refine_steps = 32;         ///< interpolated poses per training interval in the refinement
   int max_hypotheses = 4;        ///< hypotheses returned at most
   double confidence_cells = 16.0;  ///< effectively independent cells, for the confidence
+  /// Ours: features relative to their 3 x 3 cell neighbourhood (see the file's comment); false
+  /// is the paper's features (Grzegorzek et al.) with one gain per hypothesis.
+  bool normalise_shading = true;
 
   void validate() const {
     core::require(scale >= 1 && scale <= 5, "scale", scale, "must be in [1, 5]");
@@ -178,6 +186,7 @@ class WaveletPoseClassifier final : public PoseClassifier {
     field("refine_steps", p.refine_steps);
     field("max_hypotheses", p.max_hypotheses);
     field("confidence_cells", core::yaml_number(p.confidence_cells));
+    field("normalise_shading", int(p.normalise_shading));
     field("log_background", core::yaml_number(log_background_));
     out << YAML::Key << "classes" << YAML::Value << YAML::BeginSeq;
     for (const auto& c : classes_) {
@@ -232,6 +241,8 @@ class WaveletPoseClassifier final : public PoseClassifier {
     p.refine_steps = key.integer(root, "refine_steps", 0, big);
     p.max_hypotheses = key.integer(root, "max_hypotheses", 0, big);
     p.confidence_cells = key.number(root, "confidence_cells", 0.0, 1e9);
+    // Models saved before the switch hold the paper's features.
+    p.normalise_shading = key.has(root, "normalise_shading") && key.integer(root, "normalise_shading", 0, 1) == 1;
     try {
       p.validate();
     } catch (const core::InvalidArgument& e) {
@@ -330,9 +341,19 @@ class WaveletPoseClassifier final : public PoseClassifier {
     c.resize(std::size_t(2 * cells()));
     const float* lo = low.ptr<float>();
     const float* hi = high.ptr<float>();
+    if (!parameters_.normalise_shading) {
+      for (int m = 0; m < cells(); ++m) {
+        c[std::size_t(2 * m)] = lo[m];
+        c[std::size_t(2 * m + 1)] = hi[m];
+      }
+      return true;
+    }
+    cv::Mat around;  // ln |b_s| averaged over the 3 x 3 cells around each (the border replicated)
+    cv::blur(low, around, cv::Size(3, 3), cv::Point(-1, -1), cv::BORDER_REPLICATE);
+    const float* mean = around.ptr<float>();
     for (int m = 0; m < cells(); ++m) {
-      c[std::size_t(2 * m)] = lo[m];
-      c[std::size_t(2 * m + 1)] = hi[m];
+      c[std::size_t(2 * m)] = lo[m] - mean[m];
+      c[std::size_t(2 * m + 1)] = hi[m] - lo[m];
     }
     return true;
   }
@@ -388,9 +409,11 @@ class WaveletPoseClassifier final : public PoseClassifier {
   }
 
   // The unknown lighting gain g adds ln g to every feature (both are logarithms of linear
-  // coefficients): its maximum-likelihood estimate over the object cells, clamped to +-ln 1.5.
-  static float log_gain(const std::vector<float>& c, const std::vector<float>& mean, const std::vector<float>& inv_var,
-                        const std::vector<std::uint8_t>& object) {
+  // coefficients): its maximum-likelihood estimate over the object cells, clamped to +-ln 1.5;
+  // 0 for the shading-normalised features, which no gain changes.
+  float log_gain(const std::vector<float>& c, const std::vector<float>& mean, const std::vector<float>& inv_var,
+                 const std::vector<std::uint8_t>& object) const {
+    if (parameters_.normalise_shading) return 0.0f;
     double num = 0.0, den = 0.0;
     for (std::size_t m = 0; m < object.size(); ++m) {
       if (!object[m]) continue;

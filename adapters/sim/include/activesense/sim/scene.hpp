@@ -4,8 +4,9 @@
 /// procedural textures), a stand on the floor, and on it a bottle-like object with an elliptical
 /// cross-section and a printed label, so that its appearance changes with its rotation and it
 /// can be gripped only from two directions 180 degrees apart. World frame: z up, origin on the
-/// floor at the room's centre.
+/// floor at the room's centre. Its light is LightingParameters (lighting.hpp).
 
+#include <cstddef>
 #include <cstdint>
 #include <vector>
 
@@ -14,6 +15,7 @@
 
 #include "activesense/core/angles.hpp"
 #include "activesense/geometry/intrinsics.hpp"
+#include "activesense/sim/lighting.hpp"
 
 namespace activesense::sim {
 
@@ -54,19 +56,22 @@ enum class Surface : std::uint8_t { room, stand, object_side, object_top };
 /// A ray's first hit.
 struct Hit {
   Surface surface = Surface::room;
-  Eigen::Vector3d point = Eigen::Vector3d::Zero();  ///< world frame
-  double distance = 0.0;                            ///< along the unit ray
+  Eigen::Vector3d point = Eigen::Vector3d::Zero();   ///< world frame
+  double distance = 0.0;                             ///< along the unit ray
+  Eigen::Vector3d normal = Eigen::Vector3d::Zero();  ///< the surface's outward unit normal (world)
 };
 
 /// The scene and its ray-casting renderer. Rendering writes grey 8-bit images; the object and
-/// stand are ray cast inside their projected bounding box, the room everywhere else. Textures
-/// are generated once from the seed. Immutable after construction except for the object's pose;
+/// stand are ray cast inside their projected bounding box, the room everywhere else, the
+/// shadows on the floor inside the image box of the floor they may fall on. Textures are
+/// generated once from the seed. Immutable after construction except for the object's pose;
 /// render() is const and safe to call from several threads on distinct output images.
 class Scene {
  public:
-  explicit Scene(const ObjectParameters& object);
+  explicit Scene(const ObjectParameters& object, const LightingParameters& lighting = {});
 
   const ObjectParameters& object() const { return object_; }
+  const LightingParameters& lighting() const { return lighting_; }
 
   /// The object's pose on the floor: its axis at (x, y), rotated by yaw about z.
   void set_object_pose(double x_m, double y_m, double yaw_rad);
@@ -81,20 +86,58 @@ class Scene {
   Eigen::Vector2d stand_xy() const { return stand_xy_; }
   double object_height_offset() const { return lift_m_; }
 
-  /// Renders the scene's shading (before noise) into `out` (CV_8U, camera size), lit with
-  /// `gain` times the nominal light.
+  /// Renders the scene's shading (before noise) into `out` (CV_8U, camera size), the
+  /// radiance seen times `gain` (the light's change and the camera's exposure).
   void render(const WorldCamera& camera, double gain, cv::Mat& out) const;
 
   /// The first surface along the ray through pixel (u, v) of `camera`.
   Hit trace(const WorldCamera& camera, double u, double v) const;
 
+  /// The irradiance (relative to the nominal light) at `point` on a surface with unit `normal`
+  /// seen from `camera`: the ambient light and every source's cosine term, less the sources the
+  /// object or stand hide from it (with shadows on).
+  double irradiance(const Eigen::Vector3d& point, const Eigen::Vector3d& normal, const Eigen::Vector3d& camera) const;
+
  private:
-  bool hit_object(const Eigen::Vector3d& origin, const Eigen::Vector3d& direction, Hit& hit, float& shade) const;
+  // A ray's hit on the object or stand before shading: t along the (unnormalised) ray, the
+  // outward normal, and on the label its texture coordinates.
+  struct SolidHit {
+    double t = 0.0;
+    Surface surface = Surface::room;
+    Eigen::Vector3d normal = Eigen::Vector3d::Zero();
+    double column = 0.0, row = 0.0;
+  };
+  bool hit_object(const Eigen::Vector3d& origin, const Eigen::Vector3d& direction, SolidHit& hit) const;
+  bool hit_stand(const Eigen::Vector3d& origin, const Eigen::Vector3d& direction, SolidHit& hit) const;
+  bool hit_solid(const Eigen::Vector3d& origin, const Eigen::Vector3d& direction, SolidHit& hit) const;
+  // Whether the object (and the stand, if `stand`) hides the light at `distance_m` along the
+  // unit `direction` from `point`.
+  bool shadowed(const Eigen::Vector3d& point, const Eigen::Vector3d& direction, double distance_m, bool stand) const;
+  // The irradiance at `point` on a surface with unit `normal`, the sources hidden by `occluders`
+  // left out; with `highlight`, also the sum of the sources' Blinn-Phong terms seen along the
+  // unit ray `view`. The room's sources reach the point as LightSource::at says, or, given
+  // `at_solids` (one per source), as at the object's centre; a camera light always exactly.
+  enum class Occluders { none, object, object_and_stand };
+  double light(const Eigen::Vector3d& point, const Eigen::Vector3d& normal, const Eigen::Vector3d& camera,
+               Occluders occluders, const LightSource::Incidence* at_solids, const Eigen::Vector3d* view,
+               double* highlight) const;
+  // The grey level (gain 1) of a solid's hit at `point`, seen along the unit ray `direction`
+  // from `camera`.
+  float shade(const SolidHit& hit, const Eigen::Vector3d& point, const Eigen::Vector3d& direction,
+              const Eigen::Vector3d& camera, const LightSource::Incidence* at_solids) const;
+  // The floor's shadows: where on the floor they may fall, per source, and that rectangle's box
+  // in the image.
+  struct FloorShadow {
+    std::size_t source;
+    Eigen::Vector2d low, high;
+  };
+  std::vector<FloorShadow> floor_shadows() const;
+  static cv::Rect floor_box(const WorldCamera& camera, const Eigen::Vector2d& low, const Eigen::Vector2d& high);
   float room_texel(const Eigen::Vector3d& origin, const Eigen::Vector3d& direction, double& distance,
                    Eigen::Vector3d& point) const;
   cv::Rect object_box(const WorldCamera& camera) const;
-  // One image row of the room, rays d0 + u du for u in [0, width); `lit` maps a texel to its
-  // lit grey level.
+  // One image row of the room, rays d0 + u du for u in [0, width); `lit` holds six tables of
+  // 256 (floor, ceiling, the walls at x = +5, -5, y = +5, -5 m) from a texel to its lit grey level.
   // The ray through pixel (u, v) is r (x, y, 1 / (1 + k1 (x^2 + y^2))) with x = (u - cx) / fx,
   // y = (v - cy) / fy: `row_ray` holds r's columns, the row's y and the camera.
   struct RowRays {
@@ -109,6 +152,9 @@ class Scene {
                        int width) const;
 
   ObjectParameters object_;
+  LightingParameters lighting_;
+  double highlight_cutoff_ = 1.0;       // cosines n.h below this add less than half a grey level
+  std::vector<double> highlight_table_;  // (n.h)^shininess over [highlight_cutoff_, 1]
   Eigen::Vector2d object_xy_ = Eigen::Vector2d::Zero();
   Eigen::Vector2d stand_xy_ = Eigen::Vector2d::Zero();
   double object_yaw_ = 0.0, cos_yaw_ = 1.0, sin_yaw_ = 0.0;

@@ -10,14 +10,20 @@
 
 namespace activesense::sim {
 
-/// Where and how the turntable is photographed. Plain value type.
+/// Where and how the turntable is photographed. Plain value type. The turntable stands elsewhere
+/// in the room than the robot's object (issue #19, item 7): the room's lamps and window light it
+/// from other directions and distances, and each of the table's yaws turns the room's light
+/// about the object once more, so that every pose is learnt under several lightings.
 struct TurntableTraining {
   double distance_m = 1.0;     ///< camera to the object's axis, horizontally
   double focal_px = 1000.0;
   int step_deg = 10;           ///< one pose every step_deg degrees
   int region_px = 128;         ///< the square region around the image centre that is kept
-  std::vector<double> table_yaws_deg{0.0, 120.0, 240.0};  ///< the turntable's places in the room (backgrounds)
+  std::vector<double> table_yaws_deg{0.0, 120.0, 240.0};  ///< the table's turns: backgrounds and light directions
   std::vector<double> gains{0.9, 1.1};                    ///< lighting gains per view
+  Eigen::Vector2d place_m = Eigen::Vector2d(2.0, -2.0);   ///< the turntable's axis on the floor
+  /// The lightings every view is taken under; empty: the world's (WorldParameters::lighting).
+  std::vector<LightingParameters> lightings;
 
   void validate() const;
 };

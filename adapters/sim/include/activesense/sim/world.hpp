@@ -3,7 +3,8 @@
 /// The simulated robot world (issue #8): the scene, a holonomic base with odometry noise and
 /// slip, the stereo head with speed-limited, delayed tilt and vergence motors and noisy encoders,
 /// two 10x zoom lenses with motor speed and latency, a lift-like gripper, and the cameras' images
-/// with pixel noise, blur, motion blur over the exposure and lighting change. The head and lenses
+/// with pixel noise, blur, motion blur over the exposure, the room's light (lighting.hpp) and its
+/// change, and auto-exposure. The head and lenses
 /// the renderer uses differ from the nominal models the devices report by a calibration error
 /// drawn per run (calibration_error.hpp). Time advances one frame period per step(); the task's
 /// computer takes RobotParameters::processing_s per frame: its commands act that much later, and
@@ -69,6 +70,21 @@ struct RobotParameters {
   void validate() const;
 };
 
+/// The camera's auto-exposure (issue #19, item 3): after each image it renders, the camera moves
+/// its gain toward the one that would make the image's mean grey level `target_grey`, in log
+/// space with time constant `time_constant_s`, within [min_gain, max_gain]. The first image is
+/// taken at the settled gain (the camera's control ran before the run). A time constant of 0 is
+/// a fixed exposure: gain 1.
+struct AutoExposure {
+  double target_grey = 110.0;
+  double time_constant_s = 0.3;
+  double min_gain = 0.25;
+  double max_gain = 4.0;
+
+  static AutoExposure fixed() { return {110.0, 0.0, 0.25, 4.0}; }
+  void validate() const;
+};
+
 /// Image formation.
 struct RenderParameters {
   double frame_period_s = 0.04;      ///< 25 Hz
@@ -80,11 +96,13 @@ struct RenderParameters {
   /// head's and base's motion over it blur the image along the image motion of the point seen at
   /// the image centre. 0 is a still image.
   double exposure_s = 0.01;
+  AutoExposure auto_exposure;
 };
 
 /// The whole world.
 struct WorldParameters {
   ObjectParameters object;
+  LightingParameters lighting;  ///< the room's light; LightingParameters::headlight() is the ideal
   RobotParameters robot;
   RenderParameters render;
   HeadCalibrationError head_error;  ///< the true head against the nominal one
@@ -119,6 +137,7 @@ struct GroundTruth {
   /// head frame, and their radial distortion (LensCalibrationError).
   std::array<geometry::CameraView<double>, 2> cameras{};
   std::array<double, 2> distortion_k1{};
+  std::array<double, 2> exposure_gain{};  ///< the auto-exposure's gain for the next image, left and right
   bool holding = false;
   double grip_position_m = 0.0;  ///< how far the object's axis is inside the gripper's mouth
 };
@@ -180,6 +199,7 @@ class World {
   WorldCamera camera(geometry::Side side, const hw::Pose2& base, const geometry::HeadJointState<double>& joints) const;
   void motion_blur(geometry::Side side, cv::Mat& image) const;
   void finish_image(cv::Mat& image);
+  void adjust_exposure(int i, const cv::Mat& image, double fraction);
   void step_base(double dt);
   void step_head(double dt);
   void step_lenses(double dt);
@@ -200,6 +220,7 @@ class World {
   std::vector<std::int8_t> noise_;  // a pool of pixel noise, read from a random offset per image
   std::array<cv::Mat, 2> images_;
   std::array<std::uint64_t, 2> rendered_frame_{{~0ull, ~0ull}};
+  std::array<double, 2> exposure_gain_{{1.0, 1.0}};
 
   // Base: true pose in the world (and at the previous frame), odometry pose, velocity, and the
   // velocity commands on their way (applied at apply_ns).
