@@ -128,6 +128,7 @@ struct Without {
     return {has("confirm"), has("height"),  has("turn"),    has("recentre"),  has("refresh"),
             has("search"),  has("shading"), has("texture"), has("visibility")};
   }
+  // The classifier's parameters: the paper's features with `shading`.
   as::classify::WaveletClassifierParameters classifier() const {
     as::classify::WaveletClassifierParameters p;
     if (shading) p.normalise_shading = false;

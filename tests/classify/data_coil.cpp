@@ -86,7 +86,8 @@ TEST_CASE("coil-20: class accuracy and pose error reach the targets and the eige
   CHECK(percentile(w.errors, 90) <= percentile(e.errors, 90) + 0.1);
   CHECK(percentile(w.errors, 50) <= percentile(e.errors, 50) + 0.1);
   // The shading-normalised features give up some of the low-pass pattern under COIL's fixed
-  // light (eval_pose: p90 2.22 against 1.85 degrees): within 0.5 degree of the peer at p90.
+  // light (eval_pose: p90 2.22 against the paper's features' 1.85 and the eigenspace's 1.80
+  // degrees): within 0.5 degree of the peer at p90 (deterministic: the data and training fixed).
   CHECK(percentile(n.errors, 90) <= percentile(e.errors, 90) + 0.5);
   CHECK(percentile(n.errors, 50) <= percentile(e.errors, 50) + 0.1);
 }

@@ -43,64 +43,6 @@ double pose_error_deg(double a_rad, double b_rad) {
   return std::abs(as::core::rad_to_deg(as::core::circular_difference(a_rad, b_rad)));
 }
 
-}  // namespace
-
-TEST_CASE("wavelet classifier: the pose between training poses is recovered, not quantised") {
-  const auto& classifier = trained();
-  std::vector<double> errors;
-  for (const double deg : {3.0, 5.0, 7.5, 123.0, 245.0, 356.0}) {
-    for (const auto& [texture, cls] : {std::pair{object_a, 1}, std::pair{object_b, 2}}) {
-      const auto result = classifier.classify(as::test::turntable_view(texture, as::core::deg_to_rad(deg)));
-      REQUIRE(result.ok());
-      CHECK(result.best().object_class == cls);
-      const double error = pose_error_deg(result.best().pose_rad, as::core::deg_to_rad(deg));
-      CHECK(error < 2.0);
-      errors.push_back(error);
-    }
-  }
-  // Quantised to the 10-degree training step the mean error would be about 2.6 degrees here.
-  double mean = 0.0;
-  for (const double e : errors) mean += e / double(errors.size());
-  CHECK(mean < 1.0);
-}
-
-TEST_CASE("wavelet classifier: robust to a gain change of 20 %, pixel noise and background clutter") {
-  const auto& classifier = trained();
-  cv::RNG rng(5);
-  for (const double deg : {15.0, 95.0, 205.0}) {
-    const double pose = as::core::deg_to_rad(deg);
-    const cv::Mat clean = as::test::turntable_view(object_a, pose);
-    std::vector<cv::Mat> variants;
-    for (const double gain : {0.8, 1.2}) {
-      cv::Mat g;
-      clean.convertTo(g, CV_8U, gain);
-      variants.push_back(g);
-    }
-    cv::Mat noisy;
-    cv::Mat noise(clean.size(), CV_32F);
-    rng.fill(noise, cv::RNG::NORMAL, 0.0, 5.0);
-    cv::Mat f;
-    clean.convertTo(f, CV_32F);
-    cv::Mat(f + noise).convertTo(noisy, CV_8U);
-    variants.push_back(noisy);
-    // Clutter: a textured background where the training views had a dark one.
-    cv::Mat clutter(clean.size(), CV_8U);
-    rng.fill(clutter, cv::RNG::UNIFORM, 0, 120);
-    cv::GaussianBlur(clutter, clutter, cv::Size(0, 0), 2.0);
-    cv::Mat cluttered = clean.clone();
-    clutter.copyTo(cluttered, clean <= 10);
-    variants.push_back(cluttered);
-    for (const auto& image : variants) {
-      const auto result = classifier.classify(image);
-      REQUIRE(result.ok());
-      CHECK(result.best().object_class == 1);
-      CHECK(pose_error_deg(result.best().pose_rad, pose) < 3.0);
-    }
-  }
-}
-
-namespace {
-
 // The classifier of trained(), with the paper's features (no shading normalisation).
 const as::classify::WaveletPoseClassifier& trained_paper_features() {
   static const as::classify::WaveletPoseClassifier classifier = [] {
@@ -123,6 +65,63 @@ cv::Mat shaded(const cv::Mat& view, Gain gain) {
 }
 
 }  // namespace
+
+TEST_CASE("wavelet classifier: the pose between training poses is recovered, not quantised") {
+  const auto& classifier = trained();
+  std::vector<double> errors;
+  for (const double deg : {3.0, 5.0, 7.5, 123.0, 245.0, 356.0}) {
+    for (const auto& [texture, cls] : {std::pair{object_a, 1}, std::pair{object_b, 2}}) {
+      const auto result = classifier.classify(as::test::turntable_view(texture, as::core::deg_to_rad(deg)));
+      REQUIRE(result.ok());
+      CHECK(result.best().object_class == cls);
+      const double error = pose_error_deg(result.best().pose_rad, as::core::deg_to_rad(deg));
+      CHECK(error < 2.0);
+      errors.push_back(error);
+    }
+  }
+  // Quantised to the 10-degree training step the mean error would be about 2.6 degrees here.
+  double mean = 0.0;
+  for (const double e : errors) mean += e / double(errors.size());
+  CHECK(mean < 1.0);
+}
+
+TEST_CASE("wavelet classifier: robust to a gain change of 20 %, pixel noise and background clutter") {
+  // Both feature sets: the shading-normalised ones and the paper's (a gain per hypothesis).
+  for (const auto* classifier : {&trained(), &trained_paper_features()}) {
+    CAPTURE(classifier->parameters().normalise_shading);
+    cv::RNG rng(5);
+    for (const double deg : {15.0, 95.0, 205.0}) {
+      const double pose = as::core::deg_to_rad(deg);
+      const cv::Mat clean = as::test::turntable_view(object_a, pose);
+      std::vector<cv::Mat> variants;
+      for (const double gain : {0.8, 1.2}) {
+        cv::Mat g;
+        clean.convertTo(g, CV_8U, gain);
+        variants.push_back(g);
+      }
+      cv::Mat noisy;
+      cv::Mat noise(clean.size(), CV_32F);
+      rng.fill(noise, cv::RNG::NORMAL, 0.0, 5.0);
+      cv::Mat f;
+      clean.convertTo(f, CV_32F);
+      cv::Mat(f + noise).convertTo(noisy, CV_8U);
+      variants.push_back(noisy);
+      // Clutter: a textured background where the training views had a dark one.
+      cv::Mat clutter(clean.size(), CV_8U);
+      rng.fill(clutter, cv::RNG::UNIFORM, 0, 120);
+      cv::GaussianBlur(clutter, clutter, cv::Size(0, 0), 2.0);
+      cv::Mat cluttered = clean.clone();
+      clutter.copyTo(cluttered, clean <= 10);
+      variants.push_back(cluttered);
+      for (const auto& image : variants) {
+        const auto result = classifier->classify(image);
+        REQUIRE(result.ok());
+        CHECK(result.best().object_class == 1);
+        CHECK(pose_error_deg(result.best().pose_rad, pose) < 3.0);
+      }
+    }
+  }
+}
 
 TEST_CASE("wavelet classifier: shading-normalised features ignore a gain of 3 and a shading ramp across the object") {
   const auto& normalised = trained();
@@ -224,23 +223,37 @@ TEST_CASE("wavelet classifier: a saved model loads back to the same answers, mal
     CHECK(a.best().score == b.best().score);
   }
   CHECK(loaded.parameters().normalise_shading);
-  // A model saved before the switch (no normalise_shading key) holds the paper's features.
+  // A version-1 model (saved before the switch: no normalise_shading) holds the paper's features;
+  // in version 2 the key must be there, 0 or 1.
   trained_paper_features().save(file);
-  {
+  const std::string version_2 = [&] {
     std::ifstream in(file);
     std::stringstream text;
     text << in.rdbuf();
-    std::string yaml = text.str();
-    const auto at = yaml.find("normalise_shading: 0\n");
+    return text.str();
+  }();
+  const auto edited = [&](std::string yaml, const std::string& from, const std::string& to) {
+    const auto at = yaml.find(from);
     REQUIRE(at != std::string::npos);
-    yaml.erase(at, std::string("normalise_shading: 0\n").size());
-    std::ofstream(file, std::ios::trunc) << yaml;
-  }
+    return yaml.replace(at, from.size(), to);
+  };
+  const std::string version_1 =
+      edited(edited(version_2, "normalise_shading: 0\n", ""), "format_version: 2", "format_version: 1");
+  std::ofstream(file, std::ios::trunc) << version_1;
   as::classify::WaveletPoseClassifier old;
   old.load(file);
   CHECK_FALSE(old.parameters().normalise_shading);
   const cv::Mat image = as::test::turntable_view(object_a, as::core::deg_to_rad(40.0));
   CHECK(old.classify(image).best().score == trained_paper_features().classify(image).best().score);
+  for (const auto& [from, to] : {std::pair<std::string, std::string>{"normalise_shading: 0\n", ""},
+                                 {"normalise_shading: 0", "normalise_shading: 2"},
+                                 {"normalise_shading: 0", "normalise_shading: true"},
+                                 {"normalise_shading: 0", "normalise_shading: ~"}}) {
+    CAPTURE(to);
+    std::ofstream(file, std::ios::trunc) << edited(version_2, from, to);
+    as::classify::WaveletPoseClassifier c;
+    CHECK_THROWS_WITH(c.load(file), Catch::Contains("normalise_shading"));
+  }
   const auto rejects = [&](const std::string& text, const std::string& reason) {
     { std::ofstream(file, std::ios::trunc) << text; }
     as::classify::WaveletPoseClassifier c;
@@ -248,7 +261,7 @@ TEST_CASE("wavelet classifier: a saved model loads back to the same answers, mal
     CHECK(c.empty());
   };
   rejects("%YAML:1.0\nformat: other\n", "not an activesense-wavelet-model");
-  rejects("%YAML:1.0\nformat: activesense-wavelet-model\nformat_version: 2\n", "format_version 2");
+  rejects("%YAML:1.0\nformat: activesense-wavelet-model\nformat_version: 3\n", "format_version 3");
   rejects("%YAML:1.0\nformat: activesense-wavelet-model\nformat_version: 1\nregion_px: 128\nscale: 9\n", "scale");
   rejects("{{{{", "malformed");
   // A model whose pose has a mean of the wrong size.

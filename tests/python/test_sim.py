@@ -103,8 +103,12 @@ def test_an_exception_in_the_callback_ends_the_run_with_it(trained):
 
 def test_a_training_session_asks_the_judge(trained):
     # The judge takes three frames to rate the first trial 7 and stops the session at the second.
+    # The judge's protocol is under test: the headlight world (under the room's light the session
+    # lost the target before the second rating).
     classifier, _ = trained
-    robot = sim.SimRobot(sim.WorldParameters(seed=3, robot_start=hw.Pose2(-1.5, 0.0, 0.0)))
+    world = sim.WorldParameters(seed=3, robot_start=hw.Pose2(-1.5, 0.0, 0.0), ideal_light=True)
+    assert world.ideal_light and not sim.WorldParameters().ideal_light
+    robot = sim.SimRobot(world)
     asked = []
 
     def judge(trial):

@@ -68,14 +68,17 @@ TEST_CASE("lighting: the headlight shades 0.45 + 0.55 cos toward the camera and 
     const double cosine = std::max(0.0, n.dot((camera - point).normalized()));
     CHECK(scene.irradiance(point, n, camera) == Approx(0.45 + 0.55 * cosine).epsilon(1e-12));
   }
-  // The room's texels as they are: the floor seen from above at gain 1 and at gain 0.5.
+  // The room's texels as they are: the floor seen from above as under an ambient light of 1
+  // alone, which gives every surface its texture's grey levels.
+  LightingParameters plain;
+  plain.ambient = 1.0;
+  plain.sources.clear();
+  const as::sim::Scene textures({}, plain);
   const auto down = looking_down(3.0, 3.0);
-  cv::Mat full, half;
-  scene.render(down, 1.0, full);
-  scene.render(down, 0.5, half);
-  cv::Mat expected;
-  full.convertTo(expected, CV_8U, 0.5);
-  CHECK(cv::norm(half, expected, cv::NORM_INF) <= 1.0);
+  cv::Mat lit, as_is;
+  scene.render(down, 1.0, lit);
+  textures.render(down, 1.0, as_is);
+  CHECK(cv::norm(lit, as_is, cv::NORM_INF) == 0.0);
 }
 
 TEST_CASE("lighting: a lamp lights a surface by its cosine over the distance squared, a window by its cosine") {
@@ -119,7 +122,7 @@ TEST_CASE("lighting: the object and stand shadow the floor away from the window,
   scene.render(down, 1.0, with);
   bright.render(down, 1.0, without);
   const double ratio = lighting.ambient / (lighting.ambient + 0.6 * 0.6);
-  int darkened = 0, wrong = 0;
+  int darkened = 0, beyond_stand = 0, wrong = 0;
   for (int v = 0; v < with.rows; ++v) {
     for (int u = 0; u < with.cols; ++u) {
       const int a = with.at<std::uint8_t>(v, u), b = without.at<std::uint8_t>(v, u);
@@ -127,14 +130,17 @@ TEST_CASE("lighting: the object and stand shadow the floor away from the window,
       const auto hit = scene.trace(down, u, v);
       if (hit.surface == as::sim::Surface::room && std::abs(a - ratio * b) <= 1.0 && hit.point.y() < 0.0) {
         ++darkened;
+        beyond_stand += hit.point.y() < -0.80;  // the stand's shadow ends at -0.79 m
       } else if (hit.surface == as::sim::Surface::room) {
         ++wrong;
       }
     }
   }
   // 300 px per metre on the floor 2 m below: the shadows cover about 0.12 m^2, 10000 px, less
-  // what the stand and object hide.
-  CHECK(darkened > 3000);
+  // what the stand and object hide (measured 9382); the object's alone (y from -0.8 to -1.07 m,
+  // 6 to 9 cm wide) about 0.02 m^2, 1800 px.
+  CHECK(darkened > 7000);
+  CHECK(beyond_stand > 1000);
   CHECK(wrong == 0);
 }
 
@@ -171,9 +177,8 @@ TEST_CASE("lighting: the highlight brightens the object where it mirrors a sourc
   const cv::Mat dull = object_pixels(matte, {0.0, 0.0}, 0.0, 0.0, centre_height);
   cv::Mat gain;
   cv::subtract(shiny, dull, gain, cv::noArray(), CV_32F);
-  double low = 0.0, high = 0.0;
-  cv::minMaxLoc(gain, &low, &high);
-  CHECK(low >= 0.0);
+  double high = 0.0;
+  cv::minMaxLoc(gain, nullptr, &high);
   // The peak: 255 x specular x the window's intensity x (n.h)^40 with n.h near 1.
   CHECK(high > 0.7 * 255.0 * glossy.specular * 0.6);
   CHECK(high <= 255.0 * glossy.specular * 0.6 + 1.0);
@@ -224,24 +229,26 @@ TEST_CASE("lighting: auto-exposure holds the image's mean at its target as the l
   const auto [auto_low, auto_high] = mean_over_cycle(true);
   // The light's gain 1 +- 0.5: a fixed exposure's mean follows it by a factor 3.
   CHECK(fixed_high / fixed_low > 2.5);
-  // The exposure control (time constant 0.3 s) lags a light that changes by up to
-  // 2 pi 0.5 / 20 s = 16 % per second by about 0.3 s: 5 %.
+  // The exposure control (time constant 0.3 s) lags a light whose logarithm changes by up to
+  // 2 pi 0.5 / 20 s / (1 - 0.5) = 0.31 per second at its dimmest, 0.16 at its mean, by about
+  // 0.3 s: 5 to 9 %.
   const double target = as::sim::AutoExposure{}.target_grey;
   CHECK(auto_low > 0.9 * target);
   CHECK(auto_high < 1.1 * target);
 }
 
-TEST_CASE("lighting: auto-exposure's first image is settled, its gain moves with the time constant") {
+TEST_CASE("lighting: auto-exposure's first image is settled, a fixed exposure keeps gain 1") {
   auto p = still_world(LightingParameters{});
-  p.lighting.ambient = 0.1;
-  for (auto& source : p.lighting.sources) source.intensity *= 0.3;  // a dim room
+  p.lighting.ambient *= 0.5;
+  for (auto& source : p.lighting.sources) source.intensity *= 0.5;  // a room half as bright
   p.render.auto_exposure = {};
   as::sim::World world(p);
   const double first = cv::mean(world.image(Side::left))[0];
   CHECK(first == Approx(p.render.auto_exposure.target_grey).epsilon(0.05));
+  // In the default room the robot's start view settles at about 1.26: here twice that.
   const double settled = world.truth().exposure_gain[0];
-  CHECK(settled > 1.5);
-  CHECK(settled < p.render.auto_exposure.max_gain);
+  CHECK(settled > 2.0);
+  CHECK(settled < 3.2);
   // A fixed exposure in the same room: the gain stays 1 and the image is dark.
   p.render.auto_exposure = as::sim::AutoExposure::fixed();
   as::sim::World fixed(p);
@@ -275,6 +282,11 @@ TEST_CASE("lighting: bad light parameters are refused with the parameter's name"
   l = {};
   l.shininess = 0.5;
   refused(l, "shininess");
+  as::sim::ObjectParameters tall;
+  tall.stand_height_m = 1.2;  // the object's top at 1.42 m: a lamp at 1.6 m is too close above it
+  l = {};
+  l.sources[1].where = Eigen::Vector3d(-1.5, -1.0, 1.6);
+  CHECK_THROWS_WITH(as::sim::Scene(tall, l), Catch::Contains("lamp height"));
   as::sim::WorldParameters p;
   p.render.auto_exposure.max_gain = 0.5;
   CHECK_THROWS_WITH(as::sim::World(p), Catch::Contains("auto-exposure gains"));

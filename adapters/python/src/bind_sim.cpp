@@ -128,7 +128,19 @@ void bind_simulation(py::module_& m) {
       .def(keyword_init<WorldParameters>())
       .def_readwrite("seed", &WorldParameters::seed)
       .def_readwrite("robot_start", &WorldParameters::robot_start, "the base's pose in the world at t = 0 (hw.Pose2)")
-      .def_readwrite("object_pose", &WorldParameters::object_pose, "the object's axis and yaw in the world (hw.Pose2)");
+      .def_readwrite("object_pose", &WorldParameters::object_pose, "the object's axis and yaw in the world (hw.Pose2)")
+      .def_property(
+          "ideal_light",
+          [](const WorldParameters& w) {
+            return w.lighting.sources.size() == 1 && w.lighting.sources[0].kind == LightSource::Kind::camera &&
+                   !(w.render.auto_exposure.time_constant_s > 0.0);
+          },
+          [](WorldParameters& w, bool ideal) {
+            w.lighting = ideal ? LightingParameters::headlight() : LightingParameters{};
+            w.render.auto_exposure = ideal ? AutoExposure::fixed() : AutoExposure{};
+          },
+          "True: a headlight on each camera at a fixed exposure (the ideal world, --ideal light); False: the room's "
+          "lamps and window, shadows, highlights and auto-exposure (the default)");
   py::class_<GroundTruth>(m, "GroundTruth", "Ground truth for evaluation only (the algorithms never see it).")
       .def_property_readonly("stamp_ns", [](const GroundTruth& t) { return t.stamp.ns(); })
       .def_readonly("robot", &GroundTruth::robot, "the base in the world (hw.Pose2)")

@@ -35,7 +35,8 @@ void LightingParameters::validate() const {
                   "must be finite and non-negative");
     core::require(source.where.allFinite(), "light position", source.where.norm(), "must be finite");
     if (source.kind == LightSource::Kind::lamp) {
-      // Inside the 10 m x 10 m x 3 m room and above the object (nothing then shadows the object).
+      // Inside the 10 m x 10 m x 3 m room, under the ceiling (Scene also wants it 0.3 m above the
+      // object's top, so that nothing shadows the object).
       core::require(std::abs(source.where.x()) < 5.0 && std::abs(source.where.y()) < 5.0, "lamp position",
                     source.where.head<2>().norm(), "must be inside the room");
       core::require(source.where.z() >= 1.5 && source.where.z() < 3.0, "lamp height", source.where.z(),

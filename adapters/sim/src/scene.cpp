@@ -149,17 +149,31 @@ Scene::Scene(const ObjectParameters& object, const LightingParameters& lighting)
     : object_(object), lighting_(lighting) {
   object_.validate();
   lighting_.validate();
+  // Nothing shadows the object only while every lamp is above it (lifted by the gripper too).
+  const double object_top_m = object_.stand_height_m + object_.height_m;
+  for (const auto& source : lighting_.sources) {
+    core::require(source.kind != LightSource::Kind::lamp || source.where.z() >= object_top_m + 0.3, "lamp height",
+                  source.where.z(), "must be at least 0.3 m above the object's top");
+  }
   cv::RNG rng(object_.texture_seed);
   floor_ = multiscale_noise({floor_size, floor_size}, rng, 110.0, 30.0, {64, 16, 4});
   wall_ = multiscale_noise({wall_width, wall_height}, rng, 150.0, 35.0, {64, 16, 4});
   ceiling_ = multiscale_noise({ceiling_size, ceiling_size}, rng, 200.0, 10.0, {32});
   label_ = make_label(rng);
-  // A highlight of intensity e adds 255 specular e (n.h)^shininess: below half a grey level for
-  // the brightest source at a facing irradiance of up to 4 when n.h is under the cutoff.
+  // A source of irradiance e adds 255 specular e (n.h)^shininess: below half a grey level when
+  // n.h is under the cutoff, for the brightest irradiance any source can bring the object (a lamp
+  // at its least distance, the object's top up to 0.3 m below it; a camera light at 0.2 m).
   double brightest = 0.0;
-  for (const auto& source : lighting_.sources) brightest = std::max(brightest, source.intensity);
-  const double peak = 255.0 * lighting_.specular * 4.0 * brightest;
+  for (const auto& source : lighting_.sources) {
+    const double nearest_m = source.kind == LightSource::Kind::lamp ? source.where.z() - object_top_m : 0.2;
+    const double falloff = source.kind == LightSource::Kind::window
+                               ? 1.0
+                               : std::pow(LightSource::lamp_reference_distance_m / nearest_m, 2);
+    brightest = std::max(brightest, source.intensity * (source.kind == LightSource::Kind::camera ? 1.0 : falloff));
+  }
+  const double peak = 255.0 * lighting_.specular * brightest;
   highlight_cutoff_ = peak > 0.5 ? std::pow(0.5 / peak, 1.0 / lighting_.shininess) : 1.0;
+  if (highlight_cutoff_ >= 1.0) return;  // no highlight reaches half a grey level
   highlight_table_.resize(1025);
   for (std::size_t k = 0; k < highlight_table_.size(); ++k) {
     const double nh = highlight_cutoff_ + (1.0 - highlight_cutoff_) * double(k) / double(highlight_table_.size() - 1);
@@ -248,12 +262,12 @@ bool Scene::shadowed(const Eigen::Vector3d& p, const Eigen::Vector3d& l, double 
 }
 
 double Scene::light(const Eigen::Vector3d& p, const Eigen::Vector3d& n, const Eigen::Vector3d& camera, Occluders occluders,
-                    const LightSource::Incidence* at_solids, const Eigen::Vector3d* view, double* highlight) const {
+                    const LightSource::Incidence* at_object, const Eigen::Vector3d* view, double* highlight) const {
   double e = lighting_.ambient;
   for (std::size_t i = 0; i < lighting_.sources.size(); ++i) {
     const auto& source = lighting_.sources[i];
     const bool on_camera = source.kind == LightSource::Kind::camera;
-    const auto light = at_solids && !on_camera ? at_solids[i] : source.at(p, camera);
+    const auto light = at_object && !on_camera ? at_object[i] : source.at(p, camera);
     const double cosine = n.dot(light.direction);
     if (!(cosine > 0.0)) continue;
     if (occluders != Occluders::none && lighting_.shadows && !on_camera &&
@@ -261,8 +275,8 @@ double Scene::light(const Eigen::Vector3d& p, const Eigen::Vector3d& n, const Ei
       continue;
     }
     e += light.irradiance * cosine;
-    if (highlight) {
-      const double nh = n.dot((light.direction - *view).normalized());
+    if (highlight && !highlight_table_.empty()) {
+      const double nh = std::min(1.0, n.dot((light.direction - *view).normalized()));
       if (nh > highlight_cutoff_) {
         // (n.h)^shininess from its table over [cutoff, 1], linearly interpolated.
         const double x = (nh - highlight_cutoff_) * double(highlight_table_.size() - 1) / (1.0 - highlight_cutoff_);
@@ -280,16 +294,17 @@ double Scene::irradiance(const Eigen::Vector3d& p, const Eigen::Vector3d& n, con
 }
 
 float Scene::shade(const SolidHit& hit, const Eigen::Vector3d& p, const Eigen::Vector3d& d, const Eigen::Vector3d& camera,
-                   const LightSource::Incidence* at_solids) const {
+                   const LightSource::Incidence* at_object) const {
   if (hit.surface == Surface::stand) {
-    // Only the object shadows the stand (the object is convex and the sources are above the
-    // stand, so nothing shadows the object).
+    // Lit exactly (the stand is 55 cm tall: its foot and top are far from the object's centre);
+    // only the object shadows it (the object is convex and the sources are above the stand, so
+    // nothing shadows the object).
     const double albedo = hit.normal.z() > 0.5 ? 70.0 : 90.0;
-    return float(albedo * light(p, hit.normal, camera, Occluders::object, at_solids, nullptr, nullptr));
+    return float(albedo * light(p, hit.normal, camera, Occluders::object, nullptr, nullptr, nullptr));
   }
   const double albedo = hit.surface == Surface::object_side ? bilinear(label_, hit.column, hit.row) : 200.0;
   double highlight = 0.0;
-  const double e = light(p, hit.normal, camera, Occluders::none, at_solids, &d,
+  const double e = light(p, hit.normal, camera, Occluders::none, at_object, &d,
                          lighting_.specular > 0.0 ? &highlight : nullptr);
   return float(albedo * e + 255.0 * lighting_.specular * highlight);
 }
@@ -416,6 +431,9 @@ std::vector<Scene::FloorShadow> Scene::floor_shadows() const {
 // The image box of the floor rectangle [low, high]: its outline cut at the camera's near plane,
 // sampled along every edge (a distorted line bends) and projected.
 cv::Rect Scene::floor_box(const WorldCamera& camera, const Eigen::Vector2d& low, const Eigen::Vector2d& high) {
+  const auto& k = camera.intrinsics;
+  // pixel() holds for pincushion distortion only near the image: the whole image then.
+  if (camera.distortion_k1 < 0.0) return {0, 0, k.width, k.height};
   constexpr double near_m = 1e-3;
   const Eigen::Isometry3d camera_from_world = camera.world_from_camera.inverse();
   const std::array<Eigen::Vector3d, 4> corners{
@@ -432,12 +450,11 @@ cv::Rect Scene::floor_box(const WorldCamera& camera, const Eigen::Vector2d& low,
   for (std::size_t i = 0; i < outline.size(); ++i) {
     const Eigen::Vector3d& a = outline[i];
     const Eigen::Vector3d& b = outline[(i + 1) % outline.size()];
-    for (int k = 0; k < 16; ++k) {
-      const Eigen::Vector2d px = camera.pixel(a + (k / 16.0) * (b - a));
+    for (int step = 0; step < 16; ++step) {
+      const Eigen::Vector2d px = camera.pixel(a + (step / 16.0) * (b - a));
       u0 = std::min(u0, px.x()), u1 = std::max(u1, px.x()), v0 = std::min(v0, px.y()), v1 = std::max(v1, px.y());
     }
   }
-  const auto& k = camera.intrinsics;
   if (!(u0 <= u1) || !(v0 <= v1)) return {};
   const auto clamp = [](double x, int n) { return int(std::clamp(x, -2.0, double(n) + 2.0)); };
   return cv::Rect(cv::Point(clamp(std::floor(u0), k.width) - 2, clamp(std::floor(v0), k.height) - 2),
@@ -470,10 +487,10 @@ void Scene::render(const WorldCamera& camera, double gain, cv::Mat& out) const {
     const float scale = float(gain * e);
     for (int i = 0; i < 256; ++i) lit[surface * 256 + std::size_t(i)] = cv::saturate_cast<std::uint8_t>(scale * float(i));
   }
-  // The room's sources light the object and stand as at the object's centre: they are 12 cm
-  // across, a lamp 2 m away or more (under 2 degrees and 6 % across them).
-  std::vector<LightSource::Incidence> at_solids;
-  for (const auto& source : lighting_.sources) at_solids.push_back(source.at(object_centre(), o));
+  // The room's sources light the object as at its centre: it is 22 cm tall and 9 cm across, a
+  // lamp 2 m away or more (with the defaults within 3 degrees and 7 % over it).
+  std::vector<LightSource::Incidence> at_object;
+  for (const auto& source : lighting_.sources) at_object.push_back(source.at(object_centre(), o));
   const auto shadows = floor_shadows();
   cv::Rect shadow_box;
   for (const auto& shadow : shadows) shadow_box |= floor_box(camera, shadow.low, shadow.high);
@@ -499,13 +516,17 @@ void Scene::render(const WorldCamera& camera, double gain, cv::Mat& out) const {
         }
         if (!inside) continue;
         for (std::size_t i = 0, next = 0; i < lighting_.sources.size(); ++i) {
-          const auto light = lighting_.sources[i].at(p, o);
-          const double term = light.irradiance * std::max(0.0, light.direction.z());
+          const auto& source = lighting_.sources[i];
+          const auto incidence = source.at(p, o);
+          // A camera light lights the room as if facing it (the tables above); never shadowed.
+          const double term = source.kind == LightSource::Kind::camera
+                                  ? incidence.irradiance
+                                  : incidence.irradiance * std::max(0.0, incidence.direction.z());
           total += term;
           if (next == shadows.size() || shadows[next].source != i) continue;
           const auto& shadow = shadows[next++];
           if (term > 0.0 && p.x() >= shadow.low.x() && p.x() <= shadow.high.x() && p.y() >= shadow.low.y() &&
-              p.y() <= shadow.high.y() && shadowed(p, light.direction, light.distance_m, true)) {
+              p.y() <= shadow.high.y() && shadowed(p, incidence.direction, incidence.distance_m, true)) {
             lost += term;
           }
         }
@@ -518,7 +539,7 @@ void Scene::render(const WorldCamera& camera, double gain, cv::Mat& out) const {
       const Eigen::Vector3d d = rays.at(u);
       if (!hit_solid(o, d, hit)) continue;
       const double length = d.norm();
-      row[u] = cv::saturate_cast<std::uint8_t>(gain * shade(hit, o + hit.t * d, d / length, o, at_solids.data()));
+      row[u] = cv::saturate_cast<std::uint8_t>(gain * shade(hit, o + hit.t * d, d / length, o, at_object.data()));
     }
   }
 }

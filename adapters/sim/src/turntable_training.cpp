@@ -1,5 +1,7 @@
 #include "activesense/sim/turntable_training.hpp"
 
+#include <cmath>
+
 #include "activesense/core/angles.hpp"
 #include "activesense/core/check.hpp"
 
@@ -11,6 +13,7 @@ void TurntableTraining::validate() const {
   core::require(step_deg >= 1 && step_deg <= 360, "step_deg", step_deg, "must be in [1, 360]");
   core::require(region_px >= 8, "region_px", region_px, "must be at least 8");
   core::require(!table_yaws_deg.empty(), "table_yaws_deg", table_yaws_deg.size(), "must not be empty");
+  for (const double yaw : table_yaws_deg) core::require(std::isfinite(yaw), "table_yaws_deg", yaw, "must be finite");
   core::require(!gains.empty(), "gains", gains.size(), "must not be empty");
   for (const double gain : gains) core::require_positive("gains", gain);
   core::require(place_m.allFinite(), "place_m", place_m.norm(), "must be finite");
@@ -33,7 +36,8 @@ std::vector<classify::TrainingView> turntable_views(const WorldParameters& world
       WorldParameters p = world_parameters;
       p.lighting = lightings[l];
       p.object_pose = {training.place_m.x(), training.place_m.y(), core::deg_to_rad(table_yaw_deg)};
-      p.seed = world_parameters.seed + 1000 + 360 * l + std::uint64_t(table_yaw_deg);
+      const double yaw_deg = std::fmod(std::fmod(table_yaw_deg, 360.0) + 360.0, 360.0);  // [0, 360)
+      p.seed = world_parameters.seed + 1000 + 1000 * std::uint64_t(l) + std::uint64_t(yaw_deg);
       World world(p);
       for (int deg = 0; deg < 360; deg += training.step_deg) {
         const double pose = core::deg_to_rad(double(deg));

@@ -165,8 +165,9 @@ class WaveletPoseClassifier final : public PoseClassifier {
     return result;
   }
 
-  /// Saves the trained model (plain YAML, format "activesense-wavelet-model", version 1;
-  /// docs/classify.md). Throws core::ParseError when the file cannot be written.
+  /// Saves the trained model (plain YAML, format "activesense-wavelet-model", version 2: version 1
+  /// with `normalise_shading`, which older readers must not ignore; docs/classify.md). Throws
+  /// core::ParseError when the file cannot be written.
   void save(const std::string& file) const {
     const auto& p = parameters_;
     YAML::Emitter out;
@@ -177,7 +178,7 @@ class WaveletPoseClassifier final : public PoseClassifier {
     };
     out << YAML::BeginMap;
     field("format", "activesense-wavelet-model");
-    field("format_version", 1);
+    field("format_version", 2);
     field("region_px", p.region_px);
     field("scale", p.scale);
     field("augment_shift_px", p.augment_shift_px);
@@ -227,9 +228,9 @@ class WaveletPoseClassifier final : public PoseClassifier {
     }
     const int version = key.integer(root, "format_version", std::numeric_limits<int>::min(),
                                     std::numeric_limits<int>::max());
-    if (version != 1) {
+    if (version != 1 && version != 2) {
       throw core::ParseError(file, 0, "format_version " + std::to_string(version) +
-                                          " is not supported (this library reads 1)");
+                                          " is not supported (this library reads 1 and 2)");
     }
     constexpr int big = 1 << 20;
     WaveletClassifierParameters p;
@@ -241,8 +242,8 @@ class WaveletPoseClassifier final : public PoseClassifier {
     p.refine_steps = key.integer(root, "refine_steps", 0, big);
     p.max_hypotheses = key.integer(root, "max_hypotheses", 0, big);
     p.confidence_cells = key.number(root, "confidence_cells", 0.0, 1e9);
-    // Models saved before the switch hold the paper's features.
-    p.normalise_shading = key.has(root, "normalise_shading") && key.integer(root, "normalise_shading", 0, 1) == 1;
+    // Version 1 (before the switch) holds the paper's features; version 2 says which.
+    p.normalise_shading = version == 2 && key.integer(root, "normalise_shading", 0, 1) == 1;
     try {
       p.validate();
     } catch (const core::InvalidArgument& e) {

@@ -20,6 +20,8 @@ namespace activesense::sim {
 /// source) everywhere; for a camera light (no falloff, never shadowed: the ideal headlight) on a
 /// surface facing the camera.
 struct LightSource {
+  /// A lamp: a point source in the room; a window: a directional source (daylight); a camera
+  /// light: a point source on the viewing camera (the ideal headlight).
   enum class Kind { lamp, window, camera };
   Kind kind = Kind::lamp;
   /// A lamp's position in the world (metres); a window's direction toward the light (any
@@ -27,6 +29,8 @@ struct LightSource {
   Eigen::Vector3d where = Eigen::Vector3d(0.0, 0.0, 2.9);
   double intensity = 0.5;
 
+  /// The distance at which a lamp's (and a camera light's) irradiance on a facing surface is its
+  /// intensity: about a ceiling lamp's height above a table.
   static constexpr double lamp_reference_distance_m = 2.5;
 
   /// How the light reaches a point: the unit direction toward the light, the irradiance it brings
@@ -53,8 +57,9 @@ struct LightingParameters {
   /// fraction of white (255), and its exponent (larger: a smaller, sharper highlight).
   double specular = 0.30;
   double shininess = 40.0;
-  /// The object and stand shadow the floor, the object shadows the stand (the object is
-  /// convex and the room's sources are above the stand, so nothing else shadows anything).
+  /// The object and stand shadow the floor, the object shadows the stand (the object is convex
+  /// and the room's sources are above it, so nothing shadows the object). Not drawn: a shadow
+  /// that reaches a wall (the object within about 1 m of one); Scene::irradiance has it.
   bool shadows = true;
 
   /// The ideal world's light: a light on the camera, shading 0.45 + 0.55 cos(angle to the
@@ -64,7 +69,8 @@ struct LightingParameters {
     return {0.45, {{LightSource::Kind::camera, Eigen::Vector3d::Zero(), 0.55}}, 0.0, 40.0, false};
   }
   /// Throws InvalidArgument for negative or non-finite intensities, a lamp outside the room or
-  /// below 1.5 m, a window whose light does not come from above, a shininess below 1.
+  /// below 1.5 m (Scene: less than 0.3 m above the object's top), a window whose light does not
+  /// come from above, a shininess below 1.
   void validate() const;
 };
 

@@ -116,15 +116,15 @@ class Scene {
   // The irradiance at `point` on a surface with unit `normal`, the sources hidden by `occluders`
   // left out; with `highlight`, also the sum of the sources' Blinn-Phong terms seen along the
   // unit ray `view`. The room's sources reach the point as LightSource::at says, or, given
-  // `at_solids` (one per source), as at the object's centre; a camera light always exactly.
+  // `at_object` (one per source), as at the object's centre; a camera light always exactly.
   enum class Occluders { none, object, object_and_stand };
   double light(const Eigen::Vector3d& point, const Eigen::Vector3d& normal, const Eigen::Vector3d& camera,
-               Occluders occluders, const LightSource::Incidence* at_solids, const Eigen::Vector3d* view,
+               Occluders occluders, const LightSource::Incidence* at_object, const Eigen::Vector3d* view,
                double* highlight) const;
   // The grey level (gain 1) of a solid's hit at `point`, seen along the unit ray `direction`
-  // from `camera`.
+  // from `camera`; the object lit by `at_object` (light()), the stand exactly.
   float shade(const SolidHit& hit, const Eigen::Vector3d& point, const Eigen::Vector3d& direction,
-              const Eigen::Vector3d& camera, const LightSource::Incidence* at_solids) const;
+              const Eigen::Vector3d& camera, const LightSource::Incidence* at_object) const;
   // The floor's shadows: where on the floor they may fall, per source, and that rectangle's box
   // in the image.
   struct FloorShadow {
@@ -154,7 +154,7 @@ class Scene {
   ObjectParameters object_;
   LightingParameters lighting_;
   double highlight_cutoff_ = 1.0;       // cosines n.h below this add less than half a grey level
-  std::vector<double> highlight_table_;  // (n.h)^shininess over [highlight_cutoff_, 1]
+  std::vector<double> highlight_table_;  // (n.h)^shininess over [highlight_cutoff_, 1]; empty: no highlight
   Eigen::Vector2d object_xy_ = Eigen::Vector2d::Zero();
   Eigen::Vector2d stand_xy_ = Eigen::Vector2d::Zero();
   double object_yaw_ = 0.0, cos_yaw_ = 1.0, sin_yaw_ = 0.0;

@@ -76,9 +76,9 @@ struct RobotParameters {
 /// taken at the settled gain (the camera's control ran before the run). A time constant of 0 is
 /// a fixed exposure: gain 1.
 struct AutoExposure {
-  double target_grey = 110.0;
-  double time_constant_s = 0.3;
-  double min_gain = 0.25;
+  double target_grey = 110.0;    ///< the mean grey level it drives the image to
+  double time_constant_s = 0.3;  ///< of the control's first-order response; 0: a fixed exposure
+  double min_gain = 0.25;        ///< the gain's range (exposure time and analogue gain together)
   double max_gain = 4.0;
 
   static AutoExposure fixed() { return {110.0, 0.0, 0.25, 4.0}; }
@@ -137,7 +137,9 @@ struct GroundTruth {
   /// head frame, and their radial distortion (LensCalibrationError).
   std::array<geometry::CameraView<double>, 2> cameras{};
   std::array<double, 2> distortion_k1{};
-  std::array<double, 2> exposure_gain{};  ///< the auto-exposure's gain for the next image, left and right
+  /// The auto-exposure's gain, left and right: the one the camera's next image is taken at (1
+  /// before its first image, which is taken at the settled gain).
+  std::array<double, 2> exposure_gain{};
   bool holding = false;
   double grip_position_m = 0.0;  ///< how far the object's axis is inside the gripper's mouth
 };
