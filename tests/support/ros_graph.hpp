@@ -12,6 +12,8 @@
 #include <unistd.h>
 
 #include <chrono>
+#include <cstdint>
+#include <cstdio>
 #include <cstdlib>
 #include <filesystem>
 #include <stdexcept>
@@ -126,20 +128,43 @@ class RosGraph {
     });
   }
 
+  // A free loopback port for rosmaster below the kernel's ephemeral range (Linux's
+  // ip_local_port_range, 32768-60999 by default): every ROS node binds its XML-RPC and TCPROS
+  // servers to port 0, which the kernel takes from that range, so no node of a test running
+  // beside this one can take the port between this check and rosmaster's bind (a port from the
+  // range once went to another process meanwhile: "port 32903 is already in use", and this
+  // test's nodes registered with that process). Candidates start from the process id, so that
+  // concurrent test processes try different ones. Where the range starts low, any free port.
   static int free_port() {
+    int ephemeral_low = 32768;
+    if (std::FILE* range = std::fopen("/proc/sys/net/ipv4/ip_local_port_range", "r")) {
+      if (std::fscanf(range, "%d", &ephemeral_low) != 1) ephemeral_low = 32768;
+      std::fclose(range);
+    }
+    const int first = 10000, span = ephemeral_low - first;
+    for (int attempt = 0; span > 1000 && attempt < 200; ++attempt) {
+      const int port = first + int((unsigned(::getpid()) * 7919u + unsigned(attempt) * 104729u) % unsigned(span));
+      if (bindable(port)) return port;
+    }
+    const int port = bound_port(0);
+    if (port < 0) throw std::runtime_error("no free loopback port");
+    return port;
+  }
+  static bool bindable(int port) { return bound_port(port) == port; }
+  // Binds a loopback socket to `port` (0: the kernel's choice), closes it; the port it had, -1 if
+  // the bind failed.
+  static int bound_port(int port) {
     const int fd = ::socket(AF_INET, SOCK_STREAM, 0);
+    if (fd < 0) return -1;
     sockaddr_in address{};
     address.sin_family = AF_INET;
     address.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
-    address.sin_port = 0;
+    address.sin_port = htons(std::uint16_t(port));
     socklen_t length = sizeof(address);
-    if (::bind(fd, reinterpret_cast<sockaddr*>(&address), sizeof(address)) != 0 ||
-        ::getsockname(fd, reinterpret_cast<sockaddr*>(&address), &length) != 0) {
-      ::close(fd);
-      throw std::runtime_error("no free loopback port");
-    }
+    const bool ok = ::bind(fd, reinterpret_cast<sockaddr*>(&address), sizeof(address)) == 0 &&
+                    ::getsockname(fd, reinterpret_cast<sockaddr*>(&address), &length) == 0;
     ::close(fd);
-    return ntohs(address.sin_port);
+    return ok ? ntohs(address.sin_port) : -1;
   }
 
   std::string uri_;
