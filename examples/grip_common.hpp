@@ -322,15 +322,7 @@ inline std::optional<TrainedModels> find_trained(const std::string& folder, cons
   std::string difference = "no training.yml: the settings they were trained with are unknown";
   if (fs::exists(settings_file)) {
     const TrainingSettings found = as::core::read_yaml_file(settings_file, [&](const YAML::Node& root) {
-      if (!root.IsMap()) throw as::core::ParseError(settings_file, 0, "must be a map of settings");
-      TrainingSettings result;
-      for (const auto& entry : root) {
-        if (!entry.first.IsScalar() || !entry.second.IsScalar()) {
-          throw as::core::ParseError(settings_file, 0, "settings must be strings");
-        }
-        result[entry.first.Scalar()] = entry.second.Scalar();
-      }
-      return result;
+      return as::core::FileKey{settings_file, ""}.string_map(root, "settings");
     });
     difference = settings_difference(found, settings);
   }
@@ -361,9 +353,7 @@ inline void save_trained(const std::string& folder, const TrainingSettings& sett
   models.classifier.save(folder + "/classifier.yml");
   as::grip::save_learner(models.learner, folder + "/grip_samples.txt");
   YAML::Emitter out;
-  out << YAML::BeginMap;
-  for (const auto& [key, value] : settings) out << YAML::Key << key << YAML::Value << YAML::DoubleQuoted << value;
-  out << YAML::EndMap;
+  as::core::emit_string_map(out, settings);
   as::core::write_yaml_file(folder + "/training.yml", out);
 }
 

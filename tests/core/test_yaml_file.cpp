@@ -168,6 +168,28 @@ TEST_CASE("file keys: numbers are plain scalars, finite and in range, and text i
   CHECK_THAT(text("x: {a: 1}"), Catch::Contains("must be a string"));
 }
 
+TEST_CASE("file keys: a map of strings reads every scalar as written and emit_string_map writes it back",
+          "[core][yaml_file]") {
+  const auto strings = [](const std::string& yaml) {
+    return with_key(yaml, [](const FileKey& key, const YAML::Node& root) {
+      std::string out;
+      for (const auto& [k, v] : key.string_map(root["m"], "m")) out += k + "=" + v + ";";
+      return out;
+    });
+  };
+  CHECK(strings("m: {b: 0.10, a: text, c: \"7\"}") == "a=text;b=0.10;c=7;");
+  CHECK(strings("m: {}") == "");
+  CHECK_THAT(strings("m: [1, 2]"), Catch::Contains("'m' must be a map"));
+  CHECK_THAT(strings("m: {[1]: x}"), Catch::Contains("'m' must have strings as keys"));
+  CHECK_THAT(strings("m: {a: [1]}"), Catch::Contains("'m.a' must be a string"));
+  YAML::Emitter out;
+  activesense::core::emit_string_map(out, {{"seed", "3"}, {"name", "a: b"}});
+  const YAML::Node back = YAML::Load(out.c_str());
+  CHECK(back["seed"].Scalar() == "3");
+  CHECK(back["seed"].Tag() == "!");  // quoted: a string, not a number, for PyYAML too
+  CHECK(back["name"].Scalar() == "a: b");
+}
+
 TEST_CASE("file keys: a matrix's header is checked against its data and its elements against their type",
           "[core][yaml_file]") {
   const auto matrix = [](const std::string& text, FileMatrixElement element, int cols = -1) {

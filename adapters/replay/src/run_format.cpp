@@ -141,9 +141,9 @@ void write_metadata(const std::filesystem::path& file, const RunMetadata& metada
     mount("mount_right", head.mount_right);
     out << YAML::EndMap;
   }
-  out << YAML::EndSeq << YAML::Key << "configuration" << YAML::Value << YAML::BeginMap;
-  for (const auto& [key, value] : metadata.configuration) text(key, value);
-  out << YAML::EndMap << YAML::EndMap;
+  out << YAML::EndSeq << YAML::Key << "configuration" << YAML::Value;
+  core::emit_string_map(out, metadata.configuration);
+  out << YAML::EndMap;
   core::write_yaml_file(file.string(), out);
 }
 
@@ -189,16 +189,7 @@ RunMetadata read_metadata(const std::filesystem::path& file) {
       }
       if (!metadata.heads.emplace(device, head).second) at.fail("device", "'" + device + "' is listed twice");
     }
-    if (key.has(root, "configuration")) {
-      const YAML::Node configuration = root["configuration"];
-      if (!configuration.IsMap()) key.fail("configuration", "must be a map");
-      for (const auto& entry : configuration) {
-        if (!entry.first.IsScalar()) key.fail("configuration", "must have strings as keys");
-        const std::string& entry_key = entry.first.Scalar();
-        if (!entry.second.IsScalar()) key.fail("configuration." + entry_key, "must be a string");
-        metadata.configuration[entry_key] = entry.second.Scalar();
-      }
-    }
+    if (key.has(root, "configuration")) metadata.configuration = key.string_map(root["configuration"], "configuration");
     return metadata;
   });
 }

@@ -26,6 +26,7 @@
 #include <algorithm>
 #include <fstream>
 #include <limits>
+#include <map>
 #include <set>
 #include <sstream>
 #include <string>
@@ -198,6 +199,14 @@ inline void emit_matrix(YAML::Emitter& out, int rows, int cols, FileMatrixElemen
   out << YAML::EndSeq << YAML::EndMap;
 }
 
+/// Emits `strings` as a map of double-quoted strings (values that look like numbers stay strings
+/// for PyYAML too) at the current value of `out`.
+inline void emit_string_map(YAML::Emitter& out, const std::map<std::string, std::string>& strings) {
+  out << YAML::BeginMap;
+  for (const auto& [key, value] : strings) out << YAML::Key << key << YAML::Value << YAML::DoubleQuoted << value;
+  out << YAML::EndMap;
+}
+
 /// Writes the document of `out` to `file`. Throws core::ParseError when the file cannot be
 /// written or the emitter is in error (a map left open, ...).
 inline void write_yaml_file(const std::string& file, const YAML::Emitter& out) {
@@ -244,6 +253,19 @@ struct FileKey {
   /// The number at `key` when present, else `fallback`.
   double number_or(const YAML::Node& node, const std::string& key, double fallback, double lo, double hi) const {
     return has(node, key) ? number(node, key, lo, hi) : fallback;
+  }
+  /// The map `node`, named `name` in messages, as strings: every key and value a scalar (a number
+  /// kept as it is written).
+  std::map<std::string, std::string> string_map(const YAML::Node& node, const std::string& name) const {
+    if (!node.IsMap()) fail(name, "must be a map");
+    std::map<std::string, std::string> result;
+    for (const auto& entry : node) {
+      if (!entry.first.IsScalar()) fail(name, "must have strings as keys");
+      const std::string& entry_key = entry.first.Scalar();
+      if (!entry.second.IsScalar()) fail(name + "." + entry_key, "must be a string");
+      result[entry_key] = entry.second.Scalar();
+    }
+    return result;
   }
   /// The integer at `key` (an integral number), in [lo, hi].
   int integer(const YAML::Node& node, const std::string& key, int lo, int hi) const {
