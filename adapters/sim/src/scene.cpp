@@ -162,14 +162,14 @@ Scene::Scene(const ObjectParameters& object, const LightingParameters& lighting)
   label_ = make_label(rng);
   // A source of irradiance e adds 255 specular e (n.h)^shininess: below half a grey level when
   // n.h is under the cutoff, for the brightest irradiance any source can bring the object (a lamp
-  // at its least distance, the object's top up to 0.3 m below it; a camera light at 0.2 m).
+  // at its least distance, the object's top up to 0.3 m below it; a window's and a camera light's
+  // have no falloff).
   double brightest = 0.0;
   for (const auto& source : lighting_.sources) {
-    const double nearest_m = source.kind == LightSource::Kind::lamp ? source.where.z() - object_top_m : 0.2;
-    const double falloff = source.kind == LightSource::Kind::window
-                               ? 1.0
-                               : std::pow(LightSource::lamp_reference_distance_m / nearest_m, 2);
-    brightest = std::max(brightest, source.intensity * (source.kind == LightSource::Kind::camera ? 1.0 : falloff));
+    const double falloff = source.kind == LightSource::Kind::lamp
+                               ? std::pow(LightSource::lamp_reference_distance_m / (source.where.z() - object_top_m), 2)
+                               : 1.0;
+    brightest = std::max(brightest, source.intensity * falloff);
   }
   const double peak = 255.0 * lighting_.specular * brightest;
   highlight_cutoff_ = peak > 0.5 ? std::pow(0.5 / peak, 1.0 / lighting_.shininess) : 1.0;
@@ -508,13 +508,11 @@ void Scene::render(const WorldCamera& camera, double gain, cv::Mat& out) const {
         if (!(std::abs(p.x()) < room_half_m && std::abs(p.y()) < room_half_m)) continue;  // a wall is nearer
         // The light the point gets and the part of it the object and stand hide, from the
         // sources whose shadow rectangle holds it.
-        double total = lighting_.ambient, lost = 0.0;
-        bool inside = false;
-        for (const auto& shadow : shadows) {
-          inside = inside || (p.x() >= shadow.low.x() && p.x() <= shadow.high.x() && p.y() >= shadow.low.y() &&
-                              p.y() <= shadow.high.y());
+        const Eigen::Vector2d on_floor = p.head<2>();
+        if (std::none_of(shadows.begin(), shadows.end(), [&](const FloorShadow& rectangle) { return rectangle.holds(on_floor); })) {
+          continue;
         }
-        if (!inside) continue;
+        double total = lighting_.ambient, lost = 0.0;
         for (std::size_t i = 0, next = 0; i < lighting_.sources.size(); ++i) {
           const auto& source = lighting_.sources[i];
           const auto incidence = source.at(p, o);
@@ -525,8 +523,7 @@ void Scene::render(const WorldCamera& camera, double gain, cv::Mat& out) const {
           total += term;
           if (next == shadows.size() || shadows[next].source != i) continue;
           const auto& shadow = shadows[next++];
-          if (term > 0.0 && p.x() >= shadow.low.x() && p.x() <= shadow.high.x() && p.y() >= shadow.low.y() &&
-              p.y() <= shadow.high.y() && shadowed(p, incidence.direction, incidence.distance_m, true)) {
+          if (term > 0.0 && shadow.holds(on_floor) && shadowed(p, incidence.direction, incidence.distance_m, true)) {
             lost += term;
           }
         }

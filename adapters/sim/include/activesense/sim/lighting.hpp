@@ -29,8 +29,8 @@ struct LightSource {
   Eigen::Vector3d where = Eigen::Vector3d(0.0, 0.0, 2.9);
   double intensity = 0.5;
 
-  /// The distance at which a lamp's (and a camera light's) irradiance on a facing surface is its
-  /// intensity: about a ceiling lamp's height above a table.
+  /// The distance at which a lamp's irradiance on a facing surface is its intensity: about a
+  /// ceiling lamp's height above a table.
   static constexpr double lamp_reference_distance_m = 2.5;
 
   /// How the light reaches a point: the unit direction toward the light, the irradiance it brings

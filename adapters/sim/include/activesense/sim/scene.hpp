@@ -130,6 +130,9 @@ class Scene {
   struct FloorShadow {
     std::size_t source;
     Eigen::Vector2d low, high;
+    bool holds(const Eigen::Vector2d& xy) const {
+      return xy.x() >= low.x() && xy.x() <= high.x() && xy.y() >= low.y() && xy.y() <= high.y();
+    }
   };
   std::vector<FloorShadow> floor_shadows() const;
   static cv::Rect floor_box(const WorldCamera& camera, const Eigen::Vector2d& low, const Eigen::Vector2d& high);
