@@ -119,8 +119,8 @@ Scores evaluate(as::classify::PoseClassifier& classifier, const std::string& met
   double total_ms = 0.0;
   for (const auto& v : views) {
     if (v.degrees % step == 0) continue;
-    const auto start = std::chrono::steady_clock::now();
     const cv::Mat image = perturb ? perturbed(v) : v.image;
+    const auto start = std::chrono::steady_clock::now();
     const auto result = classifier.classify(image);
     total_ms += std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
     auto& o = per_object[v.object];
