@@ -111,7 +111,7 @@ if(ACTIVESENSE_BUILD_TESTS AND ACTIVESENSE_DATA_DIR AND EXISTS "${ACTIVESENSE_DA
   add_test(NAME "examples: eval_pose on COIL-20 objects 1-4 writes its JSON"
            COMMAND eval_pose --data "${ACTIVESENSE_DATA_DIR}/coil20" --objects 1-4 --method both
                    --json "${CMAKE_CURRENT_BINARY_DIR}/smoke_eval_pose.json")
-  activesense_add_exit_status_test("eval_pose with perturbed test views and the paper's features" eval_pose 0
-                                   ARGS --data "${ACTIVESENSE_DATA_DIR}/coil20" --objects 1-4 --perturb --paper-features
-                                   MATCH "test views perturbed.*wavelet \\(the paper's features\\)")
+  activesense_add_exit_status_test("eval_pose with perturbed test views and the paper's classifier" eval_pose 0
+                                   ARGS --data "${ACTIVESENSE_DATA_DIR}/coil20" --objects 1-4 --perturb --without shading align
+                                   MATCH "test views perturbed.*wavelet, the paper's features, no alignment search:")
 endif()

@@ -106,18 +106,19 @@ struct IdealParts {
 // here, such as the locate phase and the re-take after one-camera frames), for the ablations;
 // docs/paper_map.md lists them with their parameters.
 struct Without {
-  bool confirm = false, height = false, turn = false, recentre = false, refresh = false, search = false,
-       shading = false, texture = false, visibility = false;
+  bool align = false, confirm = false, height = false, turn = false, recentre = false, refresh = false,
+       search = false, shading = false, texture = false, visibility = false;
 
   static constexpr const char* help =
-      "our additions switched off (all: every one of these): confirm (relocations confirmed by the right image), "
+      "our additions switched off (all: every one of these): align (the classifier's search over small shifts and "
+      "scales of its region), confirm (relocations confirmed by the right image), "
       "height (relocations at the selected height), turn (the circle's recentring with the turned surface point), "
       "recentre (the templates re-taken while circling), refresh "
       "(templates re-taken when their match drops), search (the classification searched over shifts), shading "
       "(the classifier's features normalised against shading), texture (the zoom's texture limit), visibility "
       "(the zoom's visibility floor)";
   static std::vector<std::string> names() {
-    return {"all", "confirm", "height", "turn", "recentre", "refresh", "search", "shading", "texture", "visibility"};
+    return {"all", "align", "confirm", "height", "turn", "recentre", "refresh", "search", "shading", "texture", "visibility"};
   }
 
   static Without from(const std::vector<std::string>& parts) {
@@ -125,13 +126,15 @@ struct Without {
       return std::find(parts.begin(), parts.end(), part) != parts.end() ||
              std::find(parts.begin(), parts.end(), "all") != parts.end();
     };
-    return {has("confirm"), has("height"),  has("turn"),    has("recentre"),  has("refresh"),
-            has("search"),  has("shading"), has("texture"), has("visibility")};
+    return {has("align"),   has("confirm"), has("height"),  has("turn"),    has("recentre"),
+            has("refresh"), has("search"),  has("shading"), has("texture"), has("visibility")};
   }
-  // The classifier's parameters: the paper's features with `shading`.
+  // The classifier's parameters: the paper's features with `shading`, no alignment search with
+  // `align`.
   as::classify::WaveletClassifierParameters classifier() const {
     as::classify::WaveletClassifierParameters p;
     if (shading) p.normalise_shading = false;
+    if (align) p.alignment = as::classify::AlignmentSearch::none();
     return p;
   }
   void apply(as::task::GrippingTaskParameters& p) const {
@@ -143,13 +146,14 @@ struct Without {
     if (turn) p.turn_with_object = false;
     if (recentre) p.recentre_while_circling = false;
     if (refresh) p.vision.tracking.refresh_zncc = -1.0f;  // a correlation is never below -1
-    if (search) p.pose_search = {0, 0};
+    if (search) p.pose_search = {0, 0, 1};
+    if (align) p.pose_search.fine_step_px = 3;  // the steps of before the classifier searched alignments
     if (texture) p.vision.texture_limit = false;
     if (visibility) p.vision.planner.min_visibility = 0.0;
   }
 };
 
-// The classifier `without` asks for (the paper's features with `shading`), trained on the
+// The classifier `without` asks for (Without::classifier()), trained on the
 // turntable views; returns their number.
 inline std::size_t train_classifier(as::classify::WaveletPoseClassifier& classifier,
                                     const as::sim::WorldParameters& world_parameters,

@@ -43,6 +43,7 @@ endfunction()
 if(ACTIVESENSE_UNIT_TESTS)
   activesense_add_test_module(classify
     classify/test_haar_wavelet.cpp
+    classify/test_region_alignment.cpp
     classify/test_wavelet_classifier.cpp)
 
   activesense_add_test_module(core

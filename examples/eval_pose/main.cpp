@@ -5,7 +5,7 @@
 // that are not rotationally symmetric), per-object rows and the time per classification.
 //
 //   eval_pose --data ../shared/data/coil20 [--objects 1-20] [--method wavelet|eigenspace|both]
-//             [--train-step-deg 10] [--perturb] [--paper-features] [--json FILE]
+//             [--train-step-deg 10] [--perturb] [--without shading align] [--json FILE]
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
@@ -85,24 +85,11 @@ struct Scores {
   std::vector<Object> objects;
 };
 
-// A test view as a robot's camera would give it (issue #19, item 7): shifted by up to 3 px and
-// scaled by up to 5 % about its centre, its gain changed by up to 15 %, pixel noise of sd 3; the
-// same for a view in every run (seeded by its object and angle).
+// A test view as a robot's camera would give it (issue #19, item 7; classify::ViewPerturbation's
+// defaults: shifted by up to 3 px and scaled by up to 5 % about its centre, its gain changed by up
+// to 15 %, pixel noise of sd 3); the same for a view in every run (seeded by its object and angle).
 cv::Mat perturbed(const View& v) {
-  cv::RNG rng(std::uint64_t(v.object) * 1000 + std::uint64_t(v.degrees) + 1);
-  const double scale = rng.uniform(0.95, 1.05), dx = rng.uniform(-3.0, 3.0), dy = rng.uniform(-3.0, 3.0);
-  const double gain = rng.uniform(0.85, 1.15);
-  const cv::Point2f centre(0.5f * float(v.image.cols - 1), 0.5f * float(v.image.rows - 1));
-  cv::Mat warp = cv::getRotationMatrix2D(centre, 0.0, scale);
-  warp.at<double>(0, 2) += dx;
-  warp.at<double>(1, 2) += dy;
-  cv::Mat moved;
-  cv::warpAffine(v.image, moved, warp, v.image.size(), cv::INTER_LINEAR, cv::BORDER_CONSTANT, cv::Scalar(0));
-  cv::Mat noise(moved.size(), CV_32F), out;
-  rng.fill(noise, cv::RNG::NORMAL, 0.0, 3.0);
-  moved.convertTo(moved, CV_32F, gain);
-  cv::Mat(moved + noise).convertTo(out, CV_8U);
-  return out;
+  return as::classify::perturbed_view(v.image, {}, std::uint64_t(v.object) * 1000 + std::uint64_t(v.degrees) + 1);
 }
 
 Scores evaluate(as::classify::PoseClassifier& classifier, const std::string& method,
@@ -193,12 +180,16 @@ int run(int argc, char** argv) {
       ->check(CLI::IsMember({"wavelet", "eigenspace", "both"}));
   app.add_option("--train-step-deg", step, "train on the views at multiples of this angle")->check(CLI::Range(1, 180));
   app.add_option("--json", json_file, "write the results as JSON");
-  bool perturb = false, paper_features = false;
+  bool perturb = false;
+  std::vector<std::string> without;
   app.add_flag("--perturb", perturb,
                "test views as a robot's camera gives them: shifted up to 3 px, scaled up to 5 %, gain up to 15 %, "
                "noise sd 3 (the same per view in every run)");
-  app.add_flag("--paper-features", paper_features,
-               "the wavelet classifier with the paper's features (no shading normalisation)");
+  app.add_option("--without", without,
+                 "our additions to the wavelet classifier switched off: shading (the features' normalisation against "
+                 "shading: the paper's features), align (the search over small shifts and scales of the region); both: "
+                 "the paper's classifier")
+      ->check(CLI::IsMember({"shading", "align"}));
   if (const auto status = program::parse(app, argc, argv)) return *status;
 
   const std::set<int> wanted = objects_text.empty() ? std::set<int>{} : parse_objects(objects_text);
@@ -238,9 +229,12 @@ int run(int argc, char** argv) {
   std::vector<Scores> results;
   if (method != "eigenspace") {
     as::classify::WaveletClassifierParameters parameters;
-    parameters.normalise_shading = !paper_features;
+    const auto off = [&](const char* part) { return std::find(without.begin(), without.end(), part) != without.end(); };
+    std::string label = "wavelet";
+    if (off("shading")) parameters.normalise_shading = false, label += ", the paper's features";
+    if (off("align")) parameters.alignment = as::classify::AlignmentSearch::none(), label += ", no alignment search";
     as::classify::WaveletPoseClassifier wavelet(parameters);
-    results.push_back(evaluate(wavelet, paper_features ? "wavelet (the paper's features)" : "wavelet", views, step,
+    results.push_back(evaluate(wavelet, label, views, step,
                                symmetric, perturb));
     print(results.back());
   }

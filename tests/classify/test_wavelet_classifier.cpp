@@ -2,13 +2,16 @@
 // between training poses, robustness, ambiguity, statuses, and the model file.
 #include <catch2/catch.hpp>
 
+#include <algorithm>
 #include <cstdio>
+#include <tuple>
 #include <fstream>
 #include <sstream>
 #include <limits>
 
 #include <opencv2/imgproc.hpp>
 
+#include "activesense/classify/view_perturbation.hpp"
 #include "activesense/classify/wavelet_classifier.hpp"
 #include "support/turntable.hpp"
 
@@ -43,6 +46,16 @@ double pose_error_deg(double a_rad, double b_rad) {
   return std::abs(as::core::rad_to_deg(as::core::circular_difference(a_rad, b_rad)));
 }
 
+// The classifier of trained() without the alignment search (the region classified as it is).
+const as::classify::WaveletPoseClassifier& trained_unaligned() {
+  static const as::classify::WaveletPoseClassifier classifier = [] {
+    as::classify::WaveletClassifierParameters parameters;
+    parameters.alignment = as::classify::AlignmentSearch::none();
+    return train_on_objects(parameters);
+  }();
+  return classifier;
+}
+
 // The classifier of trained(), with the paper's features (no shading normalisation).
 const as::classify::WaveletPoseClassifier& trained_paper_features() {
   static const as::classify::WaveletPoseClassifier classifier = [] {
@@ -67,28 +80,103 @@ cv::Mat shaded(const cv::Mat& view, Gain gain) {
 }  // namespace
 
 TEST_CASE("wavelet classifier: the pose between training poses is recovered, not quantised") {
-  const auto& classifier = trained();
-  std::vector<double> errors;
-  for (const double deg : {3.0, 5.0, 7.5, 123.0, 245.0, 356.0}) {
-    for (const auto& [texture, cls] : {std::pair{object_a, 1}, std::pair{object_b, 2}}) {
-      const auto result = classifier.classify(as::test::turntable_view(texture, as::core::deg_to_rad(deg)));
-      REQUIRE(result.ok());
-      CHECK(result.best().object_class == cls);
-      const double error = pose_error_deg(result.best().pose_rad, as::core::deg_to_rad(deg));
-      CHECK(error < 2.0);
-      errors.push_back(error);
-    }
-  }
   // Quantised to the 10-degree training step the mean error would be about 2.6 degrees here.
-  double mean = 0.0;
-  for (const double e : errors) mean += e / double(errors.size());
-  CHECK(mean < 1.0);
+  // Without the alignment search (the paper's classifier): within 2 degrees, a mean below 1. With
+  // it the exactly centred view costs some of that (a turn of the cylinder moves its texture as
+  // an offset does, and the prior lets a little of the one stand for the other): measured the
+  // worst 2.1 and the mean 1.30 degrees; bounds 3 and 1.5, still half the quantised error.
+  for (const auto& [classifier, worst, mean_bound] :
+       {std::tuple{&trained_unaligned(), 2.0, 1.0}, std::tuple{&trained(), 3.0, 1.5}}) {
+    CAPTURE(classifier->parameters().alignment.searches());
+    std::vector<double> errors;
+    for (const double deg : {3.0, 5.0, 7.5, 123.0, 245.0, 356.0}) {
+      for (const auto& [texture, cls] : {std::pair{object_a, 1}, std::pair{object_b, 2}}) {
+        const auto result = classifier->classify(as::test::turntable_view(texture, as::core::deg_to_rad(deg)));
+        REQUIRE(result.ok());
+        CHECK(result.best().object_class == cls);
+        const double error = pose_error_deg(result.best().pose_rad, as::core::deg_to_rad(deg));
+        CHECK(error < worst);
+        errors.push_back(error);
+      }
+    }
+    double mean = 0.0;
+    for (const double e : errors) mean += e / double(errors.size());
+    CHECK(mean < mean_bound);
+  }
+}
+
+TEST_CASE("wavelet classifier: the alignment search finds where the object lies in the region") {
+  const auto& classifier = trained();
+  REQUIRE(classifier.parameters().alignment.searches());
+  // A view at a training pose with the object moved by (2, -1) whole pixels: found exactly.
+  const double pose = as::core::deg_to_rad(40.0);
+  const cv::Mat view = as::test::turntable_view(object_a, pose);
+  cv::Mat off, larger;
+  cv::warpAffine(view, off, cv::Matx23d(1, 0, 2, 0, 1, -1), view.size(), cv::INTER_NEAREST, cv::BORDER_REPLICATE);
+  const auto found = classifier.classify(off);
+  REQUIRE(found.ok());
+  CHECK(found.best().object_class == 1);
+  CHECK(found.best().alignment.offset_px == cv::Point2d(2, -1));
+  CHECK(found.best().alignment.scale == 1.0);
+  CHECK(pose_error_deg(found.best().pose_rad, pose) < 1.0);
+  // The object 3 % larger about the centre: the scale step found.
+  cv::warpAffine(view, larger, cv::getRotationMatrix2D(cv::Point2f(63.5f, 63.5f), 0.0, 1.03), view.size(),
+                 cv::INTER_LINEAR, cv::BORDER_REPLICATE);
+  const auto scaled = classifier.classify(larger);
+  REQUIRE(scaled.ok());
+  CHECK(scaled.best().alignment.scale == Approx(1.03));
+  CHECK(scaled.best().alignment.offset_px == cv::Point2d(0, 0));
+  // Without the search every hypothesis is the aligned region.
+  CHECK(trained_unaligned().classify(off).best().alignment.offset_px == cv::Point2d(0, 0));
+}
+
+TEST_CASE("wavelet classifier: on a robot's views (offset and scale and gain and noise) the alignment search halves the errors") {
+  // 48 views between the training poses of objects 1 and 2, each perturbed as
+  // classify::ViewPerturbation's defaults (offsets to 3 px, scales to 5 %, gains to 15 %, noise
+  // sd 3), seeded per view. Measured: with the search p90 2.25 and the worst 3.39 degrees, every
+  // class right; without it p90 5.46 and the worst 6.88. Bounds: with the search p90 <= 3.5, the
+  // worst <= 5 and every class right; without it a p90 at least twice the search's
+  // (deterministic: the views and seeds are fixed).
+  const auto p90 = [](const as::classify::WaveletPoseClassifier& classifier, int& wrong_class, double& worst) {
+    std::vector<double> errors;
+    wrong_class = 0;
+    worst = 0.0;
+    for (int k = 0; k < 24; ++k) {
+      const double deg = 5.0 + 15.0 * k;
+      for (const auto& [texture, cls] : {std::pair{object_a, 1}, std::pair{object_b, 2}}) {
+        const cv::Mat view = as::classify::perturbed_view(
+            as::test::turntable_view(texture, as::core::deg_to_rad(deg)), {}, std::uint64_t(100 * cls + k));
+        const auto result = classifier.classify(view);
+        REQUIRE(result.ok());
+        wrong_class += result.best().object_class != cls;
+        errors.push_back(pose_error_deg(result.best().pose_rad, as::core::deg_to_rad(deg)));
+        worst = std::max(worst, errors.back());
+      }
+    }
+    std::sort(errors.begin(), errors.end());
+    return errors[std::size_t(0.9 * double(errors.size() - 1))];
+  };
+  int wrong_aligned = 0, wrong_unaligned = 0;
+  double worst_aligned = 0.0, worst_unaligned = 0.0;
+  const double aligned = p90(trained(), wrong_aligned, worst_aligned);
+  const double unaligned = p90(trained_unaligned(), wrong_unaligned, worst_unaligned);
+  INFO("with the search p90 " << aligned << " worst " << worst_aligned << " wrong classes " << wrong_aligned);
+  INFO("without p90 " << unaligned << " worst " << worst_unaligned << " wrong classes " << wrong_unaligned);
+  CHECK(wrong_aligned == 0);
+  CHECK(aligned <= 3.5);
+  CHECK(worst_aligned <= 5.0);
+  CHECK(unaligned >= 2.0 * aligned);
 }
 
 TEST_CASE("wavelet classifier: robust to a gain change of 20 %, pixel noise and background clutter") {
-  // Both feature sets: the shading-normalised ones and the paper's (a gain per hypothesis).
-  for (const auto* classifier : {&trained(), &trained_paper_features()}) {
+  // Both feature sets: the shading-normalised ones and the paper's (a gain per hypothesis), with
+  // the alignment search and without. These views are centred exactly as in training, where the
+  // search costs precision (see "the pose between training poses"): the worst error measured 3.21
+  // (normalised) and 2.92 degrees (the paper's features) with it, 0.43 without; bounds 4 and 1.
+  for (const auto* classifier : {&trained(), &trained_paper_features(), &trained_unaligned()}) {
     CAPTURE(classifier->parameters().normalise_shading);
+    CAPTURE(classifier->parameters().alignment.searches());
+    double worst = 0.0;
     cv::RNG rng(5);
     for (const double deg : {15.0, 95.0, 205.0}) {
       const double pose = as::core::deg_to_rad(deg);
@@ -117,9 +205,10 @@ TEST_CASE("wavelet classifier: robust to a gain change of 20 %, pixel noise and 
         const auto result = classifier->classify(image);
         REQUIRE(result.ok());
         CHECK(result.best().object_class == 1);
-        CHECK(pose_error_deg(result.best().pose_rad, pose) < 3.0);
+        worst = std::max(worst, pose_error_deg(result.best().pose_rad, pose));
       }
     }
+    CHECK(worst < (classifier->parameters().alignment.searches() ? 4.0 : 1.0));
   }
 }
 
@@ -223,6 +312,11 @@ TEST_CASE("wavelet classifier: a saved model loads back to the same answers, mal
     CHECK(a.best().score == b.best().score);
   }
   CHECK(loaded.parameters().normalise_shading);
+  const auto& alignment = loaded.parameters().alignment;
+  CHECK(alignment.shift_px == trained().parameters().alignment.shift_px);
+  CHECK(alignment.scale_step == trained().parameters().alignment.scale_step);
+  CHECK(alignment.scale_steps == trained().parameters().alignment.scale_steps);
+  CHECK(alignment.prior_sd_px == trained().parameters().alignment.prior_sd_px);
   // A version-1 model (saved before the switch: no normalise_shading) holds the paper's features;
   // in version 2 the key must be there, 0 or 1.
   trained_paper_features().save(file);
@@ -245,6 +339,30 @@ TEST_CASE("wavelet classifier: a saved model loads back to the same answers, mal
   CHECK_FALSE(old.parameters().normalise_shading);
   const cv::Mat image = as::test::turntable_view(object_a, as::core::deg_to_rad(40.0));
   CHECK(old.classify(image).best().score == trained_paper_features().classify(image).best().score);
+  // A model saved before the alignment search (no alignment keys) classifies as it did: no search.
+  {
+    std::string before = version_2;
+    for (const char* key : {"alignment_shift_px", "alignment_scale_step", "alignment_scale_steps",
+                            "alignment_prior_sd_px"}) {
+      const auto at = before.find(std::string(key) + ":");
+      REQUIRE(at != std::string::npos);
+      before.erase(at, before.find('\n', at) + 1 - at);
+    }
+    std::ofstream(file, std::ios::trunc) << before;
+    as::classify::WaveletPoseClassifier c;
+    c.load(file);
+    CHECK_FALSE(c.parameters().alignment.searches());
+  }
+  for (const auto& [from, to] : {std::pair<std::string, std::string>{"alignment_shift_px: 2", "alignment_shift_px: 9"},
+                                 {"alignment_scale_steps: 1", "alignment_scale_steps: -1"},
+                                 {"alignment_prior_sd_px: 1.5", "alignment_prior_sd_px: 0"},
+                                 {"alignment_prior_sd_px: 1.5\n", ""}}) {
+    CAPTURE(to);
+    std::ofstream(file, std::ios::trunc) << edited(version_2, from, to);
+    as::classify::WaveletPoseClassifier c;
+    CHECK_THROWS_AS(c.load(file), as::core::ParseError);
+    CHECK(c.empty());
+  }
   for (const auto& [from, to] : {std::pair<std::string, std::string>{"normalise_shading: 0\n", ""},
                                  {"normalise_shading: 0", "normalise_shading: 2"},
                                  {"normalise_shading: 0", "normalise_shading: true"},

@@ -73,3 +73,36 @@ def test_bad_views_and_regions():
         classify.WaveletPoseClassifier(classify.WaveletClassifierParameters(scale=9))
     with pytest.raises(ParseError):
         classifier.load("/nonexistent/model.yml")
+
+
+def test_alignment_search_reports_where_the_object_lies():
+    # Eight poses of a smooth random texture on a dark background, each pose the texture rolled
+    # by 16 px. A training view with its object moved by (2, -1) px: the default classifier finds
+    # the pose and says where the object lies; without the search it says (0, 0).
+    rng = np.random.default_rng(4)
+    texture = rng.random((96, 256)) * 200 + 30
+    texture = np.real(np.fft.ifft2(np.fft.fft2(texture) * (np.abs(np.fft.fftfreq(256))[None, :] < 0.08)
+                                   * (np.abs(np.fft.fftfreq(96))[:, None] < 0.08)))
+
+    def view(k):
+        image = np.full((128, 128), 10.0)
+        image[16:112, 16:112] = np.roll(texture, -16 * k, axis=1)[:, :96]
+        return np.clip(image, 0, 255).astype(np.uint8)
+
+    views = [classify.TrainingView(view(k), 1, 2 * math.pi * k / 8) for k in range(8)]
+    searching = classify.WaveletPoseClassifier()
+    searching.train(views)
+    params = classify.WaveletClassifierParameters(alignment=classify.AlignmentSearch.none())
+    assert params.normalise_shading  # the default features, only the search off
+    plain = classify.WaveletPoseClassifier(params)
+    plain.train(views)
+    moved = np.roll(np.roll(view(3), 2, axis=1), -1, axis=0)
+    best = searching.classify(moved).best()
+    assert best.object_class == 1
+    assert abs((math.degrees(best.pose_rad) - 135 + 180) % 360 - 180) < 5
+    assert best.alignment.offset_px == (2.0, -1.0) and best.alignment.scale == 1.0
+    assert plain.classify(moved).best().alignment.offset_px == (0.0, 0.0)
+    search = classify.WaveletClassifierParameters().alignment
+    assert (search.shift_px, search.scale_steps, search.prior_sd_px) == (2, 1, 1.5)
+    with pytest.raises(InvalidArgument, match="prior_sd_px"):
+        classify.AlignmentSearch(prior_sd_px=0.0).validate()

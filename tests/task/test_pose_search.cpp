@@ -3,6 +3,8 @@
 // and reports the classifier's failures and an axis out of view.
 #include <catch2/catch.hpp>
 
+#include <algorithm>
+
 #include <opencv2/imgproc.hpp>
 
 #include "activesense/geometry/stereo_head.hpp"
@@ -35,10 +37,37 @@ class CentringClassifier final : public as::classify::PoseClassifier {
     }
     const double dx = m.m10 / m.m00 - 15.0, dy = m.m01 / m.m00 - 15.0;
     c.status = as::classify::ClassifyStatus::ok;
-    c.hypotheses.push_back({2, 0.3, -(dx * dx + dy * dy), 1.0});
+    c.hypotheses.push_back({2, 0.3, -(dx * dx + dy * dy), 1.0, {}});
     return c;
   }
 };
+
+// CentringClassifier searching misalignments of up to 2 px itself, as the wavelet classifier
+// does: it reports the disc's offset (clamped to +-2 px) as the alignment and scores what is left.
+class AligningClassifier final : public as::classify::PoseClassifier {
+ public:
+  void train(const std::vector<as::classify::TrainingView>&) override {}
+  cv::Size region_size() const override { return {31, 31}; }
+  as::classify::Classification classify(const cv::Mat& region) const override {
+    as::classify::Classification c;
+    const cv::Moments m = cv::moments(region > 200, true);
+    if (region.size() != region_size() || m.m00 == 0.0) return c;
+    const cv::Point2d d(m.m10 / m.m00 - 15.0, m.m01 / m.m00 - 15.0);
+    const cv::Point2d offset(std::clamp(d.x, -2.0, 2.0), std::clamp(d.y, -2.0, 2.0));
+    const cv::Point2d rest = d - offset;
+    c.status = as::classify::ClassifyStatus::ok;
+    c.hypotheses.push_back({2, 0.3, -rest.dot(rest), 1.0, {offset, 1.0}});
+    return c;
+  }
+};
+
+// The search's steps for a classifier without an alignment search of its own: the fine stage
+// in steps of 3 px.
+as::task::PoseSearchParameters fine_steps_of_3() {
+  as::task::PoseSearchParameters p;
+  p.fine_step_px = 3;
+  return p;
+}
 
 struct Scene {
   as::geometry::StereoHead<double> head{0.3};
@@ -60,7 +89,7 @@ TEST_CASE("pose search: the best region is found around the projection and its p
   const CentringClassifier classifier;
   const Eigen::Vector3d axis(1.0, 0.2, 0.0);
   const Eigen::Vector2d offset(-13.0, 7.0);  // the object's centre seen off the expected place
-  const auto found = as::task::search_pose(classifier, scene.image(axis, offset), scene.camera(), axis, {});
+  const auto found = as::task::search_pose(classifier, scene.image(axis, offset), scene.camera(), axis, fine_steps_of_3());
   REQUIRE(found.ok());
   CHECK(found.in_view);
   const Eigen::Vector2d expected = as::geometry::project(scene.camera(), axis).pixel + offset;
@@ -75,6 +104,25 @@ TEST_CASE("pose search: the best region is found around the projection and its p
   CHECK(found.pose_rad == Approx(as::core::wrap_two_pi(0.3 + sight)));
   // Coarse (+-48 by 12, +-24 by 12: 9 x 5) then fine (+-12 by 3, +-6 by 3: 9 x 5) regions.
   CHECK(classifier.calls == 90);
+  // The default's fine stage in steps of 5 px (+-10 by 5, +-5 by 5: 5 x 3).
+  classifier.calls = 0;
+  CHECK(as::task::search_pose(classifier, scene.image(axis, offset), scene.camera(), axis, {}).ok());
+  CHECK(classifier.calls == 45 + 15);
+}
+
+TEST_CASE("pose search: the classifier's alignment places the object's centre between the search's steps") {
+  const Scene scene;
+  const Eigen::Vector3d axis(1.0, 0.2, 0.0);
+  for (const Eigen::Vector2d& offset : {Eigen::Vector2d(-13.0, 7.0), Eigen::Vector2d(4.0, -9.0), Eigen::Vector2d(31.0, 2.0)}) {
+    CAPTURE(offset.transpose());
+    const cv::Mat image = scene.image(axis, offset);
+    const Eigen::Vector2d disc = as::geometry::project(scene.camera(), axis).pixel + offset;
+    const auto found = as::task::search_pose(AligningClassifier(), image, scene.camera(), axis, {});
+    REQUIRE(found.ok());
+    // The disc drawn at whole pixels: its centre within half a pixel of the projection.
+    CHECK((found.centre_px - disc).norm() <= 0.75);
+    CHECK((as::geometry::project(scene.camera(), found.axis).pixel - found.centre_px).norm() < 1e-6);
+  }
 }
 
 TEST_CASE("pose search: the check refuses regions, the best accepted one is kept, and it is asked only for better ones") {
@@ -91,7 +139,7 @@ TEST_CASE("pose search: the check refuses regions, the best accepted one is kept
     ++asked;
     return (as::geometry::project(scene.camera(), a).pixel - disc).norm() > 8.0;
   };
-  const auto found = as::task::search_pose(classifier, image, scene.camera(), axis, {}, far_from_disc);
+  const auto found = as::task::search_pose(classifier, image, scene.camera(), axis, fine_steps_of_3(), far_from_disc);
   REQUIRE(found.ok());
   CHECK(found.accepted);
   const double kept = (found.centre_px - disc).norm();
@@ -103,7 +151,7 @@ TEST_CASE("pose search: the check refuses regions, the best accepted one is kept
   CHECK((as::geometry::project(scene.camera(), found.axis).pixel - found.centre_px).norm() < 1e-6);
 
   // A check that refuses everything: the best region all the same, marked not accepted.
-  const auto none = as::task::search_pose(classifier, image, scene.camera(), axis, {},
+  const auto none = as::task::search_pose(classifier, image, scene.camera(), axis, fine_steps_of_3(),
                                           [](const Eigen::Vector3d&) { return false; });
   REQUIRE(none.ok());
   CHECK_FALSE(none.accepted);

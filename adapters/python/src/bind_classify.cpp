@@ -6,6 +6,7 @@
 #include <pybind11/stl.h>
 
 #include "activesense/classify/pose_classifier.hpp"
+#include "activesense/classify/region_alignment.hpp"
 #include "activesense/classify/wavelet_classifier.hpp"
 #include "bindings.hpp"
 #include "numpy_image.hpp"
@@ -19,13 +20,32 @@ void bind_classify(py::module_& m) {
       .value("empty_model", ClassifyStatus::empty_model)
       .value("wrong_size", ClassifyStatus::wrong_size)
       .value("invalid_image", ClassifyStatus::invalid_image);
+  py::class_<RegionAlignment>(m, "RegionAlignment",
+                              "Where the object lies in a region against the training views: its centre offset_px "
+                              "(x, y) from the region's centre and scale times as large.")
+      .def_property_readonly("offset_px",
+                             [](const RegionAlignment& a) { return py::make_tuple(a.offset_px.x, a.offset_px.y); })
+      .def_readonly("scale", &RegionAlignment::scale);
+  py::class_<AlignmentSearch>(m, "AlignmentSearch",
+                              "The misalignments the wavelet classifier searches (ours): whole-pixel offsets within "
+                              "+-shift_px, scales 1 + k scale_step for |k| <= scale_steps, under a normal prior of "
+                              "deviation prior_sd_px pixels; AlignmentSearch.none() searches nothing.")
+      .def(keyword_init<AlignmentSearch>())
+      .def_readwrite("shift_px", &AlignmentSearch::shift_px)
+      .def_readwrite("scale_step", &AlignmentSearch::scale_step)
+      .def_readwrite("scale_steps", &AlignmentSearch::scale_steps)
+      .def_readwrite("prior_sd_px", &AlignmentSearch::prior_sd_px)
+      .def_static("none", &AlignmentSearch::none)
+      .def("validate", &AlignmentSearch::validate);
   py::class_<PoseHypothesis>(m, "PoseHypothesis",
                              "One answer: class, pose (radians in [0, 2 pi), the rotation about the vertical axis "
-                             "relative to the line of sight), score (log-likelihood) and confidence in [0, 1].")
+                             "relative to the line of sight), score (log-likelihood), confidence in [0, 1] and the "
+                             "region's alignment.")
       .def_readonly("object_class", &PoseHypothesis::object_class)
       .def_readonly("pose_rad", &PoseHypothesis::pose_rad)
       .def_readonly("score", &PoseHypothesis::score)
-      .def_readonly("confidence", &PoseHypothesis::confidence);
+      .def_readonly("confidence", &PoseHypothesis::confidence)
+      .def_readonly("alignment", &PoseHypothesis::alignment);
   py::class_<Classification>(m, "Classification", "Ranked hypotheses, best first.")
       .def_readonly("status", &Classification::status)
       .def_readonly("hypotheses", &Classification::hypotheses)
@@ -58,6 +78,10 @@ void bind_classify(py::module_& m) {
       .def_readwrite("refine_steps", &WaveletClassifierParameters::refine_steps)
       .def_readwrite("max_hypotheses", &WaveletClassifierParameters::max_hypotheses)
       .def_readwrite("confidence_cells", &WaveletClassifierParameters::confidence_cells)
+      .def_readwrite("normalise_shading", &WaveletClassifierParameters::normalise_shading,
+                     "ours: features relative to their 3 x 3 cell neighbourhood; False: the paper's features")
+      .def_readwrite("alignment", &WaveletClassifierParameters::alignment,
+                     "ours: the region's misalignments searched (an AlignmentSearch)")
       .def("validate", &WaveletClassifierParameters::validate);
 
   py::class_<WaveletPoseClassifier>(m, "WaveletPoseClassifier",

@@ -83,7 +83,7 @@ class ParametricEigenspace final : public PoseClassifier {
       }
     }
     result.status = ClassifyStatus::ok;
-    result.hypotheses.push_back({entries_[best].object_class, pose, -distance, 1.0});
+    result.hypotheses.push_back({entries_[best].object_class, pose, -distance, 1.0, {}});
     return result;
   }
 

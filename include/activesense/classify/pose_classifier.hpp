@@ -10,6 +10,8 @@
 
 #include <opencv2/core.hpp>
 
+#include "activesense/classify/region_alignment.hpp"
+
 namespace activesense::classify {
 
 /// Why a classification has no hypotheses.
@@ -32,12 +34,15 @@ inline const char* to_string(ClassifyStatus status) {
 
 /// One answer: class, pose (radians, [0, 2 pi)), the classifier's score (higher is better; for
 /// the wavelet classifier the log-likelihood), and a confidence in [0, 1] (the share of the
-/// posterior mass this hypothesis holds among all that were scored).
+/// posterior mass this hypothesis holds among all that were scored), and where the object lies
+/// in the region against the training views (the aligned default from a classifier that does
+/// not search alignments).
 struct PoseHypothesis {
   int object_class = -1;
   double pose_rad = 0.0;
   double score = 0.0;
   double confidence = 0.0;
+  RegionAlignment alignment;
 };
 
 /// Ranked hypotheses, best first. Several when the object looks alike from several sides

@@ -16,6 +16,13 @@
 /// around, ln sum |d_s| - ln |b_s|), which a gain that is constant over 3 x 3 cells leaves
 /// unchanged: the shading of a room's lamps and window, which varies across the object with where
 /// the robot stands, and any gain of the camera; no gain is then estimated.
+/// Ours (issue #19, item 7; `alignment`, on by default): the region is classified under every
+/// small misalignment of AlignmentSearch (region_alignment.hpp), each pose scored at its best
+/// alignment, and the refinement between training poses maximises over the pose and the
+/// alignment jointly (an alignment chosen at the training pose alone would turn the view toward
+/// it: the texture moves as the object turns); the alignment's prior of deviation
+/// prior_sd_px weighs in as -T d^2 / (2 sd^2), T = cells / confidence_cells the likelihood's
+/// overconfidence (its cells are not independent). Each hypothesis says its alignment.
 
 #include <algorithm>
 #include <cmath>
@@ -29,6 +36,7 @@
 
 #include "activesense/classify/haar_wavelet.hpp"
 #include "activesense/classify/pose_classifier.hpp"
+#include "activesense/classify/region_alignment.hpp"
 #include "activesense/core/angles.hpp"
 #include "activesense/core/check.hpp"
 #include "activesense/core/error.hpp"
@@ -49,6 +57,9 @@ struct WaveletClassifierParameters {
   /// Ours: features relative to their 3 x 3 cell neighbourhood (see the file's comment); false
   /// is the paper's features (Grzegorzek et al.) with one gain per hypothesis.
   bool normalise_shading = true;
+  /// Ours: the misalignments of the region searched in classify() (see the file's comment);
+  /// AlignmentSearch::none() searches none, as the paper's classifier.
+  AlignmentSearch alignment;
 
   void validate() const {
     core::require(scale >= 1 && scale <= 5, "scale", scale, "must be in [1, 5]");
@@ -62,6 +73,7 @@ struct WaveletClassifierParameters {
     core::require(refine_steps >= 1 && refine_steps <= 64, "refine_steps", refine_steps, "must be in [1, 64]");
     core::require(max_hypotheses >= 1, "max_hypotheses", max_hypotheses, "must be at least 1");
     core::require_positive("confidence_cells", confidence_cells);
+    alignment.validate();
   }
 };
 
@@ -121,23 +133,39 @@ class WaveletPoseClassifier final : public PoseClassifier {
       result.status = ClassifyStatus::wrong_size;
       return result;
     }
-    std::vector<float> c;
-    if (!features(region, c)) {
+    cv::Mat pixels;
+    region.convertTo(pixels, CV_32F);
+    if (!cv::checkRange(pixels)) {
       result.status = ClassifyStatus::invalid_image;
       return result;
     }
-    // Every training pose of every class, then refinement of the best local maxima.
-    struct Coarse { std::size_t cls, pose; double ll; };
+    // The features under every searched alignment (only the aligned one without a search).
+    const std::vector<RegionAlignment> alignments = parameters_.alignment.alignments();
+    std::vector<std::vector<float>> c(alignments.size());
+    std::vector<double> log_prior(alignments.size());
+    const double overconfidence = double(cells()) / parameters_.confidence_cells;
+    const double variance = parameters_.alignment.prior_sd_px * parameters_.alignment.prior_sd_px;
+    for (std::size_t a = 0; a < alignments.size(); ++a) {
+      features(aligned_region(pixels, alignments[a]), c[a]);
+      log_prior[a] = -overconfidence * squared_displacement_px(alignments[a], parameters_.region_px) / (2.0 * variance);
+    }
+    // Every training pose of every class at its best alignment, then refinement of the best
+    // local maxima.
+    struct Coarse { std::size_t cls, pose; double ll; std::size_t alignment; };
     std::vector<Coarse> coarse;
     double best = -std::numeric_limits<double>::infinity();
     for (std::size_t k = 0; k < classes_.size(); ++k) {
       for (std::size_t j = 0; j < classes_[k].poses.size(); ++j) {
-        const double ll = log_likelihood(c, classes_[k].poses[j]);
-        coarse.push_back({k, j, ll});
-        best = std::max(best, ll);
+        Coarse e{k, j, -std::numeric_limits<double>::infinity(), 0};
+        for (std::size_t a = 0; a < alignments.size(); ++a) {
+          const double ll = log_likelihood(c[a], classes_[k].poses[j]) + log_prior[a];
+          if (ll > e.ll) e.ll = ll, e.alignment = a;
+        }
+        coarse.push_back(e);
+        best = std::max(best, e.ll);
       }
     }
-    const double temperature = double(cells()) / parameters_.confidence_cells;
+    const double temperature = overconfidence;
     double mass = 0.0;
     for (const auto& e : coarse) mass += std::exp((e.ll - best) / temperature);
     std::vector<Coarse> maxima;
@@ -155,7 +183,7 @@ class WaveletPoseClassifier final : public PoseClassifier {
     std::sort(maxima.begin(), maxima.end(), [](const Coarse& a, const Coarse& b) { return a.ll > b.ll; });
     if (maxima.size() > std::size_t(parameters_.max_hypotheses)) maxima.resize(std::size_t(parameters_.max_hypotheses));
     for (const auto& m : maxima) {
-      PoseHypothesis h = refine(c, m.cls, m.pose);
+      PoseHypothesis h = refine(c, log_prior, alignments, m.cls, m.pose, m.alignment);
       h.confidence = std::exp((m.ll - best) / temperature) / mass;
       result.hypotheses.push_back(h);
     }
@@ -188,6 +216,10 @@ class WaveletPoseClassifier final : public PoseClassifier {
     field("max_hypotheses", p.max_hypotheses);
     field("confidence_cells", core::yaml_number(p.confidence_cells));
     field("normalise_shading", int(p.normalise_shading));
+    field("alignment_shift_px", p.alignment.shift_px);
+    field("alignment_scale_step", core::yaml_number(p.alignment.scale_step));
+    field("alignment_scale_steps", p.alignment.scale_steps);
+    field("alignment_prior_sd_px", core::yaml_number(p.alignment.prior_sd_px));
     field("log_background", core::yaml_number(log_background_));
     out << YAML::Key << "classes" << YAML::Value << YAML::BeginSeq;
     for (const auto& c : classes_) {
@@ -244,6 +276,15 @@ class WaveletPoseClassifier final : public PoseClassifier {
     p.confidence_cells = key.number(root, "confidence_cells", 0.0, 1e9);
     // Version 1 (before the switch) holds the paper's features; version 2 says which.
     p.normalise_shading = version == 2 && key.integer(root, "normalise_shading", 0, 1) == 1;
+    // The alignment search is how classify() reads a region, not what the model holds: a file
+    // without it (before the search existed) classifies as it did, searching nothing.
+    p.alignment = AlignmentSearch::none();
+    if (core::FileKey::has(root, "alignment_shift_px")) {
+      p.alignment.shift_px = key.integer(root, "alignment_shift_px", 0, big);
+      p.alignment.scale_step = key.number(root, "alignment_scale_step", 0.0, 1.0);
+      p.alignment.scale_steps = key.integer(root, "alignment_scale_steps", 0, big);
+      p.alignment.prior_sd_px = key.number(root, "alignment_prior_sd_px", 0.0, 1e9);
+    }
     try {
       p.validate();
     } catch (const core::InvalidArgument& e) {
@@ -332,13 +373,10 @@ class WaveletPoseClassifier final : public PoseClassifier {
   // Poses equal to 1e-9 rad are one training pose.
   static double quantise(double pose) { return std::round(pose * 1e9) * 1e-9; }
 
-  // The features of a region; false if a pixel is not finite.
-  bool features(const cv::Mat& region, std::vector<float>& c) const {
-    cv::Mat f;
-    region.convertTo(f, CV_32F);
-    if (!cv::checkRange(f)) return false;
+  // The features of a region of finite CV_32F pixels.
+  void features(const cv::Mat& pixels, std::vector<float>& c) const {
     cv::Mat low, high;
-    haar_cell_features(f, parameters_.scale, low, high);
+    haar_cell_features(pixels, parameters_.scale, low, high);
     c.resize(std::size_t(2 * cells()));
     const float* lo = low.ptr<float>();
     const float* hi = high.ptr<float>();
@@ -347,7 +385,7 @@ class WaveletPoseClassifier final : public PoseClassifier {
         c[std::size_t(2 * m)] = lo[m];
         c[std::size_t(2 * m + 1)] = hi[m];
       }
-      return true;
+      return;
     }
     cv::Mat around;  // ln |b_s| averaged over the 3 x 3 cells around each (the border replicated)
     cv::blur(low, around, cv::Size(3, 3), cv::Point(-1, -1), cv::BORDER_REPLICATE);
@@ -356,7 +394,6 @@ class WaveletPoseClassifier final : public PoseClassifier {
       c[std::size_t(2 * m)] = lo[m] - mean[m];
       c[std::size_t(2 * m + 1)] = hi[m] - lo[m];
     }
-    return true;
   }
 
   PoseModel learn_pose(double pose_rad, const std::vector<const TrainingView*>& views) const {
@@ -366,12 +403,15 @@ class WaveletPoseClassifier final : public PoseClassifier {
     int samples = 0;
     std::vector<float> c;
     for (const TrainingView* v : views) {
+      cv::Mat pixels;
+      v->image.convertTo(pixels, CV_32F);
+      core::require(cv::checkRange(pixels), "training image", v->object_class, "has non-finite pixels");
       for (int dy = -shift; dy <= shift; ++dy) {
         for (int dx = -shift; dx <= shift; ++dx) {
           cv::Mat shifted;
           const cv::Mat m = (cv::Mat_<double>(2, 3) << 1, 0, dx, 0, 1, dy);
-          cv::warpAffine(v->image, shifted, m, v->image.size(), cv::INTER_NEAREST, cv::BORDER_REPLICATE);
-          core::require(features(shifted, c), "training image", v->object_class, "has non-finite pixels");
+          cv::warpAffine(pixels, shifted, m, pixels.size(), cv::INTER_NEAREST, cv::BORDER_REPLICATE);
+          features(shifted, c);
           for (std::size_t i = 0; i < c.size(); ++i) {
             sum[i] += c[i];
             sum2[i] += double(c[i]) * c[i];
@@ -446,67 +486,89 @@ class WaveletPoseClassifier final : public PoseClassifier {
     return ll;
   }
 
-  // ln p(c | a (1 - t) + b t) at the most likely gain: means and deviations interpolated; a
-  // cell is object when it is in both poses, or in the nearer one (whose density it takes).
+  // The density a (1 - t) + b t between two training poses: means and deviations interpolated;
+  // a cell is object when it is in both poses, or in the nearer one (whose density it takes).
   struct Interpolated {
-    std::vector<float> mean, sigma, inv_var;
+    std::vector<float> mean, inv_sigma, inv_var, log_norm;
     std::vector<std::uint8_t> object;
   };
-  double log_likelihood(const std::vector<float>& c, const PoseModel& a, const PoseModel& b, double t,
-                        Interpolated& scratch) const {
+  void interpolate(const PoseModel& a, const PoseModel& b, double t, Interpolated& out) const {
     const float u = float(t), w = 1.0f - u;
     const PoseModel& nearer = t < 0.5 ? a : b;
     const std::size_t n = std::size_t(cells());
-    auto& [mean, sigma, inv_var, object] = scratch;
-    mean.resize(2 * n), sigma.resize(2 * n), inv_var.resize(2 * n), object.resize(n);
+    out.mean.resize(2 * n), out.inv_sigma.resize(2 * n), out.inv_var.resize(2 * n), out.log_norm.resize(2 * n);
+    out.object.resize(n);
     for (std::size_t m = 0; m < n; ++m) {
       const bool both = a.object[m] && b.object[m];
-      object[m] = both || nearer.object[m];
+      out.object[m] = both || nearer.object[m];
       for (std::size_t i = 2 * m; i < 2 * m + 2; ++i) {
-        mean[i] = both ? w * a.mean[i] + u * b.mean[i] : nearer.mean[i];
-        sigma[i] = both ? w * a.sigma[i] + u * b.sigma[i] : nearer.sigma[i];
-        inv_var[i] = 1.0f / (sigma[i] * sigma[i]);
+        out.mean[i] = both ? w * a.mean[i] + u * b.mean[i] : nearer.mean[i];
+        const float sigma = both ? w * a.sigma[i] + u * b.sigma[i] : nearer.sigma[i];
+        out.inv_sigma[i] = 1.0f / sigma;
+        out.inv_var[i] = out.inv_sigma[i] * out.inv_sigma[i];
+        out.log_norm[i] = -std::log(sigma) - 0.918938533f;
       }
     }
+  }
+
+  // ln p(c | an interpolated density) at the most likely gain.
+  double log_likelihood(const std::vector<float>& c, const Interpolated& d) const {
     const float lb = float(log_background_);
-    const float g = log_gain(c, mean, inv_var, object);
+    const float g = log_gain(c, d.mean, d.inv_var, d.object);
     double ll = 0.0;
-    for (std::size_t m = 0; m < n; ++m) {
-      if (!object[m]) {
+    for (std::size_t m = 0; m < d.object.size(); ++m) {
+      if (!d.object[m]) {
         ll += lb;
         continue;
       }
-      float cell = 0.0f;
-      for (std::size_t i = 2 * m; i < 2 * m + 2; ++i) {
-        const float z = (c[i] - g - mean[i]) / sigma[i];
-        cell += -0.5f * z * z - std::log(sigma[i]) - 0.918938533f;
-      }
-      ll += std::max(cell, lb);
+      const std::size_t i = 2 * m;
+      const float z0 = (c[i] - g - d.mean[i]) * d.inv_sigma[i];
+      const float z1 = (c[i + 1] - g - d.mean[i + 1]) * d.inv_sigma[i + 1];
+      ll += std::max(-0.5f * (z0 * z0 + z1 * z1) + d.log_norm[i] + d.log_norm[i + 1], lb);
     }
     return ll;
   }
 
   // The best pose between the neighbours of training pose j, by the interpolated densities and a
-  // parabola through the best three.
-  PoseHypothesis refine(const std::vector<float>& c, std::size_t k, std::size_t j) const {
+  // parabola through the best three, each interpolated pose at its best alignment (`aligned` is
+  // the one pose j scored best at; c and log_prior hold every alignment's features and prior).
+  // The score is the log-likelihood with the alignment's log-prior.
+  PoseHypothesis refine(const std::vector<std::vector<float>>& c, const std::vector<double>& log_prior,
+                        const std::vector<RegionAlignment>& alignments, std::size_t k, std::size_t j,
+                        std::size_t aligned) const {
     const auto& poses = classes_[k].poses;
     const std::size_t n = poses.size();
     PoseHypothesis h;
     h.object_class = classes_[k].object_class;
     h.pose_rad = poses[j].pose_rad;
-    h.score = log_likelihood(c, poses[j]);
+    h.score = log_likelihood(c[aligned], poses[j]) + log_prior[aligned];
+    h.alignment = alignments[aligned];
     if (n < 2) return h;
     const int steps = parameters_.refine_steps;
     const std::size_t prev = (j + n - 1) % n, next = (j + 1) % n;
     const double span_prev = core::wrap_two_pi(poses[j].pose_rad - poses[prev].pose_rad);
     const double span_next = core::wrap_two_pi(poses[next].pose_rad - poses[j].pose_rad);
     // Offsets -steps..steps: negative toward prev, positive toward next.
-    std::vector<double> ll(std::size_t(2 * steps + 1));
-    Interpolated scratch;
-    for (int i = -steps; i <= steps; ++i) {
-      const double t = double(std::abs(i)) / steps;
-      ll[std::size_t(i + steps)] =
-          log_likelihood(c, poses[j], i < 0 ? poses[prev] : poses[next], t, scratch);
+    std::vector<double> ll(std::size_t(2 * steps + 1), -std::numeric_limits<double>::infinity());
+    std::vector<std::size_t> at(ll.size(), aligned);
+    // Every `stride`-th interpolated pose under every alignment, then the poses around the best of
+    // those under its alignment (the alignments' scores change slowly with the pose).
+    Interpolated density;
+    const auto score = [&](int i, std::size_t first, std::size_t last) {
+      interpolate(poses[j], i < 0 ? poses[prev] : poses[next], double(std::abs(i)) / steps, density);
+      const auto s = std::size_t(i + steps);
+      for (std::size_t a = first; a < last; ++a) {
+        const double value = log_likelihood(c[a], density) + log_prior[a];
+        if (value > ll[s]) ll[s] = value, at[s] = a;
+      }
+    };
+    const int stride = c.size() > 1 ? std::min(4, steps) : 1;
+    for (int i = -steps; i <= steps; i += stride) score(i, 0, c.size());
+    if (steps % stride != 0) score(steps, 0, c.size());
+    const auto coarse = std::size_t(std::max_element(ll.begin(), ll.end()) - ll.begin());
+    const std::size_t a = at[coarse];
+    for (int i = std::max(-steps, int(coarse) - steps - stride + 1); i <= std::min(steps, int(coarse) - steps + stride - 1); ++i) {
+      if (!std::isfinite(ll[std::size_t(i + steps)])) score(i, a, a + 1);
     }
     const auto best = std::size_t(std::max_element(ll.begin(), ll.end()) - ll.begin());
     const int i = int(best) - steps;
@@ -519,6 +581,7 @@ class WaveletPoseClassifier final : public PoseClassifier {
     const double angle = offset < 0 ? offset / steps * span_prev : offset / steps * span_next;
     h.pose_rad = core::wrap_two_pi(poses[j].pose_rad + angle);
     h.score = ll[best];
+    h.alignment = alignments[at[best]];
     return h;
   }
 

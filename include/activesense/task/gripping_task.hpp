@@ -78,7 +78,7 @@ struct GrippingTaskParameters {
   RelativeMoveParameters back_off;          ///< the motion back with the object
   /// +-12 px vertically: the relocations keep the selection's height (keep_selected_height; the
   /// operator clicks the object's centre), so the object's centre is searched mostly sideways.
-  PoseSearchParameters pose_search{48, 12};
+  PoseSearchParameters pose_search{48, 12, 5};
   Eigen::Vector3d head_in_base_m = Eigen::Vector3d(0.10, 0.0, 0.80);  ///< the head frame's origin on the base
   double object_radius_m = 0.04;            ///< from the tracked surface to the object's axis, nominal
   double classification_distance_m = 1.0;   ///< head to axis, horizontally (the classifier's training distance)

@@ -8,7 +8,9 @@
 /// classifier's pose is relative to the left camera's line of sight; the grip policy wants it
 /// relative to the base's heading (the head frame is not rotated against the base). A check
 /// may refuse candidate regions (the task refuses those the right image does not confirm on the
-/// object, ours): the best accepted region is kept.
+/// object, ours): the best accepted region is kept. A classifier that searches the region's
+/// small misalignments (region_alignment.hpp) says where in the region the object lies; the
+/// object's centre is taken there.
 
 #include <cmath>
 #include <functional>
@@ -24,14 +26,18 @@ namespace activesense::task {
 
 /// The search's extent: +-reach_x_px horizontally and +-reach_y_px vertically, first in steps of
 /// reach_x_px / 4, then around the best over one such step (+-half of it vertically) in steps of
-/// a quarter of that.
+/// fine_step_px (at most the first step). A classifier that searches small misalignments itself
+/// covers what lies between the fine steps: the wavelet classifier's +-2 px (region_alignment.hpp)
+/// with steps of 5 px; 3 px without it (a quarter of the first step, as before that search).
 struct PoseSearchParameters {
   int reach_x_px = 48;
   int reach_y_px = 24;
+  int fine_step_px = 5;
 
   void validate() const {
     core::require(reach_x_px >= 0, "reach_x_px", reach_x_px, "must not be negative");
     core::require(reach_y_px >= 0, "reach_y_px", reach_y_px, "must not be negative");
+    core::require(fine_step_px >= 1, "fine_step_px", fine_step_px, "must be at least 1");
   }
 };
 
@@ -44,7 +50,7 @@ struct PoseSearchResult {
   bool in_view = false;  ///< the axis projects into the camera (otherwise nothing was searched)
   bool accepted = false; ///< the region passed the check (without a check: every ok region); false also when none is ok
   classify::Classification classification;        ///< the best region's (its status when none was ok)
-  Eigen::Vector2d centre_px = Eigen::Vector2d::Zero();  ///< the best region's centre, left image
+  Eigen::Vector2d centre_px = Eigen::Vector2d::Zero();  ///< the object's centre in the best region (its alignment), left image
   Eigen::Vector3d axis = Eigen::Vector3d::Zero();       ///< the object's axis point seen there, head frame
   double pose_rad = std::numeric_limits<double>::quiet_NaN();  ///< the best pose, relative to the base's heading, [0, 2 pi)
 
@@ -91,9 +97,10 @@ inline PoseSearchResult search_pose(const classify::PoseClassifier& classifier, 
   const auto better = [](const classify::Classification& a, const Best& b) {
     return a.ok() && (!b.ok() || a.best().score > b.classification.best().score);
   };
+  // The offsets k step within +-reach, about `around`.
   const auto search = [&](const Eigen::Vector2d around, int reach_x, int reach_y, int step) {
-    for (int dy = -reach_y; dy <= reach_y; dy += step) {
-      for (int dx = -reach_x; dx <= reach_x; dx += step) {
+    for (int dy = -(reach_y / step) * step; dy <= reach_y; dy += step) {
+      for (int dx = -(reach_x / step) * step; dx <= reach_x; dx += step) {
         const Eigen::Vector2d centre = around + Eigen::Vector2d(dx, dy);
         const cv::Mat region = region_around(image, centre, size);
         auto found = region.empty() ? classify::Classification{} : classifier.classify(region);
@@ -106,13 +113,16 @@ inline PoseSearchResult search_pose(const classify::PoseClassifier& classifier, 
   const int coarse = std::max(1, parameters.reach_x_px / 4);
   search(projected.pixel, parameters.reach_x_px, parameters.reach_y_px, coarse);
   if (coarse > 1) {
-    search(accepted.ok() ? accepted.centre_px : any.centre_px, coarse, coarse / 2, std::max(1, coarse / 4));
+    search(accepted.ok() ? accepted.centre_px : any.centre_px, coarse, coarse / 2,
+           std::min(coarse, parameters.fine_step_px));
   }
   const Best& best = accepted.ok() ? accepted : any;
   out.accepted = accepted.ok();
   out.classification = best.classification;
   out.centre_px = best.centre_px;
   if (!out.ok()) return out;
+  const cv::Point2d offset = out.classification.best().alignment.offset_px;
+  out.centre_px += Eigen::Vector2d(offset.x, offset.y);
   out.axis = axis_at(out.centre_px);
   const double sight = std::atan2(out.axis.y() - c.y(), out.axis.x() - c.x());
   out.pose_rad = core::wrap_two_pi(out.classification.best().pose_rad + sight);
