@@ -73,7 +73,7 @@ def test_a_run_calls_back_every_frame_with_its_record_and_images(trained):
     seen = []
 
     def on_frame(record, frame):
-        seen.append((record.phase, record.stamp_ns, frame.stamp_ns, frame.left.shape))
+        seen.append((record.phase, record.stamp_ns, frame.stamp_ns, frame.left.shape, record.relocated))
 
     run.on_frame = on_frame
     assert run.on_frame
@@ -81,7 +81,8 @@ def test_a_run_calls_back_every_frame_with_its_record_and_images(trained):
     assert report.frames == 40 and not report.success
     assert "frame" in report.failure_message()
     assert len(seen) == 40
-    assert all(r == f for _, r, f, _ in seen)
+    assert all(r == f for _, r, f, _, _ in seen)
+    assert not any(moved for *_, moved in seen)  # nothing relocates the tracked point while approaching
     assert seen[-1][0] == task.Phase.approach
     assert run.phase() == task.Phase.failed
 

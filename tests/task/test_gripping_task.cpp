@@ -2,6 +2,7 @@
 // ground truth, device faults and a missing target end the run as failed with the base stopped,
 // the loss path of the stereo tracker; whole runs pass the phases of Fig. 6 in order (gripping
 // and the training session), and a judge can end the session.
+#include <map>
 #include <memory>
 #include <optional>
 #include <utility>
@@ -194,10 +195,22 @@ TEST_CASE("task: a whole run in the sim passes the phases of Fig. 6 in order and
   classifier.train(turntable_views(w, 20));
   as::task::GrippingTask task({robot.rig(), robot.base(), robot.gripper()}, classifier, knowing_policy(), operator_selection(robot, parameters),
                               parameters);
+  // The frames that moved the tracked point: the pose search's (recorded in the phase it enters:
+  // plan_grip after classify, final_approach after locate) and the circle's recentrings.
+  std::map<Phase, int> relocations;
+  task.on_frame = [&](const as::task::FrameRecord& r, const as::hw::StereoFrame&) {
+    if (r.relocated) ++relocations[r.phase];
+  };
   const auto& report = task.run(3000);
   INFO(report.failure_message());
   REQUIRE(report.success);
   CHECK(task.phase() == Phase::done);
+  for (const auto& [phase, count] : relocations) {
+    CAPTURE(as::task::to_string(phase));
+    CHECK((phase == Phase::classify || phase == Phase::plan_grip || phase == Phase::circle || phase == Phase::locate ||
+           phase == Phase::final_approach));
+  }
+  CHECK(relocations[Phase::circle] >= 3);  // every 8 frames of a circle of about 10 s, where confirmed
   CHECK(phases_of(report) == std::vector<Phase>{Phase::select_target, Phase::approach, Phase::measure, Phase::approach,
                                                 Phase::classify, Phase::plan_grip, Phase::circle, Phase::locate,
                                                 Phase::final_approach, Phase::grip, Phase::lift, Phase::back_off,
@@ -372,8 +385,10 @@ TEST_CASE("task: circling the tracked point turned with the object stays at its 
   INFO("largest sideways offset: turned " << 1000.0 * turned.sideways_m << " mm, straight behind "
                                           << 1000.0 * straight.sideways_m << " mm; height change "
                                           << 1000.0 * turned.height_m << " mm");
-  // (Measured 15 and 42 mm; the height 9 mm: the recentring puts the point back at the
-  // selection's height, keep_selected_height, and it moves between recentrings by a few mm.)
+  // (Measured 19.7 and 42.0 mm, the height 7.7 mm, since the classifier's alignment search and
+  // the confirmations' row check (2026-12-18; with the search alone 22.2 and 42.6, before it 15
+  // and 42 with a height of 9): the recentring puts the point back at the selection's height,
+  // keep_selected_height, and it moves between recentrings by a few mm.)
   CHECK(turned.sideways_m < 0.022);
   CHECK(straight.sideways_m > 0.03);
   CHECK(turned.height_m < 0.015);

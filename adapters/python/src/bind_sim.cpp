@@ -297,7 +297,9 @@ void bind_task(py::module_& m) {
       .def_readonly("odometry", &FrameRecord::odometry, "hw.Pose2")
       .def_readonly("image_position", &FrameRecord::image_position, "the target in the left and right image, pixels")
       .def_readonly("tracking", &FrameRecord::tracking, "whether each camera's tracker follows the target")
-      .def_readonly("template_px", &FrameRecord::template_px);
+      .def_readonly("template_px", &FrameRecord::template_px)
+      .def_readonly("relocated", &FrameRecord::relocated,
+                    "this frame moved the tracked point (the pose search, the circle's recentring); position is from before");
   py::class_<TaskReport>(m, "TaskReport", "The outcome of a run.")
       .def_readonly("success", &TaskReport::success)
       .def_readonly("last_phase", &TaskReport::last_phase)

@@ -201,6 +201,7 @@ class GrippingTask {
     zoom_bound_ = command.zoom_bound;
     if (!send(command)) return false;
     const Eigen::Vector3d target = vision_.target();
+    relocated_ = false;
     act(frame, odometry, target);
     if (on_frame) on_frame(record(frame, odometry, target), frame);
     return !ended();
@@ -411,9 +412,9 @@ class GrippingTask {
   bool relocate(const hw::StereoFrame& frame, const Eigen::Vector3d& point) {
     auto& tracker = vision_.tracker();
     const auto& head = devices_.rig.head().geometry();
-    if (!parameters_.confirm_relocation) return tracker.recentre(frame, head, point);
+    if (!parameters_.confirm_relocation) return relocated_ = tracker.recentre(frame, head, point);
     const auto confirmed = tracker.confirm(frame, head, point, parameters_.confirm_range_m);
-    return confirmed && tracker.recentre(frame, *confirmed);
+    return relocated_ = confirmed && tracker.recentre(frame, *confirmed);
   }
 
   // A relocation's point at the selection's height (keep_selected_height).
@@ -528,6 +529,7 @@ class GrippingTask {
     }
     r.template_px = vision_.tracker().parameters().template_px;
     r.zoom_bound = zoom_bound_;
+    r.relocated = relocated_;
     return r;
   }
 
@@ -551,6 +553,7 @@ class GrippingTask {
   bool measured_ = false;
   double measured_sum_m_ = 0.0;
   bool place_opened_ = false;
+  bool relocated_ = false;  // this frame moved the tracked point (relocate())
   bool resume_after_rating_ = false;
   std::optional<zoom::ZoomBound> zoom_bound_;
 };

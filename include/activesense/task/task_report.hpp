@@ -37,6 +37,7 @@ struct FrameRecord {
   std::array<bool, 2> tracking{false, false};
   int template_px = 0;
   std::optional<zoom::ZoomBound> zoom_bound;  ///< what decided this frame's zoom (none: not planned)
+  bool relocated = false;  ///< this frame moved the tracked point (the pose search's region, the circle's recentring); `position` is from before
 };
 
 /// A phase's span.
