@@ -385,11 +385,10 @@ TEST_CASE("task: circling the tracked point turned with the object stays at its 
   INFO("largest sideways offset: turned " << 1000.0 * turned.sideways_m << " mm, straight behind "
                                           << 1000.0 * straight.sideways_m << " mm; height change "
                                           << 1000.0 * turned.height_m << " mm");
-  // (Measured 19.7 and 42.0 mm, the height 7.7 mm, since the classifier's alignment search and
-  // the confirmations' row check (2026-12-18; with the search alone 22.2 and 42.6, before it 15
-  // and 42 with a height of 9): the recentring puts the point back at the selection's height,
-  // keep_selected_height, and it moves between recentrings by a few mm.)
-  CHECK(turned.sideways_m < 0.022);
+  // (Measured 22.2 and 42.6 mm and a height of 7.7 mm since the classifier's alignment search
+  // (2026-12-18; before it 15 and 42, the height 9): the recentring puts the point back at the
+  // selection's height, keep_selected_height, and it moves between recentrings by a few mm.)
+  CHECK(turned.sideways_m < 0.025);
   CHECK(straight.sideways_m > 0.03);
   CHECK(turned.height_m < 0.015);
 }

@@ -2,10 +2,6 @@
 // loss count, re-centring on a point, the ego-motion's and the prediction's refusals.
 #include <catch2/catch.hpp>
 
-#include <limits>
-
-#include <opencv2/imgproc.hpp>
-
 #include "activesense/sim/devices.hpp"
 #include "activesense/sim/operator.hpp"
 #include "activesense/task/stereo_target_tracker.hpp"
@@ -129,39 +125,6 @@ TEST_CASE("stereo target tracker: the right image confirms a point on the object
   CHECK(s.tracker.filter().state().segment<3>(3) == x.segment<3>(3));
   CHECK((s.tracker.tracker(as::geometry::Side::left).position() - confirmed->left_px).norm() < 1e-6);
   CHECK((s.tracker.tracker(as::geometry::Side::right).position() - confirmed->right_px).norm() < 1e-6);
-}
-
-TEST_CASE("stereo target tracker: a right match on another row than the geometry allows is not confirmed") {
-  // The right image moved down by whole rows: the patch is found that far off its row, which no
-  // 3-D point explains (the rms reprojection error is about 0.35 px per row of mismatch). Up to
-  // confirm_max_rms_px (1.5: a 4-row mismatch) it is confirmed, beyond it refused.
-  Tracked s;
-  const auto& head = s.robot.head().geometry();
-  const Eigen::Vector3d on = s.tracker.filter().state().head<3>();
-  const auto rows_down = [&](int rows) {
-    as::hw::StereoFrame moved = s.frame;
-    cv::warpAffine(s.frame.right, moved.right, cv::Matx23d(1, 0, 0, 0, 1, rows), s.frame.right.size(),
-                   cv::INTER_NEAREST, cv::BORDER_REPLICATE);
-    return moved;
-  };
-  for (const int rows : {0, 1, 2}) {
-    CAPTURE(rows);
-    CHECK(s.tracker.confirm(rows_down(rows), head, on, 0.1));
-  }
-  for (const int rows : {6, 8}) {
-    CAPTURE(rows);
-    CHECK_FALSE(s.tracker.confirm(rows_down(rows), head, on, 0.1));
-  }
-  // The same matches confirmed with a looser bound: it is the row check that refuses them.
-  as::task::StereoTrackerParameters loose;
-  loose.confirm_max_rms_px = std::numeric_limits<double>::infinity();
-  as::task::StereoTargetTracker tolerant(loose);
-  const Eigen::Vector3d object = s.robot.world().truth().object_in_head;
-  REQUIRE(tolerant.initialise(s.frame, head, square_at(true_pixel(s.robot, as::geometry::Side::left, object), 32),
-                              square_at(true_pixel(s.robot, as::geometry::Side::right, object), 32)));
-  CHECK(tolerant.confirm(rows_down(6), head, on, 0.1));
-  loose.confirm_max_rms_px = 0.0;
-  CHECK_THROWS_WITH(loose.validate(), Catch::Contains("confirm_max_rms_px"));
 }
 
 TEST_CASE("stereo target tracker: re-centring on a point that does not project, or NaN, changes nothing") {

@@ -49,11 +49,6 @@ struct StereoTrackerParameters {
   int match_reach_px = 40;              ///< recentre(): the right match is searched +-this along the rows
   double recentre_min_zncc = 0.7;       ///< recentre(): a right match must correlate at least this well
   double confirm_min_zncc = 0.5;        ///< confirm(): so must its match (the range check decides; views differ at 1 m)
-  /// confirm(): the two views must triangulate within this rms reprojection error, pixels (ours):
-  /// a match on another row than the epipolar geometry allows is not of the same point (a 4 px
-  /// vertical mismatch is 1.4 px rms; the simulator's calibrated head gives about 0.5).
-  /// Infinity: no such check (before 2026-12-18).
-  double confirm_max_rms_px = 1.5;
 
   void validate() const {
     tracker.validate();
@@ -66,7 +61,6 @@ struct StereoTrackerParameters {
                   "min_template_scale", min_template_scale, "and max_template_scale must bracket 1");
     core::require(lost_after_frames >= 1, "lost_after_frames", lost_after_frames, "must be at least 1");
     core::require(match_reach_px >= 0, "match_reach_px", match_reach_px, "must not be negative");
-    core::require(confirm_max_rms_px > 0.0, "confirm_max_rms_px", confirm_max_rms_px, "must be positive (infinity: no check)");
     core::require(recentre_min_zncc > -1.0 && recentre_min_zncc <= 1.0, "recentre_min_zncc", recentre_min_zncc,
                   "must be in (-1, 1]");
     core::require(confirm_min_zncc > -1.0 && confirm_min_zncc <= 1.0, "confirm_min_zncc", confirm_min_zncc,
@@ -142,10 +136,9 @@ class StereoTargetTracker {
   /// Whether the right image confirms that `point` (head frame) is a surface at its range: the
   /// left image's patch at its projection (the template's size) matches in the right image
   /// (confirm_min_zncc, +-match_reach_px along the rows and a few rows up and down around its
-  /// right projection) and the two views triangulate consistently (confirm_max_rms_px) within
-  /// `range_tolerance_m` of the point's range. A point beside the object, whose patch shows the
-  /// background metres behind it, is refused, and so is a match of the patch on another row (the
-  /// two templates would follow two points, which no 3-D point explains). Changes nothing.
+  /// right projection) and the
+  /// two views triangulate within `range_tolerance_m` of the point's range. A point beside the
+  /// object, whose patch shows the background metres behind it, is refused. Changes nothing.
   std::optional<ConfirmedPoint> confirm(const hw::StereoFrame& frame, const geometry::StereoHead<double>& head,
                                         const Eigen::Vector3d& point, double range_tolerance_m) const {
     if (!initialised_ || !point.allFinite() || !(range_tolerance_m >= 0.0)) return std::nullopt;
@@ -155,10 +148,7 @@ class StereoTargetTracker {
     const auto right_px = match_in_right(frame, l.pixel, r.pixel, parameters_.confirm_min_zncc);
     if (!right_px) return std::nullopt;
     const auto t = geometry::triangulate(cameras, l.pixel, *right_px, parameters_.sigma_px, parameters_.sigma_px);
-    if (!t.ok() || !(t.rms_reprojection_px <= parameters_.confirm_max_rms_px) ||
-        !(std::abs(t.point.norm() - point.norm()) <= range_tolerance_m)) {
-      return std::nullopt;
-    }
+    if (!t.ok() || !(std::abs(t.point.norm() - point.norm()) <= range_tolerance_m)) return std::nullopt;
     return ConfirmedPoint{l.pixel, *right_px, t.point};
   }
 
