@@ -165,9 +165,8 @@ class WaveletPoseClassifier final : public PoseClassifier {
         best = std::max(best, e.ll);
       }
     }
-    const double temperature = overconfidence;
     double mass = 0.0;
-    for (const auto& e : coarse) mass += std::exp((e.ll - best) / temperature);
+    for (const auto& e : coarse) mass += std::exp((e.ll - best) / overconfidence);
     std::vector<Coarse> maxima;
     std::size_t offset = 0;
     for (std::size_t k = 0; k < classes_.size(); ++k) {
@@ -184,7 +183,7 @@ class WaveletPoseClassifier final : public PoseClassifier {
     if (maxima.size() > std::size_t(parameters_.max_hypotheses)) maxima.resize(std::size_t(parameters_.max_hypotheses));
     for (const auto& m : maxima) {
       PoseHypothesis h = refine(c, log_prior, alignments, m.cls, m.pose, m.alignment);
-      h.confidence = std::exp((m.ll - best) / temperature) / mass;
+      h.confidence = std::exp((m.ll - best) / overconfidence) / mass;
       result.hypotheses.push_back(h);
     }
     std::stable_sort(result.hypotheses.begin(), result.hypotheses.end(),
@@ -466,22 +465,23 @@ class WaveletPoseClassifier final : public PoseClassifier {
     return den > 0.0 ? float(std::clamp(num / den, -0.405, 0.405)) : 0.0f;
   }
 
-  // ln p(c | pose) at a training pose, from the precomputed 1 / sigma and normalisers, at the
-  // most likely gain.
-  double log_likelihood(const std::vector<float>& c, const PoseModel& pose) const {
+  // ln p(c | density) at the most likely gain, from the precomputed 1 / sigma and normalisers:
+  // a training pose's (PoseModel) or one interpolated between two (Interpolated), which hold
+  // the same members.
+  template <typename Density>
+  double log_likelihood(const std::vector<float>& c, const Density& d) const {
     const float lb = float(log_background_);
-    const float g = log_gain(c, pose.mean, pose.inv_var, pose.object);
+    const float g = log_gain(c, d.mean, d.inv_var, d.object);
     double ll = 0.0;
-    const int n = cells();
-    for (int m = 0; m < n; ++m) {
-      if (!pose.object[std::size_t(m)]) {
+    for (std::size_t m = 0; m < d.object.size(); ++m) {
+      if (!d.object[m]) {
         ll += lb;
         continue;
       }
-      const std::size_t i = std::size_t(2 * m);
-      const float z0 = (c[i] - g - pose.mean[i]) * pose.inv_sigma[i];
-      const float z1 = (c[i + 1] - g - pose.mean[i + 1]) * pose.inv_sigma[i + 1];
-      ll += std::max(-0.5f * (z0 * z0 + z1 * z1) + pose.log_norm[i] + pose.log_norm[i + 1], lb);
+      const std::size_t i = 2 * m;
+      const float z0 = (c[i] - g - d.mean[i]) * d.inv_sigma[i];
+      const float z1 = (c[i + 1] - g - d.mean[i + 1]) * d.inv_sigma[i + 1];
+      ll += std::max(-0.5f * (z0 * z0 + z1 * z1) + d.log_norm[i] + d.log_norm[i + 1], lb);
     }
     return ll;
   }
@@ -509,24 +509,6 @@ class WaveletPoseClassifier final : public PoseClassifier {
         out.log_norm[i] = -std::log(sigma) - 0.918938533f;
       }
     }
-  }
-
-  // ln p(c | an interpolated density) at the most likely gain.
-  double log_likelihood(const std::vector<float>& c, const Interpolated& d) const {
-    const float lb = float(log_background_);
-    const float g = log_gain(c, d.mean, d.inv_var, d.object);
-    double ll = 0.0;
-    for (std::size_t m = 0; m < d.object.size(); ++m) {
-      if (!d.object[m]) {
-        ll += lb;
-        continue;
-      }
-      const std::size_t i = 2 * m;
-      const float z0 = (c[i] - g - d.mean[i]) * d.inv_sigma[i];
-      const float z1 = (c[i + 1] - g - d.mean[i + 1]) * d.inv_sigma[i + 1];
-      ll += std::max(-0.5f * (z0 * z0 + z1 * z1) + d.log_norm[i] + d.log_norm[i + 1], lb);
-    }
-    return ll;
   }
 
   // The best pose between the neighbours of training pose j, by the interpolated densities and a
@@ -567,7 +549,8 @@ class WaveletPoseClassifier final : public PoseClassifier {
     if (steps % stride != 0) score(steps, 0, c.size());
     const auto coarse = std::size_t(std::max_element(ll.begin(), ll.end()) - ll.begin());
     const std::size_t a = at[coarse];
-    for (int i = std::max(-steps, int(coarse) - steps - stride + 1); i <= std::min(steps, int(coarse) - steps + stride - 1); ++i) {
+    const int around = int(coarse) - steps;
+    for (int i = std::max(-steps, around - stride + 1); i <= std::min(steps, around + stride - 1); ++i) {
       if (!std::isfinite(ll[std::size_t(i + steps)])) score(i, a, a + 1);
     }
     const auto best = std::size_t(std::max_element(ll.begin(), ll.end()) - ll.begin());
