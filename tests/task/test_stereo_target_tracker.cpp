@@ -1,6 +1,9 @@
 // The stereo target tracker on the simulated robot: initialisation on the true regions, the
 // loss count, re-centring on a point, the ego-motion's and the prediction's refusals.
+#include <limits>
+
 #include <catch2/catch.hpp>
+#include <opencv2/core.hpp>
 
 #include "activesense/sim/devices.hpp"
 #include "activesense/sim/operator.hpp"
@@ -125,6 +128,57 @@ TEST_CASE("stereo target tracker: the right image confirms a point on the object
   CHECK(s.tracker.filter().state().segment<3>(3) == x.segment<3>(3));
   CHECK((s.tracker.tracker(as::geometry::Side::left).position() - confirmed->left_px).norm() < 1e-6);
   CHECK((s.tracker.tracker(as::geometry::Side::right).position() - confirmed->right_px).norm() < 1e-6);
+}
+
+namespace {
+
+// The frame with its right image moved down by `rows` (the top row repeated), its stamp `dt_ms`
+// later: what a vertical calibration error between the cameras looks like.
+as::hw::StereoFrame right_moved_down(const as::hw::StereoFrame& frame, int rows, int dt_ms) {
+  as::hw::StereoFrame moved = frame;
+  cv::copyMakeBorder(frame.right.rowRange(0, frame.right.rows - rows), moved.right, rows, 0, 0, 0, cv::BORDER_REPLICATE);
+  moved.stamp = frame.stamp + std::chrono::milliseconds(dt_ms);
+  return moved;
+}
+
+}  // namespace
+
+TEST_CASE("stereo target tracker: a right match off the tracked pair's rows is refused and the pair's own rows are followed") {
+  Tracked s;
+  const auto& head = s.robot.head().geometry();
+  const Eigen::Vector3d on = s.tracker.filter().state().head<3>();
+  // The calibrated world: the true matches lie on the nominal rows.
+  CHECK(std::abs(s.tracker.row_offset_px()) < 1.0);
+  REQUIRE(s.tracker.confirm(s.frame, head, on, 0.1));
+  // The right image 5 rows lower (the match window reaches 6 rows up and down): the patch is
+  // found there, 5 rows off the pair's, and refused; without the check it is confirmed.
+  const auto moved = right_moved_down(s.frame, 5, 40);
+  CHECK_FALSE(s.tracker.confirm(moved, head, on, 0.1));
+  as::task::StereoTrackerParameters unchecked;
+  unchecked.match_max_row_offset_px = std::numeric_limits<double>::infinity();
+  as::task::StereoTargetTracker without(unchecked);
+  REQUIRE(without.initialise(s.frame, head, square_at(s.tracker.tracker(as::geometry::Side::left).position(), 32),
+                             square_at(s.tracker.tracker(as::geometry::Side::right).position(), 32)));
+  const auto found = without.confirm(moved, head, on, 0.1);
+  REQUIRE(found);
+  CHECK(found->right_px.y() - s.tracker.confirm(s.frame, head, on, 0.1)->right_px.y() == Approx(5.0).margin(0.5));
+  // A pair tracked on such frames moves its row offset there (a fifth of the way a frame: 97 %
+  // after 16 frames), and the match on its rows is confirmed again.
+  for (int i = 1; i <= 16; ++i) {
+    const auto o = s.tracker.update(right_moved_down(s.frame, 5, 40 * i), head);
+    REQUIRE(o.status == as::task::TargetStatus::stereo);
+  }
+  INFO("row offset " << s.tracker.row_offset_px());
+  CHECK(s.tracker.row_offset_px() > 4.0);
+  CHECK(s.tracker.row_offset_px() < 6.0);
+  CHECK(s.tracker.confirm(right_moved_down(s.frame, 5, 680), head, on, 0.1));
+  CHECK_FALSE(s.tracker.confirm(right_moved_down(s.frame, 0, 680), head, on, 0.1));
+  // The check's parameter: positive (infinity: off).
+  as::task::StereoTrackerParameters bad;
+  bad.match_max_row_offset_px = 0.0;
+  CHECK_THROWS(as::task::StereoTargetTracker(bad));
+  bad.match_max_row_offset_px = std::nan("");
+  CHECK_THROWS(as::task::StereoTargetTracker(bad));
 }
 
 TEST_CASE("stereo target tracker: re-centring on a point that does not project, or NaN, changes nothing") {

@@ -8,7 +8,9 @@
 /// has grown or shrunk too much is re-initialised at the template size (the paper grows it from
 /// 16x16 to 32x32 after zooming in), and so is one whose correlation drops (the target turns as
 /// the robot circles it); when only one camera has tracked for two frames, both templates are
-/// taken again at the filter's projections (recentre()).
+/// taken again at the filter's projections (recentre()); a right match found to move the tracked
+/// point (confirm(), recentre()) must lie on the rows the tracked pair lies on
+/// (StereoTrackerParameters::match_max_row_offset_px).
 
 #include <array>
 #include <cmath>
@@ -49,6 +51,12 @@ struct StereoTrackerParameters {
   int match_reach_px = 40;              ///< recentre(): the right match is searched +-this along the rows
   double recentre_min_zncc = 0.7;       ///< recentre(): a right match must correlate at least this well
   double confirm_min_zncc = 0.5;        ///< confirm(): so must its match (the range check decides; views differ at 1 m)
+  /// A right match (confirm(), recentre()) whose row offset from the nominal epipolar geometry
+  /// differs from the tracked pair's by more than this is no match: the calibration's errors
+  /// offset every true match alike (a few rows at high zoom, followed over the frames,
+  /// row_offset_px()), a match of another point by many rows. Infinity switches the check off.
+  double match_max_row_offset_px = 3.0;
+  double row_offset_smoothing = 0.2;    ///< the tracked pair's row offset follows each stereo update by this fraction
 
   void validate() const {
     tracker.validate();
@@ -65,6 +73,10 @@ struct StereoTrackerParameters {
                   "must be in (-1, 1]");
     core::require(confirm_min_zncc > -1.0 && confirm_min_zncc <= 1.0, "confirm_min_zncc", confirm_min_zncc,
                   "must be in (-1, 1]");
+    core::require(match_max_row_offset_px > 0.0, "match_max_row_offset_px", match_max_row_offset_px,
+                  "must be positive (infinity: no check)");
+    core::require(row_offset_smoothing > 0.0 && row_offset_smoothing <= 1.0, "row_offset_smoothing",
+                  row_offset_smoothing, "must be in (0, 1]");
   }
 };
 
@@ -98,6 +110,9 @@ class StereoTargetTracker {
   const estimation::TargetFilter<double>& filter() const { return filter_; }
   const StereoTrackerParameters& parameters() const { return parameters_; }
   const vision::HierarchicalTracker& tracker(geometry::Side side) const { return trackers_[index(side)]; }
+  /// How many rows the tracked pair lies below the nominal epipolar geometry in the right image
+  /// (row_offset()), smoothed over the stereo updates: the calibration's vertical mismatch.
+  double row_offset_px() const { return row_offset_px_; }
 
   /// Starts on a frame with the target's region in each image; the initial position is
   /// triangulated. Returns false (nothing changed) if either region cannot be tracked or the
@@ -119,6 +134,7 @@ class StereoTargetTracker {
     p.block<3, 3>(6, 6) = Eigen::Matrix3d::Identity() * std::pow(parameters_.initial_acceleration_sd, 2);
     filter_ = estimation::TargetFilter<double>(x, p);
     trackers_ = std::move(trackers);
+    row_offset_px_ = row_offset(cameras, trackers_[0].position(), trackers_[1].position()).value_or(0.0);
     last_ = frame;
     stamp_ = frame.stamp;
     frames_without_update_ = 0;
@@ -136,7 +152,7 @@ class StereoTargetTracker {
   /// Whether the right image confirms that `point` (head frame) is a surface at its range: the
   /// left image's patch at its projection (the template's size) matches in the right image
   /// (confirm_min_zncc, +-match_reach_px along the rows and a few rows up and down around its
-  /// right projection) and the
+  /// right projection, on the tracked pair's rows within match_max_row_offset_px) and the
   /// two views triangulate within `range_tolerance_m` of the point's range. A point beside the
   /// object, whose patch shows the background metres behind it, is refused. Changes nothing.
   std::optional<ConfirmedPoint> confirm(const hw::StereoFrame& frame, const geometry::StereoHead<double>& head,
@@ -145,7 +161,7 @@ class StereoTargetTracker {
     const auto cameras = frame.cameras(head);
     const auto l = geometry::project(cameras.left, point), r = geometry::project(cameras.right, point);
     if (!l.ok() || !r.ok()) return std::nullopt;
-    const auto right_px = match_in_right(frame, l.pixel, r.pixel, parameters_.confirm_min_zncc);
+    const auto right_px = match_in_right(frame, cameras, l.pixel, r.pixel, parameters_.confirm_min_zncc);
     if (!right_px) return std::nullopt;
     const auto t = geometry::triangulate(cameras, l.pixel, *right_px, parameters_.sigma_px, parameters_.sigma_px);
     if (!t.ok() || !(std::abs(t.point.norm() - point.norm()) <= range_tolerance_m)) return std::nullopt;
@@ -166,7 +182,8 @@ class StereoTargetTracker {
   /// the patch scaled by the focal-length ratio, +-match_reach_px along the rows), and the
   /// filter's position is set to the triangulation of the two (velocity, acceleration and
   /// covariance are kept). A point whose depth is wrong is so corrected by the match; without a
-  /// match (below recentre_min_zncc) the right template is taken at the projection. Returns false, changing
+  /// match (below recentre_min_zncc, or off the tracked pair's rows) the right template is taken
+  /// at the projection. Returns false, changing
   /// nothing, when a projection is outside the image or without texture.
   bool recentre(const hw::StereoFrame& frame, const geometry::StereoHead<double>& head, const Eigen::Vector3d& point) {
     if (!initialised_ || !point.allFinite()) return false;
@@ -174,7 +191,7 @@ class StereoTargetTracker {
     const auto l = geometry::project(cameras.left, point), r = geometry::project(cameras.right, point);
     if (!l.ok() || !r.ok()) return false;
     const Eigen::Vector2d right_px =
-        match_in_right(frame, l.pixel, r.pixel, parameters_.recentre_min_zncc).value_or(r.pixel);
+        match_in_right(frame, cameras, l.pixel, r.pixel, parameters_.recentre_min_zncc).value_or(r.pixel);
     const auto t = geometry::triangulate(cameras, l.pixel, right_px, parameters_.sigma_px, parameters_.sigma_px);
     return retake(frame, l.pixel, right_px, t.ok() ? t.point : point);
   }
@@ -246,7 +263,12 @@ class StereoTargetTracker {
       updated = estimation::update_stereo(filter_, cameras, z, estimation::stereo_noise(sl, sr),
                                           estimation::chi_square_quantile(parameters_.gate_probability, 4))
                     .accepted();
-      if (updated) out.status = TargetStatus::stereo;
+      if (updated) {
+        out.status = TargetStatus::stereo;
+        if (const auto offset = row_offset(cameras, out.tracks[0].position, out.tracks[1].position)) {
+          row_offset_px_ += parameters_.row_offset_smoothing * (*offset - row_offset_px_);
+        }
+      }
     }
     if (!updated) {
       std::array<bool, 2> accepted{false, false};
@@ -320,9 +342,11 @@ class StereoTargetTracker {
   static geometry::Side side(int i) { return i == 0 ? geometry::Side::left : geometry::Side::right; }
 
   // Where the left image's patch around `left_px` is seen in the right image, searched around
-  // `right_guess`; none when nothing correlates to `min_zncc`.
-  std::optional<Eigen::Vector2d> match_in_right(const hw::StereoFrame& frame, const Eigen::Vector2d& left_px,
-                                                const Eigen::Vector2d& right_guess, double min_zncc) const {
+  // `right_guess`; none when nothing correlates to `min_zncc` or the best match lies off the
+  // tracked pair's rows (match_max_row_offset_px).
+  std::optional<Eigen::Vector2d> match_in_right(const hw::StereoFrame& frame, const geometry::StereoCameras<double>& cameras,
+                                                const Eigen::Vector2d& left_px, const Eigen::Vector2d& right_guess,
+                                                double min_zncc) const {
     const cv::Rect patch_box = cv::Rect(region_at(left_px)) & cv::Rect(0, 0, frame.left.cols, frame.left.rows);
     const double scale = frame.right_lens.intrinsics.fx / frame.left_lens.intrinsics.fx;
     if (!(scale > 0.0) || !(scale < 1e3)) return std::nullopt;
@@ -335,8 +359,24 @@ class StereoTargetTracker {
         vision::match_patch(frame.left, patch_box, scale, frame.right, window, min_zncc);
     if (!match) return std::nullopt;
     // The patch's centre relative to its box, scaled, at the best place.
-    return Eigen::Vector2d(match->top_left.x, match->top_left.y) +
-           scale * (left_px - Eigen::Vector2d(patch_box.x, patch_box.y));
+    const Eigen::Vector2d right_px = Eigen::Vector2d(match->top_left.x, match->top_left.y) +
+                                     scale * (left_px - Eigen::Vector2d(patch_box.x, patch_box.y));
+    const auto offset = row_offset(cameras, left_px, right_px);
+    if (!offset || !(std::abs(*offset - row_offset_px_) <= parameters_.match_max_row_offset_px)) return std::nullopt;
+    return right_px;
+  }
+
+  // How many rows `right_px` lies below where the nominal geometry puts the point that the pair
+  // triangulates to: the right image's vertical residual of the triangulation, times two (the
+  // triangulation splits a vertical mismatch between the two images). None when the pair does
+  // not triangulate.
+  static std::optional<double> row_offset(const geometry::StereoCameras<double>& cameras, const Eigen::Vector2d& left_px,
+                                          const Eigen::Vector2d& right_px) {
+    const auto t = geometry::triangulate(cameras, left_px, right_px);
+    if (!t.ok()) return std::nullopt;
+    const auto p = geometry::project(cameras.right, t.point);
+    if (!p.ok()) return std::nullopt;
+    return 2.0 * (right_px.y() - p.pixel.y());
   }
 
   cv::Rect2d region_at(const Eigen::Vector2d& centre) const {
@@ -350,6 +390,7 @@ class StereoTargetTracker {
   estimation::TargetFilter<double> filter_{Eigen::Matrix<double, 9, 1>::Zero(), Eigen::Matrix<double, 9, 9>::Identity()};
   hw::StereoFrame last_;
   core::Stamp stamp_;
+  double row_offset_px_ = 0.0;
   int frames_without_update_ = 0, frames_mono_ = 0;
   bool initialised_ = false;
 };
