@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <cstdio>
 #include <filesystem>
+#include <limits>
 #include <map>
 #include <optional>
 #include <random>
@@ -66,27 +67,29 @@ inline constexpr const char* processing_help =
     "(0.16: the paper's 6 estimates per second)";
 
 // The parts of the simulated world a program makes ideal (`--ideal
-// head,lens,time,light,operator,judge`), to tell what the world costs from what the method does
+// head,lens,time,light,operator,judge,bodies`), to tell what the world costs from what the method does
 // (docs/sim.md): the head's and lenses' calibration error, the task computer's processing time and
 // the exposure's motion blur, the room's light and the auto-exposure, the operator's click error,
-// the judge's noise, biases and wrong ratings.
+// the judge's noise, biases and wrong ratings, the robot's bodies (the gripper in view, the
+// stand and object in the way).
 struct IdealParts {
-  bool head = false, lens = false, time = false, light = false, click = false, judge = false;
+  bool head = false, lens = false, time = false, light = false, click = false, judge = false, bodies = false;
 
   static constexpr const char* help =
       "parts of the world made ideal: head and lens (no calibration error), time (lock-step: no processing time, "
       "no motion blur), light (a headlight on each camera and a fixed exposure instead of the room's lamps and "
       "window, shadows, highlights and auto-exposure), operator (no click error), judge (the oracle without noise, "
-      "biases or wrong ratings)";
-  static std::vector<std::string> names() { return {"head", "lens", "time", "light", "operator", "judge"}; }
+      "biases or wrong ratings), bodies (no gripper in the images, no collisions with the stand or object)";
+  static std::vector<std::string> names() { return {"head", "lens", "time", "light", "operator", "judge", "bodies"}; }
 
   static IdealParts from(const std::vector<std::string>& parts) {
     const auto has = [&](const char* part) { return std::find(parts.begin(), parts.end(), part) != parts.end(); };
-    return {has("head"), has("lens"), has("time"), has("light"), has("operator"), has("judge")};
+    return {has("head"), has("lens"), has("time"), has("light"), has("operator"), has("judge"), has("bodies")};
   }
   void apply(as::sim::WorldParameters& world) const {
     if (head) world.head_error = as::sim::HeadCalibrationError::ideal();
     if (lens) world.lens_error = as::sim::LensCalibrationError::ideal();
+    if (bodies) world.body = as::sim::BodyParameters::ideal();
     if (light) {
       world.lighting = as::sim::LightingParameters::headlight();
       world.render.auto_exposure = as::sim::AutoExposure::fixed();
@@ -107,19 +110,20 @@ struct IdealParts {
 // docs/paper_map.md lists them with their parameters.
 struct Without {
   bool align = false, confirm = false, height = false, turn = false, recentre = false, refresh = false,
-       search = false, shading = false, texture = false, visibility = false;
+       rows = false, search = false, shading = false, texture = false, visibility = false;
 
   static constexpr const char* help =
       "our additions switched off (all: every one of these): align (the classifier's search over small shifts and "
       "scales of its region), confirm (relocations confirmed by the right image), "
       "height (relocations at the selected height), turn (the circle's recentring with the turned surface point), "
       "recentre (the templates re-taken while circling), refresh "
-      "(templates re-taken when their match drops), search (the classification searched over shifts), shading "
+      "(templates re-taken when their match drops), rows (a relocation's right match kept on the tracked pair's "
+      "rows), search (the classification searched over shifts), shading "
       "(the classifier's features normalised against shading), texture (the zoom's texture limit), visibility "
       "(the zoom's visibility floor)";
   static std::vector<std::string> names() {
     return {"all",     "align",  "confirm", "height",  "turn",      "recentre",
-            "refresh", "search", "shading", "texture", "visibility"};
+            "refresh", "rows",   "search", "shading", "texture", "visibility"};
   }
 
   static Without from(const std::vector<std::string>& parts) {
@@ -128,7 +132,7 @@ struct Without {
              std::find(parts.begin(), parts.end(), "all") != parts.end();
     };
     return {has("align"),   has("confirm"), has("height"),  has("turn"),    has("recentre"),
-            has("refresh"), has("search"),  has("shading"), has("texture"), has("visibility")};
+            has("refresh"), has("rows"),    has("search"),  has("shading"), has("texture"), has("visibility")};
   }
   // The classifier's parameters: the paper's features with `shading`, no alignment search with
   // `align`.
@@ -147,6 +151,7 @@ struct Without {
     if (turn) p.turn_with_object = false;
     if (recentre) p.recentre_while_circling = false;
     if (refresh) p.vision.tracking.refresh_zncc = -1.0f;  // a correlation is never below -1
+    if (rows) p.vision.tracking.match_max_row_offset_px = std::numeric_limits<double>::infinity();
     if (search) p.pose_search = {0, 0, 1};
     if (align) p.pose_search.fine_step_px = 3;  // the steps of before the classifier searched alignments
     if (texture) p.vision.texture_limit = false;
@@ -260,6 +265,7 @@ inline as::grip::MonteCarloLearner<double> train_grip(const as::sim::WorldParame
     throw std::runtime_error("grip training failed: " + report.failure_message());
   }
   if (verbose && !report.success) std::printf("  training stopped early: %s\n", report.failure_message().c_str());
+  if (verbose && robot.world().truth().knocked_over) std::printf("  the robot knocked the object off its stand\n");
   return as::grip::learn_from_trials(report.training);
 }
 

@@ -5,7 +5,7 @@
 //
 //   grip_demo [--seed N] [--start x,y,yaw_deg] [--object-yaw-deg D] [--fixed-zoom]
 //             [--trials N] [--models DIR] [--out DIR] [--trace] [--processing-s S]
-//             [--ideal head,lens,time,light,operator,judge] [--without confirm,height,...|all]
+//             [--ideal head,lens,time,light,operator,judge,bodies] [--without confirm,height,...|all]
 #include <algorithm>
 #include <chrono>
 #include <cstdio>

@@ -9,7 +9,7 @@
 //
 //   grip_experiment [--series 12] [--per-series 10] [--seed 1] [--threads N] [--trials 30]
 //                   [--models DIR] [--json FILE] [--out DIR] [--processing-s S]
-//                   [--ideal head,lens,time,light,operator,judge] [--without confirm,height,...|all]
+//                   [--ideal head,lens,time,light,operator,judge,bodies] [--without confirm,height,...|all]
 //
 // Runs are independent and seeded from (seed, series, run, attempt): the results are the same
 // whatever the thread count.
@@ -56,7 +56,7 @@ struct Experiment {
 
 struct Outcome {
   Experiment experiment;
-  bool success = false, lost = false, early_loss = false, grip_attempted = false;
+  bool success = false, lost = false, early_loss = false, grip_attempted = false, knocked_over = false;
   std::string failure;
   Phase lost_in = Phase::select_target;
   double true_distance_m = not_measured, measured_distance_m = not_measured;
@@ -157,6 +157,7 @@ Outcome run_experiment(const Experiment& e, const as::classify::PoseClassifier& 
   if (not_taken) out.lost_in = Phase::select_target;
   out.lost = out.lost || not_taken;
   out.frames = report.frames;
+  out.knocked_over = robot.world().truth().knocked_over;
   out.measured_distance_m = report.measured_distance_m;
   if (measured_true_frames > 0) out.true_distance_m = measured_true_sum / measured_true_frames;
   if (std::isfinite(report.classified_pose_rad) && std::isfinite(report.planned_action_rad)) {
@@ -221,6 +222,13 @@ void write_world(cv::FileStorage& fs, const as::sim::WorldParameters& w, const a
   fs << "lens_error" << "{" << "principal_point_travel_sd_px" << l.principal_point_travel_sd_px << "focal_error_sd"
      << l.focal_error_sd << "principal_point_error_sd_px" << l.principal_point_error_sd_px << "distortion_k1_wide"
      << l.distortion_k1_wide << "distortion_k1_sd" << l.distortion_k1_sd << "}";
+  const auto& body = w.body;
+  fs << "body" << "{" << "visible" << int(body.visible) << "collisions" << int(body.collisions) << "base_front_x_m"
+     << body.base_front_x_m << "base_back_x_m" << body.base_back_x_m << "base_half_width_m" << body.base_half_width_m
+     << "gripper_height_m" << body.gripper_height_m << "jaw_height_m" << body.jaw_height_m << "jaw_thickness_m"
+     << body.jaw_thickness_m << "jaw_open_half_gap_m" << body.jaw_open_half_gap_m << "jaw_closed_half_gap_m"
+     << body.jaw_closed_half_gap_m << "palm_depth_m" << body.palm_depth_m << "knock_over_speed_m_s"
+     << body.knock_over_speed_m_s << "albedo" << body.albedo << "}";
   fs << "operator" << "{" << "fixed_zoom_focal_px" << w.robot.wide_focal_px << "object_width_px" << o.object_width_px
      << "object_width_m" << o.object_width_m << "template_footprint_m" << o.template_footprint_m << "min_region_px"
      << o.min_region_px << "max_region_px" << o.max_region_px << "centring_steps" << o.centring_steps
@@ -373,7 +381,7 @@ int run(int argc, char** argv) {
                       s + 1, r + 1, attempt > 0 ? "'" : " ", o.experiment.zoom_planning ? "zoom planning" : "fixed zoom",
                       o.success ? "gripped " : (o.early_loss ? "lost early" : "failed  "), o.pose_error_deg,
                       o.grip_angle_error_deg, o.grip_position_mm, o.frames);
-          if (!o.success) std::printf("    %s\n", o.failure.c_str());
+          if (!o.success) std::printf("    %s%s\n", o.failure.c_str(), o.knocked_over ? " (knocked the object over)" : "");
           std::fflush(stdout);
         }
         slots[std::size_t(i)].push_back(std::move(o));
@@ -389,7 +397,8 @@ int run(int argc, char** argv) {
   const double wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
 
   // The figures.
-  int fixed = 0, planned = 0, early_fixed = 0, early_planned = 0, late = 0, attempts = 0, within = 0, gripped = 0;
+  int fixed = 0, planned = 0, early_fixed = 0, early_planned = 0, late = 0, attempts = 0, within = 0, gripped = 0,
+      knocked = 0;
   std::vector<double> pose, planning, grip_angle, grip_position, distance_error;
   double se_fixed = 0.0, se_planned = 0.0;
   int n_fixed = 0, n_planned = 0;
@@ -398,6 +407,7 @@ int run(int argc, char** argv) {
     if (o.early_loss) (o.experiment.zoom_planning ? early_planned : early_fixed) += 1;
     if (o.lost && !o.early_loss) ++late;
     if (o.success) ++gripped;
+    if (o.knocked_over) ++knocked;
     if (o.experiment.zoom_planning) {
       se_planned += o.squared_position_error_m2, n_planned += o.position_frames;
     } else {
@@ -473,6 +483,7 @@ int run(int argc, char** argv) {
     write_count(fs, "late_loss", late, experiments);
     write_count(fs, "grip_within_limits", within, attempts);
     write_count(fs, "gripped", gripped, experiments);
+    write_count(fs, "knocked_over", knocked, experiments);
     fs << "pose_error_deg" << "{" << "p50" << p(pose, 0.5) << "p75" << p(pose, 0.75) << "p90" << p(pose, 0.9) << "}";
     fs << "planning_error_deg" << "{" << "mean" << planning_stats.mean << "sd" << planning_stats.sd << "}";
     fs << "grip_angle_error_deg" << "{" << "p50" << p(grip_angle, 0.5) << "p75" << p(grip_angle, 0.75) << "p90"
@@ -492,7 +503,7 @@ int run(int argc, char** argv) {
     std::ofstream csv(out + "/experiments.csv");
     csv << "series,run,attempt,zoom_planning,start_x_m,start_y_m,start_yaw_deg,object_yaw_deg,success,early_loss,"
            "late_loss,lost_in,true_distance_m,measured_distance_m,pose_error_deg,planning_error_deg,"
-           "grip_angle_error_deg,grip_position_mm,frames,failure\n";
+           "grip_angle_error_deg,grip_position_mm,knocked_over,frames,failure\n";
     for (const auto& o : all) {
       const auto& e = o.experiment;
       csv << e.series + 1 << ',' << e.run + 1 << ',' << e.attempt << ',' << int(e.zoom_planning) << ',' << e.start.x_m
@@ -500,7 +511,8 @@ int run(int argc, char** argv) {
           << as::core::rad_to_deg(e.object_yaw_rad) << ',' << int(o.success) << ',' << int(o.early_loss) << ','
           << int(o.lost && !o.early_loss) << ',' << (o.lost ? as::task::to_string(o.lost_in) : "") << ','
           << o.true_distance_m << ',' << o.measured_distance_m << ',' << o.pose_error_deg << ',' << o.planning_error_deg
-          << ',' << o.grip_angle_error_deg << ',' << o.grip_position_mm << ',' << o.frames << ",\"" << o.failure
+          << ',' << o.grip_angle_error_deg << ',' << o.grip_position_mm << ',' << int(o.knocked_over) << ',' << o.frames
+          << ",\"" << o.failure
           << "\"\n";
     }
     cv::imwrite(out + "/figure8.png", figure8(all));

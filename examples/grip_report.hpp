@@ -248,6 +248,11 @@ inline void print_summary(const as::task::TaskReport& report, const as::sim::Gro
   if (report.gripper.holding || std::isfinite(report.gripper.grip_position_m)) {
     std::printf("grip position %.1f mm (ideal 80 mm)\n", 1000.0 * report.gripper.grip_position_m);
   }
+  if (truth.knocked_over) std::printf("the robot knocked the object off its stand (truth)\n");
+  if (truth.blocked_steps > 0) {
+    std::printf("the stand or the object stopped the base in %llu steps (truth)\n",
+                static_cast<unsigned long long>(truth.blocked_steps));
+  }
 }
 
 // summary.json in the report folder: the figures print_summary prints, for scripts (numbers in
@@ -288,7 +293,9 @@ inline void write_summary_json(const std::string& folder, const as::task::TaskRe
       << ",\n  \"moved_deg\": " << number(-deg(report.circled_rad))
       << ",\n  \"grip_angle_error_deg\": " << number(deg(truth.grip_angle_error_rad))
       << ",\n  \"axis_in_mouth_mm\": " << number(1000.0 * truth.grip_position_m)
-      << ",\n  \"grip_position_mm\": " << number(1000.0 * report.gripper.grip_position_m) << "\n}\n";
+      << ",\n  \"grip_position_mm\": " << number(1000.0 * report.gripper.grip_position_m)
+      << ",\n  \"knocked_over\": " << (truth.knocked_over ? "true" : "false")
+      << ",\n  \"blocked_steps\": " << truth.blocked_steps << "\n}\n";
 }
 
 }  // namespace demo

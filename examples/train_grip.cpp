@@ -6,7 +6,7 @@
 //
 //   train_grip [--seed N] [--trials N] [--object-yaw-deg D] [--classifier FILE] [--out FILE]
 //              [--models DIR] [--trace]
-//              [--processing-s S] [--ideal head,lens,time,light,operator,judge] [--without confirm,height,...|all]
+//              [--processing-s S] [--ideal head,lens,time,light,operator,judge,bodies] [--without confirm,height,...|all]
 //
 // The world's options are grip_demo's: trained here with the same options, the models are the ones
 // grip_demo trains for itself, and `--models DIR` keeps them (with what they were trained with)

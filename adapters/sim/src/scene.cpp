@@ -19,6 +19,52 @@ constexpr int floor_size = 1024, wall_width = 1024, wall_height = 512, ceiling_s
 constexpr double wall_texel_z_m = room_height_m / wall_height;
 constexpr double inf = std::numeric_limits<double>::infinity();
 
+// The ray o + t d (d of any length) against a box (slabs in the box's frame): the nearest t > 0
+// and the hit face's outward normal (world frame); false if it misses.
+bool hit_box(const BodyBox& box, const Eigen::Vector3d& o, const Eigen::Vector3d& d, double& t, Eigen::Vector3d& normal) {
+  const Eigen::Matrix3d r = box.pose.linear();
+  const Eigen::Vector3d ob = r.transpose() * (o - box.pose.translation()), db = r.transpose() * d;
+  double t0 = 0.0, t1 = inf;
+  int axis = -1;
+  double sign = 0.0;
+  for (int i = 0; i < 3; ++i) {
+    const double h = box.half_size_m[i];
+    if (db[i] == 0.0) {
+      if (std::abs(ob[i]) > h) return false;
+      continue;
+    }
+    const double a = (-h - ob[i]) / db[i], b = (h - ob[i]) / db[i];
+    const double near = std::min(a, b), far = std::max(a, b);
+    if (near > t0) {
+      t0 = near;
+      axis = i;
+      sign = db[i] > 0.0 ? -1.0 : 1.0;
+    }
+    t1 = std::min(t1, far);
+    if (t0 > t1) return false;
+  }
+  if (axis < 0) return false;  // the ray starts inside the box
+  t = t0;
+  normal = sign * r.col(axis);
+  return true;
+}
+
+// The nearest body along the ray, nearer than `t`: updates t and `normal` and returns the body.
+const BodyBox* hit_bodies(const std::vector<BodyBox>& bodies, const Eigen::Vector3d& o, const Eigen::Vector3d& d,
+                          double& t, Eigen::Vector3d& normal) {
+  const BodyBox* nearest = nullptr;
+  for (const auto& body : bodies) {
+    double tb = 0.0;
+    Eigen::Vector3d nb;
+    if (hit_box(body, o, d, tb, nb) && tb < t) {
+      t = tb;
+      normal = nb;
+      nearest = &body;
+    }
+  }
+  return nearest;
+}
+
 // Noise at several scales, summed and scaled to the given mean and standard deviation: texture
 // at every scale like a natural surface.
 cv::Mat multiscale_noise(cv::Size size, cv::RNG& rng, double mean, double sd, std::initializer_list<int> cells) {
@@ -357,6 +403,27 @@ cv::Rect Scene::object_box(const WorldCamera& camera) const {
   return cv::Rect(cv::Point(x0 - 1, y0 - 1), cv::Point(x1 + 2, y1 + 2)) & cv::Rect(0, 0, k.width, k.height);
 }
 
+cv::Rect Scene::bodies_box(const WorldCamera& camera, const std::vector<BodyBox>& bodies) {
+  const auto& k = camera.intrinsics;
+  const Eigen::Isometry3d camera_from_world = camera.world_from_camera.inverse();
+  double u0 = inf, v0 = inf, u1 = -inf, v1 = -inf;
+  for (const auto& body : bodies) {
+    // The corners, edge midpoints and face centres (the edges bend under distortion).
+    for (int i = 0; i < 27; ++i) {
+      const Eigen::Vector3d at(i % 3 - 1, i / 3 % 3 - 1, i / 9 - 1);
+      const Eigen::Vector3d p = camera_from_world * (body.pose * at.cwiseProduct(body.half_size_m));
+      if (p.z() <= 1e-3) return cv::Rect(0, 0, k.width, k.height);
+      const Eigen::Vector2d px = camera.pixel(p);
+      u0 = std::min(u0, px.x()), u1 = std::max(u1, px.x()), v0 = std::min(v0, px.y()), v1 = std::max(v1, px.y());
+    }
+  }
+  if (!(u0 < u1)) return {};
+  const auto clamp = [](double x, int size) { return int(std::clamp(x, -2.0, double(size) + 2.0)); };
+  return cv::Rect(cv::Point(clamp(std::floor(u0), k.width) - 1, clamp(std::floor(v0), k.height) - 1),
+                  cv::Point(clamp(std::ceil(u1), k.width) + 2, clamp(std::ceil(v1), k.height) + 2)) &
+         cv::Rect(0, 0, k.width, k.height);
+}
+
 void Scene::render_room_row(const Eigen::Vector3d& o, const RowRays& rays, const std::uint8_t* lit, std::uint8_t* row,
                             int width) const {
   // The same surfaces and texels as room_texel(), in single precision and without branches in
@@ -462,13 +529,13 @@ cv::Rect Scene::floor_box(const WorldCamera& camera, const Eigen::Vector2d& low,
          cv::Rect(0, 0, k.width, k.height);
 }
 
-void Scene::render(const WorldCamera& camera, double gain, cv::Mat& out) const {
+void Scene::render(const WorldCamera& camera, double gain, cv::Mat& out, const std::vector<BodyBox>& bodies) const {
   const auto& k = camera.intrinsics;
   k.validate();
   out.create(k.height, k.width, CV_8U);
   const Eigen::Matrix3d r = camera.world_from_camera.linear();
   const Eigen::Vector3d o = camera.world_from_camera.translation();
-  const cv::Rect box = object_box(camera);
+  const cv::Rect box = object_box(camera), body_box = bodies_box(camera, bodies);
   // The room's texels under the light, per surface: each surface lit as at its centre (the
   // floor's under the stand), without shadows; a camera light lights the room as if facing it
   // (the camera's position handed to light() is one metre along the surface's normal), so
@@ -530,18 +597,34 @@ void Scene::render(const WorldCamera& camera, double gain, cv::Mat& out) const {
         if (lost > 0.0) row[u] = cv::saturate_cast<std::uint8_t>(row[u] * ((total - lost) / total));
       }
     }
-    if (v < box.y || v >= box.y + box.height) continue;
+    // The object and stand, and the bodies in front of whatever is behind them.
+    const bool solids = v >= box.y && v < box.y + box.height;
+    const bool any_body = v >= body_box.y && v < body_box.y + body_box.height;
+    if (!solids && !any_body) continue;
+    const int u0 = solids ? (any_body ? std::min(box.x, body_box.x) : box.x) : body_box.x;
+    const int u1 = solids ? (any_body ? std::max(box.br().x, body_box.br().x) : box.br().x) : body_box.br().x;
     SolidHit hit;
-    for (int u = box.x; u < box.x + box.width; ++u) {
+    for (int u = u0; u < u1; ++u) {
       const Eigen::Vector3d d = rays.at(u);
-      if (!hit_solid(o, d, hit)) continue;
+      const bool solid = solids && u >= box.x && u < box.br().x && hit_solid(o, d, hit);
+      if (any_body && u >= body_box.x && u < body_box.br().x) {
+        double t = solid ? hit.t : inf;
+        Eigen::Vector3d normal;
+        if (const BodyBox* body = hit_bodies(bodies, o, d, t, normal)) {
+          const Eigen::Vector3d p = o + t * d;
+          row[u] = cv::saturate_cast<std::uint8_t>(
+              gain * body->albedo * light(p, normal, o, Occluders::none, nullptr, nullptr, nullptr));
+          continue;
+        }
+      }
+      if (!solid) continue;
       const double length = d.norm();
       row[u] = cv::saturate_cast<std::uint8_t>(gain * shade(hit, o + hit.t * d, d / length, o, at_object.data()));
     }
   }
 }
 
-Hit Scene::trace(const WorldCamera& camera, double u, double v) const {
+Hit Scene::trace(const WorldCamera& camera, double u, double v, const std::vector<BodyBox>& bodies) const {
   const auto& k = camera.intrinsics;
   const Eigen::Matrix3d r = camera.world_from_camera.linear();
   const RowRays rays{r.col(0), r.col(1), r.col(2), (v - k.cy) / k.fy, k.cx, 1.0 / k.fx, camera.distortion_k1};
@@ -549,7 +632,11 @@ Hit Scene::trace(const WorldCamera& camera, double u, double v) const {
   const Eigen::Vector3d o = camera.world_from_camera.translation();
   Hit hit;
   SolidHit solid;
-  if (hit_solid(o, d, solid)) return {solid.surface, o + solid.t * d, solid.t, solid.normal};
+  const bool on_solid = hit_solid(o, d, solid);
+  double t = on_solid ? solid.t : inf;
+  Eigen::Vector3d normal;
+  if (hit_bodies(bodies, o, d, t, normal)) return {Surface::robot, o + t * d, t, normal};
+  if (on_solid) return {solid.surface, o + solid.t * d, solid.t, solid.normal};
   hit.surface = Surface::room;
   room_texel(o, d, hit.distance, hit.point);
   hit.normal = room_normal(hit.point);

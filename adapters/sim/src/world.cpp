@@ -85,6 +85,7 @@ World::World(const WorldParameters& parameters)
   core::require_positive("lighting_period_s", render.lighting_period_s);
   render.auto_exposure.validate();
   core::require(parameters_.robot_start.all_finite(), "robot_start", parameters_.robot_start.x_m, "must be finite");
+  parameters_.body.validate();
   scene_.set_object_pose(parameters_.object_pose.x_m, parameters_.object_pose.y_m, parameters_.object_pose.yaw_rad);
 
   const auto& robot = parameters_.robot;
@@ -221,12 +222,13 @@ const cv::Mat& World::image(Side side) {
     const WorldCamera view = camera(side);
     const double tau = parameters_.render.auto_exposure.time_constant_s;
     const bool first = rendered_frame_[i] == ~0ull;
+    const std::vector<BodyBox> bodies = parameters_.body.visible ? gripper_bodies() : std::vector<BodyBox>{};
     if (first && tau > 0.0) {
       // The first image at the settled gain: the camera's control ran before the run.
-      scene_.render(view, lighting_gain() * exposure_gain_[i], images_[i]);
+      scene_.render(view, lighting_gain() * exposure_gain_[i], images_[i], bodies);
       adjust_exposure(i, images_[i], 1.0);
     }
-    scene_.render(view, lighting_gain() * exposure_gain_[i], images_[i]);
+    scene_.render(view, lighting_gain() * exposure_gain_[i], images_[i], bodies);
     if (tau > 0.0) {
       const double dt = double(first ? 1 : frame_ - rendered_frame_[i]) * parameters_.render.frame_period_s;
       adjust_exposure(i, images_[i], 1.0 - std::exp(-dt / tau));
@@ -379,8 +381,26 @@ void World::step_base(double dt) {
   std::normal_distribution<double> noise(0.0, r.motion_noise_sd);
   const hw::Pose2 actual{wheels.x_m * slip_scale_ * (1.0 + noise(rng_)), wheels.y_m * slip_scale_ * (1.0 + noise(rng_)),
                          wheels.yaw_rad * slip_scale_ * (1.0 + noise(rng_))};
+  const hw::Pose2 next = compose(pose_, actual);
+  // A step into the stand or the standing object: faster than the knock-over speed (measured
+  // where the robot meets it) it knocks the object off the stand; what is still in the way then
+  // stops the base (the wheels stall: the odometry stays). A step out of a contact is free.
+  if (const unsigned met = contact(next) & ~contact(pose_)) {
+    const Eigen::Vector2d xy = met & meets_stand ? scene_.stand_xy() : scene_.object_xy();
+    const Eigen::Vector3d at(xy.x(), xy.y(), 0.0);
+    const double speed = ((world_from(next).inverse() * at) - (world_from(pose_).inverse() * at)).norm() / dt;
+    if (object_on_stand() && speed > parameters_.body.knock_over_speed_m_s) {
+      const Eigen::Vector2d moved(next.x_m - pose_.x_m, next.y_m - pose_.y_m);
+      knock_over(moved.norm() > 1e-9 ? moved : Eigen::Vector2d(xy.x() - pose_.x_m, xy.y() - pose_.y_m));
+    }
+    if (contact(next) & ~contact(pose_)) {
+      velocity_ = {};
+      ++blocked_steps_;
+      return;
+    }
+  }
   odometry_ = compose(odometry_, wheels);
-  pose_ = compose(pose_, actual);
+  pose_ = next;
   if (holding_) {
     const Eigen::Vector3d p = world_from_base() * held_in_base_;
     const Eigen::Vector2d stand = scene_.stand_xy();
@@ -425,6 +445,7 @@ void World::step_gripper() {
       break;
     case GripperAction::lift:
       lifted_ = true;
+      gripper_lift_m_ = r.lift_height_m;
       if (holding_) scene_.set_object_height_offset(r.lift_height_m);
       break;
     case GripperAction::lower:
@@ -434,6 +455,8 @@ void World::step_gripper() {
         const bool over_stand = (scene_.object_xy() - scene_.stand_xy()).norm() < parameters_.object.stand_radius_m;
         scene_.set_object_height_offset(over_stand ? 0.0 : -parameters_.object.stand_height_m);
       }
+      // Down with the object (to the stand or the floor), or to the jaws' lowered height.
+      gripper_lift_m_ = holding_ ? scene_.object_height_offset() : 0.0;
       break;
   }
 }
@@ -480,7 +503,67 @@ GroundTruth World::truth() const {
   }
   t.holding = holding_;
   t.grip_position_m = parameters_.robot.gripper_mouth_x_m - (world_from_base().inverse() * t.object_world).x();
+  t.knocked_over = knocked_over_;
+  t.blocked_steps = blocked_steps_;
   return t;
+}
+
+// ---------------------------------------------------------------- bodies
+
+std::vector<BodyBox> World::gripper_bodies() const { return gripper_bodies(pose_); }
+
+std::vector<BodyBox> World::gripper_bodies(const hw::Pose2& pose) const {
+  const auto& r = parameters_.robot;
+  const auto& body = parameters_.body;
+  double half_gap = body.jaw_open_half_gap_m;
+  if (closed_) {
+    // Closed on the object when it is between the jaws (held or not; 1 mm off its surface),
+    // otherwise on nothing.
+    const auto& o = parameters_.object;
+    const Eigen::Vector3d in_base = world_from(pose).inverse() * scene_.object_centre();
+    const bool between = in_base.x() > r.gripper_palm_x_m && in_base.x() < r.gripper_mouth_x_m + o.semi_axis_y_m &&
+                         std::abs(in_base.y()) < body.jaw_open_half_gap_m;
+    half_gap = between ? 0.001 + half_extent_along({scene_.object_xy(), o.semi_axis_x_m, o.semi_axis_y_m,
+                                                    scene_.object_yaw_rad()},
+                                                   pose.yaw_rad + 0.5 * core::pi<double>) + std::abs(in_base.y())
+                       : body.jaw_closed_half_gap_m;
+  }
+  std::vector<BodyBox> boxes = gripper_boxes(body, r.gripper_palm_x_m, r.gripper_mouth_x_m, half_gap, gripper_lift_m_);
+  const Eigen::Isometry3d world_from_base = world_from(pose);
+  for (auto& box : boxes) box.pose = world_from_base * box.pose;
+  return boxes;
+}
+
+bool World::object_on_stand() const {
+  return !holding_ && !knocked_over_ && scene_.object_height_offset() == 0.0 &&
+         (scene_.object_xy() - scene_.stand_xy()).norm() < parameters_.object.stand_radius_m;
+}
+
+unsigned World::contact(const hw::Pose2& pose) const {
+  const auto& body = parameters_.body;
+  if (!body.collisions) return 0u;
+  const auto& o = parameters_.object;
+  const double stand_r = o.stand_radius_m;
+  unsigned met = footprint_meets(base_footprint(body, pose), {scene_.stand_xy(), stand_r, stand_r, 0.0}) ? meets_stand : 0u;
+  if (!object_on_stand()) return met;
+  // The gripper's boxes against the object's cross-section, where the jaws are at its height.
+  const double jaw_low = body.gripper_height_m + gripper_lift_m_ - 0.5 * body.jaw_height_m;
+  if (jaw_low + body.jaw_height_m < o.stand_height_m || jaw_low > o.stand_height_m + o.height_m) return met;
+  const Ellipse object{scene_.object_xy(), o.semi_axis_x_m, o.semi_axis_y_m, scene_.object_yaw_rad()};
+  for (const auto& box : gripper_bodies(pose)) {
+    if (footprint_meets(box, object)) return met | meets_object;
+  }
+  return met;
+}
+
+void World::knock_over(const Eigen::Vector2d& push) {
+  knocked_over_ = true;
+  // Off the stand, 25 cm on along the push (the fallen object is drawn upright on the floor).
+  const Eigen::Vector2d stand = scene_.stand_xy();
+  const Eigen::Vector2d to = scene_.object_xy() + 0.25 * push.normalized();
+  scene_.set_object_pose(to.x(), to.y(), scene_.object_yaw_rad());
+  scene_.set_stand_xy(stand);
+  scene_.set_object_height_offset(-parameters_.object.stand_height_m);
 }
 
 }  // namespace activesense::sim

@@ -16,6 +16,7 @@
 #include "activesense/core/angles.hpp"
 #include "activesense/geometry/intrinsics.hpp"
 #include "activesense/sim/lighting.hpp"
+#include "activesense/sim/robot_body.hpp"
 
 namespace activesense::sim {
 
@@ -51,7 +52,7 @@ struct WorldCamera {
 };
 
 /// What a ray hits.
-enum class Surface : std::uint8_t { room, stand, object_side, object_top };
+enum class Surface : std::uint8_t { room, stand, object_side, object_top, robot };
 
 /// A ray's first hit.
 struct Hit {
@@ -87,11 +88,13 @@ class Scene {
   double object_height_offset() const { return lift_m_; }
 
   /// Renders the scene's shading (before noise) into `out` (CV_8U, camera size), the
-  /// radiance seen times `gain` (the light's change and the camera's exposure).
-  void render(const WorldCamera& camera, double gain, cv::Mat& out) const;
+  /// radiance seen times `gain` (the light's change and the camera's exposure), with the
+  /// robot's `bodies` (world frame; lit by the room, casting no shadows) in front of it.
+  void render(const WorldCamera& camera, double gain, cv::Mat& out, const std::vector<BodyBox>& bodies = {}) const;
 
-  /// The first surface along the ray through pixel (u, v) of `camera`.
-  Hit trace(const WorldCamera& camera, double u, double v) const;
+  /// The first surface along the ray through pixel (u, v) of `camera`, the robot's `bodies`
+  /// (Surface::robot) among them.
+  Hit trace(const WorldCamera& camera, double u, double v, const std::vector<BodyBox>& bodies = {}) const;
 
   /// The irradiance (relative to the nominal light) at `point` on a surface with unit `normal`
   /// seen from `camera`: the ambient light and every source's cosine term, less the sources the
@@ -139,6 +142,8 @@ class Scene {
   float room_texel(const Eigen::Vector3d& origin, const Eigen::Vector3d& direction, double& distance,
                    Eigen::Vector3d& point) const;
   cv::Rect object_box(const WorldCamera& camera) const;
+  // The image box of the bodies; empty without any.
+  static cv::Rect bodies_box(const WorldCamera& camera, const std::vector<BodyBox>& bodies);
   // One image row of the room, rays d0 + u du for u in [0, width); `lit` holds six tables of
   // 256 (floor, ceiling, the walls at x = +5, -5, y = +5, -5 m) from a texel to its lit grey level.
   // The ray through pixel (u, v) is r (x, y, 1 / (1 + k1 (x^2 + y^2))) with x = (u - cx) / fx,

@@ -24,6 +24,7 @@
 #include "activesense/hw/gripper.hpp"
 #include "activesense/hw/head.hpp"
 #include "activesense/sim/calibration_error.hpp"
+#include "activesense/sim/robot_body.hpp"
 #include "activesense/sim/scene.hpp"
 
 namespace activesense::sim {
@@ -107,6 +108,7 @@ struct WorldParameters {
   RenderParameters render;
   HeadCalibrationError head_error;  ///< the true head against the nominal one
   LensCalibrationError lens_error;  ///< the true lenses against their calibration tables
+  BodyParameters body;              ///< the gripper in view, the stand and object in the way
   std::uint64_t seed = 1;
   hw::Pose2 robot_start{-2.5, 0.4, 0.0};  ///< the base's pose in the world at t = 0
   hw::Pose2 object_pose{0.0, 0.0, 0.0};   ///< the object's axis and yaw in the world
@@ -142,6 +144,10 @@ struct GroundTruth {
   std::array<double, 2> exposure_gain{};
   bool holding = false;
   double grip_position_m = 0.0;  ///< how far the object's axis is inside the gripper's mouth
+  /// The robot met the stand or the standing object faster than BodyParameters::knock_over_speed_m_s
+  /// and the object fell off the stand (it lies on the floor beyond it, drawn upright).
+  bool knocked_over = false;
+  std::uint64_t blocked_steps = 0;  ///< the steps in which the stand or the object stopped the base
 };
 
 /// The simulated world. Not thread-safe; one World per thread (runs are independent).
@@ -195,7 +201,18 @@ class World {
 
   GroundTruth truth() const;
 
+  /// The gripper's palm and jaws in the world frame as they are now (BodyParameters): open,
+  /// closed on the object or on nothing, lowered or lifted.
+  std::vector<BodyBox> gripper_bodies() const;
+
  private:
+  // What the robot at `pose` meets, bits of: the stand (the base's footprint), the object
+  // standing on it (the gripper's boxes); 0 when collisions are off or nothing is in the way.
+  enum Contact : unsigned { meets_stand = 1u, meets_object = 2u };
+  unsigned contact(const hw::Pose2& pose) const;
+  std::vector<BodyBox> gripper_bodies(const hw::Pose2& pose) const;
+  bool object_on_stand() const;
+  void knock_over(const Eigen::Vector2d& push);
   static int index(geometry::Side side) { return side == geometry::Side::left ? 0 : 1; }
   WorldCamera camera(geometry::Side side) const;
   WorldCamera camera(geometry::Side side, const hw::Pose2& base, const geometry::HeadJointState<double>& joints) const;
@@ -241,8 +258,10 @@ class World {
   std::array<double, 2> lens_position_{}, lens_goal_{};
   std::array<std::deque<LensGoal>, 2> lens_goals_;
 
-  // Gripper.
-  bool closed_ = false, lifted_ = false, holding_ = false;
+  // Gripper, and the bodies' contacts.
+  bool closed_ = false, lifted_ = false, holding_ = false, knocked_over_ = false;
+  double gripper_lift_m_ = 0.0;  // the jaws above their lowered height
+  std::uint64_t blocked_steps_ = 0;
   std::int64_t gripper_busy_until_ns_ = 0;
   GripperAction pending_ = GripperAction::open;
   bool pending_valid_ = false;
