@@ -136,6 +136,7 @@ namespace {
 // later: what a vertical calibration error between the cameras looks like.
 as::hw::StereoFrame right_moved_down(const as::hw::StereoFrame& frame, int rows, int dt_ms) {
   as::hw::StereoFrame moved = frame;
+  moved.right = cv::Mat();  // a buffer of its own: the copy shares the frame's
   cv::copyMakeBorder(frame.right.rowRange(0, frame.right.rows - rows), moved.right, rows, 0, 0, 0, cv::BORDER_REPLICATE);
   moved.stamp = frame.stamp + std::chrono::milliseconds(dt_ms);
   return moved;
