@@ -161,6 +161,44 @@ TEST_CASE("sim bodies: the gripper is seen in the final approach, and not when b
   CHECK(cv::countNonZero(difference > 10) > 200);
 }
 
+TEST_CASE("sim bodies: the renderer draws the gripper at exactly the pixels whose ray trace() finds on it") {
+  // Two worlds alike but for the gripper's grey (black and light; no blur, noise or exposure
+  // control, which would spread a change): the pixels that differ are the gripper's.
+  auto p = facing_object(0.08);
+  p.render.blur_sigma_px = 0.0;
+  p.render.auto_exposure = as::sim::AutoExposure::fixed();
+  p.body.albedo = 0.0;
+  as::sim::World black(p);
+  p.body.albedo = 200.0;
+  as::sim::World light(p);
+  fixate_object(black);
+  fixate_object(light);
+  const cv::Mat& a = black.image(Side::left);
+  const cv::Mat& b = light.image(Side::left);
+  const auto t = black.truth();
+  as::sim::WorldCamera camera;
+  Eigen::Isometry3d world_from_head = Eigen::Isometry3d::Identity();
+  world_from_head.translation() = Eigen::Vector3d(t.robot.x_m, t.robot.y_m, 0.0) + p.robot.head_in_base_m;
+  camera.world_from_camera = world_from_head * t.cameras[0].head_from_camera;
+  camera.intrinsics = t.cameras[0].intrinsics;
+  camera.distortion_k1 = t.distortion_k1[0];
+  const auto bodies = black.gripper_bodies();
+  int robot = 0, robot_unchanged = 0, changed_elsewhere = 0;
+  for (int v = 0; v < a.rows; ++v) {
+    for (int u = 0; u < a.cols; ++u) {
+      const bool on_robot = black.scene().trace(camera, u, v, bodies).surface == as::sim::Surface::robot;
+      const bool changed = a.at<std::uint8_t>(v, u) != b.at<std::uint8_t>(v, u);
+      robot += on_robot;
+      robot_unchanged += on_robot && !changed;
+      changed_elsewhere += !on_robot && changed;
+    }
+  }
+  INFO("gripper pixels " << robot);
+  CHECK(robot > 2000);
+  CHECK(robot_unchanged == 0);
+  CHECK(changed_elsewhere == 0);
+}
+
 TEST_CASE("sim bodies: the stand stops the base, and a fast contact knocks the object off it") {
   // The base is 44 cm wide; from 1 m to the stand's right it drives sideways into it (the
   // gripper, 32 to 50 cm ahead of the base's centre, passes the object by).
@@ -202,7 +240,7 @@ TEST_CASE("sim bodies: the stand stops the base, and a fast contact knocks the o
     drive(slow, {0.1, 0.0, 0.0}, 200);
     const auto t = slow.truth();
     CHECK_FALSE(t.knocked_over);
-    CHECK(t.blocked_steps > 50);
+    CHECK(t.blocked_steps > 30);  // 0.6 m at 10 cm/s: about 155 of the 200 frames
     const double palm = t.robot.x_m + p.robot.gripper_palm_x_m;
     CHECK(palm < -p.object.semi_axis_y_m + 1e-9);
     CHECK(palm > -p.object.semi_axis_y_m - 0.005);

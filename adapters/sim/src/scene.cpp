@@ -50,16 +50,19 @@ bool hit_box(const BodyBox& box, const Eigen::Vector3d& o, const Eigen::Vector3d
 }
 
 // The nearest body along the ray, nearer than `t`: updates t and `normal` and returns the body.
+// Given their image boxes, only the bodies whose box holds the pixel (u, v) are tried.
 const BodyBox* hit_bodies(const std::vector<BodyBox>& bodies, const Eigen::Vector3d& o, const Eigen::Vector3d& d,
-                          double& t, Eigen::Vector3d& normal) {
+                          double& t, Eigen::Vector3d& normal, const std::vector<cv::Rect>* boxes = nullptr, int u = 0,
+                          int v = 0) {
   const BodyBox* nearest = nullptr;
-  for (const auto& body : bodies) {
+  for (std::size_t i = 0; i < bodies.size(); ++i) {
+    if (boxes && !(*boxes)[i].contains(cv::Point(u, v))) continue;
     double tb = 0.0;
     Eigen::Vector3d nb;
-    if (hit_box(body, o, d, tb, nb) && tb < t) {
+    if (hit_box(bodies[i], o, d, tb, nb) && tb < t) {
       t = tb;
       normal = nb;
-      nearest = &body;
+      nearest = &bodies[i];
     }
   }
   return nearest;
@@ -344,9 +347,10 @@ float Scene::shade(const SolidHit& hit, const Eigen::Vector3d& p, const Eigen::V
   if (hit.surface == Surface::stand) {
     // Lit exactly (the stand is 55 cm tall: its foot and top are far from the object's centre);
     // only the object shadows it (the object is convex and the sources are above the stand, so
-    // nothing shadows the object).
-    const double albedo = hit.normal.z() > 0.5 ? 70.0 : 90.0;
-    return float(albedo * light(p, hit.normal, camera, Occluders::object, nullptr, nullptr, nullptr));
+    // nothing shadows the object), and its side only when the object is not over it.
+    const bool top = hit.normal.z() > 0.5;
+    const Occluders occluders = !top && stand_side_unshadowed() ? Occluders::none : Occluders::object;
+    return float((top ? 70.0 : 90.0) * light(p, hit.normal, camera, occluders, nullptr, nullptr, nullptr));
   }
   const double albedo = hit.surface == Surface::object_side ? bilinear(label_, hit.column, hit.row) : 200.0;
   double highlight = 0.0;
@@ -375,57 +379,62 @@ float Scene::room_texel(const Eigen::Vector3d& o, const Eigen::Vector3d& d, doub
   return wall_.at<std::uint8_t>(row, int(std::floor(along / wall_texel_m)) & (wall_width - 1));
 }
 
-cv::Rect Scene::object_box(const WorldCamera& camera) const {
+Scene::SolidBoxes Scene::solid_boxes(const WorldCamera& camera) const {
   const auto& k = camera.intrinsics;
   const Eigen::Isometry3d camera_from_world = camera.world_from_camera.inverse();
-  const double reach = std::max(object_.semi_axis_x_m, object_.semi_axis_y_m);
-  double u0 = inf, v0 = inf, u1 = -inf, v1 = -inf;
   // The corners, edge midpoints and face centres of the bounding box (27 points, so that the
-  // edges' bending under distortion stays inside).
-  const auto add_box = [&](const Eigen::Vector2d& xy, double r, double z0, double z1) {
+  // edges' bending under distortion stays inside); the whole image when one is behind the camera.
+  const auto box_of = [&](const Eigen::Vector2d& xy, double r, double z0, double z1) {
+    double u0 = inf, v0 = inf, u1 = -inf, v1 = -inf;
     for (int i = 0; i < 27; ++i) {
       const Eigen::Vector3d point(xy.x() + r * (i % 3 - 1), xy.y() + r * (i / 3 % 3 - 1), z0 + 0.5 * (z1 - z0) * (i / 9));
       const Eigen::Vector3d p = camera_from_world * point;
-      if (p.z() <= 1e-3) {
-        u0 = v0 = -inf;
-        u1 = v1 = inf;
-        return;
-      }
-      const Eigen::Vector2d px = camera.pixel(p);
-      u0 = std::min(u0, px.x()), u1 = std::max(u1, px.x()), v0 = std::min(v0, px.y()), v1 = std::max(v1, px.y());
-    }
-  };
-  const double z0 = object_.stand_height_m + lift_m_;
-  add_box(object_xy_, reach, z0, z0 + object_.height_m);
-  add_box(stand_xy_, object_.stand_radius_m, 0.0, object_.stand_height_m);
-  const int x0 = int(std::floor(std::max(u0, -1.0))), y0 = int(std::floor(std::max(v0, -1.0)));
-  const int x1 = int(std::ceil(std::min(u1, double(k.width)))), y1 = int(std::ceil(std::min(v1, double(k.height))));
-  return cv::Rect(cv::Point(x0 - 1, y0 - 1), cv::Point(x1 + 2, y1 + 2)) & cv::Rect(0, 0, k.width, k.height);
-}
-
-cv::Rect Scene::bodies_box(const WorldCamera& camera, const std::vector<BodyBox>& bodies) {
-  const auto& k = camera.intrinsics;
-  const Eigen::Isometry3d camera_from_world = camera.world_from_camera.inverse();
-  double u0 = inf, v0 = inf, u1 = -inf, v1 = -inf;
-  for (const auto& body : bodies) {
-    // The corners, edge midpoints and face centres (the edges bend under distortion).
-    for (int i = 0; i < 27; ++i) {
-      const Eigen::Vector3d at(i % 3 - 1, i / 3 % 3 - 1, i / 9 - 1);
-      const Eigen::Vector3d p = camera_from_world * (body.pose * at.cwiseProduct(body.half_size_m));
       if (p.z() <= 1e-3) return cv::Rect(0, 0, k.width, k.height);
       const Eigen::Vector2d px = camera.pixel(p);
       u0 = std::min(u0, px.x()), u1 = std::max(u1, px.x()), v0 = std::min(v0, px.y()), v1 = std::max(v1, px.y());
     }
-  }
-  if (!(u0 < u1)) return {};
+    const int x0 = int(std::floor(std::max(u0, -1.0))), y0 = int(std::floor(std::max(v0, -1.0)));
+    const int x1 = int(std::ceil(std::min(u1, double(k.width)))), y1 = int(std::ceil(std::min(v1, double(k.height))));
+    if (x1 < -1 || y1 < -1 || x0 > k.width || y0 > k.height) return cv::Rect();
+    return cv::Rect(cv::Point(x0 - 1, y0 - 1), cv::Point(x1 + 2, y1 + 2)) & cv::Rect(0, 0, k.width, k.height);
+  };
+  const double reach = std::max(object_.semi_axis_x_m, object_.semi_axis_y_m);
+  const double z0 = object_.stand_height_m + lift_m_;
+  return {box_of(object_xy_, reach, z0, z0 + object_.height_m),
+          box_of(stand_xy_, object_.stand_radius_m, 0.0, object_.stand_height_m)};
+}
+
+bool Scene::stand_side_unshadowed() const {
+  const double reach = std::max(object_.semi_axis_x_m, object_.semi_axis_y_m);
+  return lift_m_ >= 0.0 && (object_xy_ - stand_xy_).norm() + reach <= object_.stand_radius_m;
+}
+
+std::vector<cv::Rect> Scene::body_boxes(const WorldCamera& camera, const std::vector<BodyBox>& bodies) {
+  const auto& k = camera.intrinsics;
+  const Eigen::Isometry3d camera_from_world = camera.world_from_camera.inverse();
   const auto clamp = [](double x, int size) { return int(std::clamp(x, -2.0, double(size) + 2.0)); };
-  return cv::Rect(cv::Point(clamp(std::floor(u0), k.width) - 1, clamp(std::floor(v0), k.height) - 1),
-                  cv::Point(clamp(std::ceil(u1), k.width) + 2, clamp(std::ceil(v1), k.height) + 2)) &
-         cv::Rect(0, 0, k.width, k.height);
+  std::vector<cv::Rect> boxes;
+  for (const auto& body : bodies) {
+    double u0 = inf, v0 = inf, u1 = -inf, v1 = -inf;
+    bool behind = false;
+    // The corners, edge midpoints and face centres (the edges bend under distortion).
+    for (int i = 0; i < 27 && !behind; ++i) {
+      const Eigen::Vector3d at(i % 3 - 1, i / 3 % 3 - 1, i / 9 - 1);
+      const Eigen::Vector3d p = camera_from_world * (body.pose * at.cwiseProduct(body.half_size_m));
+      behind = p.z() <= 1e-3;
+      const Eigen::Vector2d px = camera.pixel(p);
+      u0 = std::min(u0, px.x()), u1 = std::max(u1, px.x()), v0 = std::min(v0, px.y()), v1 = std::max(v1, px.y());
+    }
+    boxes.push_back(behind ? cv::Rect(0, 0, k.width, k.height)
+                           : cv::Rect(cv::Point(clamp(std::floor(u0), k.width) - 1, clamp(std::floor(v0), k.height) - 1),
+                                      cv::Point(clamp(std::ceil(u1), k.width) + 2, clamp(std::ceil(v1), k.height) + 2)) &
+                                 cv::Rect(0, 0, k.width, k.height));
+  }
+  return boxes;
 }
 
 void Scene::render_room_row(const Eigen::Vector3d& o, const RowRays& rays, const std::uint8_t* lit, std::uint8_t* row,
-                            int width) const {
+                            int begin, int end) const {
   // The same surfaces and texels as room_texel(), in single precision and without branches in
   // the intersection, so that the compiler vectorises it: positions in the room are below 10 m,
   // so float keeps them to a few micrometres, far under the 1 cm texel.
@@ -440,7 +449,7 @@ void Scene::render_room_row(const Eigen::Vector3d& o, const RowRays& rays, const
   const std::uint8_t* floor = floor_.ptr<std::uint8_t>();
   const std::uint8_t* ceiling = ceiling_.ptr<std::uint8_t>();
   const std::uint8_t* wall = wall_.ptr<std::uint8_t>();
-  for (int u = 0; u < width; ++u) {
+  for (int u = begin; u < end; ++u) {
     const float x = (float(u) - cx) * inv_fx, w = 1.0f / (1.0f + k1 * (x * x + y2));
     const float dx = x * c0x + ax + w * c2x, dy = x * c0y + ay + w * c2y, dz = x * c0z + az + w * c2z;
     // 1/0 is +-inf: a ray parallel to a pair of walls never meets them.
@@ -535,7 +544,10 @@ void Scene::render(const WorldCamera& camera, double gain, cv::Mat& out, const s
   out.create(k.height, k.width, CV_8U);
   const Eigen::Matrix3d r = camera.world_from_camera.linear();
   const Eigen::Vector3d o = camera.world_from_camera.translation();
-  const cv::Rect box = object_box(camera), body_box = bodies_box(camera, bodies);
+  const SolidBoxes boxes = solid_boxes(camera);
+  const std::vector<cv::Rect> per_body = body_boxes(camera, bodies);
+  cv::Rect body_box;
+  for (const auto& box : per_body) body_box |= box;
   // The room's texels under the light, per surface: each surface lit as at its centre (the
   // floor's under the stand), without shadows; a camera light lights the room as if facing it
   // (the camera's position handed to light() is one metre along the surface's normal), so
@@ -561,14 +573,63 @@ void Scene::render(const WorldCamera& camera, double gain, cv::Mat& out, const s
   const auto shadows = floor_shadows();
   cv::Rect shadow_box;
   for (const auto& shadow : shadows) shadow_box |= floor_box(camera, shadow.low, shadow.high);
+  // Per row: the object, stand and bodies inside their boxes first, then the room where none of
+  // them was hit (in runs), then the floor's shadows on the room's pixels.
+  const auto in_rows = [](const cv::Rect& box, int v) { return v >= box.y && v < box.br().y; };
+  const auto in_columns = [](const cv::Rect& box, int u) { return u >= box.x && u < box.br().x; };
+  std::vector<std::uint8_t> covered(std::size_t(k.width), 0);
   for (int v = 0; v < k.height; ++v) {
     std::uint8_t* row = out.ptr<std::uint8_t>(v);
     const RowRays rays{r.col(0), r.col(1), r.col(2), (v - k.cy) / k.fy, k.cx, 1.0 / k.fx, camera.distortion_k1};
-    render_room_row(o, rays, lit.data(), row, k.width);
-    if (v >= shadow_box.y && v < shadow_box.y + shadow_box.height) {
+    const bool object_row = in_rows(boxes.object, v), stand_row = in_rows(boxes.stand, v),
+               body_row = in_rows(body_box, v);
+    int begin = k.width, end = 0;  // the span the three boxes cover in this row
+    for (const auto& [box, holds] : {std::pair{boxes.object, object_row}, std::pair{boxes.stand, stand_row},
+                                     std::pair{body_box, body_row}}) {
+      if (holds) begin = std::min(begin, box.x), end = std::max(end, box.br().x);
+    }
+    for (int u = begin; u < end; ++u) {
+      const Eigen::Vector3d d = rays.at(u);
+      SolidHit hit, stand;
+      bool solid = object_row && in_columns(boxes.object, u) && hit_object(o, d, hit);
+      if (stand_row && in_columns(boxes.stand, u) && hit_stand(o, d, stand) && (!solid || stand.t < hit.t)) {
+        hit = stand;
+        solid = true;
+      }
+      covered[std::size_t(u)] = 1;
+      if (body_row && in_columns(body_box, u)) {
+        double t = solid ? hit.t : inf;
+        Eigen::Vector3d normal;
+        if (const BodyBox* body = hit_bodies(bodies, o, d, t, normal, &per_body, u, v)) {
+          row[u] = cv::saturate_cast<std::uint8_t>(
+              gain * body->albedo * light(o + t * d, normal, o, Occluders::none, nullptr, nullptr, nullptr));
+          continue;
+        }
+      }
+      if (solid) {
+        row[u] = cv::saturate_cast<std::uint8_t>(gain * shade(hit, o + hit.t * d, d / d.norm(), o, at_object.data()));
+      } else {
+        covered[std::size_t(u)] = 0;
+      }
+    }
+    // The room: before the span, the runs in it that no solid or body covers, after it.
+    render_room_row(o, rays, lit.data(), row, 0, std::min(begin, k.width));
+    for (int u = begin; u < end;) {
+      if (covered[std::size_t(u)]) {
+        ++u;
+        continue;
+      }
+      int run_end = u;
+      while (run_end < end && !covered[std::size_t(run_end)]) ++run_end;
+      render_room_row(o, rays, lit.data(), row, u, run_end);
+      u = run_end;
+    }
+    render_room_row(o, rays, lit.data(), row, std::max(end, begin), k.width);
+    if (in_rows(shadow_box, v)) {
       // The floor's shadows: the point's light with its hidden sources left out, against the
       // light the row was drawn with.
-      for (int u = shadow_box.x; u < shadow_box.x + shadow_box.width; ++u) {
+      for (int u = shadow_box.x; u < shadow_box.br().x; ++u) {
+        if (u >= begin && u < end && covered[std::size_t(u)]) continue;  // a solid or body is nearer
         const Eigen::Vector3d d = rays.at(u);
         if (!(d.z() < 0.0)) continue;
         const Eigen::Vector3d p = o - (o.z() / d.z()) * d;
@@ -596,30 +657,6 @@ void Scene::render(const WorldCamera& camera, double gain, cv::Mat& out, const s
         }
         if (lost > 0.0) row[u] = cv::saturate_cast<std::uint8_t>(row[u] * ((total - lost) / total));
       }
-    }
-    // The object and stand, and the bodies in front of whatever is behind them.
-    const bool solids = v >= box.y && v < box.y + box.height;
-    const bool any_body = v >= body_box.y && v < body_box.y + body_box.height;
-    if (!solids && !any_body) continue;
-    const int u0 = solids ? (any_body ? std::min(box.x, body_box.x) : box.x) : body_box.x;
-    const int u1 = solids ? (any_body ? std::max(box.br().x, body_box.br().x) : box.br().x) : body_box.br().x;
-    SolidHit hit;
-    for (int u = u0; u < u1; ++u) {
-      const Eigen::Vector3d d = rays.at(u);
-      const bool solid = solids && u >= box.x && u < box.br().x && hit_solid(o, d, hit);
-      if (any_body && u >= body_box.x && u < body_box.br().x) {
-        double t = solid ? hit.t : inf;
-        Eigen::Vector3d normal;
-        if (const BodyBox* body = hit_bodies(bodies, o, d, t, normal)) {
-          const Eigen::Vector3d p = o + t * d;
-          row[u] = cv::saturate_cast<std::uint8_t>(
-              gain * body->albedo * light(p, normal, o, Occluders::none, nullptr, nullptr, nullptr));
-          continue;
-        }
-      }
-      if (!solid) continue;
-      const double length = d.norm();
-      row[u] = cv::saturate_cast<std::uint8_t>(gain * shade(hit, o + hit.t * d, d / length, o, at_object.data()));
     }
   }
 }

@@ -141,10 +141,18 @@ class Scene {
   static cv::Rect floor_box(const WorldCamera& camera, const Eigen::Vector2d& low, const Eigen::Vector2d& high);
   float room_texel(const Eigen::Vector3d& origin, const Eigen::Vector3d& direction, double& distance,
                    Eigen::Vector3d& point) const;
-  cv::Rect object_box(const WorldCamera& camera) const;
-  // The image box of the bodies; empty without any.
-  static cv::Rect bodies_box(const WorldCamera& camera, const std::vector<BodyBox>& bodies);
-  // One image row of the room, rays d0 + u du for u in [0, width); `lit` holds six tables of
+  // The image boxes of the object and of the stand (27 points of each's bounding box).
+  struct SolidBoxes {
+    cv::Rect object, stand;
+  };
+  SolidBoxes solid_boxes(const WorldCamera& camera) const;
+  // Whether no source's light can reach the stand's side through the object: the object lies
+  // above the stand's top and within its radius of the stand's axis. A side point's lit rays
+  // then leave the stand's radius at once (they go outward), so they never meet the object.
+  bool stand_side_unshadowed() const;
+  // The image box of each body (the whole image for one reaching behind the camera).
+  static std::vector<cv::Rect> body_boxes(const WorldCamera& camera, const std::vector<BodyBox>& bodies);
+  // One image row of the room, rays d0 + u du for u in [begin, end); `lit` holds six tables of
   // 256 (floor, ceiling, the walls at x = +5, -5, y = +5, -5 m) from a texel to its lit grey level.
   // The ray through pixel (u, v) is r (x, y, 1 / (1 + k1 (x^2 + y^2))) with x = (u - cx) / fx,
   // y = (v - cy) / fy: `row_ray` holds r's columns, the row's y and the camera.
@@ -157,7 +165,7 @@ class Scene {
     }
   };
   void render_room_row(const Eigen::Vector3d& origin, const RowRays& rays, const std::uint8_t* lit, std::uint8_t* row,
-                       int width) const;
+                       int begin, int end) const;
 
   ObjectParameters object_;
   LightingParameters lighting_;
