@@ -9,6 +9,7 @@
 
 #include "activesense/geometry/projection.hpp"
 #include "activesense/sim/world.hpp"
+#include "still_world.hpp"
 
 namespace as = activesense;
 using as::geometry::Side;
@@ -39,14 +40,7 @@ as::sim::BodyBox box_at(double x, double y, double yaw, double hx, double hy) {
 // A quiet world with the base facing the object, its axis `intrusion_m` inside the gripper's
 // mouth, the head fixating the object.
 as::sim::WorldParameters facing_object(double intrusion_m) {
-  as::sim::WorldParameters p;
-  p.render.noise_sd = 0.0;
-  p.render.lighting_amplitude = 0.0;
-  p.head_error = as::sim::HeadCalibrationError::ideal();
-  p.lens_error = as::sim::LensCalibrationError::ideal();
-  p.robot.encoder_noise_rad = 0.0;
-  p.robot.slip_sd = 0.0;
-  p.robot.motion_noise_sd = 0.0;
+  as::sim::WorldParameters p = as::sim::testing::still_world();
   p.robot_start = {-(p.robot.gripper_mouth_x_m - intrusion_m), 0.0, 0.0};
   p.object_pose = {0.0, 0.0, as::core::deg_to_rad(90.0)};
   return p;

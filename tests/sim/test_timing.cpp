@@ -8,6 +8,7 @@
 #include <opencv2/imgproc.hpp>
 
 #include "activesense/sim/devices.hpp"
+#include "still_world.hpp"
 
 namespace as = activesense;
 using as::geometry::Side;
@@ -17,13 +18,7 @@ using namespace std::chrono_literals;
 namespace {
 
 as::sim::WorldParameters still_world(double processing_s, double exposure_s) {
-  as::sim::WorldParameters p;
-  p.render.noise_sd = 0.0;
-  p.render.lighting_amplitude = 0.0;
-  p.head_error = as::sim::HeadCalibrationError::ideal();
-  p.lens_error = as::sim::LensCalibrationError::ideal();
-  p.robot.encoder_noise_rad = 0.0;
-  p.robot.slip_sd = p.robot.motion_noise_sd = 0.0;
+  as::sim::WorldParameters p = as::sim::testing::still_world();
   p.robot.processing_s = processing_s;
   p.render.exposure_s = exposure_s;
   return p;
