@@ -49,6 +49,27 @@ def test_device_commands_move_the_simulated_robot():
         robot.grab(-1.0)
 
 
+def test_the_stand_stops_the_base_and_a_fast_contact_knocks_the_object_over():
+    # From 1 m to the stand's right the base drives sideways into it at 20 cm/s (the gripper,
+    # ahead of the base, passes the object by): the object falls and the stand stops the base.
+    robot = sim.SimRobot(sim.WorldParameters(robot_start=hw.Pose2(0.0, -1.0, 0.0)))
+    assert robot.command_base(hw.BaseVelocity(vy_m_s=0.2)) == hw.DeviceStatus.ok
+    for _ in range(150):  # 6 s: the stand is reached after about 3.8 s
+        grab_ok(robot)
+    truth = robot.truth()
+    assert truth.knocked_over and truth.blocked_steps > 0
+    assert truth.robot.y_m < -0.2  # the base's side (22 cm from its centre) at the stand's edge
+    # Without bodies it drives through.
+    world = sim.WorldParameters(robot_start=hw.Pose2(0.0, -1.0, 0.0), ideal_bodies=True)
+    assert world.ideal_bodies and not sim.WorldParameters().ideal_bodies
+    robot = sim.SimRobot(world)
+    robot.command_base(hw.BaseVelocity(vy_m_s=0.2))
+    for _ in range(150):  # 6 s: the stand is reached after about 3.8 s
+        grab_ok(robot)
+    assert not robot.truth().knocked_over and robot.truth().blocked_steps == 0
+    assert robot.truth().robot.y_m > 0.0
+
+
 @pytest.fixture(scope="module")
 def trained():
     """A classifier from coarse turntable views and a policy from a few made-up trials: enough to

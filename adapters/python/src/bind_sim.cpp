@@ -140,7 +140,12 @@ void bind_simulation(py::module_& m) {
             w.render.auto_exposure = ideal ? AutoExposure::fixed() : AutoExposure{};
           },
           "True: a headlight on each camera at a fixed exposure (the ideal world, --ideal light); False: the room's "
-          "lamps and window, shadows, highlights and auto-exposure (the default)");
+          "lamps and window, shadows, highlights and auto-exposure (the default)")
+      .def_property(
+          "ideal_bodies", [](const WorldParameters& w) { return !w.body.visible && !w.body.collisions; },
+          [](WorldParameters& w, bool ideal) { w.body = ideal ? BodyParameters::ideal() : BodyParameters{}; },
+          "True: no gripper in the images and no collisions (--ideal bodies); False: the gripper drawn, the base "
+          "stopped by the stand and the object, a fast contact knocking the object over (the default)");
   py::class_<GroundTruth>(m, "GroundTruth", "Ground truth for evaluation only (the algorithms never see it).")
       .def_property_readonly("stamp_ns", [](const GroundTruth& t) { return t.stamp.ns(); })
       .def_readonly("robot", &GroundTruth::robot, "the base in the world (hw.Pose2)")
@@ -152,7 +157,9 @@ void bind_simulation(py::module_& m) {
       .def_readonly("joints", &GroundTruth::joints)
       .def_readonly("focal_px", &GroundTruth::focal_px, "true focal lengths, left and right, pixels")
       .def_readonly("holding", &GroundTruth::holding)
-      .def_readonly("grip_position_m", &GroundTruth::grip_position_m);
+      .def_readonly("grip_position_m", &GroundTruth::grip_position_m)
+      .def_readonly("knocked_over", &GroundTruth::knocked_over, "the robot knocked the object off its stand")
+      .def_readonly("blocked_steps", &GroundTruth::blocked_steps, "the steps in which the stand or object stopped the base");
 
   py::class_<SimRobot>(m, "SimRobot",
                        "The simulated robot: stereo head with zoom lenses, base and gripper in the simulated world. "
