@@ -58,7 +58,7 @@ def test_the_stand_stops_the_base_and_a_fast_contact_knocks_the_object_over():
         grab_ok(robot)
     truth = robot.truth()
     assert truth.knocked_over and truth.blocked_steps > 0
-    assert truth.robot.y_m < -0.2  # the base's side (22 cm from its centre) at the stand's edge
+    assert -0.3 < truth.robot.y_m < -0.28  # the base's side (22 cm from its centre) at the stand's edge, 6 cm from its axis
     # Without bodies it drives through.
     world = sim.WorldParameters(robot_start=hw.Pose2(0.0, -1.0, 0.0), ideal_bodies=True)
     assert world.ideal_bodies and not sim.WorldParameters().ideal_bodies

@@ -90,6 +90,10 @@ TEST_CASE("sim bodies: a box's footprint meets an ellipse exactly where sampling
       CHECK_FALSE(sampled);
     }
   }
+  // Bad input is refused, not answered.
+  CHECK_THROWS(as::sim::footprint_meets(box_at(0, 0, 0, 0.0, 1.0), {{0.0, 0.0}, 1.0, 1.0, 0.0}));
+  CHECK_THROWS(as::sim::footprint_meets(square, {{0.0, 0.0}, 0.0, 1.0, 0.0}));
+  CHECK_THROWS(as::sim::footprint_meets(square, {{std::nan(""), 0.0}, 1.0, 1.0, 0.0}));
   CHECK(meeting > 60);
   CHECK(meeting < 240);
   CHECK(disagreeing <= 6);
@@ -249,6 +253,25 @@ TEST_CASE("sim bodies: the stand stops the base, and a fast contact knocks the o
     as::sim::World world(p);
     drive(world, {0.1, 0.0, 0.0}, 60);
     CHECK(world.truth().knocked_over);
+  }
+  SECTION("a contact kept is left only away from the obstacle") {
+    auto p = sideways;
+    p.robot_start = {0.0, -0.25, 0.0};  // started overlapping the stand by 3 cm
+    as::sim::World world(p);
+    drive(world, {0.0, 0.1, 0.0}, 20);  // further in: stopped
+    CHECK(world.truth().robot.y_m == Approx(-0.25));
+    CHECK(world.truth().blocked_steps > 0);
+    drive(world, {0.0, -0.1, 0.0}, 20);  // out: free
+    CHECK(world.truth().robot.y_m < -0.27);
+  }
+  SECTION("an object knocked over near a wall falls where it stands") {
+    auto p = sideways;
+    p.object_pose = {0.0, 4.3, 0.0};
+    p.robot_start = {0.0, 3.3, 0.0};
+    as::sim::World world(p);
+    drive(world, {0.0, 0.2, 0.0}, 200);
+    CHECK(world.truth().knocked_over);
+    CHECK(world.truth().object_world.y() == Approx(4.3));
   }
   SECTION("ideal bodies: the base drives through the stand") {
     auto p = sideways;

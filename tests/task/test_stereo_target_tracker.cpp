@@ -149,7 +149,7 @@ TEST_CASE("stereo target tracker: a right match off the tracked pair's rows is r
   const auto& head = s.robot.head().geometry();
   const Eigen::Vector3d on = s.tracker.filter().state().head<3>();
   // The calibrated world: the true matches lie on the nominal rows.
-  CHECK(std::abs(s.tracker.row_offset_px()) < 1.0);
+  CHECK(std::abs(s.tracker.row_offset_px(s.frame.right_lens.intrinsics.fy)) < 1.0);
   REQUIRE(s.tracker.confirm(s.frame, head, on, 0.1));
   // The right image 5 rows lower (the match window reaches 6 rows up and down): the patch is
   // found there, 5 rows off the pair's, and refused; without the check it is confirmed.
@@ -169,11 +169,34 @@ TEST_CASE("stereo target tracker: a right match off the tracked pair's rows is r
     const auto o = s.tracker.update(right_moved_down(s.frame, 5, 40 * i), head);
     REQUIRE(o.status == as::task::TargetStatus::stereo);
   }
-  INFO("row offset " << s.tracker.row_offset_px());
-  CHECK(s.tracker.row_offset_px() > 4.0);
-  CHECK(s.tracker.row_offset_px() < 6.0);
+  const double fy = s.frame.right_lens.intrinsics.fy;
+  INFO("row offset " << s.tracker.row_offset_px(fy));
+  CHECK(s.tracker.row_offset_px(fy) > 4.0);
+  CHECK(s.tracker.row_offset_px(fy) < 6.0);
+  CHECK(s.tracker.row_offset_px(2.0 * fy) == Approx(2.0 * s.tracker.row_offset_px(fy)));  // an angle: it follows the zoom
   CHECK(s.tracker.confirm(right_moved_down(s.frame, 5, 680), head, on, 0.1));
   CHECK_FALSE(s.tracker.confirm(right_moved_down(s.frame, 0, 680), head, on, 0.1));
+  // A re-centring that finds no match (here: none is perfect, the moved image is noisy) takes
+  // the right template on the pair's rows, not at the nominal projection: the pair keeps its
+  // offset instead of losing it.
+  as::task::StereoTrackerParameters strict;
+  strict.recentre_min_zncc = 1.0;
+  as::task::StereoTargetTracker picky(strict);
+  REQUIRE(picky.initialise(s.frame, head, square_at(s.tracker.tracker(as::geometry::Side::left).position(), 32),
+                           square_at(s.tracker.tracker(as::geometry::Side::right).position(), 32)));
+  for (int i = 1; i <= 16; ++i) REQUIRE(picky.update(right_moved_down(s.frame, 5, 40 * i), head).status == as::task::TargetStatus::stereo);
+  auto noisy = right_moved_down(s.frame, 5, 700);
+  cv::Mat noise(noisy.right.size(), CV_16S);
+  cv::randn(noise, 0.0, 6.0);
+  cv::Mat sum;
+  noisy.right.convertTo(sum, CV_16S);
+  sum += noise;
+  sum.convertTo(noisy.right, CV_8U);
+  const double before = picky.row_offset_px(fy);
+  REQUIRE(picky.recentre(noisy, head, on));
+  const auto cameras = noisy.cameras(head);
+  const double projected = as::geometry::project(cameras.right, on).pixel.y();
+  CHECK(picky.tracker(as::geometry::Side::right).position().y() - projected == Approx(before).margin(0.01));
   // The check's parameter: positive (infinity: off).
   as::task::StereoTrackerParameters bad;
   bad.match_max_row_offset_px = 0.0;

@@ -40,6 +40,11 @@ std::vector<BodyBox> gripper_boxes(const BodyParameters& body, double palm_x_m, 
 }
 
 bool footprint_meets(const BodyBox& box, const Ellipse& ellipse) {
+  core::require(box.half_size_m.x() > 0.0 && box.half_size_m.y() > 0.0 && box.pose.matrix().allFinite(), "box",
+                box.half_size_m.head<2>().minCoeff(), "must have positive half sizes and a finite pose");
+  core::require(ellipse.semi_x_m > 0.0 && ellipse.semi_y_m > 0.0 && ellipse.centre.allFinite() &&
+                    std::isfinite(ellipse.yaw_rad),
+                "ellipse", std::min(ellipse.semi_x_m, ellipse.semi_y_m), "must have positive semi-axes and be finite");
   // The rectangle's corners in the world's plane, then in the ellipse's unit-circle frame.
   const Eigen::Matrix2d box_rotation = box.pose.linear().topLeftCorner<2, 2>();
   const Eigen::Vector2d centre = box.pose.translation().head<2>();

@@ -233,13 +233,17 @@ Scene::Scene(const ObjectParameters& object, const LightingParameters& lighting)
 void Scene::set_object_pose(double x_m, double y_m, double yaw_rad) {
   core::require(std::isfinite(x_m) && std::isfinite(y_m) && std::isfinite(yaw_rad), "object pose", x_m,
                 "must be finite");
-  core::require(std::abs(x_m) < room_half_m - 0.5 && std::abs(y_m) < room_half_m - 0.5, "object position",
-                std::max(std::abs(x_m), std::abs(y_m)), "must be inside the room, 0.5 m from the walls");
+  core::require(placeable({x_m, y_m}), "object position", std::max(std::abs(x_m), std::abs(y_m)),
+                "must be inside the room, 0.5 m from the walls");
   object_xy_ = {x_m, y_m};
   stand_xy_ = object_xy_;
   object_yaw_ = yaw_rad;
   cos_yaw_ = std::cos(yaw_rad);
   sin_yaw_ = std::sin(yaw_rad);
+}
+
+bool Scene::placeable(const Eigen::Vector2d& xy) {
+  return std::abs(xy.x()) < room_half_m - 0.5 && std::abs(xy.y()) < room_half_m - 0.5;
 }
 
 Eigen::Vector3d Scene::object_centre() const {

@@ -86,6 +86,7 @@ World::World(const WorldParameters& parameters)
   render.auto_exposure.validate();
   core::require(parameters_.robot_start.all_finite(), "robot_start", parameters_.robot_start.x_m, "must be finite");
   parameters_.body.validate();
+  jaw_half_gap_m_ = parameters_.body.jaw_open_half_gap_m;
   scene_.set_object_pose(parameters_.object_pose.x_m, parameters_.object_pose.y_m, parameters_.object_pose.yaw_rad);
 
   const auto& robot = parameters_.robot;
@@ -384,8 +385,9 @@ void World::step_base(double dt) {
   const hw::Pose2 next = compose(pose_, actual);
   // A step into the stand or the standing object: faster than the knock-over speed (measured
   // where the robot meets it) it knocks the object off the stand; what is still in the way then
-  // stops the base (the wheels stall: the odometry stays). A step out of a contact is free.
-  if (const unsigned met = contact(next) & ~contact(pose_)) {
+  // stops the base (the wheels stall: the odometry stays). A step that keeps a contact is free
+  // only when it moves the base's centre away from what it touches.
+  if (const unsigned met = blocking(pose_, next)) {
     const Eigen::Vector2d xy = met & meets_stand ? scene_.stand_xy() : scene_.object_xy();
     const Eigen::Vector3d at(xy.x(), xy.y(), 0.0);
     const double speed = ((world_from(next).inverse() * at) - (world_from(pose_).inverse() * at)).norm() / dt;
@@ -393,7 +395,7 @@ void World::step_base(double dt) {
       const Eigen::Vector2d moved(next.x_m - pose_.x_m, next.y_m - pose_.y_m);
       knock_over(moved.norm() > 1e-9 ? moved : Eigen::Vector2d(xy.x() - pose_.x_m, xy.y() - pose_.y_m));
     }
-    if (contact(next) & ~contact(pose_)) {
+    if (blocking(pose_, next)) {
       velocity_ = {};
       ++blocked_steps_;
       return;
@@ -428,11 +430,13 @@ void World::step_gripper() {
   switch (pending_) {
     case GripperAction::close: {
       closed_ = true;
+      jaw_half_gap_m_ = closing_half_gap();
       const Eigen::Vector3d in_base = world_from_base().inverse() * t.object_world;
       const bool inside = t.grip_position_m >= r.gripper_min_intrusion_m &&
                           t.grip_position_m <= r.gripper_mouth_x_m - r.gripper_palm_x_m &&
                           std::abs(in_base.y()) <= r.gripper_max_lateral_m;
-      if (!lifted_ && inside && std::abs(t.grip_angle_error_rad) <= parameters_.object.grip_acceptance_rad) {
+      if (!lifted_ && !knocked_over_ && inside &&
+          std::abs(t.grip_angle_error_rad) <= parameters_.object.grip_acceptance_rad) {
         holding_ = true;
         held_in_base_ = Eigen::Vector3d(in_base.x(), in_base.y(), 0.0);
         held_yaw_in_base_ = core::wrap_pi(scene_.object_yaw_rad() - pose_.yaw_rad);
@@ -441,6 +445,7 @@ void World::step_gripper() {
     }
     case GripperAction::open:
       closed_ = false;
+      jaw_half_gap_m_ = parameters_.body.jaw_open_half_gap_m;
       holding_ = false;
       break;
     case GripperAction::lift:
@@ -514,24 +519,27 @@ std::vector<BodyBox> World::gripper_bodies() const { return gripper_bodies(pose_
 
 std::vector<BodyBox> World::gripper_bodies(const hw::Pose2& pose) const {
   const auto& r = parameters_.robot;
-  const auto& body = parameters_.body;
-  double half_gap = body.jaw_open_half_gap_m;
-  if (closed_) {
-    // Closed on the object when it is between the jaws (held or not; 1 mm off its surface),
-    // otherwise on nothing.
-    const auto& o = parameters_.object;
-    const Eigen::Vector3d in_base = world_from(pose).inverse() * scene_.object_centre();
-    const bool between = in_base.x() > r.gripper_palm_x_m && in_base.x() < r.gripper_mouth_x_m + o.semi_axis_y_m &&
-                         std::abs(in_base.y()) < body.jaw_open_half_gap_m;
-    half_gap = between ? 0.001 + half_extent_along({scene_.object_xy(), o.semi_axis_x_m, o.semi_axis_y_m,
-                                                    scene_.object_yaw_rad()},
-                                                   pose.yaw_rad + 0.5 * core::pi<double>) + std::abs(in_base.y())
-                       : body.jaw_closed_half_gap_m;
-  }
-  std::vector<BodyBox> boxes = gripper_boxes(body, r.gripper_palm_x_m, r.gripper_mouth_x_m, half_gap, gripper_lift_m_);
+  std::vector<BodyBox> boxes =
+      gripper_boxes(parameters_.body, r.gripper_palm_x_m, r.gripper_mouth_x_m, jaw_half_gap_m_, gripper_lift_m_);
   const Eigen::Isometry3d world_from_base = world_from(pose);
   for (auto& box : boxes) box.pose = world_from_base * box.pose;
   return boxes;
+}
+
+double World::closing_half_gap() const {
+  // On the object when it is between the jaws (held or not; 1 mm off its surface, the jaws
+  // centred on the base's line), otherwise on nothing.
+  const auto& r = parameters_.robot;
+  const auto& body = parameters_.body;
+  const auto& o = parameters_.object;
+  const Eigen::Vector3d in_base = world_from_base().inverse() * scene_.object_centre();
+  const double across = half_extent_along({scene_.object_xy(), o.semi_axis_x_m, o.semi_axis_y_m, scene_.object_yaw_rad()},
+                                          pose_.yaw_rad + 0.5 * core::pi<double>);
+  const bool between = in_base.x() > r.gripper_palm_x_m - o.semi_axis_y_m &&
+                       in_base.x() < r.gripper_mouth_x_m + o.semi_axis_y_m &&
+                       std::abs(in_base.y()) < body.jaw_open_half_gap_m;
+  return between ? std::min(body.jaw_open_half_gap_m, 0.001 + across + std::abs(in_base.y()))
+                 : body.jaw_closed_half_gap_m;
 }
 
 bool World::object_on_stand() const {
@@ -556,11 +564,26 @@ unsigned World::contact(const hw::Pose2& pose) const {
   return met;
 }
 
+unsigned World::blocking(const hw::Pose2& from, const hw::Pose2& to) const {
+  const unsigned before = contact(from), after = contact(to);
+  unsigned blocked = after & ~before;
+  // A contact kept: blocked unless the obstacle's centre moves away from the base's.
+  const auto away = [&](const Eigen::Vector2d& xy) {
+    const Eigen::Vector3d at(xy.x(), xy.y(), 0.0);
+    return (world_from(to).inverse() * at).head<2>().norm() > (world_from(from).inverse() * at).head<2>().norm();
+  };
+  if ((after & before & meets_stand) && !away(scene_.stand_xy())) blocked |= meets_stand;
+  if ((after & before & meets_object) && !away(scene_.object_xy())) blocked |= meets_object;
+  return blocked;
+}
+
 void World::knock_over(const Eigen::Vector2d& push) {
   knocked_over_ = true;
-  // Off the stand, 25 cm on along the push (the fallen object is drawn upright on the floor).
+  // Off the stand, 25 cm on along the push (the fallen object is drawn upright on the floor;
+  // where it is, near a wall).
   const Eigen::Vector2d stand = scene_.stand_xy();
-  const Eigen::Vector2d to = scene_.object_xy() + 0.25 * push.normalized();
+  Eigen::Vector2d to = scene_.object_xy() + 0.25 * push.normalized();
+  if (!Scene::placeable(to)) to = scene_.object_xy();
   scene_.set_object_pose(to.x(), to.y(), scene_.object_yaw_rad());
   scene_.set_stand_xy(stand);
   scene_.set_object_height_offset(-parameters_.object.stand_height_m);

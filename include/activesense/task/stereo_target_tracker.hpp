@@ -51,7 +51,7 @@ struct StereoTrackerParameters {
   int match_reach_px = 40;              ///< recentre(): the right match is searched +-this along the rows
   double recentre_min_zncc = 0.7;       ///< recentre(): a right match must correlate at least this well
   double confirm_min_zncc = 0.5;        ///< confirm(): so must its match (the range check decides; views differ at 1 m)
-  /// A right match (confirm(), recentre()) whose row offset from the nominal epipolar geometry
+  /// A right match (confirm(), recentre()) whose distance from the left pixel's epipolar line
   /// differs from the tracked pair's by more than this is no match: the calibration's errors
   /// offset every true match alike (a few rows at high zoom, followed over the frames,
   /// row_offset_px()), a match of another point by many rows. Infinity switches the check off.
@@ -110,9 +110,10 @@ class StereoTargetTracker {
   const estimation::TargetFilter<double>& filter() const { return filter_; }
   const StereoTrackerParameters& parameters() const { return parameters_; }
   const vision::HierarchicalTracker& tracker(geometry::Side side) const { return trackers_[index(side)]; }
-  /// How many rows the tracked pair lies below the nominal epipolar geometry in the right image
-  /// (row_offset()), smoothed over the stereo updates: the calibration's vertical mismatch.
-  double row_offset_px() const { return row_offset_px_; }
+  /// How far the tracked pair's right point lies below the left point's epipolar line at the
+  /// right lens' focal length `right_fy_px` (row_offset()), smoothed over the stereo updates: the
+  /// calibration's vertical mismatch. Kept as an angle, so that it follows the zoom.
+  double row_offset_px(double right_fy_px) const { return row_offset_rad_ * right_fy_px; }
 
   /// Starts on a frame with the target's region in each image; the initial position is
   /// triangulated. Returns false (nothing changed) if either region cannot be tracked or the
@@ -134,7 +135,8 @@ class StereoTargetTracker {
     p.block<3, 3>(6, 6) = Eigen::Matrix3d::Identity() * std::pow(parameters_.initial_acceleration_sd, 2);
     filter_ = estimation::TargetFilter<double>(x, p);
     trackers_ = std::move(trackers);
-    row_offset_px_ = row_offset(cameras, trackers_[0].position(), trackers_[1].position()).value_or(0.0);
+    row_offset_rad_ = row_offset(cameras, trackers_[0].position(), trackers_[1].position()).value_or(0.0) /
+                      cameras.right.intrinsics.fy;
     last_ = frame;
     stamp_ = frame.stamp;
     frames_without_update_ = 0;
@@ -161,7 +163,8 @@ class StereoTargetTracker {
     const auto cameras = frame.cameras(head);
     const auto l = geometry::project(cameras.left, point), r = geometry::project(cameras.right, point);
     if (!l.ok() || !r.ok()) return std::nullopt;
-    const auto right_px = match_in_right(frame, cameras, l.pixel, r.pixel, parameters_.confirm_min_zncc);
+    const auto right_px =
+        match_in_right(frame, cameras, l.pixel, on_pair_rows(cameras, r.pixel), parameters_.confirm_min_zncc);
     if (!right_px) return std::nullopt;
     const auto t = geometry::triangulate(cameras, l.pixel, *right_px, parameters_.sigma_px, parameters_.sigma_px);
     if (!t.ok() || !(std::abs(t.point.norm() - point.norm()) <= range_tolerance_m)) return std::nullopt;
@@ -183,15 +186,16 @@ class StereoTargetTracker {
   /// filter's position is set to the triangulation of the two (velocity, acceleration and
   /// covariance are kept). A point whose depth is wrong is so corrected by the match; without a
   /// match (below recentre_min_zncc, or off the tracked pair's rows) the right template is taken
-  /// at the projection. Returns false, changing
+  /// at the projection moved onto the pair's rows (row_offset_px()). Returns false, changing
   /// nothing, when a projection is outside the image or without texture.
   bool recentre(const hw::StereoFrame& frame, const geometry::StereoHead<double>& head, const Eigen::Vector3d& point) {
     if (!initialised_ || !point.allFinite()) return false;
     const auto cameras = frame.cameras(head);
     const auto l = geometry::project(cameras.left, point), r = geometry::project(cameras.right, point);
     if (!l.ok() || !r.ok()) return false;
+    const Eigen::Vector2d on_rows = on_pair_rows(cameras, r.pixel);
     const Eigen::Vector2d right_px =
-        match_in_right(frame, cameras, l.pixel, r.pixel, parameters_.recentre_min_zncc).value_or(r.pixel);
+        match_in_right(frame, cameras, l.pixel, on_rows, parameters_.recentre_min_zncc).value_or(on_rows);
     const auto t = geometry::triangulate(cameras, l.pixel, right_px, parameters_.sigma_px, parameters_.sigma_px);
     return retake(frame, l.pixel, right_px, t.ok() ? t.point : point);
   }
@@ -266,7 +270,7 @@ class StereoTargetTracker {
       if (updated) {
         out.status = TargetStatus::stereo;
         if (const auto offset = row_offset(cameras, out.tracks[0].position, out.tracks[1].position)) {
-          row_offset_px_ += parameters_.row_offset_smoothing * (*offset - row_offset_px_);
+          row_offset_rad_ += parameters_.row_offset_smoothing * (*offset / cameras.right.intrinsics.fy - row_offset_rad_);
         }
       }
     }
@@ -362,21 +366,33 @@ class StereoTargetTracker {
     const Eigen::Vector2d right_px = Eigen::Vector2d(match->top_left.x, match->top_left.y) +
                                      scale * (left_px - Eigen::Vector2d(patch_box.x, patch_box.y));
     const auto offset = row_offset(cameras, left_px, right_px);
-    if (!offset || !(std::abs(*offset - row_offset_px_) <= parameters_.match_max_row_offset_px)) return std::nullopt;
+    const double expected = row_offset_px(cameras.right.intrinsics.fy);
+    if (!offset || !(std::abs(*offset - expected) <= parameters_.match_max_row_offset_px)) return std::nullopt;
     return right_px;
   }
 
-  // How many rows `right_px` lies below where the nominal geometry puts the point that the pair
-  // triangulates to: the right image's vertical residual of the triangulation, times two (the
-  // triangulation splits a vertical mismatch between the two images). None when the pair does
-  // not triangulate.
+  // The right pixel `right_px` moved by the tracked pair's row offset (row_offset_px()).
+  Eigen::Vector2d on_pair_rows(const geometry::StereoCameras<double>& cameras, const Eigen::Vector2d& right_px) const {
+    return right_px + Eigen::Vector2d(0.0, row_offset_px(cameras.right.intrinsics.fy));
+  }
+
+  // How far `right_px` lies below the epipolar line of `left_px` in the right image (the line
+  // through the right projections of the left ray's points at 0.8 and 1.25 times the depth the
+  // pair triangulates to), in right pixels, positive downwards. None when the pair does not
+  // triangulate or the line does not project.
   static std::optional<double> row_offset(const geometry::StereoCameras<double>& cameras, const Eigen::Vector2d& left_px,
                                           const Eigen::Vector2d& right_px) {
     const auto t = geometry::triangulate(cameras, left_px, right_px);
     if (!t.ok()) return std::nullopt;
-    const auto p = geometry::project(cameras.right, t.point);
-    if (!p.ok()) return std::nullopt;
-    return 2.0 * (right_px.y() - p.pixel.y());
+    const Eigen::Vector3d c = cameras.left.centre(), ray = cameras.left.viewing_ray(left_px);
+    const double depth = (t.point - c).dot(ray);
+    const auto near = geometry::project(cameras.right, Eigen::Vector3d(c + 0.8 * depth * ray));
+    const auto far = geometry::project(cameras.right, Eigen::Vector3d(c + 1.25 * depth * ray));
+    if (!near.ok() || !far.ok() || !((far.pixel - near.pixel).norm() > 1e-9)) return std::nullopt;
+    const Eigen::Vector2d along = (far.pixel - near.pixel).normalized();
+    Eigen::Vector2d normal(-along.y(), along.x());
+    if (normal.y() < 0.0) normal = -normal;
+    return (right_px - near.pixel).dot(normal);
   }
 
   cv::Rect2d region_at(const Eigen::Vector2d& centre) const {
@@ -390,7 +406,7 @@ class StereoTargetTracker {
   estimation::TargetFilter<double> filter_{Eigen::Matrix<double, 9, 1>::Zero(), Eigen::Matrix<double, 9, 9>::Identity()};
   hw::StereoFrame last_;
   core::Stamp stamp_;
-  double row_offset_px_ = 0.0;
+  double row_offset_rad_ = 0.0;  // the tracked pair's row offset over the right lens' fy
   int frames_without_update_ = 0, frames_mono_ = 0;
   bool initialised_ = false;
 };

@@ -3,7 +3,7 @@
 /// The robot's own bodies (issue #19, item 9): the gripper that the cameras see in the final
 /// approach (a palm and two jaws, boxes at the grip height, opening and closing) and the
 /// footprint of the base, which the stand stops; a gripper or base that meets the standing object
-/// or its stand faster than a walking pace knocks the object off the stand. The paper's robot
+/// or its stand faster than a nudge (1 cm/s) knocks the object off the stand. The paper's robot
 /// (section 3.2, Fig. 6) grips from the front with the gripper in view of the cameras.
 
 #include <vector>
@@ -68,7 +68,8 @@ struct Ellipse {
 /// Whether the box's footprint (its x-y rectangle; the box's pose a rotation about z) overlaps
 /// the ellipse. Exact: the rectangle mapped to the frame in which the ellipse is the unit
 /// circle is a parallelogram, which meets the circle when it holds its centre or an edge comes
-/// within 1 of it.
+/// within 1 of it. core::InvalidArgument for a box without area, an ellipse without positive
+/// semi-axes, or non-finite values.
 bool footprint_meets(const BodyBox& box, const Ellipse& ellipse);
 
 /// The base's footprint as a box at the base's pose `base` (world frame), 1 m tall.

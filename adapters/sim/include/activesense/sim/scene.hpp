@@ -74,8 +74,11 @@ class Scene {
   const ObjectParameters& object() const { return object_; }
   const LightingParameters& lighting() const { return lighting_; }
 
-  /// The object's pose on the floor: its axis at (x, y), rotated by yaw about z.
+  /// The object's pose on the floor: its axis at (x, y), rotated by yaw about z; (x, y) must be
+  /// placeable().
   void set_object_pose(double x_m, double y_m, double yaw_rad);
+  /// Whether the object may stand at `xy`: inside the room, 0.5 m from the walls.
+  static bool placeable(const Eigen::Vector2d& xy);
   Eigen::Vector2d object_xy() const { return object_xy_; }
   double object_yaw_rad() const { return object_yaw_; }
   /// The object's centre in the world frame.

@@ -145,7 +145,8 @@ struct GroundTruth {
   bool holding = false;
   double grip_position_m = 0.0;  ///< how far the object's axis is inside the gripper's mouth
   /// The robot met the stand or the standing object faster than BodyParameters::knock_over_speed_m_s
-  /// and the object fell off the stand (it lies on the floor beyond it, drawn upright).
+  /// and the object fell off the stand (it lies on the floor beyond it, drawn upright; the
+  /// gripper cannot hold it there).
   bool knocked_over = false;
   std::uint64_t blocked_steps = 0;  ///< the steps in which the stand or the object stopped the base
 };
@@ -210,8 +211,12 @@ class World {
   // standing on it (the gripper's boxes); 0 when collisions are off or nothing is in the way.
   enum Contact : unsigned { meets_stand = 1u, meets_object = 2u };
   unsigned contact(const hw::Pose2& pose) const;
+  // The contacts that stop a step from `from` to `to`: the new ones, and the kept ones whose
+  // obstacle the step does not move away from.
+  unsigned blocking(const hw::Pose2& from, const hw::Pose2& to) const;
   std::vector<BodyBox> gripper_bodies(const hw::Pose2& pose) const;
   bool object_on_stand() const;
+  double closing_half_gap() const;  // where the jaws stop when they close now
   void knock_over(const Eigen::Vector2d& push);
   static int index(geometry::Side side) { return side == geometry::Side::left ? 0 : 1; }
   WorldCamera camera(geometry::Side side) const;
@@ -261,6 +266,7 @@ class World {
   // Gripper, and the bodies' contacts.
   bool closed_ = false, lifted_ = false, holding_ = false, knocked_over_ = false;
   double gripper_lift_m_ = 0.0;  // the jaws above their lowered height
+  double jaw_half_gap_m_ = 0.0;  // each jaw's inner face from the centre line (set at each close and open)
   std::uint64_t blocked_steps_ = 0;
   std::int64_t gripper_busy_until_ns_ = 0;
   GripperAction pending_ = GripperAction::open;
