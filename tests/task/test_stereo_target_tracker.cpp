@@ -182,9 +182,11 @@ TEST_CASE("stereo target tracker: a right match off the tracked pair's rows is r
   as::task::StereoTrackerParameters strict;
   strict.recentre_min_zncc = 1.0;
   as::task::StereoTargetTracker picky(strict);
-  REQUIRE(picky.initialise(s.frame, head, square_at(s.tracker.tracker(as::geometry::Side::left).position(), 32),
+  // (Started on the moved images: its pair lies 5 rows off from the start.)
+  REQUIRE(picky.initialise(right_moved_down(s.frame, 5, 0), head,
+                           square_at(s.tracker.tracker(as::geometry::Side::left).position(), 32),
                            square_at(s.tracker.tracker(as::geometry::Side::right).position(), 32)));
-  for (int i = 1; i <= 16; ++i) REQUIRE(picky.update(right_moved_down(s.frame, 5, 40 * i), head).status == as::task::TargetStatus::stereo);
+  CHECK(picky.row_offset_px(fy) == Approx(s.tracker.row_offset_px(fy)).margin(1.0));
   auto noisy = right_moved_down(s.frame, 5, 700);
   cv::Mat noise(noisy.right.size(), CV_16S);
   cv::randn(noise, 0.0, 6.0);
