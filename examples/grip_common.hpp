@@ -7,7 +7,6 @@
 #include <algorithm>
 #include <cstdio>
 #include <filesystem>
-#include <limits>
 #include <map>
 #include <optional>
 #include <random>
@@ -110,20 +109,19 @@ struct IdealParts {
 // docs/paper_map.md lists them with their parameters.
 struct Without {
   bool align = false, confirm = false, height = false, turn = false, recentre = false, refresh = false,
-       rows = false, search = false, shading = false, texture = false, visibility = false;
+       search = false, shading = false, texture = false, visibility = false;
 
   static constexpr const char* help =
       "our additions switched off (all: every one of these): align (the classifier's search over small shifts and "
       "scales of its region), confirm (relocations confirmed by the right image), "
       "height (relocations at the selected height), turn (the circle's recentring with the turned surface point), "
       "recentre (the templates re-taken while circling), refresh "
-      "(templates re-taken when their match drops), rows (a relocation's right match kept on the tracked pair's "
-      "rows), search (the classification searched over shifts), shading "
+      "(templates re-taken when their match drops), search (the classification searched over shifts), shading "
       "(the classifier's features normalised against shading), texture (the zoom's texture limit), visibility "
       "(the zoom's visibility floor)";
   static std::vector<std::string> names() {
     return {"all",     "align",  "confirm", "height",  "turn",      "recentre",
-            "refresh", "rows",   "search", "shading", "texture", "visibility"};
+            "refresh", "search", "shading", "texture", "visibility"};
   }
 
   static Without from(const std::vector<std::string>& parts) {
@@ -132,7 +130,7 @@ struct Without {
              std::find(parts.begin(), parts.end(), "all") != parts.end();
     };
     return {has("align"),   has("confirm"), has("height"),  has("turn"),    has("recentre"),
-            has("refresh"), has("rows"),    has("search"),  has("shading"), has("texture"), has("visibility")};
+            has("refresh"), has("search"),  has("shading"), has("texture"), has("visibility")};
   }
   // The classifier's parameters: the paper's features with `shading`, no alignment search with
   // `align`.
@@ -151,7 +149,6 @@ struct Without {
     if (turn) p.turn_with_object = false;
     if (recentre) p.recentre_while_circling = false;
     if (refresh) p.vision.tracking.refresh_zncc = -1.0f;  // a correlation is never below -1
-    if (rows) p.vision.tracking.match_max_row_offset_px = std::numeric_limits<double>::infinity();
     if (search) p.pose_search = {0, 0, 1};
     if (align) p.pose_search.fine_step_px = 3;  // the steps of before the classifier searched alignments
     if (texture) p.vision.texture_limit = false;

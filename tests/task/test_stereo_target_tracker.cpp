@@ -36,7 +36,7 @@ struct Tracked {
   as::sim::SimRobot robot{calibrated_world()};
   as::task::StereoTargetTracker tracker;
   as::hw::StereoFrame frame;
-  Tracked() {
+  explicit Tracked(const as::task::StereoTrackerParameters& parameters = {}) : tracker(parameters) {
     as::sim::OperatorParameters o;
     o.focal_px = 1200.0;
     o.zoom_settle_frames = 60;
@@ -145,7 +145,9 @@ as::hw::StereoFrame right_moved_down(const as::hw::StereoFrame& frame, int rows,
 }  // namespace
 
 TEST_CASE("stereo target tracker: a right match off the tracked pair's rows is refused and the pair's own rows are followed") {
-  Tracked s;
+  as::task::StereoTrackerParameters checked;
+  checked.match_max_row_offset_px = 3.0;  // the check is off by default
+  Tracked s(checked);
   const auto& head = s.robot.head().geometry();
   const Eigen::Vector3d on = s.tracker.filter().state().head<3>();
   // The calibrated world: the true matches lie on the nominal rows.
@@ -179,7 +181,7 @@ TEST_CASE("stereo target tracker: a right match off the tracked pair's rows is r
   // A re-centring that finds no match (here: none is perfect, the moved image is noisy) takes
   // the right template on the pair's rows, not at the nominal projection: the pair keeps its
   // offset instead of losing it.
-  as::task::StereoTrackerParameters strict;
+  as::task::StereoTrackerParameters strict = checked;
   strict.recentre_min_zncc = 1.0;
   as::task::StereoTargetTracker picky(strict);
   // (Started on the moved images: its pair lies 5 rows off from the start.)

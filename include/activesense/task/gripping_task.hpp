@@ -92,10 +92,6 @@ struct GrippingTaskParameters {
   /// beside the object, on the background, would give two trackers on different things).
   bool confirm_relocation = true;
   double confirm_range_m = 0.05;
-  /// The circle's recentring asks for a point the estimate puts within about a centimetre: its
-  /// confirmation must triangulate within this of the point's range (a match along the label's
-  /// repeated texture put one 4.5 cm deep, docs/sim.md).
-  double circle_confirm_range_m = 0.03;
   /// Ours: the circle's recentring puts the tracked point back at the height it was selected at,
   /// and the pose search looks around that height (the object stands still and the base moves
   /// on the floor; the templates' re-takes let the point drift).
@@ -123,7 +119,6 @@ struct GrippingTaskParameters {
     core::require_positive("locate_tolerance_rad", locate_tolerance_rad);
     core::require(recentre_every_frames >= 1, "recentre_every_frames", recentre_every_frames, "must be at least 1");
     core::require_positive("confirm_range_m", confirm_range_m);
-    core::require_positive("circle_confirm_range_m", circle_confirm_range_m);
     core::require(back_off_m >= 0.0, "back_off_m", back_off_m, "must not be negative");
     core::require(measure_pause_s >= 0.0, "measure_pause_s", measure_pause_s, "must not be negative");
     core::require_positive("phase_timeout_s", phase_timeout_s);
@@ -365,9 +360,7 @@ class GrippingTask {
     const bool trusted = phase_ == Phase::classify ||
                          std::abs(core::wrap_pi(found.pose_rad - (report_.classified_pose_rad - report_.circled_rad))) <=
                              parameters_.locate_tolerance_rad;
-    if (trusted && found.accepted && relocate(frame, surface_in_front(found.axis, r), parameters_.confirm_range_m)) {
-      turned_since_front_rad_ = 0.0;
-    }
+    if (trusted && found.accepted && relocate(frame, surface_in_front(found.axis, r))) turned_since_front_rad_ = 0.0;
     if (phase_ == Phase::locate) {
       report_.located_pose_rad = found.pose_rad;
       enter(Phase::final_approach, frame.stamp);
@@ -409,20 +402,18 @@ class GrippingTask {
       const Eigen::Vector3d axis = parameters_.turn_with_object
                                        ? axis_behind_turned(target, r, front_travelled_rad_ - travelled)
                                        : axis_behind(target, r);
-      if (relocate(frame, at_selected_height(surface_in_front(axis, r)), parameters_.circle_confirm_range_m)) {
-        front_travelled_rad_ = travelled;
-      }
+      if (relocate(frame, at_selected_height(surface_in_front(axis, r)))) front_travelled_rad_ = travelled;
     }
     drive(c.velocity);
   }
 
-  // Moves the tracked point to `point`: only where the right image confirms it within `range_m`
-  // of its range (confirm_relocation), else as recentre() does. False: not moved.
-  bool relocate(const hw::StereoFrame& frame, const Eigen::Vector3d& point, double range_m) {
+  // Moves the tracked point to `point`: only where the right image confirms it
+  // (confirm_relocation), else as recentre() does. False: not moved.
+  bool relocate(const hw::StereoFrame& frame, const Eigen::Vector3d& point) {
     auto& tracker = vision_.tracker();
     const auto& head = devices_.rig.head().geometry();
     if (!parameters_.confirm_relocation) return relocated_ = tracker.recentre(frame, head, point);
-    const auto confirmed = tracker.confirm(frame, head, point, range_m);
+    const auto confirmed = tracker.confirm(frame, head, point, parameters_.confirm_range_m);
     return relocated_ = confirmed && tracker.recentre(frame, *confirmed);
   }
 

@@ -14,6 +14,7 @@
 
 #include <array>
 #include <cmath>
+#include <limits>
 #include <optional>
 
 #include <opencv2/imgproc.hpp>
@@ -54,8 +55,10 @@ struct StereoTrackerParameters {
   /// A right match (confirm(), recentre()) whose distance from the left pixel's epipolar line
   /// differs from the tracked pair's by more than this is no match: the calibration's errors
   /// offset every true match alike (a few rows at high zoom, followed over the frames,
-  /// row_offset_px()), a match of another point by many rows. Infinity switches the check off.
-  double match_max_row_offset_px = 3.0;
+  /// row_offset_px()), a match of another point by many rows. Infinity (the default: on seed 1's
+  /// training session and in the whole-run test it did not yet earn its place, docs/sim.md)
+  /// switches the check off; 3 px is the value measured.
+  double match_max_row_offset_px = std::numeric_limits<double>::infinity();
   double row_offset_smoothing = 0.2;    ///< the tracked pair's row offset follows each stereo update by this fraction
 
   void validate() const {
@@ -365,14 +368,17 @@ class StereoTargetTracker {
     // The patch's centre relative to its box, scaled, at the best place.
     const Eigen::Vector2d right_px = Eigen::Vector2d(match->top_left.x, match->top_left.y) +
                                      scale * (left_px - Eigen::Vector2d(patch_box.x, patch_box.y));
+    if (!std::isfinite(parameters_.match_max_row_offset_px)) return right_px;  // no row check
     const auto offset = row_offset(cameras, left_px, right_px);
     const double expected = row_offset_px(cameras.right.intrinsics.fy);
     if (!offset || !(std::abs(*offset - expected) <= parameters_.match_max_row_offset_px)) return std::nullopt;
     return right_px;
   }
 
-  // The right pixel `right_px` moved by the tracked pair's row offset (row_offset_px()).
+  // The right pixel `right_px` moved by the tracked pair's row offset (row_offset_px()); as it
+  // is without the row check.
   Eigen::Vector2d on_pair_rows(const geometry::StereoCameras<double>& cameras, const Eigen::Vector2d& right_px) const {
+    if (!std::isfinite(parameters_.match_max_row_offset_px)) return right_px;
     return right_px + Eigen::Vector2d(0.0, row_offset_px(cameras.right.intrinsics.fy));
   }
 
