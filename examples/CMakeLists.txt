@@ -21,12 +21,11 @@ endif()
 activesense_add_example(eval_pose eval_pose/main.cpp)
 
 if(TARGET activesense_sim)
+  find_package(Threads REQUIRED)  # grip_common.hpp trains several objects' sessions in parallel
   foreach(program grip_demo train_grip grip_experiment)
     activesense_add_example(${program} ${program}.cpp)
-    target_link_libraries(${program} PRIVATE activesense_sim)
+    target_link_libraries(${program} PRIVATE activesense_sim Threads::Threads)
   endforeach()
-  find_package(Threads REQUIRED)
-  target_link_libraries(grip_experiment PRIVATE Threads::Threads)
 endif()
 
 if(TARGET activesense_head)
@@ -58,6 +57,8 @@ if(ACTIVESENSE_BUILD_TESTS AND TARGET grip_demo)
                                    ARGS --version MATCH "ActiveSense [0-9]+\\.[0-9]+\\.[0-9]+")
   activesense_add_exit_status_test("grip_demo with an unknown option ends with 2" grip_demo 2 ARGS --no-such-option)
   activesense_add_exit_status_test("grip_demo with --trials out of range ends with 2" grip_demo 2 ARGS --trials 1)
+  activesense_add_exit_status_test("grip_demo with an unknown --object ends with 2 and names the known ones" grip_demo 2
+                                   ARGS --object cup MATCH "bottle")
   activesense_add_exit_status_test("grip_demo with a corrupt --models file says which and ends with 1" grip_demo 1
                                    ARGS --models corrupt_models SETUP "corrupt_models/training.yml=world_seed: [\n"
                                    MATCH "training.yml")

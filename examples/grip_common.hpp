@@ -5,12 +5,16 @@
 #pragma once
 
 #include <algorithm>
+#include <atomic>
 #include <cstdio>
+#include <exception>
 #include <filesystem>
 #include <map>
+#include <mutex>
 #include <optional>
 #include <random>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include <CLI/CLI.hpp>
@@ -18,6 +22,7 @@
 #include "activesense/activesense.hpp"
 #include "activesense/core/yaml_file.hpp"
 #include "activesense/sim/devices.hpp"
+#include "activesense/sim/object_catalogue.hpp"
 #include "activesense/sim/operator.hpp"
 #include "activesense/sim/rating_oracle.hpp"
 #include "activesense/sim/turntable_training.hpp"
@@ -29,7 +34,7 @@ namespace as = activesense;
 using namespace std::chrono_literals;
 
 // The classifier's training views on the simulator's turntable, at the task's classification
-// distance and focal length.
+// distance and focal length: every object of the world's catalogue, each as its class.
 inline std::vector<as::classify::TrainingView> turntable_views(const as::sim::WorldParameters& world_parameters,
                                                                const as::task::GrippingTaskParameters& task,
                                                                int step_deg = 10) {
@@ -37,6 +42,7 @@ inline std::vector<as::classify::TrainingView> turntable_views(const as::sim::Wo
   training.distance_m = task.classification_distance_m;
   training.focal_px = task.classifier_focal_px;
   training.step_deg = step_deg;
+  training.objects = as::sim::object_catalogue();
   return as::sim::turntable_views(world_parameters, training);
 }
 
@@ -168,15 +174,24 @@ inline std::size_t train_classifier(as::classify::WaveletPoseClassifier& classif
 }
 
 // The options of the simulated world and the task that grip_demo, train_grip and grip_experiment
-// share: --processing-s, --ideal and --without. `--ideal time` (lock-step, no processing time)
-// with `--processing-s` contradict each other: a usage error, not one silently overriding the
-// other.
+// share: the object (--object, or with `several_objects` --objects, by default the whole
+// catalogue), --processing-s, --ideal and --without. `--ideal time` (lock-step, no processing
+// time) with `--processing-s` contradict each other: a usage error, not one silently overriding
+// the other.
 struct WorldOptions {
   double processing_s = as::sim::RobotParameters{}.processing_s;
-  std::vector<std::string> ideal_names, without_names;
+  std::vector<std::string> object_names{"bottle"}, ideal_names, without_names;
 
-  /// Adds the three options to `app`; the lifetime of *this must span app.parse().
-  void add_to(CLI::App& app) {
+  /// Adds the options to `app`; the lifetime of *this must span app.parse().
+  void add_to(CLI::App& app, bool several_objects = false) {
+    if (several_objects) {
+      object_names = as::sim::object_names();
+      app.add_option("--objects", object_names, "the objects on the stand, one per series in turn")
+          ->delimiter(',')
+          ->check(CLI::IsMember(as::sim::object_names()));
+    } else {
+      app.add_option("--object", object_names[0], "the object on the stand")->check(CLI::IsMember(as::sim::object_names()));
+    }
     CLI::Option* processing =
         app.add_option("--processing-s", processing_s, processing_help)->check(CLI::Range(0.0, 5.0));
     app.add_option("--ideal", ideal_names, IdealParts::help)->delimiter(',')->check(CLI::IsMember(IdealParts::names()));
@@ -189,8 +204,15 @@ struct WorldOptions {
   }
   IdealParts ideal() const { return IdealParts::from(ideal_names); }
   Without without() const { return Without::from(without_names); }
-  /// The processing time, then the ideal parts, applied to `world`.
+  /// The objects named, in the order given.
+  std::vector<as::sim::ObjectParameters> objects() const {
+    std::vector<as::sim::ObjectParameters> out;
+    for (const auto& name : object_names) out.push_back(as::sim::object_named(name));
+    return out;
+  }
+  /// The (first) object, the processing time, then the ideal parts, applied to `world`.
   void apply(as::sim::WorldParameters& world) const {
+    world.object = as::sim::object_named(object_names.front());
     world.robot.processing_s = processing_s;
     ideal().apply(world);
   }
@@ -209,14 +231,20 @@ inline as::task::GrippingTaskParameters task_parameters(const as::sim::WorldPara
   return p;
 }
 
-// Section 3.1: the robot in front of the object classifies it, moves around it by a random
-// amount, and the judge (the rating oracle, one session's) rates the result; `trials` times.
-// Returns the learner.
-inline as::grip::MonteCarloLearner<double> train_grip(const as::sim::WorldParameters& world_parameters,
-                                                      const as::classify::PoseClassifier& classifier, int trials,
-                                                      std::uint64_t seed, bool verbose, bool trace = false,
-                                                      const as::sim::RatingOracleParameters& judge_parameters = {},
-                                                      bool ideal_click = false, const Without& without = {}) {
+// A training session's rated trials (each with the class the robot classified) and, when it
+// stopped before its last trial, why.
+struct TrainingRun {
+  std::vector<as::grip::GripStep<double>> trials;
+  std::string stopped;  // empty: every trial was rated
+};
+
+// Section 3.1: the robot in front of the world's object classifies it, moves around it by a
+// random amount, and the judge (the rating oracle, one session's) rates the result; `trials`
+// times.
+inline TrainingRun train_grip_trials(
+    const as::sim::WorldParameters& world_parameters, const as::classify::PoseClassifier& classifier, int trials,
+    std::uint64_t seed, bool verbose, bool trace = false, const as::sim::RatingOracleParameters& judge_parameters = {},
+    bool ideal_click = false, const Without& without = {}) {
   as::sim::WorldParameters p = world_parameters;
   p.seed = seed;
   p.robot_start = {-1.5, 0.0, 0.0};
@@ -231,11 +259,11 @@ inline as::grip::MonteCarloLearner<double> train_grip(const as::sim::WorldParame
     if (verbose) {
       const auto& r = running->report();
       std::printf("  trial %2zu: classified pose %5.1f deg, moved for %6.1f deg: planned pose %5.1f, true %5.1f deg; "
-                  "rating %d\n",
+                  "rating %d (class %d)\n",
                   r.training.size() + 1, as::core::rad_to_deg(r.classified_pose_rad),
                   as::core::rad_to_deg(as::core::wrap_pi(r.planned_action_rad)),
                   as::core::rad_to_deg(as::core::wrap_two_pi(r.classified_pose_rad + r.planned_action_rad)),
-                  as::core::rad_to_deg(robot.world().truth().gripper_pose_rad), rating);
+                  as::core::rad_to_deg(robot.world().truth().gripper_pose_rad), rating, r.object_class);
     }
     return as::task::JudgeAnswer::rated(rating);
   };
@@ -258,12 +286,64 @@ inline as::grip::MonteCarloLearner<double> train_grip(const as::sim::WorldParame
     };
   }
   const auto& report = task.run();
-  if (report.training.empty()) {
-    throw std::runtime_error("grip training failed: " + report.failure_message());
-  }
   if (verbose && !report.success) std::printf("  training stopped early: %s\n", report.failure_message().c_str());
   if (verbose && robot.world().truth().knocked_over) std::printf("  the robot knocked the object off its stand\n");
-  return as::grip::learn_from_trials(report.training);
+  return {report.training, report.success ? "" : report.failure_message()};
+}
+
+// The learner of train_grip_trials() on the world's object; throws std::runtime_error when no
+// trial was rated.
+inline as::grip::MonteCarloLearner<double> train_grip(const as::sim::WorldParameters& world_parameters,
+                                                      const as::classify::PoseClassifier& classifier, int trials,
+                                                      std::uint64_t seed, bool verbose, bool trace = false,
+                                                      const as::sim::RatingOracleParameters& judge_parameters = {},
+                                                      bool ideal_click = false, const Without& without = {}) {
+  const TrainingRun run =
+      train_grip_trials(world_parameters, classifier, trials, seed, verbose, trace, judge_parameters, ideal_click, without);
+  if (run.trials.empty()) throw std::runtime_error("grip training failed: " + run.stopped);
+  return as::grip::learn_from_trials(run.trials);
+}
+
+// One training session of `trials` per object of `objects` (the k-th from seed + 1000 k, the
+// first as train_grip's), in parallel on up to `threads` threads, and the learner of all their
+// trials: a planner for every class. Prints each session's rated trials and why it stopped
+// early; a class without rated trials has no planner (its runs fail with no samples). Throws
+// std::runtime_error when no session rated a trial.
+inline as::grip::MonteCarloLearner<double> train_grip_objects(
+    const as::sim::WorldParameters& world_parameters, const std::vector<as::sim::ObjectParameters>& objects,
+    const as::classify::PoseClassifier& classifier, int trials, std::uint64_t seed, int threads,
+    const as::sim::RatingOracleParameters& judge_parameters = {}, bool ideal_click = false,
+    const Without& without = {}) {
+  std::vector<TrainingRun> sessions(objects.size());
+  std::atomic<std::size_t> next{0};
+  std::exception_ptr failure;
+  std::mutex failure_mutex;
+  const auto worker = [&] {
+    for (std::size_t k = next++; k < objects.size(); k = next++) {
+      try {
+        as::sim::WorldParameters p = world_parameters;
+        p.object = objects[k];
+        sessions[k] = train_grip_trials(p, classifier, trials, seed + 1000 * k, false, false, judge_parameters,
+                                        ideal_click, without);
+      } catch (...) {
+        const std::lock_guard<std::mutex> lock(failure_mutex);
+        if (!failure) failure = std::current_exception();
+      }
+    }
+  };
+  std::vector<std::thread> pool;
+  for (int t = 0; t < std::max(1, std::min(threads, int(objects.size()))); ++t) pool.emplace_back(worker);
+  for (auto& t : pool) t.join();
+  if (failure) std::rethrow_exception(failure);
+  std::vector<as::grip::GripStep<double>> all;
+  for (std::size_t k = 0; k < objects.size(); ++k) {
+    const auto& session = sessions[k];
+    std::printf("grip training on the %s: %zu of %d trials rated%s%s\n", objects[k].name.c_str(),
+                session.trials.size(), trials, session.stopped.empty() ? "" : "; stopped: ", session.stopped.c_str());
+    all.insert(all.end(), session.trials.begin(), session.trials.end());
+  }
+  if (all.empty()) throw std::runtime_error("grip training failed: no session rated a trial");
+  return as::grip::learn_from_trials(all);
 }
 
 // The trained models of a `--models` folder: the classifier (classifier.yml), the grip planner's
@@ -278,9 +358,9 @@ struct TrainedModels {
 
 using TrainingSettings = std::map<std::string, std::string>;
 
-/// What changes the training of the models for `world` (its seed, the object's yaw, the
-/// processing time and exposure, the calibration errors and judge made ideal, our additions
-/// switched off) with `trials` rated trials from `training_seed`; `classifier`: "turntable"
+/// What changes the training of the models for `world` (its seed, the objects the grip planner
+/// was trained on, the object's yaw, the processing time and exposure, the calibration errors and
+/// judge made ideal, our additions switched off) with `trials` rated trials from `training_seed`; `classifier`: "turntable"
 /// (trained on the sim's turntable) or the file it was loaded from.
 inline TrainingSettings training_settings(const as::sim::WorldParameters& world, int trials,
                                           std::uint64_t training_seed, const WorldOptions& options,
@@ -296,6 +376,7 @@ inline TrainingSettings training_settings(const as::sim::WorldParameters& world,
           {"world_seed", std::to_string(world.seed)},
           {"training_seed", std::to_string(training_seed)},
           {"trials", std::to_string(trials)},
+          {"objects", joined(options.object_names)},
           {"object_yaw_rad", as::core::yaml_number(world.object_pose.yaw_rad)},
           {"processing_s", as::core::yaml_number(world.robot.processing_s)},
           {"exposure_s", as::core::yaml_number(world.render.exposure_s)},

@@ -3,7 +3,7 @@
 // then runs one complete gripping run (the paper's Fig. 6) and reports it: progress while it
 // runs, a summary at the end, and a report folder with pictures (--out).
 //
-//   grip_demo [--seed N] [--start x,y,yaw_deg] [--object-yaw-deg D] [--fixed-zoom]
+//   grip_demo [--seed N] [--object bottle|can|flask] [--start x,y,yaw_deg] [--object-yaw-deg D] [--fixed-zoom]
 //             [--trials N] [--models DIR] [--out DIR] [--trace] [--processing-s S]
 //             [--ideal head,lens,time,light,operator,judge,bodies] [--without confirm,height,...|all]
 #include <algorithm>
@@ -63,8 +63,10 @@ int run(int argc, char** argv) {
       models, demo::training_settings(world, trials, seed + 100, options),
       [&](as::classify::WaveletPoseClassifier& c) {
         const std::size_t views = demo::train_classifier(c, world, parameters, without);
-        std::printf("classifier: trained on %zu turntable views (every 10 degrees, 3 turns of the table, 2 gains)\n",
-                    views);
+        const as::sim::TurntableTraining turntable;
+        std::printf("classifier: trained on %zu turntable views (%zu objects, every 10 degrees, %zu turns of the table, "
+                    "%zu gains)\n",
+                    views, as::sim::object_catalogue().size(), turntable.table_yaws_deg.size(), turntable.gains.size());
       },
       [&](const as::classify::WaveletPoseClassifier& c) {
         std::printf("grip planner: training, %d trials rated by the oracle\n", trials);
@@ -100,8 +102,9 @@ int run(int argc, char** argv) {
   const auto truth = robot.world().truth();
   recorder.finish(report);
   const double wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
-  demo::print_summary(report, truth, recorder, wall_s);
-  demo::write_summary_json(out, report, truth, recorder, wall_s);
+  const auto& object = robot.world().parameters().object;
+  demo::print_summary(report, truth, object, recorder, wall_s);
+  demo::write_summary_json(out, report, truth, object, recorder, wall_s);
   std::printf("report folder: %s\n", out.c_str());
   return report.success ? program::success : program::run_failed;
 }

@@ -48,6 +48,7 @@ std::uint64_t mix(std::uint64_t x) {
 
 struct Experiment {
   int series = 0, run = 0, attempt = 0;
+  std::size_t object = 0;  // into the experiment's objects
   bool zoom_planning = false;
   as::hw::Pose2 start;
   double object_yaw_rad = 0.0;
@@ -57,6 +58,7 @@ struct Experiment {
 struct Outcome {
   Experiment experiment;
   bool success = false, lost = false, early_loss = false, grip_attempted = false, knocked_over = false;
+  int classified_class = -1;  // -1: not classified
   std::string failure;
   Phase lost_in = Phase::select_target;
   double true_distance_m = not_measured, measured_distance_m = not_measured;
@@ -75,9 +77,13 @@ as::hw::Pose2 series_start(std::uint64_t seed, int series) {
   return {d * std::cos(a), d * std::sin(a), as::core::wrap_pi(a + as::core::pi<double>) + turn(rng)};
 }
 
-Experiment make_experiment(std::uint64_t seed, int series, int run, int attempt, int series_count) {
+// The object of a series: the objects in turn, in each half alike (the fixed-zoom series and the
+// zoom-planning ones see every object equally often).
+Experiment make_experiment(std::uint64_t seed, int series, int run, int attempt, int series_count,
+                           std::size_t objects) {
   Experiment e;
   e.series = series;
+  e.object = std::size_t(series % (series_count / 2)) % objects;
   e.run = run;
   e.attempt = attempt;
   e.zoom_planning = series >= series_count / 2;
@@ -103,8 +109,10 @@ double nearest_grip_error(double pose_rad, const std::vector<double>& grip_poses
 
 Outcome run_experiment(const Experiment& e, const as::classify::PoseClassifier& classifier,
                        const as::grip::GripPolicy<double>& policy, const as::sim::WorldParameters& base_world,
-                       const demo::IdealParts& ideal, const demo::Without& without) {
+                       const std::vector<as::sim::ObjectParameters>& objects, const demo::IdealParts& ideal,
+                       const demo::Without& without) {
   as::sim::WorldParameters world = base_world;
+  world.object = objects[e.object];
   world.seed = e.seed;
   world.robot_start = e.start;
   world.object_pose = {0.0, 0.0, e.object_yaw_rad};
@@ -135,7 +143,11 @@ Outcome run_experiment(const Experiment& e, const as::classify::PoseClassifier& 
     }
     if (previous == Phase::classify && r.phase != Phase::classify && r.phase != Phase::failed) {
       const auto& report = task.report();
-      out.pose_error_deg = as::core::rad_to_deg(as::core::wrap_pi(report.classified_pose_rad - t.gripper_pose_rad));
+      // Up to the object's symmetry: a turn it looks alike after is no error.
+      const int symmetry = world.object.symmetry;
+      out.pose_error_deg = as::core::rad_to_deg(
+          as::core::wrap_pi(symmetry * (report.classified_pose_rad - t.gripper_pose_rad)) / symmetry);
+      out.classified_class = report.object_class;
     }
     if (r.phase == Phase::grip && previous != Phase::grip) {
       out.grip_attempted = true;
@@ -171,18 +183,32 @@ Outcome run_experiment(const Experiment& e, const as::classify::PoseClassifier& 
   return out;
 }
 
+const char* label_name(as::sim::LabelDesign design) {
+  switch (design) {
+    case as::sim::LabelDesign::banded: return "banded";
+    case as::sim::LabelDesign::plain: return "plain";
+    case as::sim::LabelDesign::printed: break;
+  }
+  return "printed";
+}
+
 // Every parameter of the simulated world the experiments ran in (the seed, start and object
-// yaw are per run), of its operator and of its judge: the JSON's `world` object.
-void write_world(cv::FileStorage& fs, const as::sim::WorldParameters& w, const as::sim::OperatorParameters& o,
+// yaw are per run, the object per series), of its operator and of its judge: the JSON's `world`
+// object.
+void write_world(cv::FileStorage& fs, const as::sim::WorldParameters& w,
+                 const std::vector<as::sim::ObjectParameters>& objects, const as::sim::OperatorParameters& o,
                  const as::sim::RatingOracleParameters& judge) {
   const auto deg = [](double rad) { return as::core::rad_to_deg(rad); };
-  const auto& b = w.object;
   fs << "world" << "{";
-  fs << "object" << "{" << "semi_axis_x_m" << b.semi_axis_x_m << "semi_axis_y_m" << b.semi_axis_y_m << "height_m"
-     << b.height_m << "stand_height_m" << b.stand_height_m << "stand_radius_m" << b.stand_radius_m << "grip_poses_deg"
-     << "[";
-  for (const double g : b.grip_poses_rad) fs << deg(g);
-  fs << "]" << "grip_acceptance_deg" << deg(b.grip_acceptance_rad) << "texture_seed" << int(b.texture_seed) << "}";
+  fs << "objects" << "[";
+  for (const auto& b : objects) {
+    fs << "{" << "name" << b.name << "class" << b.object_class << "label" << label_name(b.label) << "semi_axis_x_m"
+       << b.semi_axis_x_m << "semi_axis_y_m" << b.semi_axis_y_m << "height_m" << b.height_m << "stand_height_m"
+       << b.stand_height_m << "stand_radius_m" << b.stand_radius_m << "grip_poses_deg" << "[";
+    for (const double g : b.grip_poses_rad) fs << deg(g);
+    fs << "]" << "grip_acceptance_deg" << deg(b.grip_acceptance_rad) << "texture_seed" << int(b.texture_seed) << "}";
+  }
+  fs << "]";
   const auto& r = w.robot;
   fs << "robot" << "{" << "max_speed_m_s" << r.max_speed_m_s << "max_omega_deg_s" << deg(r.max_omega_rad_s)
      << "max_acceleration_m_s2" << r.max_acceleration_m_s2 << "max_angular_acceleration_deg_s2"
@@ -332,17 +358,18 @@ int run(int argc, char** argv) {
       ->check(CLI::Range(1, 100));
   app.add_option("--seed", seed, "random seed of everything");
   app.add_option("--threads", threads, "experiments run in parallel")->check(CLI::Range(1, 64));
-  app.add_option("--trials", trials, "grip-training trials (section 3.1)")->check(CLI::Range(4, 400));
+  app.add_option("--trials", trials, "grip-training trials per object (section 3.1)")->check(CLI::Range(4, 400));
   app.add_option("--max-attempts", max_attempts, "an experiment lost early is repeated up to this many times in all")
       ->check(CLI::Range(1, 10));
   app.add_option("--models", models, "folder to load the trained models from, or to save them to");
   app.add_option("--json", json, "write the figures as JSON");
   app.add_option("--out", out, "folder for experiments.csv and figure8.png");
   demo::WorldOptions options;
-  options.add_to(app);
+  options.add_to(app, true);
   if (const auto status = program::parse(app, argc, argv)) return *status;
   const auto ideal = options.ideal();
   const auto without = options.without();
+  const auto objects = options.objects();
   const auto wall_start = std::chrono::steady_clock::now();
 
   // Training (section 3.1), once for all experiments.
@@ -355,8 +382,8 @@ int run(int argc, char** argv) {
       models, demo::training_settings(world, trials, seed + 100, options),
       [&](as::classify::WaveletPoseClassifier& c) { demo::train_classifier(c, world, parameters, without); },
       [&](const as::classify::WaveletPoseClassifier& c) {
-        return demo::train_grip(world, c, trials, seed + 100, false, false, ideal.judge_parameters(), ideal.click,
-                                without);
+        return demo::train_grip_objects(world, objects, c, trials, seed + 100, threads, ideal.judge_parameters(),
+                                        ideal.click, without);
       });
   const auto& classifier = trained.classifier;
   const auto& learner = trained.learner;
@@ -372,13 +399,14 @@ int run(int argc, char** argv) {
     for (int i = next++; i < int(slots.size()); i = next++) {
       const int s = i / per_series, r = i % per_series;
       for (int attempt = 0; attempt < max_attempts; ++attempt) {
-        auto o = run_experiment(make_experiment(seed, s, r, attempt, series), classifier, policy,
-                                experiment_world, ideal, without);
+        auto o = run_experiment(make_experiment(seed, s, r, attempt, series, objects.size()), classifier, policy,
+                                experiment_world, objects, ideal, without);
         const bool repeat = o.early_loss;
         {
           std::lock_guard<std::mutex> lock(print);
-          std::printf("series %2d run %2d%s %-13s %s  pose err %6.1f  grip err %6.1f deg  grip pos %5.1f mm  (%d frames)\n",
-                      s + 1, r + 1, attempt > 0 ? "'" : " ", o.experiment.zoom_planning ? "zoom planning" : "fixed zoom",
+          std::printf("series %2d run %2d%s %-6s %-13s %s  pose err %6.1f  grip err %6.1f deg  grip pos %5.1f mm  (%d frames)\n",
+                      s + 1, r + 1, attempt > 0 ? "'" : " ", objects[o.experiment.object].name.c_str(),
+                      o.experiment.zoom_planning ? "zoom planning" : "fixed zoom",
                       o.success ? "gripped " : (o.early_loss ? "lost early" : "failed  "), o.pose_error_deg,
                       o.grip_angle_error_deg, o.grip_position_mm, o.frames);
           if (!o.success) std::printf("    %s%s\n", o.failure.c_str(), o.knocked_over ? " (knocked the object over)" : "");
@@ -398,7 +426,7 @@ int run(int argc, char** argv) {
 
   // The figures.
   int fixed = 0, planned = 0, early_fixed = 0, early_planned = 0, late = 0, attempts = 0, within = 0, gripped = 0,
-      knocked = 0;
+      knocked = 0, classified = 0, class_correct = 0;
   std::vector<double> pose, planning, grip_angle, grip_position, distance_error;
   double se_fixed = 0.0, se_planned = 0.0;
   int n_fixed = 0, n_planned = 0;
@@ -408,6 +436,10 @@ int run(int argc, char** argv) {
     if (o.lost && !o.early_loss) ++late;
     if (o.success) ++gripped;
     if (o.knocked_over) ++knocked;
+    if (o.classified_class >= 0) {
+      ++classified;
+      if (o.classified_class == objects[o.experiment.object].object_class) ++class_correct;
+    }
     if (o.experiment.zoom_planning) {
       se_planned += o.squared_position_error_m2, n_planned += o.position_frames;
     } else {
@@ -415,7 +447,7 @@ int run(int argc, char** argv) {
     }
     if (std::isfinite(o.grip_angle_error_deg)) {
       ++attempts;
-      if (std::abs(o.grip_angle_error_deg) <= 20.0) ++within;
+      if (std::abs(o.grip_angle_error_deg) <= as::core::rad_to_deg(objects[o.experiment.object].grip_acceptance_rad)) ++within;
     }
     pose.push_back(o.pose_error_deg);
     planning.push_back(o.planning_error_deg);
@@ -438,6 +470,7 @@ int run(int argc, char** argv) {
   std::printf("%-44s %3d of %-15d %s\n", "tracking lost late", late, experiments, "10 of 133");
   std::printf("%-44s %3d of %-15d %s\n", "final orientation within the grip limits", within, attempts, "105 of 120");
   std::printf("%-44s %3d of %-15d %s\n", "gripped and placed", gripped, experiments, "-");
+  std::printf("%-44s %3d of %-15d %s\n", "object class classified correctly", class_correct, classified, "-");
   std::printf("%-44s %4.1f / %4.1f / %-9.1f %s\n", "pose classification error p50/p75/p90, deg", p(pose, 0.5),
               p(pose, 0.75), p(pose, 0.9), "7 / 12.5 / 18.7");
   std::printf("%-44s %5.2f / %-13.2f %s\n", "grip planning error mean / sd, deg", planning_stats.mean, planning_stats.sd,
@@ -451,6 +484,34 @@ int run(int argc, char** argv) {
   std::printf("%-44s %.4f / %-12.4f %s\n", "3-D position RMS before classification, m", rms_fixed, rms_planned,
               "up to 42 % lower with zoom");
   std::printf("    (fixed zoom / zoom planning)\n");
+  // Per object: its runs, grips, grips within its limits, pose error.
+  struct ObjectFigures {
+    int runs = 0, gripped = 0, attempts = 0, within = 0, class_correct = 0, classified = 0;
+    std::vector<double> pose;
+  };
+  std::vector<ObjectFigures> per_object(objects.size());
+  for (const auto& o : all) {
+    auto& f = per_object[o.experiment.object];
+    const auto& object = objects[o.experiment.object];
+    ++f.runs;
+    if (o.success) ++f.gripped;
+    if (std::isfinite(o.grip_angle_error_deg)) {
+      ++f.attempts;
+      if (std::abs(o.grip_angle_error_deg) <= as::core::rad_to_deg(object.grip_acceptance_rad)) ++f.within;
+    }
+    if (o.classified_class >= 0) {
+      ++f.classified;
+      if (o.classified_class == object.object_class) ++f.class_correct;
+    }
+    f.pose.push_back(o.pose_error_deg);
+  }
+  std::printf("per object: runs, gripped, orientation within its grip limits, class right, pose error p50 deg\n");
+  for (std::size_t k = 0; k < objects.size(); ++k) {
+    const auto& f = per_object[k];
+    std::printf("  %-8s %3d runs  %3d gripped  %3d of %3d within +-%.0f deg  class %3d of %3d  pose %5.1f\n",
+                objects[k].name.c_str(), f.runs, f.gripped, f.within, f.attempts,
+                as::core::rad_to_deg(objects[k].grip_acceptance_rad), f.class_correct, f.classified, p(f.pose, 0.5));
+  }
   std::printf("distance estimation error by ground-truth distance:\n");
   for (double lo = 1.0; lo < 3.5; lo += 0.5) {
     std::vector<double> bin;
@@ -484,6 +545,16 @@ int run(int argc, char** argv) {
     write_count(fs, "grip_within_limits", within, attempts);
     write_count(fs, "gripped", gripped, experiments);
     write_count(fs, "knocked_over", knocked, experiments);
+    write_count(fs, "class_correct", class_correct, classified);
+    fs << "per_object" << "[";
+    for (std::size_t k = 0; k < objects.size(); ++k) {
+      const auto& f = per_object[k];
+      fs << "{" << "name" << objects[k].name << "runs" << f.runs << "gripped" << f.gripped;
+      write_count(fs, "grip_within_limits", f.within, f.attempts);
+      write_count(fs, "class_correct", f.class_correct, f.classified);
+      fs << "pose_error_p50_deg" << p(f.pose, 0.5) << "}";
+    }
+    fs << "]";
     fs << "pose_error_deg" << "{" << "p50" << p(pose, 0.5) << "p75" << p(pose, 0.75) << "p90" << p(pose, 0.9) << "}";
     fs << "planning_error_deg" << "{" << "mean" << planning_stats.mean << "sd" << planning_stats.sd << "}";
     fs << "grip_angle_error_deg" << "{" << "p50" << p(grip_angle, 0.5) << "p75" << p(grip_angle, 0.75) << "p90"
@@ -494,19 +565,20 @@ int run(int argc, char** argv) {
     fs << "training_s" << training_s << "wall_s" << wall_s;
     auto zoomed = parameters;
     zoomed.vision.zoom_planning = true;
-    write_world(fs, world, demo::operator_parameters(zoomed, ideal.click), ideal.judge_parameters());
+    write_world(fs, world, objects, demo::operator_parameters(zoomed, ideal.click), ideal.judge_parameters());
     fs.release();
     std::printf("figures written to %s\n", json.c_str());
   }
   if (!out.empty()) {
     fs::create_directories(out);
     std::ofstream csv(out + "/experiments.csv");
-    csv << "series,run,attempt,zoom_planning,start_x_m,start_y_m,start_yaw_deg,object_yaw_deg,success,early_loss,"
+    csv << "series,run,attempt,object,classified_class,zoom_planning,start_x_m,start_y_m,start_yaw_deg,object_yaw_deg,success,early_loss,"
            "late_loss,lost_in,true_distance_m,measured_distance_m,pose_error_deg,planning_error_deg,"
            "grip_angle_error_deg,grip_position_mm,knocked_over,frames,failure\n";
     for (const auto& o : all) {
       const auto& e = o.experiment;
-      csv << e.series + 1 << ',' << e.run + 1 << ',' << e.attempt << ',' << int(e.zoom_planning) << ',' << e.start.x_m
+      csv << e.series + 1 << ',' << e.run + 1 << ',' << e.attempt << ',' << objects[e.object].name << ','
+          << o.classified_class << ',' << int(e.zoom_planning) << ',' << e.start.x_m
           << ',' << e.start.y_m << ',' << as::core::rad_to_deg(e.start.yaw_rad) << ','
           << as::core::rad_to_deg(e.object_yaw_rad) << ',' << int(o.success) << ',' << int(o.early_loss) << ','
           << int(o.lost && !o.early_loss) << ',' << (o.lost ? as::task::to_string(o.lost_in) : "") << ','

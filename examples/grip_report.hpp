@@ -219,7 +219,7 @@ class RunRecorder {
 };
 
 inline void print_summary(const as::task::TaskReport& report, const as::sim::GroundTruth& truth,
-                          const RunRecorder& recorder, double wall_s) {
+                          const as::sim::ObjectParameters& object, const RunRecorder& recorder, double wall_s) {
   std::printf("\n== summary ==\n%s after %d frames (%.1f s simulated, %.1f s wall)\n",
               report.success ? "SUCCESS: the object was gripped and placed" : ("FAILED: " + report.failure_message()).c_str(),
               report.frames, recorder.rows().empty() ? 0.0 : recorder.rows().back().record.stamp.seconds(), wall_s);
@@ -234,17 +234,19 @@ inline void print_summary(const as::task::TaskReport& report, const as::sim::Gro
     std::printf("target not lost\n");
   }
   if (std::isfinite(report.classified_pose_rad)) {
-    std::printf("classified pose %.1f deg (class %d, confidence %.2f)\n", as::core::rad_to_deg(report.classified_pose_rad),
-                report.object_class, report.classification.best().confidence);
+    std::printf("classified pose %.1f deg (class %d, confidence %.2f; the object is the %s, class %d)\n",
+                as::core::rad_to_deg(report.classified_pose_rad), report.object_class,
+                report.classification.best().confidence, object.name.c_str(), object.object_class);
   }
   if (std::isfinite(report.planned_action_rad)) {
     std::printf("planned move around the object %.1f deg, moved %.1f deg\n",
                 as::core::rad_to_deg(as::core::wrap_pi(report.planned_action_rad)),
                 -as::core::rad_to_deg(report.circled_rad));
   }
-  std::printf("final grip angle error (truth) %.1f deg (acceptable within 20); the object's axis %.1f mm inside the "
+  std::printf("final grip angle error (truth) %.1f deg (acceptable within %.0f); the object's axis %.1f mm inside the "
               "gripper's mouth (truth)\n",
-              as::core::rad_to_deg(truth.grip_angle_error_rad), 1000.0 * truth.grip_position_m);
+              as::core::rad_to_deg(truth.grip_angle_error_rad), as::core::rad_to_deg(object.grip_acceptance_rad),
+              1000.0 * truth.grip_position_m);
   if (report.gripper.holding || std::isfinite(report.gripper.grip_position_m)) {
     std::printf("grip position %.1f mm (ideal 80 mm)\n", 1000.0 * report.gripper.grip_position_m);
   }
@@ -258,7 +260,8 @@ inline void print_summary(const as::task::TaskReport& report, const as::sim::Gro
 // summary.json in the report folder: the figures print_summary prints, for scripts (numbers in
 // degrees, millimetres and seconds; null where the run has none).
 inline void write_summary_json(const std::string& folder, const as::task::TaskReport& report,
-                               const as::sim::GroundTruth& truth, const RunRecorder& recorder, double wall_s) {
+                               const as::sim::GroundTruth& truth, const as::sim::ObjectParameters& object,
+                               const RunRecorder& recorder, double wall_s) {
   const auto number = [](double v) {
     if (!std::isfinite(v)) return std::string("null");
     char text[32];
@@ -288,7 +291,8 @@ inline void write_summary_json(const std::string& folder, const as::task::TaskRe
   out << "],\n  \"target_lost_in\": "
       << (report.target_lost() ? quoted(as::task::to_string(report.failure->phase)) : "null")
       << ",\n  \"classified_pose_deg\": " << number(deg(report.classified_pose_rad))
-      << ",\n  \"object_class\": " << report.object_class
+      << ",\n  \"object_class\": " << report.object_class << ",\n  \"object\": " << quoted(object.name)
+      << ",\n  \"true_class\": " << object.object_class
       << ",\n  \"planned_move_deg\": " << number(deg(as::core::wrap_pi(report.planned_action_rad)))
       << ",\n  \"moved_deg\": " << number(-deg(report.circled_rad))
       << ",\n  \"grip_angle_error_deg\": " << number(deg(truth.grip_angle_error_rad))

@@ -4,7 +4,7 @@
 // sample file (grip/sample_file.hpp), and with --models DIR as the models grip_demo --models DIR
 // loads.
 //
-//   train_grip [--seed N] [--trials N] [--object-yaw-deg D] [--classifier FILE] [--out FILE]
+//   train_grip [--seed N] [--object bottle|can|flask] [--trials N] [--object-yaw-deg D] [--classifier FILE] [--out FILE]
 //              [--models DIR] [--trace]
 //              [--processing-s S] [--ideal head,lens,time,light,operator,judge,bodies] [--without confirm,height,...|all]
 //

@@ -96,7 +96,7 @@ if(ACTIVESENSE_UNIT_TESTS)
 
   if(TARGET activesense_sim)
     activesense_add_test_module(sim SLOW sim/test_calibration_error.cpp sim/test_devices.cpp sim/test_lighting.cpp sim/test_operator.cpp sim/test_rating_oracle.cpp sim/test_timing.cpp
-                                sim/test_robot_body.cpp sim/test_turntable_training.cpp sim/test_world.cpp)
+                                sim/test_robot_body.cpp sim/test_object_catalogue.cpp sim/test_turntable_training.cpp sim/test_world.cpp)
     target_link_libraries(test_sim PRIVATE activesense_sim)
   endif()
   if(TARGET activesense_sim)

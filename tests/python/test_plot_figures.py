@@ -11,8 +11,8 @@ spec = importlib.util.spec_from_file_location(
 plot_figures = importlib.util.module_from_spec(spec)
 spec.loader.exec_module(plot_figures)
 
-EXPERIMENT_COLUMNS = ("series,run,attempt,zoom_planning,start_x_m,start_y_m,start_yaw_deg,object_yaw_deg,success,"
-                      "early_loss,late_loss,lost_in,true_distance_m,measured_distance_m,pose_error_deg,"
+EXPERIMENT_COLUMNS = ("series,run,attempt,object,classified_class,zoom_planning,start_x_m,start_y_m,start_yaw_deg,"
+                      "object_yaw_deg,success,early_loss,late_loss,lost_in,true_distance_m,measured_distance_m,pose_error_deg,"
                       "planning_error_deg,grip_angle_error_deg,grip_position_mm,knocked_over,frames,failure").split(",")
 FRAME_COLUMNS = ("t_s,phase,target,est_x_m,est_y_m,est_z_m,true_x_m,true_y_m,true_z_m,error_mm,sd_mm,distance_est_m,"
                  "distance_true_m,focal_left_px,focal_right_px,robot_x_m,robot_y_m,robot_yaw_deg,zoom_bound").split(",")

@@ -70,6 +70,26 @@ def test_the_stand_stops_the_base_and_a_fast_contact_knocks_the_object_over():
     assert robot.truth().robot.y_m > 0.0
 
 
+def test_the_catalogue_objects_stand_in_the_world_and_on_the_turntable_as_their_classes():
+    names = [o.name for o in sim.object_catalogue()]
+    assert names == ["bottle", "can", "flask"]
+    assert [o.object_class for o in sim.object_catalogue()] == [1, 2, 3]
+    can = sim.object_named("can")
+    assert can.label == sim.LabelDesign.banded and can.height_m == pytest.approx(0.12)
+    with pytest.raises(InvalidArgument, match="bottle, can, flask"):
+        sim.object_named("cup")
+    world = sim.WorldParameters(object=can)
+    assert world.object.name == "can" and sim.WorldParameters().object.name == "bottle"
+    sim.SimRobot(world)  # the can stands on the stand
+    views = sim.turntable_views(world, sim.TurntableTraining(step_deg=180, table_yaws_deg=[0.0], gains=[1.0],
+                                                             objects=[sim.object_named("flask"), can]))
+    assert [v.object_class for v in views] == [3, 3, 2, 2]
+    # A can of class 3 beside the flask: two objects the classifier could not tell apart.
+    can.object_class = 3
+    with pytest.raises(InvalidArgument, match="distinct classes"):
+        sim.TurntableTraining(objects=[sim.object_named("flask"), can]).validate()
+
+
 @pytest.fixture(scope="module")
 def trained():
     """A classifier from coarse turntable views and a policy from a few made-up trials: enough to

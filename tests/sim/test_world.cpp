@@ -6,6 +6,7 @@
 
 #include "activesense/geometry/projection.hpp"
 #include "activesense/sim/devices.hpp"
+#include "activesense/sim/object_catalogue.hpp"
 #include "activesense/task/base_controllers.hpp"
 
 namespace as = activesense;
@@ -166,8 +167,10 @@ TEST_CASE("sim: the rendered image holds the object where the camera looks, with
 }
 
 TEST_CASE("sim: the gripper holds the object only from the grippable directions") {
-  const auto grip_from = [](double gripper_pose_deg, double intrusion_m) {
+  const auto grip_from = [](double gripper_pose_deg, double intrusion_m,
+                            const as::sim::ObjectParameters& object = as::sim::bottle()) {
     as::sim::WorldParameters p = quiet_world();
+    p.object = object;
     p.robot.slip_sd = 0.0;
     p.robot.motion_noise_sd = 0.0;
     // The base faces the object with the object's axis `intrusion_m` inside the gripper's mouth.
@@ -192,6 +195,14 @@ TEST_CASE("sim: the gripper holds the object only from the grippable directions"
   CHECK_FALSE(grip_from(180.0, 0.08));
   CHECK_FALSE(grip_from(90.0, 0.01));  // not far enough inside
   CHECK_FALSE(grip_from(90.0, 0.20));  // behind the palm: the base would have hit the object
+  // Each object from its own directions: the can across its narrower y axis within +-30 degrees,
+  // the flask across its narrow x axis within +-15.
+  CHECK(grip_from(0.0, 0.08, as::sim::can()));
+  CHECK(grip_from(180.0 + 29.0, 0.08, as::sim::can()));
+  CHECK_FALSE(grip_from(31.0, 0.08, as::sim::can()));
+  CHECK_FALSE(grip_from(90.0, 0.08, as::sim::can()));
+  CHECK(grip_from(270.0 + 14.0, 0.08, as::sim::flask()));
+  CHECK_FALSE(grip_from(90.0 + 16.0, 0.08, as::sim::flask()));
 }
 
 TEST_CASE("sim: lift, back off and lower put the held object on the floor") {

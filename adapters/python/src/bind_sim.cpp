@@ -22,6 +22,7 @@
 #include "activesense/hw/status.hpp"
 #include "activesense/hw/stereo_rig.hpp"
 #include "activesense/sim/devices.hpp"
+#include "activesense/sim/object_catalogue.hpp"
 #include "activesense/sim/operator.hpp"
 #include "activesense/sim/rating_oracle.hpp"
 #include "activesense/sim/turntable_training.hpp"
@@ -122,6 +123,27 @@ void bind_hw(py::module_& m) {
 
 void bind_simulation(py::module_& m) {
   using namespace sim;
+  py::enum_<LabelDesign>(m, "LabelDesign", "What is printed around the object's side.")
+      .value("printed", LabelDesign::printed)
+      .value("banded", LabelDesign::banded)
+      .value("plain", LabelDesign::plain);
+  py::class_<ObjectParameters>(m, "ObjectParameters",
+                               "The object on the stand: its class, shape, label and grippable poses; "
+                               "ObjectParameters(field=value, ...), or sim.object_named(name).")
+      .def(keyword_init<ObjectParameters>())
+      .def_readwrite("name", &ObjectParameters::name)
+      .def_readwrite("object_class", &ObjectParameters::object_class, "the class the classifier learns it as")
+      .def_readwrite("semi_axis_x_m", &ObjectParameters::semi_axis_x_m)
+      .def_readwrite("semi_axis_y_m", &ObjectParameters::semi_axis_y_m)
+      .def_readwrite("height_m", &ObjectParameters::height_m)
+      .def_readwrite("stand_height_m", &ObjectParameters::stand_height_m)
+      .def_readwrite("grip_poses_rad", &ObjectParameters::grip_poses_rad)
+      .def_readwrite("grip_acceptance_rad", &ObjectParameters::grip_acceptance_rad)
+      .def_readwrite("symmetry", &ObjectParameters::symmetry, "it looks alike after every turn of 2 pi / symmetry")
+      .def_readwrite("label", &ObjectParameters::label)
+      .def("validate", &ObjectParameters::validate);
+  m.def("object_catalogue", &object_catalogue, "The world's objects (bottle, can, flask), in class order.");
+  m.def("object_named", &object_named, py::arg("name"), "The catalogue's object of that name.");
   py::class_<WorldParameters>(m, "WorldParameters",
                               "The simulated world: seed, the base's start pose and the object's pose (the object, "
                               "robot and rendering keep their defaults); WorldParameters(field=value, ...).")
@@ -129,6 +151,7 @@ void bind_simulation(py::module_& m) {
       .def_readwrite("seed", &WorldParameters::seed)
       .def_readwrite("robot_start", &WorldParameters::robot_start, "the base's pose in the world at t = 0 (hw.Pose2)")
       .def_readwrite("object_pose", &WorldParameters::object_pose, "the object's axis and yaw in the world (hw.Pose2)")
+      .def_readwrite("object", &WorldParameters::object, "the object on the stand (sim.ObjectParameters)")
       .def_property(
           "ideal_light",
           [](const WorldParameters& w) {
@@ -250,9 +273,12 @@ void bind_simulation(py::module_& m) {
       .def_readwrite("region_px", &TurntableTraining::region_px, "the square region kept, pixels")
       .def_readwrite("table_yaws_deg", &TurntableTraining::table_yaws_deg, "the turntable's places (backgrounds)")
       .def_readwrite("gains", &TurntableTraining::gains, "lighting gains per view")
+      .def_readwrite("objects", &TurntableTraining::objects,
+                     "the objects put on the table, each as its class (empty: the world's object)")
       .def("validate", &TurntableTraining::validate);
   m.def("turntable_views", &turntable_views, py::arg("world_parameters"), py::arg("training") = TurntableTraining{},
-        py::call_guard<py::gil_scoped_release>(), "The object's turntable views (classify.TrainingView, class 1).");
+        py::call_guard<py::gil_scoped_release>(),
+        "The turntable views of the training's objects (or the world's), classify.TrainingView with their classes.");
 
   py::class_<OperatorParameters>(m, "OperatorParameters",
                                  "The simulated operator who points the head and marks the target; "

@@ -117,8 +117,8 @@ class SimBridge {
                    t.zoom_right_joint, g.jaw, g.lift};
     as::hw::HeadState head;
     robot_.head().read_state(head, at_frame, 10ms);
-    const double jaw = gripper.closed ? (gripper.holding ? 2.0 * robot_.world().parameters().object.semi_axis_x_m : g.jaw_closed)
-                                      : g.jaw_open;
+    const double jaw =
+        gripper.closed ? (gripper.holding ? 2.0 * robot_.world().jaw_half_gap_m() : g.jaw_closed) : g.jaw_open;
     joints.position = {frame.joints.tilt_rad, frame.joints.vergence_left_rad, frame.joints.vergence_right_rad,
                        frame.left_lens.position, frame.right_lens.position, jaw,
                        gripper.lifted ? g.lift_up : g.lift_down};

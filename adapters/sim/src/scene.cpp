@@ -4,6 +4,7 @@
 #include <array>
 #include <cmath>
 #include <limits>
+#include <vector>
 
 #include <opencv2/imgproc.hpp>
 
@@ -85,10 +86,10 @@ cv::Mat multiscale_noise(cv::Size size, cv::RNG& rng, double mean, double sd, st
   return out;
 }
 
-// The label printed around the object: a light textured ground with a large dark disc on one
-// side, lines of "text" on another and a bar code on a third, so that every rotation looks
-// different.
-cv::Mat make_label(cv::RNG& rng) {
+// The labels printed around the object (LabelDesign), 512 x 256 texels once round the side.
+// `printed`: a light textured ground with a large dark disc on one side, lines of "text" on
+// another and a bar code on a third, so that every rotation looks different.
+cv::Mat printed_label(cv::RNG& rng) {
   cv::Mat label = multiscale_noise({512, 256}, rng, 170.0, 18.0, {32, 8});
   cv::circle(label, {64, 120}, 52, cv::Scalar(40), cv::FILLED, cv::LINE_AA);
   cv::circle(label, {64, 120}, 22, cv::Scalar(210), cv::FILLED, cv::LINE_AA);
@@ -107,6 +108,46 @@ cv::Mat make_label(cv::RNG& rng) {
   cv::rectangle(label, cv::Rect(0, 238, 512, 18), cv::Scalar(90), cv::FILLED);
   cv::GaussianBlur(label, label, cv::Size(0, 0), 1.2);
   return label;
+}
+
+// `banded`: a dark ground with a light band all round and, on the band, a word, a disc and a
+// zigzag at different places round the side (a can's print).
+cv::Mat banded_label(cv::RNG& rng) {
+  cv::Mat label = multiscale_noise({512, 256}, rng, 80.0, 14.0, {32, 8});
+  cv::rectangle(label, cv::Rect(0, 80, 512, 96), cv::Scalar(215), cv::FILLED);
+  cv::putText(label, "Fizz", {20, 150}, cv::FONT_HERSHEY_DUPLEX, 1.9, cv::Scalar(35), 4, cv::LINE_AA);
+  cv::circle(label, {290, 128}, 38, cv::Scalar(50), cv::FILLED, cv::LINE_AA);
+  std::vector<cv::Point> zigzag;
+  for (int x = 360; x <= 490; x += 13) zigzag.emplace_back(x, (x / 13) % 2 == 0 ? 95 : 160);
+  cv::polylines(label, zigzag, false, cv::Scalar(30), 5, cv::LINE_AA);
+  cv::GaussianBlur(label, label, cv::Size(0, 0), 1.2);
+  return label;
+}
+
+// `plain`: little texture, a matte light ground (grey levels sd 6, like card), a faint ring
+// (30 grey levels darker) and a darker band all round near the top; one half of the way round
+// drawn twice, so that it looks the same after a half turn.
+cv::Mat plain_label(cv::RNG& rng) {
+  cv::Mat half = multiscale_noise({256, 256}, rng, 175.0, 6.0, {32, 8});
+  cv::circle(half, {128, 128}, 22, cv::Scalar(145), 4, cv::LINE_AA);
+  cv::rectangle(half, cv::Rect(0, 24, 256, 20), cv::Scalar(150), cv::FILLED);
+  // Blurred as the half turn it is (wrapped round), then twice round the side.
+  constexpr int pad = 8;
+  cv::Mat padded, blurred, label;
+  cv::copyMakeBorder(half, padded, 0, 0, pad, pad, cv::BORDER_WRAP);
+  cv::GaussianBlur(padded, blurred, cv::Size(0, 0), 1.2, 1.2, cv::BORDER_REPLICATE);
+  const cv::Mat middle = blurred(cv::Rect(pad, 0, 256, 256));
+  cv::hconcat(middle, middle, label);
+  return label;
+}
+
+cv::Mat make_label(LabelDesign design, cv::RNG& rng) {
+  switch (design) {
+    case LabelDesign::banded: return banded_label(rng);
+    case LabelDesign::plain: return plain_label(rng);
+    case LabelDesign::printed: break;
+  }
+  return printed_label(rng);
 }
 
 float bilinear(const cv::Mat& texture, double x, double y) {
@@ -182,6 +223,8 @@ Eigen::Vector2d WorldCamera::pixel(const Eigen::Vector3d& p) const {
 }
 
 void ObjectParameters::validate() const {
+  core::require(object_class >= 0, "object_class", object_class, "must not be negative");
+  core::require(symmetry >= 1, "symmetry", symmetry, "must be at least 1");
   core::require_positive("semi_axis_x_m", semi_axis_x_m);
   core::require_positive("semi_axis_y_m", semi_axis_y_m);
   core::require_positive("height_m", height_m);
@@ -208,7 +251,7 @@ Scene::Scene(const ObjectParameters& object, const LightingParameters& lighting)
   floor_ = multiscale_noise({floor_size, floor_size}, rng, 110.0, 30.0, {64, 16, 4});
   wall_ = multiscale_noise({wall_width, wall_height}, rng, 150.0, 35.0, {64, 16, 4});
   ceiling_ = multiscale_noise({ceiling_size, ceiling_size}, rng, 200.0, 10.0, {32});
-  label_ = make_label(rng);
+  label_ = make_label(object_.label, rng);
   // A source of irradiance e adds 255 specular e (n.h)^shininess: below half a grey level when
   // n.h is under the cutoff, for the brightest irradiance any source can bring the object (a lamp
   // at its least distance, the object's top up to 0.3 m below it; a window's and a camera light's

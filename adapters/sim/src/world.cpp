@@ -535,8 +535,8 @@ double World::closing_half_gap() const {
   const Eigen::Vector3d in_base = world_from_base().inverse() * scene_.object_centre();
   const double across = half_extent_along({scene_.object_xy(), o.semi_axis_x_m, o.semi_axis_y_m, scene_.object_yaw_rad()},
                                           pose_.yaw_rad + 0.5 * core::pi<double>);
-  const bool between = in_base.x() > r.gripper_palm_x_m - o.semi_axis_y_m &&
-                       in_base.x() < r.gripper_mouth_x_m + o.semi_axis_y_m &&
+  const double reach = std::max(o.semi_axis_x_m, o.semi_axis_y_m);
+  const bool between = in_base.x() > r.gripper_palm_x_m - reach && in_base.x() < r.gripper_mouth_x_m + reach &&
                        std::abs(in_base.y()) < body.jaw_open_half_gap_m;
   return between ? std::min(body.jaw_open_half_gap_m, 0.001 + across + std::abs(in_base.y()))
                  : body.jaw_closed_half_gap_m;

@@ -115,7 +115,8 @@ class StereoTargetTracker {
   const vision::HierarchicalTracker& tracker(geometry::Side side) const { return trackers_[index(side)]; }
   /// How far the tracked pair's right point lies below the left point's epipolar line at the
   /// right lens' focal length `right_fy_px` (row_offset()), smoothed over the stereo updates: the
-  /// calibration's vertical mismatch. Kept as an angle, so that it follows the zoom.
+  /// calibration's vertical mismatch. Kept as an angle, so that it follows the zoom; 0 while the row
+  /// check is off (match_max_row_offset_px infinite).
   double row_offset_px(double right_fy_px) const { return row_offset_rad_ * right_fy_px; }
 
   /// Starts on a frame with the target's region in each image; the initial position is
@@ -138,8 +139,11 @@ class StereoTargetTracker {
     p.block<3, 3>(6, 6) = Eigen::Matrix3d::Identity() * std::pow(parameters_.initial_acceleration_sd, 2);
     filter_ = estimation::TargetFilter<double>(x, p);
     trackers_ = std::move(trackers);
-    row_offset_rad_ = row_offset(cameras, trackers_[0].position(), trackers_[1].position()).value_or(0.0) /
-                      cameras.right.intrinsics.fy;
+    row_offset_rad_ = 0.0;
+    if (row_check()) {
+      row_offset_rad_ = row_offset(cameras, trackers_[0].position(), trackers_[1].position()).value_or(0.0) /
+                        cameras.right.intrinsics.fy;
+    }
     last_ = frame;
     stamp_ = frame.stamp;
     frames_without_update_ = 0;
@@ -272,7 +276,9 @@ class StereoTargetTracker {
                     .accepted();
       if (updated) {
         out.status = TargetStatus::stereo;
-        if (const auto offset = row_offset(cameras, out.tracks[0].position, out.tracks[1].position)) {
+        const auto offset = row_check() ? row_offset(cameras, out.tracks[0].position, out.tracks[1].position)
+                                        : std::nullopt;
+        if (offset) {
           row_offset_rad_ += parameters_.row_offset_smoothing * (*offset / cameras.right.intrinsics.fy - row_offset_rad_);
         }
       }
@@ -368,7 +374,7 @@ class StereoTargetTracker {
     // The patch's centre relative to its box, scaled, at the best place.
     const Eigen::Vector2d right_px = Eigen::Vector2d(match->top_left.x, match->top_left.y) +
                                      scale * (left_px - Eigen::Vector2d(patch_box.x, patch_box.y));
-    if (!std::isfinite(parameters_.match_max_row_offset_px)) return right_px;  // no row check
+    if (!row_check()) return right_px;
     const auto offset = row_offset(cameras, left_px, right_px);
     const double expected = row_offset_px(cameras.right.intrinsics.fy);
     if (!offset || !(std::abs(*offset - expected) <= parameters_.match_max_row_offset_px)) return std::nullopt;
@@ -378,9 +384,13 @@ class StereoTargetTracker {
   // The right pixel `right_px` moved by the tracked pair's row offset (row_offset_px()); as it
   // is without the row check.
   Eigen::Vector2d on_pair_rows(const geometry::StereoCameras<double>& cameras, const Eigen::Vector2d& right_px) const {
-    if (!std::isfinite(parameters_.match_max_row_offset_px)) return right_px;
+    if (!row_check()) return right_px;
     return right_px + Eigen::Vector2d(0.0, row_offset_px(cameras.right.intrinsics.fy));
   }
+
+  // Whether relocations check the right match's rows (match_max_row_offset_px finite); off, the
+  // pair's row offset is neither computed nor used.
+  bool row_check() const { return std::isfinite(parameters_.match_max_row_offset_px); }
 
   // How far `right_px` lies below the epipolar line of `left_px` in the right image (the line
   // through the right projections of the left ray's points at 0.8 and 1.25 times the depth the

@@ -1,13 +1,15 @@
 #pragma once
 /// \file
 /// The simulated scene (issue #8): a 10 m x 10 m room (floor, four walls and a ceiling with
-/// procedural textures), a stand on the floor, and on it a bottle-like object with an elliptical
-/// cross-section and a printed label, so that its appearance changes with its rotation and it
-/// can be gripped only from two directions 180 degrees apart. World frame: z up, origin on the
-/// floor at the room's centre. Its light is LightingParameters (lighting.hpp).
+/// procedural textures), a stand on the floor, and on it an object with an elliptical
+/// cross-section and a printed label (by default a bottle whose label makes every rotation look
+/// different, grippable from two directions 180 degrees apart; object_catalogue.hpp has others).
+/// World frame: z up, origin on the floor at the room's centre. Its light is LightingParameters
+/// (lighting.hpp).
 
 #include <cstddef>
 #include <cstdint>
+#include <string>
 #include <vector>
 
 #include <Eigen/Geometry>
@@ -20,11 +22,21 @@
 
 namespace activesense::sim {
 
+/// What is printed around the object's side (issue #19, item 8). `printed`: a textured ground
+/// with a disc, lines of text and a bar code, every rotation different; `banded`: a dark ground
+/// with a light band all round, a word, a disc and a zigzag on it; `plain`: little texture, a
+/// matte ground (grey levels sd 6) with a faint ring on each side and a band all round, alike
+/// after a half turn (its rotation shows mostly in its outline and shading).
+enum class LabelDesign : std::uint8_t { printed, banded, plain };
+
 /// The object and its stand. Defaults: a bottle 22 cm tall with a 6 cm x 9 cm elliptical
 /// cross-section on a 55 cm stand, grippable at the object poses 90 and 270 degrees (the
-/// paper's) within +-20 degrees. The object pose is its rotation relative to the line of sight
-/// from the robot (task/ and classify/ use the same convention; see docs/sim.md).
+/// paper's) within +-20 degrees, class 1. The object pose is its rotation relative to the line
+/// of sight from the robot (task/ and classify/ use the same convention; see docs/sim.md); at
+/// pose 0 its x axis points along the line of sight.
 struct ObjectParameters {
+  std::string name = "bottle";
+  int object_class = 1;  ///< the class the classifier learns it as (section 2.2: the state is class and pose)
   double semi_axis_x_m = 0.030;  ///< half width along the object's x axis (the narrow side)
   double semi_axis_y_m = 0.045;  ///< half width along the object's y axis
   double height_m = 0.22;
@@ -32,7 +44,11 @@ struct ObjectParameters {
   double stand_radius_m = 0.06;
   std::vector<double> grip_poses_rad = {core::deg_to_rad(90.0), core::deg_to_rad(270.0)};
   double grip_acceptance_rad = core::deg_to_rad(20.0);
-  std::uint64_t texture_seed = 7;  ///< the label and room textures
+  /// The object looks alike after every turn of 2 pi / symmetry (its outline and its label): its
+  /// pose can be told only up to such a turn.
+  int symmetry = 1;
+  LabelDesign label = LabelDesign::printed;
+  std::uint64_t texture_seed = 7;  ///< the room's textures, and the label's drawn after them
 
   void validate() const;
   /// The object's centre (on its axis, at half height) above the floor.

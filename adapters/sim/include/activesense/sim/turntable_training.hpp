@@ -24,12 +24,16 @@ struct TurntableTraining {
   Eigen::Vector2d place_m = Eigen::Vector2d(2.0, -2.0);   ///< the turntable's axis on the floor
   /// The lightings every view is taken under; empty: the world's (WorldParameters::lighting).
   std::vector<LightingParameters> lightings;
+  /// The objects put on the turntable, each learnt as its ObjectParameters::object_class (their
+  /// classes distinct); empty: the world's object (WorldParameters::object).
+  std::vector<ObjectParameters> objects;
 
   void validate() const;
 };
 
-/// The views of `world_parameters`' object (class 1), seen by the left camera from the robot's
-/// head height, each with its mask of object pixels.
+/// The views of the training's objects (or of `world_parameters`' object), each labelled with its
+/// class, seen by the left camera from the robot's head height, each with its mask of object
+/// pixels; object by object, then lighting, table turn, pose and gain.
 std::vector<classify::TrainingView> turntable_views(const WorldParameters& world_parameters,
                                                     const TurntableTraining& training = {});
 

@@ -191,6 +191,9 @@ class World {
   enum class GripperAction { open, close, lift, lower };
   void command_gripper(GripperAction action);
   hw::GripperState gripper_state() const;
+  /// Each jaw's inner face from the gripper's centre line: open, closed on nothing, or closed
+  /// 1 mm off the object between them.
+  double jaw_half_gap_m() const { return jaw_half_gap_m_; }
 
   /// A turntable view of the object at `pose_rad` (its rotation relative to the line of sight),
   /// with the world's noise and blur: the training images of the pose classifier.
