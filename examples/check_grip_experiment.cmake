@@ -2,7 +2,8 @@
 # there, counts are [count, out of] with count <= out of, and the numbers are sane (finite where
 # they must be, within physical ranges) - not that they equal the paper's. The models come from
 # TRAIN_GRIP (train_grip) run first with the same settings into a --models folder: the experiment
-# must load them, not train its own.
+# must load them, not train its own. Then the same study in two shards and their merge: the same
+# experiments.csv, and the same JSON but for the wall-clock figures.
 file(REMOVE_RECURSE ${OUT}/models)
 execute_process(COMMAND ${TRAIN_GRIP} --seed 3 --trials 6 --object-yaw-deg 0 --models ${OUT}/models
                         --out ${OUT}/grip_samples.txt
@@ -10,7 +11,8 @@ execute_process(COMMAND ${TRAIN_GRIP} --seed 3 --trials 6 --object-yaw-deg 0 --m
 if(NOT result EQUAL 0)
   message(FATAL_ERROR "train_grip exited with ${result}:\n${output}")
 endif()
-execute_process(COMMAND ${PROGRAM} --series 2 --per-series 2 --trials 6 --threads 2 --seed 3 --models ${OUT}/models
+execute_process(COMMAND ${PROGRAM} --series 2 --per-series 2 --trials 6 --threads 2 --seed 3 --objects bottle
+                        --models ${OUT}/models
                         --json ${OUT}/figures.json --out ${OUT}
                 RESULT_VARIABLE result OUTPUT_VARIABLE output ERROR_VARIABLE output)
 if(NOT result EQUAL 0)
@@ -71,4 +73,68 @@ foreach(file experiments.csv figure8.png)
     message(FATAL_ERROR "${OUT}/${file} was not written")
   endif()
 endforeach()
+
+# The arms and the claims: counts within the runs, intervals around their values.
+foreach(arm 0 1)
+  string(JSON runs GET "${json}" arms ${arm} runs)
+  string(JSON early GET "${json}" arms ${arm} early_loss count)
+  string(JSON late GET "${json}" arms ${arm} late_loss count)
+  if(early GREATER runs OR late GREATER runs)
+    message(FATAL_ERROR "arm ${arm}: early ${early}, late ${late} losses of ${runs} runs")
+  endif()
+  string(JSON error_runs GET "${json}" arms ${arm} error_m runs)
+  if(error_runs GREATER 0)
+    check_range("arms.${arm}.error_m.median" 0 1 arms ${arm} error_m median)
+    set(median ${last_value})
+    check_range("arms.${arm}.error_m.ci95[0]" 0 ${median} arms ${arm} error_m ci95 0)
+    check_range("arms.${arm}.error_m.ci95[1]" ${median} 1 arms ${arm} error_m ci95 1)
+  endif()
+endforeach()
+foreach(claim zoom_3d_error_reduction early_loss_reduction)
+  string(JSON verdict GET "${json}" claims ${claim} verdict)
+  if(NOT verdict MATCHES "^(confirmed|refuted|not decidable)$")
+    message(FATAL_ERROR "claims.${claim}.verdict = '${verdict}'")
+  endif()
+endforeach()
 message(STATUS "grip_experiment: ${experiments} experiments, JSON figures sane")
+
+# Two shards and their merge against the unsharded run.
+file(REMOVE_RECURSE ${OUT}/shard1 ${OUT}/shard2 ${OUT}/merged)
+foreach(shard 1 2)
+  execute_process(COMMAND ${PROGRAM} --series 2 --per-series 2 --trials 6 --threads 1 --seed 3 --objects bottle
+                          --models ${OUT}/models --shard ${shard}/2 --out ${OUT}/shard${shard}
+                  RESULT_VARIABLE result OUTPUT_VARIABLE output ERROR_VARIABLE output)
+  if(NOT result EQUAL 0)
+    message(FATAL_ERROR "grip_experiment --shard ${shard}/2 exited with ${result}:\n${output}")
+  endif()
+endforeach()
+execute_process(COMMAND ${PROGRAM} --merge ${OUT}/shard2 ${OUT}/shard1 --json ${OUT}/merged.json --out ${OUT}/merged
+                RESULT_VARIABLE result OUTPUT_VARIABLE output ERROR_VARIABLE output)
+if(NOT result EQUAL 0)
+  message(FATAL_ERROR "grip_experiment --merge exited with ${result}:\n${output}")
+endif()
+execute_process(COMMAND ${CMAKE_COMMAND} -E compare_files ${OUT}/experiments.csv ${OUT}/merged/experiments.csv
+                RESULT_VARIABLE different)
+if(different)
+  message(FATAL_ERROR "the merged experiments.csv differs from the unsharded run's")
+endif()
+file(READ ${OUT}/merged.json merged)
+foreach(key wall_s training_s threads)
+  string(JSON json REMOVE "${json}" ${key})
+  string(JSON merged REMOVE "${merged}" ${key})
+endforeach()
+if(NOT json STREQUAL merged)
+  message(FATAL_ERROR "the merged JSON differs from the unsharded run's:\n${merged}\n--- unsharded:\n${json}")
+endif()
+# A shard missing, or one given twice, is refused.
+execute_process(COMMAND ${PROGRAM} --merge ${OUT}/shard1 --json ${OUT}/bad.json
+                RESULT_VARIABLE result OUTPUT_VARIABLE output ERROR_VARIABLE output)
+if(NOT result EQUAL 1 OR NOT output MATCHES "shard 2 of 2 is missing")
+  message(FATAL_ERROR "--merge of one shard of two: exit ${result}:\n${output}")
+endif()
+execute_process(COMMAND ${PROGRAM} --merge ${OUT}/shard1 ${OUT}/shard1 --json ${OUT}/bad.json
+                RESULT_VARIABLE result OUTPUT_VARIABLE output ERROR_VARIABLE output)
+if(NOT result EQUAL 1 OR NOT output MATCHES "given twice")
+  message(FATAL_ERROR "--merge of a shard twice: exit ${result}:\n${output}")
+endif()
+message(STATUS "grip_experiment: two shards merged into the unsharded run's figures and experiments.csv")

@@ -1,32 +1,46 @@
 // grip_experiment: the paper's section 3 repeated in the simulated world. 12 series of at least
 // 10 gripping runs (a new random start position and orientation per series, the robot put back
-// near that start for every run of the series, a random object rotation per run); the first half
-// of the series with a fixed (minimal) zoom, the second half with the zoom planning of eq. (5).
-// A run that loses the target before classification is counted and repeated (the paper's
-// protocol). Ground truth as the paper measured it: the distance during the pause after the robot
-// has turned toward the target, the pose at classification, the grip angle and grip position at
-// the moment the gripper closes. Prints our figures beside the paper's and writes them as JSON.
+// near that start for every run of the series, a random object rotation per run, the objects in
+// turn per series); the first half of the series with a fixed (minimal) zoom, the second half
+// with the zoom planning of eq. (5). A run that loses the target before classification is counted
+// and repeated (the paper's protocol). Ground truth as the paper measured it: the distance during
+// the pause after the robot has turned toward the target, the pose at classification, the grip
+// angle and grip position at the moment the gripper closes; and the 3-D error at the true surface
+// point. Prints our figures beside the paper's, with 95 % bootstrap intervals per arm and for the
+// paper's claims, and writes them as JSON.
 //
 //   grip_experiment [--series 12] [--per-series 10] [--seed 1] [--threads N] [--trials 30]
-//                   [--models DIR] [--json FILE] [--out DIR] [--processing-s S]
-//                   [--ideal head,lens,time,light,operator,judge,bodies] [--without confirm,height,...|all]
+//                   [--objects bottle,can,flask] [--models DIR] [--json FILE] [--out DIR]
+//                   [--processing-s S] [--ideal head,lens,time,light,operator,judge,bodies]
+//                   [--without confirm,height,...|all] [--shard I/N]
+//   grip_experiment --merge DIR... [--json FILE] [--out DIR]
 //
 // Runs are independent and seeded from (seed, series, run, attempt): the results are the same
-// whatever the thread count.
+// whatever the thread count, and whatever the shards: `--shard I/N --out DIR` runs every N-th
+// (series, run) from the I-th and keeps its runs (experiments.csv) and settings (study.yml) in
+// DIR; `--merge DIR...` of all N shards' folders makes the same figures, JSON and experiments.csv
+// as the unsharded run (but for the wall-clock times). scripts/slurm_experiment runs it on a
+// cluster.
 #include <algorithm>
 #include <atomic>
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <limits>
+#include <map>
 #include <mutex>
+#include <optional>
+#include <sstream>
 #include <thread>
+#include <tuple>
 
 #include <CLI/CLI.hpp>
 #include <opencv2/core/persistence.hpp>
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
+#include "experiment_outcome.hpp"
 #include "grip_common.hpp"
 #include "program.hpp"
 
@@ -36,7 +50,9 @@ using as::task::Phase;
 
 namespace {
 
-constexpr double not_measured = std::numeric_limits<double>::quiet_NaN();
+using study::Experiment;
+using study::not_measured;
+using study::Outcome;
 
 // SplitMix64: independent seeds from a tuple of small integers.
 std::uint64_t mix(std::uint64_t x) {
@@ -45,27 +61,6 @@ std::uint64_t mix(std::uint64_t x) {
   x = (x ^ (x >> 27)) * 0x94d049bb133111ebULL;
   return x ^ (x >> 31);
 }
-
-struct Experiment {
-  int series = 0, run = 0, attempt = 0;
-  std::size_t object = 0;  // into the experiment's objects
-  bool zoom_planning = false;
-  as::hw::Pose2 start;
-  double object_yaw_rad = 0.0;
-  std::uint64_t seed = 0;
-};
-
-struct Outcome {
-  Experiment experiment;
-  bool success = false, lost = false, early_loss = false, grip_attempted = false, knocked_over = false;
-  int classified_class = -1;  // -1: not classified
-  std::string failure;
-  Phase lost_in = Phase::select_target;
-  double true_distance_m = not_measured, measured_distance_m = not_measured;
-  double pose_error_deg = not_measured, planning_error_deg = not_measured, grip_angle_error_deg = not_measured, grip_position_mm = not_measured;
-  double squared_position_error_m2 = 0.0;  // summed over the frames before classification
-  int position_frames = 0, frames = 0;
-};
 
 // The start of series `s`: 2 to 3.5 m from the object, anywhere around it, turned up to 15
 // degrees away from it (the robot first orients itself, the paper's step 2).
@@ -135,11 +130,20 @@ Outcome run_experiment(const Experiment& e, const as::classify::PoseClassifier& 
       measured_true_sum += std::hypot(t.object_in_head.x(), t.object_in_head.y());
       ++measured_true_frames;
     }
-    // The estimate's axis against the true one while the target is far (before classification).
+    // The estimate's axis against the true one while the target is far (before classification),
+    // and the tracked point against the surface point the left camera's tracked pixel sees (no
+    // nominal radius in it; the pixel's ray traced in the true world, in the head frame).
     if (as::task::early_phase(r.phase) && r.target == as::task::TargetStatus::stereo) {
       const Eigen::Vector3d axis = as::task::axis_behind(r.position, parameters.object_radius_m);
       out.squared_position_error_m2 += (axis - t.object_in_head).squaredNorm();
       ++out.position_frames;
+      const as::sim::WorldCamera left = robot.world().camera(as::geometry::Side::left);
+      const auto seen = robot.world().scene().trace(left, r.image_position[0].x(), r.image_position[0].y());
+      if (seen.surface == as::sim::Surface::object_side || seen.surface == as::sim::Surface::object_top) {
+        const Eigen::Vector3d in_head = t.cameras[0].head_from_camera * (left.world_from_camera.inverse() * seen.point);
+        out.squared_surface_error_m2 += (r.position - in_head).squaredNorm();
+        ++out.surface_frames;
+      }
     }
     if (previous == Phase::classify && r.phase != Phase::classify && r.phase != Phase::failed) {
       const auto& report = task.report();
@@ -266,40 +270,6 @@ void write_world(cv::FileStorage& fs, const as::sim::WorldParameters& w,
   fs << "}";
 }
 
-double percentile(std::vector<double> v, double q) {
-  v.erase(std::remove_if(v.begin(), v.end(), [](double x) { return !std::isfinite(x); }), v.end());
-  if (v.empty()) return not_measured;
-  std::sort(v.begin(), v.end());
-  const double at = q * double(v.size() - 1);
-  const std::size_t i = std::size_t(at);
-  return i + 1 < v.size() ? v[i] + (at - double(i)) * (v[i + 1] - v[i]) : v.back();
-}
-
-struct MeanSd {
-  double mean = not_measured, sd = not_measured;
-  int n = 0;
-};
-
-MeanSd mean_sd(const std::vector<double>& v) {
-  MeanSd m;
-  double s = 0.0, s2 = 0.0;
-  for (const double x : v) {
-    if (!std::isfinite(x)) continue;
-    s += x;
-    s2 += x * x;
-    ++m.n;
-  }
-  if (m.n == 0) return m;
-  m.mean = s / m.n;
-  m.sd = m.n > 1 ? std::sqrt(std::max(0.0, (s2 - s * s / m.n) / (m.n - 1))) : 0.0;
-  return m;
-}
-
-std::vector<double> absolute(std::vector<double> v) {
-  for (auto& x : v) x = std::abs(x);
-  return v;
-}
-
 // The paper's Fig. 8: distance estimation error and final grip position against the
 // ground-truth distance.
 cv::Mat figure8(const std::vector<Outcome>& outcomes) {
@@ -347,26 +317,201 @@ void write_count(cv::FileStorage& fs, const std::string& key, int count, int of)
   fs << key << "[" << count << of << "]";
 }
 
+// The settings that define a study: what the command line asked for, but for the threads, the
+// models' folder and where the outputs go. A shard keeps them in study.yml beside its
+// experiments.csv; --merge takes its shards' files only when they agree on them.
+struct StudySettings {
+  int series = 12, per_series = 10, trials = 30, max_attempts = 3;
+  std::uint64_t seed = 1;
+  demo::WorldOptions options;
+  int shard = 1, shards = 1;  // this part, 1-based, of that many
+
+  int items() const { return series * per_series; }
+  // Work item i (series i / per_series, run i % per_series) belongs to shard i % shards + 1.
+  bool holds(int item) const { return item % shards == shard - 1; }
+
+  std::map<std::string, std::string> to_map() const {
+    const auto joined = [](const std::vector<std::string>& names) {
+      std::string text;
+      for (const auto& name : names) text += (text.empty() ? "" : ",") + name;
+      return text;
+    };
+    return {{"series", std::to_string(series)},
+            {"per_series", std::to_string(per_series)},
+            {"trials", std::to_string(trials)},
+            {"max_attempts", std::to_string(max_attempts)},
+            {"seed", std::to_string(seed)},
+            {"objects", joined(options.object_names)},
+            {"processing_s", as::core::yaml_number(options.processing_s)},
+            {"ideal", joined(options.ideal_names)},
+            {"without", joined(options.without_names)},
+            {"shard", std::to_string(shard) + "/" + std::to_string(shards)},
+            {"software_version", program::version_text()}};
+  }
+
+  // The settings of a study.yml; core::ParseError naming `file` for a missing or bad one.
+  static StudySettings from_map(const std::map<std::string, std::string>& map, const std::string& file) {
+    const auto text = [&](const std::string& key) {
+      const auto it = map.find(key);
+      if (it == map.end()) throw as::core::ParseError(file, 0, "'" + key + "' is missing");
+      return it->second;
+    };
+    const auto integer = [&](const std::string& key, long long lo, long long hi) {
+      const std::string t = text(key);
+      char* end = nullptr;
+      const long long v = std::strtoll(t.c_str(), &end, 10);
+      if (t.empty() || *end != '\0' || v < lo || v > hi) {
+        throw as::core::ParseError(file, 0, "'" + key + "' must be an integer in [" + std::to_string(lo) + ", " +
+                                                std::to_string(hi) + "], got '" + t + "'");
+      }
+      return v;
+    };
+    const auto names = [&](const std::string& key, const std::vector<std::string>& known) {
+      std::vector<std::string> out;
+      std::stringstream list(text(key));
+      for (std::string name; std::getline(list, name, ',');) {
+        if (std::find(known.begin(), known.end(), name) == known.end()) {
+          throw as::core::ParseError(file, 0, "'" + key + "' names an unknown part: '" + name + "'");
+        }
+        out.push_back(name);
+      }
+      return out;
+    };
+    StudySettings st;
+    st.series = int(integer("series", 2, 100));
+    st.per_series = int(integer("per_series", 1, 100));
+    st.trials = int(integer("trials", 4, 400));
+    st.max_attempts = int(integer("max_attempts", 1, 10));
+    st.seed = std::uint64_t(integer("seed", 0, std::numeric_limits<long long>::max()));
+    st.options.object_names = names("objects", as::sim::object_names());
+    if (st.options.object_names.empty()) throw as::core::ParseError(file, 0, "'objects' names none");
+    st.options.ideal_names = names("ideal", demo::IdealParts::names());
+    st.options.without_names = names("without", demo::Without::names());
+    const std::string processing = text("processing_s");
+    char* end = nullptr;
+    st.options.processing_s = std::strtod(processing.c_str(), &end);
+    if (processing.empty() || *end != '\0' || !(st.options.processing_s >= 0.0 && st.options.processing_s <= 5.0)) {
+      throw as::core::ParseError(file, 0, "'processing_s' must be a number in [0, 5], got '" + processing + "'");
+    }
+    const std::string shard = text("shard");
+    if (std::sscanf(shard.c_str(), "%d/%d", &st.shard, &st.shards) != 2 || st.shards < 1 || st.shard < 1 ||
+        st.shard > st.shards) {
+      throw as::core::ParseError(file, 0, "'shard' must be I/N with 1 <= I <= N, got '" + shard + "'");
+    }
+    return st;
+  }
+};
+
+// "I/N" with 1 <= I <= N (CLI11's validator for --shard).
+struct ShardValidator : CLI::Validator {
+  ShardValidator() {
+    name_ = "I/N";
+    func_ = [](const std::string& text) {
+      int i = 0, n = 0;
+      char rest = 0;
+      if (std::sscanf(text.c_str(), "%d/%d%c", &i, &n, &rest) != 2 || n < 1 || i < 1 || i > n) {
+        return std::string("must be I/N with 1 <= I <= N");
+      }
+      return std::string();
+    };
+  }
+};
+
+std::string clock_text(double seconds) {
+  char text[32];
+  const long s = std::lround(std::max(0.0, seconds));
+  std::snprintf(text, sizeof text, "%ld:%02ld", s / 60, s % 60);
+  return text;
+}
+
+int report(const std::vector<Outcome>& all, const StudySettings& st, int threads, double training_s, double wall_s,
+           const std::string& json, const std::string& out);
+
+// --merge: the shards' experiments.csv and study.yml; the report of all their runs.
+int merge(const std::vector<std::string>& folders, const std::string& json, const std::string& out) {
+  std::vector<Outcome> all;
+  std::optional<StudySettings> first;
+  std::vector<int> seen;
+  double training_s = 0.0, wall_s = 0.0;
+  int threads = 0;
+  for (const auto& folder : folders) {
+    const std::string settings_file = folder + "/study.yml";
+    const auto map = as::core::read_yaml_file(settings_file, [&](const YAML::Node& root) {
+      return as::core::FileKey{settings_file, ""}.string_map(root, "study");
+    });
+    const StudySettings st = StudySettings::from_map(map, settings_file);
+    if (!first) {
+      first = st;
+      seen.assign(std::size_t(st.shards), 0);
+    }
+    auto a = st.to_map(), b = first->to_map();
+    a.erase("shard"), b.erase("shard");
+    if (a != b || st.shards != first->shards) {
+      throw as::core::ParseError(settings_file, 0, "is another study's than " + folders.front() + "'s");
+    }
+    if (seen[std::size_t(st.shard - 1)]++ > 0) {
+      throw as::core::ParseError(settings_file, 0, "shard " + std::to_string(st.shard) + " is given twice");
+    }
+    const auto outcomes = study::read_outcomes(folder + "/experiments.csv", st.options.object_names);
+    all.insert(all.end(), outcomes.begin(), outcomes.end());
+    const auto times = as::core::read_yaml_file(folder + "/times.yml", [&](const YAML::Node& root) {
+      const as::core::FileKey key{folder + "/times.yml", ""};
+      return std::tuple{key.finite(root, "training_s"), key.finite(root, "wall_s"), key.integer(root, "threads", 1, 64)};
+    });
+    training_s = std::max(training_s, std::get<0>(times));
+    wall_s = std::max(wall_s, std::get<1>(times));
+    threads = std::max(threads, std::get<2>(times));
+  }
+  for (int k = 0; k < first->shards; ++k) {
+    if (seen[std::size_t(k)] == 0) {
+      throw as::core::ParseError(folders.front() + "/study.yml", 0,
+                                 "shard " + std::to_string(k + 1) + " of " + std::to_string(first->shards) +
+                                     " is missing from the folders given");
+    }
+  }
+  std::sort(all.begin(), all.end(), [](const Outcome& x, const Outcome& y) {
+    const auto& a = x.experiment;
+    const auto& b = y.experiment;
+    return std::tie(a.series, a.run, a.attempt) < std::tie(b.series, b.run, b.attempt);
+  });
+  StudySettings whole = *first;
+  whole.shard = whole.shards = 1;
+  std::printf("merged %zu runs from %zu shards\n", all.size(), folders.size());
+  return report(all, whole, threads, training_s, wall_s, json, out);
+}
+
 int run(int argc, char** argv) {
   CLI::App app{"The paper's gripping experiments (section 3) repeated in the simulated world"};
-  int series = 12, per_series = 10, threads = int(std::max(1u, std::thread::hardware_concurrency())), trials = 30;
-  int max_attempts = 3;
-  std::uint64_t seed = 1;
-  std::string models, json, out;
-  app.add_option("--series", series, "series of experiments (the first half with fixed zoom)")->check(CLI::Range(2, 100));
-  app.add_option("--per-series", per_series, "experiments per series that get past classification")
+  StudySettings st;
+  int threads = int(std::max(1u, std::thread::hardware_concurrency()));
+  std::string models, json, out, shard;
+  std::vector<std::string> merge_folders;
+  app.add_option("--series", st.series, "series of experiments (the first half with fixed zoom)")
+      ->check(CLI::Range(2, 100));
+  app.add_option("--per-series", st.per_series, "experiments per series that get past classification")
       ->check(CLI::Range(1, 100));
-  app.add_option("--seed", seed, "random seed of everything");
+  app.add_option("--seed", st.seed, "random seed of everything");
   app.add_option("--threads", threads, "experiments run in parallel")->check(CLI::Range(1, 64));
-  app.add_option("--trials", trials, "grip-training trials per object (section 3.1)")->check(CLI::Range(4, 400));
-  app.add_option("--max-attempts", max_attempts, "an experiment lost early is repeated up to this many times in all")
+  app.add_option("--trials", st.trials, "grip-training trials per object (section 3.1)")->check(CLI::Range(4, 400));
+  app.add_option("--max-attempts", st.max_attempts, "an experiment lost early is repeated up to this many times in all")
       ->check(CLI::Range(1, 10));
   app.add_option("--models", models, "folder to load the trained models from, or to save them to");
   app.add_option("--json", json, "write the figures as JSON");
-  app.add_option("--out", out, "folder for experiments.csv and figure8.png");
-  demo::WorldOptions options;
-  options.add_to(app, true);
+  app.add_option("--out", out, "folder for experiments.csv and figure8.png (a shard's: also study.yml, times.yml)");
+  CLI::Option* shard_option =
+      app.add_option("--shard", shard, "run part I of N of the runs (every N-th from the I-th); needs --out")
+          ->check(ShardValidator());
+  CLI::Option* merge_option =
+      app.add_option("--merge", merge_folders, "make the figures of the shards' --out folders instead of running")
+          ->excludes(shard_option);
+  st.options.add_to(app, true);
+  app.callback([&] {
+    if (shard_option->count() > 0 && out.empty()) throw CLI::ValidationError("--shard", "needs --out");
+  });
   if (const auto status = program::parse(app, argc, argv)) return *status;
+  if (merge_option->count() > 0) return merge(merge_folders, json, out);
+  if (!shard.empty()) std::sscanf(shard.c_str(), "%d/%d", &st.shard, &st.shards);
+  const auto& options = st.options;
   const auto ideal = options.ideal();
   const auto without = options.without();
   const auto objects = options.objects();
@@ -376,13 +521,13 @@ int run(int argc, char** argv) {
   as::sim::WorldParameters world;
   options.apply(world);
   const as::sim::WorldParameters experiment_world = world;
-  world.seed = seed;
+  world.seed = st.seed;
   const auto parameters = demo::task_parameters(world, without);
   const demo::TrainedModels trained = demo::load_or_train(
-      models, demo::training_settings(world, trials, seed + 100, options),
+      models, demo::training_settings(world, st.trials, st.seed + 100, options),
       [&](as::classify::WaveletPoseClassifier& c) { demo::train_classifier(c, world, parameters, without); },
       [&](const as::classify::WaveletPoseClassifier& c) {
-        return demo::train_grip_objects(world, objects, c, trials, seed + 100, threads, ideal.judge_parameters(),
+        return demo::train_grip_objects(world, objects, c, st.trials, st.seed + 100, threads, ideal.judge_parameters(),
                                         ideal.click, without);
       });
   const auto& classifier = trained.classifier;
@@ -391,28 +536,40 @@ int run(int argc, char** argv) {
   const double training_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
   std::printf("training: %zu grip trials, %.1f s\n", learner.episodes().size(), training_s);
 
-  // The experiments: one work item per (series, run); an early loss is repeated within the item.
-  std::vector<std::vector<Outcome>> slots(std::size_t(series * per_series));
-  std::atomic<int> next{0};
+  // The experiments: one work item per (series, run) of this shard; an early loss is repeated
+  // within the item.
+  std::vector<int> items;
+  for (int i = 0; i < st.items(); ++i) {
+    if (st.holds(i)) items.push_back(i);
+  }
+  std::vector<std::vector<Outcome>> slots(items.size());
+  std::atomic<std::size_t> next{0};
+  std::size_t done = 0;
   std::mutex print;
+  const auto runs_start = std::chrono::steady_clock::now();
   const auto worker = [&]() {
-    for (int i = next++; i < int(slots.size()); i = next++) {
-      const int s = i / per_series, r = i % per_series;
-      for (int attempt = 0; attempt < max_attempts; ++attempt) {
-        auto o = run_experiment(make_experiment(seed, s, r, attempt, series, objects.size()), classifier, policy,
-                                experiment_world, objects, ideal, without);
-        const bool repeat = o.early_loss;
+    for (std::size_t k = next++; k < items.size(); k = next++) {
+      const int i = items[k], s = i / st.per_series, r = i % st.per_series;
+      for (int attempt = 0; attempt < st.max_attempts; ++attempt) {
+        auto o = run_experiment(make_experiment(st.seed, s, r, attempt, st.series, objects.size()), classifier,
+                                policy, experiment_world, objects, ideal, without);
+        const bool repeat = o.early_loss && attempt + 1 < st.max_attempts;
         {
           std::lock_guard<std::mutex> lock(print);
-          std::printf("series %2d run %2d%s %-6s %-13s %s  pose err %6.1f  grip err %6.1f deg  grip pos %5.1f mm  (%d frames)\n",
-                      s + 1, r + 1, attempt > 0 ? "'" : " ", objects[o.experiment.object].name.c_str(),
+          if (!repeat) ++done;
+          const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - runs_start).count();
+          const double left = done > 0 ? elapsed / double(done) * double(items.size() - done) : 0.0;
+          std::printf("[%zu/%zu %s, %s left] series %2d run %2d%s %-6s %-13s %s  pose err %6.1f  grip err %6.1f deg  "
+                      "grip pos %5.1f mm  (%d frames)\n",
+                      done, items.size(), clock_text(elapsed).c_str(), clock_text(left).c_str(), s + 1, r + 1,
+                      attempt > 0 ? "'" : " ", objects[o.experiment.object].name.c_str(),
                       o.experiment.zoom_planning ? "zoom planning" : "fixed zoom",
                       o.success ? "gripped " : (o.early_loss ? "lost early" : "failed  "), o.pose_error_deg,
                       o.grip_angle_error_deg, o.grip_position_mm, o.frames);
           if (!o.success) std::printf("    %s%s\n", o.failure.c_str(), o.knocked_over ? " (knocked the object over)" : "");
           std::fflush(stdout);
         }
-        slots[std::size_t(i)].push_back(std::move(o));
+        slots[k].push_back(std::move(o));
         if (!repeat) break;
       }
     }
@@ -423,6 +580,36 @@ int run(int argc, char** argv) {
   std::vector<Outcome> all;
   for (auto& slot : slots) all.insert(all.end(), slot.begin(), slot.end());
   const double wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
+  if (st.shards > 1 || !out.empty()) {
+    fs::create_directories(out);
+    YAML::Emitter settings;
+    as::core::emit_string_map(settings, st.to_map());
+    as::core::write_yaml_file(out + "/study.yml", settings);
+    YAML::Emitter times;
+    times << YAML::BeginMap << YAML::Key << "training_s" << YAML::Value << as::core::yaml_number(training_s)
+          << YAML::Key << "wall_s" << YAML::Value << as::core::yaml_number(wall_s) << YAML::Key << "threads"
+          << YAML::Value << threads << YAML::EndMap;
+    as::core::write_yaml_file(out + "/times.yml", times);
+  }
+  return report(all, st, threads, training_s, wall_s, json, out);
+}
+
+// The figures of `all` (every run of the study `st`, or of its shard), printed beside the
+// paper's, as JSON (`json`) and as experiments.csv and figure8.png in `out`.
+int report(const std::vector<Outcome>& all, const StudySettings& st, int threads, double training_s, double wall_s,
+           const std::string& json, const std::string& out) {
+  const auto& options = st.options;
+  const auto ideal = options.ideal();
+  const auto without = options.without();
+  const auto objects = options.objects();
+  std::vector<std::string> object_names;
+  for (const auto& o : objects) object_names.push_back(o.name);
+  as::sim::WorldParameters world;
+  options.apply(world);
+  world.seed = st.seed;
+  const auto parameters = demo::task_parameters(world, without);
+  const int series = st.series, per_series = st.per_series;
+  const std::uint64_t seed = st.seed;
 
   // The figures.
   int fixed = 0, planned = 0, early_fixed = 0, early_planned = 0, late = 0, attempts = 0, within = 0, gripped = 0,
@@ -456,11 +643,69 @@ int run(int argc, char** argv) {
     distance_error.push_back(1000.0 * (o.measured_distance_m - o.true_distance_m));
   }
   const int experiments = int(all.size());
-  const auto planning_stats = mean_sd(planning), position_stats = mean_sd(grip_position),
-             distance_stats = mean_sd(distance_error);
+  const auto planning_stats = study::mean_sd(planning), position_stats = study::mean_sd(grip_position),
+             distance_stats = study::mean_sd(distance_error);
   const double rms_fixed = n_fixed > 0 ? std::sqrt(se_fixed / n_fixed) : not_measured;
   const double rms_planned = n_planned > 0 ? std::sqrt(se_planned / n_planned) : not_measured;
-  const auto p = [](const std::vector<double>& v, double q) { return percentile(absolute(v), q); };
+  const auto p = [](const std::vector<double>& v, double q) { return study::percentile(study::absolute(v), q); };
+
+  // The arms of the paper's table, the fixed-zoom series and the zoom-planning ones (each arm its
+  // own series' starts: not paired): early and late losses with 95 % bootstrap intervals, and
+  // the 3-D error at the true surface point before classification (Outcome::surface_error_m)
+  // over the runs not lost.
+  struct ArmFigures {
+    std::string name;
+    int runs = 0, early = 0, late = 0;
+    std::vector<double> early_flags, late_flags, errors;
+    study::Interval early_ci, late_ci, median_ci;
+    double median = not_measured, q25 = not_measured, q75 = not_measured;
+  };
+  std::vector<ArmFigures> arms(2);
+  arms[0].name = "fixed_zoom";
+  arms[1].name = "zoom_planning";
+  for (const auto& o : all) {
+    auto& arm = arms[o.experiment.zoom_planning ? 1 : 0];
+    ++arm.runs;
+    arm.early += o.early_loss;
+    arm.late += o.lost && !o.early_loss;
+    arm.early_flags.push_back(o.early_loss ? 1.0 : 0.0);
+    arm.late_flags.push_back(o.lost && !o.early_loss ? 1.0 : 0.0);
+    if (!o.lost && std::isfinite(o.surface_error_m())) arm.errors.push_back(o.surface_error_m());
+  }
+  const auto mean_of = [](const std::vector<double>& v) { return study::mean_sd(v).mean; };
+  const auto median_of = [](const std::vector<double>& v) { return study::percentile(v, 0.5); };
+  for (auto& arm : arms) {
+    arm.early_ci = study::bootstrap_95(arm.early_flags, mean_of, seed);
+    arm.late_ci = study::bootstrap_95(arm.late_flags, mean_of, seed);
+    arm.median = median_of(arm.errors);
+    arm.q25 = study::percentile(arm.errors, 0.25);
+    arm.q75 = study::percentile(arm.errors, 0.75);
+    arm.median_ci = study::bootstrap_95(arm.errors, median_of, seed);
+  }
+  // The paper's claims: the zoom planning's lower 3-D error (the group's zoom paper: up to 42 %)
+  // and its fewer early losses (11 of 71 against 2 of 62).
+  struct Claim {
+    const char* name;
+    double value = not_measured;
+    study::Interval ci;
+  };
+  const auto& fixed_arm = arms[0];
+  const auto& planned_arm = arms[1];
+  const auto reduction = [&](const std::vector<double>& f, const std::vector<double>& z) {
+    return 1.0 - median_of(z) / median_of(f);
+  };
+  const auto rate_drop = [&](const std::vector<double>& f, const std::vector<double>& z) {
+    return mean_of(f) - mean_of(z);
+  };
+  std::vector<Claim> claims{
+      {"zoom_3d_error_reduction",
+       fixed_arm.errors.empty() || planned_arm.errors.empty() ? not_measured
+                                                              : reduction(fixed_arm.errors, planned_arm.errors),
+       study::bootstrap_95_two(fixed_arm.errors, planned_arm.errors, reduction, seed)},
+      {"early_loss_reduction",
+       fixed_arm.runs == 0 || planned_arm.runs == 0 ? not_measured
+                                                    : rate_drop(fixed_arm.early_flags, planned_arm.early_flags),
+       study::bootstrap_95_two(fixed_arm.early_flags, planned_arm.early_flags, rate_drop, seed)}};
 
   std::printf("\n== %d experiments (%d series x %d, early losses repeated), seed %llu, %d threads, %.0f s ==\n",
               experiments, series, per_series, static_cast<unsigned long long>(seed), threads, wall_s);
@@ -484,6 +729,18 @@ int run(int argc, char** argv) {
   std::printf("%-44s %.4f / %-12.4f %s\n", "3-D position RMS before classification, m", rms_fixed, rms_planned,
               "up to 42 % lower with zoom");
   std::printf("    (fixed zoom / zoom planning)\n");
+  std::printf("per arm (95 %% bootstrap intervals; not paired): early losses, late losses, 3-D error at the true "
+              "surface point before classification over the runs not lost, median [IQR] (interval of the median), mm\n");
+  for (const auto& arm : arms) {
+    std::printf("  %-14s %3d runs  early %2d (%.2f-%.2f)  late %2d (%.2f-%.2f)  error %6.1f [%.1f, %.1f] (%.1f-%.1f)\n",
+                arm.name.c_str(), arm.runs, arm.early, arm.early_ci.low, arm.early_ci.high, arm.late, arm.late_ci.low,
+                arm.late_ci.high, 1000.0 * arm.median, 1000.0 * arm.q25, 1000.0 * arm.q75, 1000.0 * arm.median_ci.low,
+                1000.0 * arm.median_ci.high);
+  }
+  for (const auto& claim : claims) {
+    std::printf("claim %-24s %6.3f (%.3f to %.3f): %s\n", claim.name, claim.value, claim.ci.low, claim.ci.high,
+                study::verdict(claim.ci));
+  }
   // Per object: its runs, grips, grips within its limits, pose error.
   struct ObjectFigures {
     int runs = 0, gripped = 0, attempts = 0, within = 0, class_correct = 0, classified = 0;
@@ -518,7 +775,7 @@ int run(int argc, char** argv) {
     for (const auto& o : all) {
       if (o.true_distance_m >= lo && o.true_distance_m < lo + 0.5) bin.push_back(1000.0 * (o.measured_distance_m - o.true_distance_m));
     }
-    const auto m = mean_sd(bin);
+    const auto m = study::mean_sd(bin);
     if (m.n > 0) std::printf("  %.1f-%.1f m: %2d runs, error %6.1f mm (sd %.1f)\n", lo, lo + 0.5, m.n, m.mean, m.sd);
   }
 
@@ -562,6 +819,24 @@ int run(int argc, char** argv) {
     fs << "grip_position_mm" << "{" << "mean" << position_stats.mean << "sd" << position_stats.sd << "}";
     fs << "distance_error_mm" << "{" << "mean" << distance_stats.mean << "sd" << distance_stats.sd << "}";
     fs << "position_rms_m" << "{" << "fixed_zoom" << rms_fixed << "zoom_planning" << rms_planned << "}";
+    fs << "arms" << "[";
+    for (const auto& arm : arms) {
+      fs << "{" << "name" << arm.name << "runs" << arm.runs;
+      fs << "early_loss" << "{" << "count" << arm.early << "ci95" << "[" << arm.early_ci.low << arm.early_ci.high << "]"
+         << "}";
+      fs << "late_loss" << "{" << "count" << arm.late << "ci95" << "[" << arm.late_ci.low << arm.late_ci.high << "]"
+         << "}";
+      fs << "error_m" << "{" << "runs" << int(arm.errors.size()) << "median" << arm.median << "iqr" << "[" << arm.q25
+         << arm.q75 << "]" << "ci95" << "[" << arm.median_ci.low << arm.median_ci.high << "]" << "}";
+      fs << "}";
+    }
+    fs << "]";
+    fs << "claims" << "{";
+    for (const auto& claim : claims) {
+      fs << claim.name << "{" << "value" << claim.value << "ci95" << "[" << claim.ci.low << claim.ci.high << "]"
+         << "verdict" << study::verdict(claim.ci) << "}";
+    }
+    fs << "}";
     fs << "training_s" << training_s << "wall_s" << wall_s;
     auto zoomed = parameters;
     zoomed.vision.zoom_planning = true;
@@ -572,21 +847,7 @@ int run(int argc, char** argv) {
   if (!out.empty()) {
     fs::create_directories(out);
     std::ofstream csv(out + "/experiments.csv");
-    csv << "series,run,attempt,object,classified_class,zoom_planning,start_x_m,start_y_m,start_yaw_deg,object_yaw_deg,success,early_loss,"
-           "late_loss,lost_in,true_distance_m,measured_distance_m,pose_error_deg,planning_error_deg,"
-           "grip_angle_error_deg,grip_position_mm,knocked_over,frames,failure\n";
-    for (const auto& o : all) {
-      const auto& e = o.experiment;
-      csv << e.series + 1 << ',' << e.run + 1 << ',' << e.attempt << ',' << objects[e.object].name << ','
-          << o.classified_class << ',' << int(e.zoom_planning) << ',' << e.start.x_m
-          << ',' << e.start.y_m << ',' << as::core::rad_to_deg(e.start.yaw_rad) << ','
-          << as::core::rad_to_deg(e.object_yaw_rad) << ',' << int(o.success) << ',' << int(o.early_loss) << ','
-          << int(o.lost && !o.early_loss) << ',' << (o.lost ? as::task::to_string(o.lost_in) : "") << ','
-          << o.true_distance_m << ',' << o.measured_distance_m << ',' << o.pose_error_deg << ',' << o.planning_error_deg
-          << ',' << o.grip_angle_error_deg << ',' << o.grip_position_mm << ',' << int(o.knocked_over) << ',' << o.frames
-          << ",\"" << o.failure
-          << "\"\n";
-    }
+    study::write_outcomes(csv, all, object_names);
     cv::imwrite(out + "/figure8.png", figure8(all));
     std::printf("experiments.csv and figure8.png written to %s\n", out.c_str());
   }
