@@ -137,11 +137,9 @@ Outcome run_experiment(const Experiment& e, const as::classify::PoseClassifier& 
       const Eigen::Vector3d axis = as::task::axis_behind(r.position, parameters.object_radius_m);
       out.squared_position_error_m2 += (axis - t.object_in_head).squaredNorm();
       ++out.position_frames;
-      const as::sim::WorldCamera left = robot.world().camera(as::geometry::Side::left);
-      const auto seen = robot.world().scene().trace(left, r.image_position[0].x(), r.image_position[0].y());
+      const auto seen = robot.world().seen_at(as::geometry::Side::left, r.image_position[0]);
       if (seen.surface == as::sim::Surface::object_side || seen.surface == as::sim::Surface::object_top) {
-        const Eigen::Vector3d in_head = t.cameras[0].head_from_camera * (left.world_from_camera.inverse() * seen.point);
-        out.squared_surface_error_m2 += (r.position - in_head).squaredNorm();
+        out.squared_surface_error_m2 += (r.position - seen.point).squaredNorm();
         ++out.surface_frames;
       }
     }

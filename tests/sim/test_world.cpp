@@ -87,8 +87,14 @@ TEST_CASE("sim: a surface point projects where the renderer draws it") {
       const auto hit = world.scene().trace(camera, projection.pixel.x(), projection.pixel.y());
       CHECK(hit.surface == as::sim::Surface::object_side);
       CHECK((hit.point - surface_world).norm() < 1e-9);
+      // The world's own answer, in the head frame.
+      const auto seen = world.seen_at(side, projection.pixel);
+      CHECK(seen.surface == as::sim::Surface::object_side);
+      CHECK((seen.point - in_head).norm() < 1e-9);
+      CHECK(seen.normal.dot(-Eigen::Vector3d::UnitX()) == Approx(1.0).margin(1e-9));  // the label faces the robot
     }
   }
+  CHECK_THROWS_AS(world.seen_at(Side::left, Eigen::Vector2d(std::nan(""), 0.0)), as::core::InvalidArgument);
 }
 
 TEST_CASE("sim: the object's silhouette is centred on the projected axis and scales with the focal length") {

@@ -479,14 +479,28 @@ hw::GripperState World::gripper_state() const {
 
 // ---------------------------------------------------------------- ground truth
 
+Eigen::Isometry3d World::world_from_head() const {
+  Eigen::Isometry3d base_from_head = Eigen::Isometry3d::Identity();
+  base_from_head.translation() = parameters_.robot.head_in_base_m;
+  return world_from_base() * base_from_head;
+}
+
+Hit World::seen_at(geometry::Side side, const Eigen::Vector2d& px) const {
+  core::require(px.allFinite(), "px", px.norm(), "must be finite");
+  const std::vector<BodyBox> bodies = parameters_.body.visible ? gripper_bodies() : std::vector<BodyBox>{};
+  Hit hit = scene_.trace(camera(side), px.x(), px.y(), bodies);
+  const Eigen::Isometry3d head_from_world = world_from_head().inverse();
+  hit.point = head_from_world * hit.point;
+  hit.normal = head_from_world.linear() * hit.normal;
+  return hit;
+}
+
 GroundTruth World::truth() const {
   GroundTruth t;
   t.stamp = now();
   t.robot = pose_;
   t.object_world = scene_.object_centre();
-  Eigen::Isometry3d base_from_head = Eigen::Isometry3d::Identity();
-  base_from_head.translation() = parameters_.robot.head_in_base_m;
-  const Eigen::Isometry3d world_from_head = world_from_base() * base_from_head;
+  const Eigen::Isometry3d world_from_head = this->world_from_head();
   t.object_in_head = world_from_head.inverse() * t.object_world;
   const Eigen::Vector3d head = world_from_head.translation();
   const double bearing = std::atan2(t.object_world.y() - head.y(), t.object_world.x() - head.x());

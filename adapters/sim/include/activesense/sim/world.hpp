@@ -204,6 +204,10 @@ class World {
   cv::Mat turntable_mask(double pose_rad, const TurntableView& view, const cv::Rect& box) const;
 
   GroundTruth truth() const;
+  /// What pixel `px` of `side`'s image shows now (ground truth, like truth()): the first surface
+  /// along the true camera's ray through it (Scene::trace, the gripper among the surfaces), its
+  /// point and normal in the head frame (GroundTruth::object_in_head's).
+  Hit seen_at(geometry::Side side, const Eigen::Vector2d& px) const;
 
   /// The gripper's palm and jaws in the world frame as they are now (BodyParameters): open,
   /// closed on the object or on nothing, lowered or lifted.
@@ -232,6 +236,7 @@ class World {
   void step_lenses(double dt);
   void step_gripper();
   Eigen::Isometry3d world_from_base() const;
+  Eigen::Isometry3d world_from_head() const;
   double lighting_gain() const;
   double distortion_k1(int i) const;
 
