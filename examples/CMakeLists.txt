@@ -94,6 +94,8 @@ if(ACTIVESENSE_BUILD_TESTS AND TARGET grip_experiment)
   add_test(NAME "${name}"
            COMMAND ${CMAKE_COMMAND} -DPROGRAM=$<TARGET_FILE:grip_experiment>
                    -DTRAIN_GRIP=$<TARGET_FILE:train_grip> -DOUT=${CMAKE_CURRENT_BINARY_DIR}/smoke_grip_experiment
+                   -DSLURM_SCRIPT=${PROJECT_SOURCE_DIR}/scripts/slurm_experiment
+                   -DFAKE_SBATCH=${PROJECT_SOURCE_DIR}/tests/support/fake_sbatch
                    -P ${CMAKE_CURRENT_SOURCE_DIR}/check_grip_experiment.cmake)
   set_tests_properties("${name}" PROPERTIES TIMEOUT 600)
 endif()

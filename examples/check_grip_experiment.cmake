@@ -98,27 +98,36 @@ foreach(claim zoom_3d_error_reduction early_loss_reduction)
 endforeach()
 message(STATUS "grip_experiment: ${experiments} experiments, JSON figures sane")
 
-# Two shards and their merge against the unsharded run.
-file(REMOVE_RECURSE ${OUT}/shard1 ${OUT}/shard2 ${OUT}/merged)
-foreach(shard 1 2)
-  execute_process(COMMAND ${PROGRAM} --series 2 --per-series 2 --trials 6 --threads 1 --seed 3 --objects bottle
-                          --models ${OUT}/models --shard ${shard}/2 --out ${OUT}/shard${shard}
-                  RESULT_VARIABLE result OUTPUT_VARIABLE output ERROR_VARIABLE output)
-  if(NOT result EQUAL 0)
-    message(FATAL_ERROR "grip_experiment --shard ${shard}/2 exited with ${result}:\n${output}")
-  endif()
-endforeach()
-execute_process(COMMAND ${PROGRAM} --merge ${OUT}/shard2 ${OUT}/shard1 --json ${OUT}/merged.json --out ${OUT}/merged
+# Two shards and their merge against the unsharded run, submitted by scripts/slurm_experiment to
+# a stand-in for sbatch that runs each job at once (SLURM_SCRIPT, FAKE_SBATCH); the shards load
+# the models trained above.
+file(REMOVE_RECURSE ${OUT}/slurm)
+file(COPY ${OUT}/models DESTINATION ${OUT}/slurm)
+execute_process(COMMAND ${CMAKE_COMMAND} -E env PROGRAM=${PROGRAM} SBATCH=${FAKE_SBATCH}
+                        ${SLURM_SCRIPT} 2 ${OUT}/slurm --series 2 --per-series 2 --trials 6 --threads 1 --seed 3
+                        --objects bottle
                 RESULT_VARIABLE result OUTPUT_VARIABLE output ERROR_VARIABLE output)
-if(NOT result EQUAL 0)
-  message(FATAL_ERROR "grip_experiment --merge exited with ${result}:\n${output}")
+if(NOT result EQUAL 0 OR NOT output MATCHES "merge: job")
+  file(GLOB logs ${OUT}/slurm/*.log)
+  set(text "")
+  foreach(log ${logs})
+    file(READ ${log} content)
+    string(APPEND text "--- ${log}:\n${content}\n")
+  endforeach()
+  message(FATAL_ERROR "scripts/slurm_experiment exited with ${result}:\n${output}\n${text}")
 endif()
-execute_process(COMMAND ${CMAKE_COMMAND} -E compare_files ${OUT}/experiments.csv ${OUT}/merged/experiments.csv
+file(READ ${OUT}/slurm/shard_1.log log)
+if(NOT log MATCHES "models: loaded")
+  message(FATAL_ERROR "shard 1 did not load the models:\n${log}")
+endif()
+set(merged_dir ${OUT}/slurm/merged)
+set(merged_json ${OUT}/slurm/figures.json)
+execute_process(COMMAND ${CMAKE_COMMAND} -E compare_files ${OUT}/experiments.csv ${merged_dir}/experiments.csv
                 RESULT_VARIABLE different)
 if(different)
   message(FATAL_ERROR "the merged experiments.csv differs from the unsharded run's")
 endif()
-file(READ ${OUT}/merged.json merged)
+file(READ ${merged_json} merged)
 foreach(key wall_s training_s threads)
   string(JSON json REMOVE "${json}" ${key})
   string(JSON merged REMOVE "${merged}" ${key})
@@ -127,14 +136,14 @@ if(NOT json STREQUAL merged)
   message(FATAL_ERROR "the merged JSON differs from the unsharded run's:\n${merged}\n--- unsharded:\n${json}")
 endif()
 # A shard missing, or one given twice, is refused.
-execute_process(COMMAND ${PROGRAM} --merge ${OUT}/shard1 --json ${OUT}/bad.json
+execute_process(COMMAND ${PROGRAM} --merge ${OUT}/slurm/shard_1 --json ${OUT}/bad.json
                 RESULT_VARIABLE result OUTPUT_VARIABLE output ERROR_VARIABLE output)
 if(NOT result EQUAL 1 OR NOT output MATCHES "shard 2 of 2 is missing")
   message(FATAL_ERROR "--merge of one shard of two: exit ${result}:\n${output}")
 endif()
-execute_process(COMMAND ${PROGRAM} --merge ${OUT}/shard1 ${OUT}/shard1 --json ${OUT}/bad.json
+execute_process(COMMAND ${PROGRAM} --merge ${OUT}/slurm/shard_1 ${OUT}/slurm/shard_1 --json ${OUT}/bad.json
                 RESULT_VARIABLE result OUTPUT_VARIABLE output ERROR_VARIABLE output)
 if(NOT result EQUAL 1 OR NOT output MATCHES "given twice")
   message(FATAL_ERROR "--merge of a shard twice: exit ${result}:\n${output}")
 endif()
-message(STATUS "grip_experiment: two shards merged into the unsharded run's figures and experiments.csv")
+message(STATUS "grip_experiment: two shards (scripts/slurm_experiment) merged into the unsharded run's figures and experiments.csv")
