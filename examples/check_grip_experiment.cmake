@@ -1,4 +1,5 @@
-# Runs grip_experiment with a small count and checks its JSON: every key of the issue's form is
+# Runs grip_experiment with a small count (the paired design: 2 series x 1 run x 2 arms) and
+# checks its JSON: every key of the issue's form is
 # there, counts are [count, out of] with count <= out of, and the numbers are sane (finite where
 # they must be, within physical ranges) - not that they equal the paper's. The models come from
 # TRAIN_GRIP (train_grip) run first with the same settings into a --models folder: the experiment
@@ -11,8 +12,8 @@ execute_process(COMMAND ${TRAIN_GRIP} --seed 3 --trials 6 --object-yaw-deg 0 --m
 if(NOT result EQUAL 0)
   message(FATAL_ERROR "train_grip exited with ${result}:\n${output}")
 endif()
-execute_process(COMMAND ${PROGRAM} --series 2 --per-series 2 --trials 6 --threads 2 --seed 3 --objects bottle
-                        --models ${OUT}/models
+execute_process(COMMAND ${PROGRAM} --series 2 --per-series 1 --design paired --trials 6 --threads 2 --seed 3
+                        --objects bottle --models ${OUT}/models
                         --json ${OUT}/figures.json --out ${OUT}
                 RESULT_VARIABLE result OUTPUT_VARIABLE output ERROR_VARIABLE output)
 if(NOT result EQUAL 0)
@@ -25,7 +26,33 @@ file(READ ${OUT}/figures.json json)
 
 string(JSON experiments GET "${json}" experiments)
 if(experiments LESS 4)
-  message(FATAL_ERROR "experiments = ${experiments}, expected at least 2 x 2")
+  message(FATAL_ERROR "experiments = ${experiments}, expected at least 2 series x 1 run x 2 arms")
+endif()
+string(JSON design GET "${json}" design)
+if(NOT design STREQUAL "paired")
+  message(FATAL_ERROR "design = ${design}, not paired")
+endif()
+# Paired: each (series, run)'s first attempts in the two arms start alike (start, yaw, seed).
+file(STRINGS ${OUT}/experiments.csv rows)
+list(REMOVE_AT rows 0)
+set(pairs 0)
+foreach(row ${rows})
+  string(REGEX MATCH "^([0-9]+),([0-9]+),0,[^,]*,[^,]*,([01]),([^,]*),([^,]*),([^,]*),([^,]*),([^,]*)," match "${row}")
+  if(match)
+    set(key "${CMAKE_MATCH_1}_${CMAKE_MATCH_2}")
+    set(start "${CMAKE_MATCH_4},${CMAKE_MATCH_5},${CMAKE_MATCH_6},${CMAKE_MATCH_7},${CMAKE_MATCH_8}")
+    if(DEFINED start_${key})
+      if(NOT start_${key} STREQUAL start OR arm_${key} STREQUAL CMAKE_MATCH_3)
+        message(FATAL_ERROR "case ${key}: the arms' first runs differ (${start_${key}} / ${start}) or share an arm")
+      endif()
+      math(EXPR pairs "${pairs} + 1")
+    endif()
+    set(start_${key} "${start}")
+    set(arm_${key} "${CMAKE_MATCH_3}")
+  endif()
+endforeach()
+if(NOT pairs EQUAL 2)
+  message(FATAL_ERROR "${pairs} paired cases in experiments.csv, expected 2")
 endif()
 
 function(check_count label)
@@ -104,8 +131,8 @@ message(STATUS "grip_experiment: ${experiments} experiments, JSON figures sane")
 file(REMOVE_RECURSE ${OUT}/slurm)
 file(COPY ${OUT}/models DESTINATION ${OUT}/slurm)
 execute_process(COMMAND ${CMAKE_COMMAND} -E env PROGRAM=${PROGRAM} SBATCH=${FAKE_SBATCH}
-                        ${SLURM_SCRIPT} 2 ${OUT}/slurm --series 2 --per-series 2 --trials 6 --threads 1 --seed 3
-                        --objects bottle
+                        ${SLURM_SCRIPT} 2 ${OUT}/slurm --series 2 --per-series 1 --design paired --trials 6 --threads 1
+                        --seed 3 --objects bottle
                 RESULT_VARIABLE result OUTPUT_VARIABLE output ERROR_VARIABLE output)
 if(NOT result EQUAL 0 OR NOT output MATCHES "merge: job")
   file(GLOB logs ${OUT}/slurm/*.log)

@@ -22,6 +22,7 @@
 // as the unsharded run (but for the wall-clock times). scripts/slurm_experiment runs it on a
 // cluster.
 #include <algorithm>
+#include <array>
 #include <atomic>
 #include <chrono>
 #include <cstdio>
@@ -72,16 +73,28 @@ as::hw::Pose2 series_start(std::uint64_t seed, int series) {
   return {d * std::cos(a), d * std::sin(a), as::core::wrap_pi(a + as::core::pi<double>) + turn(rng)};
 }
 
-// The object of a series: the objects in turn, in each half alike (the fixed-zoom series and the
-// zoom-planning ones see every object equally often).
+// How the arms share the runs. `paper`: the paper's protocol, the first half of the series with
+// the fixed zoom, the second with zoom planning, each half the objects in turn (each arm its own
+// starts). `paired`: every (series, run) run by both arms with the same start, object, yaw,
+// noise seed and selection zoom (the operator zooms as for zoom planning), the series the
+// objects in turn.
+enum class Design { paper, paired };
+
+// Run `run` (attempt `attempt`) of series `series`; `zoom_planning` is the arm of a paired design
+// (the paper's design takes it from the series).
 Experiment make_experiment(std::uint64_t seed, int series, int run, int attempt, int series_count,
-                           std::size_t objects) {
+                           std::size_t objects, Design design, bool zoom_planning) {
   Experiment e;
   e.series = series;
-  e.object = std::size_t(series % (series_count / 2)) % objects;
   e.run = run;
   e.attempt = attempt;
-  e.zoom_planning = series >= series_count / 2;
+  if (design == Design::paper) {
+    e.object = std::size_t(series % (series_count / 2)) % objects;
+    e.zoom_planning = series >= series_count / 2;
+  } else {
+    e.object = std::size_t(series) % objects;
+    e.zoom_planning = zoom_planning;
+  }
   e.seed = mix(mix(seed * 1000 + std::uint64_t(series)) + std::uint64_t(run) * 100 + std::uint64_t(attempt));
   std::mt19937_64 rng(e.seed);
   // Put back "approximately" at the series' start: a few centimetres and degrees off.
@@ -105,7 +118,7 @@ double nearest_grip_error(double pose_rad, const std::vector<double>& grip_poses
 Outcome run_experiment(const Experiment& e, const as::classify::PoseClassifier& classifier,
                        const as::grip::GripPolicy<double>& policy, const as::sim::WorldParameters& base_world,
                        const std::vector<as::sim::ObjectParameters>& objects, const demo::IdealParts& ideal,
-                       const demo::Without& without) {
+                       const demo::Without& without, Design design) {
   as::sim::WorldParameters world = base_world;
   world.object = objects[e.object];
   world.seed = e.seed;
@@ -116,8 +129,11 @@ Outcome run_experiment(const Experiment& e, const as::classify::PoseClassifier& 
   parameters.vision.fixed_focal_px = world.robot.wide_focal_px;  // the paper's "fixed minimal zoom level"
   parameters.measure_pause_s = 2.0;
   as::sim::SimRobot robot(world);
+  // The paired design selects at one zoom for both arms: the zoom-planning arm's.
+  auto selecting = parameters;
+  if (design == Design::paired) selecting.vision.zoom_planning = true;
   as::task::GrippingTask task(demo::devices(robot), classifier, policy,
-                              demo::operator_selection(robot, parameters, ideal.click), parameters);
+                              demo::operator_selection(robot, selecting, ideal.click), parameters);
   Outcome out;
   out.experiment = e;
   const auto& grip_poses = robot.world().parameters().object.grip_poses_rad;
@@ -321,12 +337,17 @@ void write_count(cv::FileStorage& fs, const std::string& key, int count, int of)
 struct StudySettings {
   int series = 12, per_series = 10, trials = 30, max_attempts = 3;
   std::uint64_t seed = 1;
+  Design design = Design::paper;
   demo::WorldOptions options;
   int shard = 1, shards = 1;  // this part, 1-based, of that many
 
-  int items() const { return series * per_series; }
-  // Work item i (series i / per_series, run i % per_series) belongs to shard i % shards + 1.
+  int arms() const { return design == Design::paired ? 2 : 1; }
+  // The work items: every (series, run), in the paired design once per arm (item i: case
+  // i / arms(), the zoom-planning arm when i % arms() is 1).
+  int items() const { return series * per_series * arms(); }
+  // Work item i belongs to shard i % shards + 1.
   bool holds(int item) const { return item % shards == shard - 1; }
+  const char* design_name() const { return design == Design::paired ? "paired" : "paper"; }
 
   std::map<std::string, std::string> to_map() const {
     const auto joined = [](const std::vector<std::string>& names) {
@@ -339,6 +360,7 @@ struct StudySettings {
             {"trials", std::to_string(trials)},
             {"max_attempts", std::to_string(max_attempts)},
             {"seed", std::to_string(seed)},
+            {"design", design_name()},
             {"objects", joined(options.object_names)},
             {"processing_s", as::core::yaml_number(options.processing_s)},
             {"ideal", joined(options.ideal_names)},
@@ -381,6 +403,11 @@ struct StudySettings {
     st.trials = int(integer("trials", 4, 400));
     st.max_attempts = int(integer("max_attempts", 1, 10));
     st.seed = std::uint64_t(integer("seed", 0, std::numeric_limits<long long>::max()));
+    const std::string design = text("design");
+    if (design != "paper" && design != "paired") {
+      throw as::core::ParseError(file, 0, "'design' must be paper or paired, got '" + design + "'");
+    }
+    st.design = design == "paired" ? Design::paired : Design::paper;
     st.options.object_names = names("objects", as::sim::object_names());
     if (st.options.object_names.empty()) throw as::core::ParseError(file, 0, "'objects' names none");
     st.options.ideal_names = names("ideal", demo::IdealParts::names());
@@ -470,7 +497,7 @@ int merge(const std::vector<std::string>& folders, const std::string& json, cons
   std::sort(all.begin(), all.end(), [](const Outcome& x, const Outcome& y) {
     const auto& a = x.experiment;
     const auto& b = y.experiment;
-    return std::tie(a.series, a.run, a.attempt) < std::tie(b.series, b.run, b.attempt);
+    return std::tie(a.series, a.run, a.zoom_planning, a.attempt) < std::tie(b.series, b.run, b.zoom_planning, b.attempt);
   });
   StudySettings whole = *first;
   whole.shard = whole.shards = 1;
@@ -489,6 +516,11 @@ int run(int argc, char** argv) {
   app.add_option("--per-series", st.per_series, "experiments per series that get past classification")
       ->check(CLI::Range(1, 100));
   app.add_option("--seed", st.seed, "random seed of everything");
+  app.add_option("--design", st.design,
+                 "paper: the first half of the series with the fixed zoom, the second with zoom planning; paired: "
+                 "every run by both arms from the same start, object, yaw, noise and selection zoom")
+      ->transform(CLI::CheckedTransformer(std::map<std::string, Design>{{"paper", Design::paper},
+                                                                        {"paired", Design::paired}}));
   app.add_option("--threads", threads, "experiments run in parallel")->check(CLI::Range(1, 64));
   app.add_option("--trials", st.trials, "grip-training trials per object (section 3.1)")->check(CLI::Range(4, 400));
   app.add_option("--max-attempts", st.max_attempts, "an experiment lost early is repeated up to this many times in all")
@@ -547,10 +579,12 @@ int run(int argc, char** argv) {
   const auto runs_start = std::chrono::steady_clock::now();
   const auto worker = [&]() {
     for (std::size_t k = next++; k < items.size(); k = next++) {
-      const int i = items[k], s = i / st.per_series, r = i % st.per_series;
+      const int i = items[k], c = i / st.arms(), s = c / st.per_series, r = c % st.per_series;
+      const bool planning_arm = i % st.arms() == 1;
       for (int attempt = 0; attempt < st.max_attempts; ++attempt) {
-        auto o = run_experiment(make_experiment(st.seed, s, r, attempt, st.series, objects.size()), classifier,
-                                policy, experiment_world, objects, ideal, without);
+        auto o = run_experiment(
+            make_experiment(st.seed, s, r, attempt, st.series, objects.size(), st.design, planning_arm), classifier,
+            policy, experiment_world, objects, ideal, without, st.design);
         const bool repeat = o.early_loss && attempt + 1 < st.max_attempts;
         {
           std::lock_guard<std::mutex> lock(print);
@@ -647,8 +681,8 @@ int report(const std::vector<Outcome>& all, const StudySettings& st, int threads
   const double rms_planned = n_planned > 0 ? std::sqrt(se_planned / n_planned) : not_measured;
   const auto p = [](const std::vector<double>& v, double q) { return study::percentile(study::absolute(v), q); };
 
-  // The arms of the paper's table, the fixed-zoom series and the zoom-planning ones (each arm its
-  // own series' starts: not paired): early and late losses with 95 % bootstrap intervals, and
+  // The arms, the fixed zoom and zoom planning (in the paper's design each its own series'
+  // starts, in the paired design the same): early and late losses with 95 % bootstrap intervals, and
   // the 3-D error at the true surface point before classification (Outcome::surface_error_m)
   // over the runs not lost.
   struct ArmFigures {
@@ -681,7 +715,8 @@ int report(const std::vector<Outcome>& all, const StudySettings& st, int threads
     arm.median_ci = study::bootstrap_95(arm.errors, median_of, seed);
   }
   // The paper's claims: the zoom planning's lower 3-D error (the group's zoom paper: up to 42 %)
-  // and its fewer early losses (11 of 71 against 2 of 62).
+  // and its fewer early losses (11 of 71 against 2 of 62); the arms resampled apart in the
+  // paper's design, the cases with both their arms in the paired one.
   struct Claim {
     const char* name;
     double value = not_measured;
@@ -704,6 +739,38 @@ int report(const std::vector<Outcome>& all, const StudySettings& st, int threads
        fixed_arm.runs == 0 || planned_arm.runs == 0 ? not_measured
                                                     : rate_drop(fixed_arm.early_flags, planned_arm.early_flags),
        study::bootstrap_95_two(fixed_arm.early_flags, planned_arm.early_flags, rate_drop, seed)}};
+  if (st.design == Design::paired) {
+    // Paired: the cases (series, run) resampled, each with both arms' runs. A case's early losses
+    // and attempts per arm, and its error per arm (its last attempt's, when not lost).
+    struct Case {
+      std::array<int, 2> early{}, attempts{};
+      std::array<double, 2> error{not_measured, not_measured};
+    };
+    std::map<std::pair<int, int>, Case> by_case;
+    for (const auto& o : all) {
+      auto& c = by_case[{o.experiment.series, o.experiment.run}];
+      const int arm = o.experiment.zoom_planning ? 1 : 0;
+      c.early[arm] += o.early_loss;
+      ++c.attempts[arm];
+      c.error[arm] = !o.lost ? o.surface_error_m() : not_measured;
+    }
+    std::vector<Case> cases;
+    for (const auto& entry : by_case) cases.push_back(entry.second);
+    const auto paired_reduction = [&](const std::vector<Case>& sample) {
+      std::vector<double> f, z;
+      for (const auto& c : sample) f.push_back(c.error[0]), z.push_back(c.error[1]);
+      return 1.0 - median_of(z) / median_of(f);
+    };
+    const auto paired_drop = [&](const std::vector<Case>& sample) {
+      std::array<double, 2> early{}, tries{};
+      for (const auto& c : sample) {
+        for (int a = 0; a < 2; ++a) early[a] += c.early[a], tries[a] += c.attempts[a];
+      }
+      return early[0] / tries[0] - early[1] / tries[1];
+    };
+    claims[0].ci = study::bootstrap_95(cases, paired_reduction, seed);
+    claims[1].ci = study::bootstrap_95(cases, paired_drop, seed);
+  }
 
   std::printf("\n== %d experiments (%d series x %d, early losses repeated), seed %llu, %d threads, %.0f s ==\n",
               experiments, series, per_series, static_cast<unsigned long long>(seed), threads, wall_s);
@@ -727,8 +794,9 @@ int report(const std::vector<Outcome>& all, const StudySettings& st, int threads
   std::printf("%-44s %.4f / %-12.4f %s\n", "3-D position RMS before classification, m", rms_fixed, rms_planned,
               "up to 42 % lower with zoom");
   std::printf("    (fixed zoom / zoom planning)\n");
-  std::printf("per arm (95 %% bootstrap intervals; not paired): early losses, late losses, 3-D error at the true "
-              "surface point before classification over the runs not lost, median [IQR] (interval of the median), mm\n");
+  std::printf("per arm (%s design; 95 %% bootstrap intervals): early losses, late losses, 3-D error at the true "
+              "surface point before classification over the runs not lost, median [IQR] (interval of the median), mm\n",
+              st.design_name());
   for (const auto& arm : arms) {
     std::printf("  %-14s %3d runs  early %2d (%.2f-%.2f)  late %2d (%.2f-%.2f)  error %6.1f [%.1f, %.1f] (%.1f-%.1f)\n",
                 arm.name.c_str(), arm.runs, arm.early, arm.early_ci.low, arm.early_ci.high, arm.late, arm.late_ci.low,
@@ -784,7 +852,8 @@ int report(const std::vector<Outcome>& all, const StudySettings& st, int threads
       std::fprintf(stderr, "grip_experiment: cannot write %s\n", json.c_str());
       return 1;
     }
-    fs << "experiments" << experiments << "seed" << int(seed) << "series" << series << "per_series" << per_series
+    fs << "experiments" << experiments << "seed" << int(seed) << "design" << st.design_name() << "series" << series
+       << "per_series" << per_series
        << "threads" << threads;
     fs << "ideal" << "[";  // the parts of the world made ideal (--ideal)
     for (const auto& part : options.ideal_names) fs << part;
