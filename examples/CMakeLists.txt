@@ -81,6 +81,12 @@ endif()
 if(ACTIVESENSE_BUILD_TESTS AND TARGET grip_experiment)
   activesense_add_exit_status_test("grip_experiment with --ideal time and --processing-s ends with 2" grip_experiment 2
                                    ARGS --ideal time --processing-s 0.0 MATCH "cannot be given with --ideal time")
+  activesense_add_exit_status_test("grip_experiment --shard without --out ends with 2" grip_experiment 2
+                                   ARGS --shard 1/2 MATCH "requires --out")
+  activesense_add_exit_status_test("grip_experiment --shard 3/2 ends with 2" grip_experiment 2
+                                   ARGS --shard 3/2 --out unused_shard MATCH "I/N")
+  activesense_add_exit_status_test("grip_experiment --merge of a folder without study.yml says which and ends with 1"
+                                   grip_experiment 1 ARGS --merge no_such_shard MATCH "no_such_shard/study.yml")
 endif()
 
 # Smoke tests of the programs: they run, and end with success.

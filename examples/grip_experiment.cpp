@@ -527,17 +527,16 @@ int run(int argc, char** argv) {
       ->check(CLI::Range(1, 10));
   app.add_option("--models", models, "folder to load the trained models from, or to save them to");
   app.add_option("--json", json, "write the figures as JSON");
-  app.add_option("--out", out, "folder for experiments.csv and figure8.png (a shard's: also study.yml, times.yml)");
+  CLI::Option* out_option =
+      app.add_option("--out", out, "folder for experiments.csv and figure8.png (a shard's: also study.yml, times.yml)");
   CLI::Option* shard_option =
       app.add_option("--shard", shard, "run part I of N of the runs (every N-th from the I-th); needs --out")
-          ->check(ShardValidator());
+          ->check(ShardValidator())
+          ->needs(out_option);
   CLI::Option* merge_option =
       app.add_option("--merge", merge_folders, "make the figures of the shards' --out folders instead of running")
           ->excludes(shard_option);
-  st.options.add_to(app, true);
-  app.callback([&] {
-    if (shard_option->count() > 0 && out.empty()) throw CLI::ValidationError("--shard", "needs --out");
-  });
+  st.options.add_to(app, true);  // its callback checks --ideal time against --processing-s
   if (const auto status = program::parse(app, argc, argv)) return *status;
   if (merge_option->count() > 0) return merge(merge_folders, json, out);
   if (!shard.empty()) std::sscanf(shard.c_str(), "%d/%d", &st.shard, &st.shards);
