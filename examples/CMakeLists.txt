@@ -96,7 +96,7 @@ if(ACTIVESENSE_BUILD_TESTS AND TARGET train_grip)
   set_tests_properties("examples: train_grip runs two rated trials and writes the sample file" PROPERTIES TIMEOUT 300)
 endif()
 if(ACTIVESENSE_BUILD_TESTS AND TARGET grip_experiment)
-  set(name "examples: grip_experiment, 2 series x 2, loads train_grip's models, writes sane JSON figures, and two shards merge into the same")
+  set(name "examples: grip_experiment, paired, 2 series x 1 x 2 arms, loads train_grip's models, writes sane JSON figures, and two shards by scripts/slurm_experiment merge into the same")
   add_test(NAME "${name}"
            COMMAND ${CMAKE_COMMAND} -DPROGRAM=$<TARGET_FILE:grip_experiment>
                    -DTRAIN_GRIP=$<TARGET_FILE:train_grip> -DOUT=${CMAKE_CURRENT_BINARY_DIR}/smoke_grip_experiment
