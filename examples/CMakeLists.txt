@@ -87,6 +87,10 @@ if(ACTIVESENSE_BUILD_TESTS AND TARGET grip_experiment)
                                    ARGS --shard 3/2 --out unused_shard MATCH "I/N")
   activesense_add_exit_status_test("grip_experiment --merge of a folder without study.yml says which and ends with 1"
                                    grip_experiment 1 ARGS --merge no_such_shard MATCH "no_such_shard/study.yml")
+  activesense_add_exit_status_test("grip_experiment --objects with an object twice ends with 2" grip_experiment 2
+                                   ARGS --objects bottle,can,bottle MATCH "twice")
+  activesense_add_exit_status_test("grip_experiment --series that leaves an object out of an arm ends with 2"
+                                   grip_experiment 2 ARGS --series 4 MATCH "same number of series")
 endif()
 
 # Smoke tests of the programs: they run, and end with success.

@@ -173,4 +173,20 @@ execute_process(COMMAND ${PROGRAM} --merge ${OUT}/slurm/shard_1 ${OUT}/slurm/sha
 if(NOT result EQUAL 1 OR NOT output MATCHES "given twice")
   message(FATAL_ERROR "--merge of a shard twice: exit ${result}:\n${output}")
 endif()
+# A shard's experiments.csv with a run twice is refused, and so is --out on a shard's folder.
+file(REMOVE_RECURSE ${OUT}/twice)
+file(COPY ${OUT}/slurm/shard_1/ DESTINATION ${OUT}/twice)
+file(STRINGS ${OUT}/twice/experiments.csv rows)
+list(GET rows -1 last)
+file(APPEND ${OUT}/twice/experiments.csv "${last}\n")
+execute_process(COMMAND ${PROGRAM} --merge ${OUT}/twice ${OUT}/slurm/shard_2 --json ${OUT}/bad.json
+                RESULT_VARIABLE result OUTPUT_VARIABLE output ERROR_VARIABLE output)
+if(NOT result EQUAL 1 OR NOT output MATCHES "twice")
+  message(FATAL_ERROR "--merge of a shard with a run twice: exit ${result}:\n${output}")
+endif()
+execute_process(COMMAND ${PROGRAM} --merge ${OUT}/slurm/shard_1 ${OUT}/slurm/shard_2 --out ${OUT}/slurm/shard_1
+                RESULT_VARIABLE result OUTPUT_VARIABLE output ERROR_VARIABLE output)
+if(NOT result EQUAL 1 OR NOT output MATCHES "shard's folder")
+  message(FATAL_ERROR "--merge into a shard's folder: exit ${result}:\n${output}")
+endif()
 message(STATUS "grip_experiment: two shards (scripts/slurm_experiment) merged into the unsharded run's figures and experiments.csv")

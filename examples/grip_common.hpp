@@ -200,6 +200,12 @@ struct WorldOptions {
       if (ideal().time && processing->count() > 0) {
         throw CLI::ValidationError("--processing-s", "cannot be given with --ideal time (lock-step: no processing time)");
       }
+      for (std::size_t i = 0; i < object_names.size(); ++i) {
+        if (std::find(object_names.begin(), object_names.begin() + std::ptrdiff_t(i), object_names[i]) !=
+            object_names.begin() + std::ptrdiff_t(i)) {
+          throw CLI::ValidationError("--objects", "names " + object_names[i] + " twice");
+        }
+      }
     });
   }
   IdealParts ideal() const { return IdealParts::from(ideal_names); }

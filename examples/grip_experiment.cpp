@@ -17,14 +17,17 @@
 //
 // Runs are independent and seeded from (seed, series, run, attempt): the results are the same
 // whatever the thread count, and whatever the shards: `--shard I/N --out DIR` runs every N-th
-// (series, run) from the I-th and keeps its runs (experiments.csv) and settings (study.yml) in
+// case (series, run; in the paired design both its arms) from the I-th and keeps its runs (experiments.csv) and settings (study.yml) in
 // DIR; `--merge DIR...` of all N shards' folders makes the same figures, JSON and experiments.csv
 // as the unsharded run (but for the wall-clock times). scripts/slurm_experiment runs it on a
 // cluster.
 #include <algorithm>
 #include <array>
 #include <atomic>
+#include <cctype>
+#include <cerrno>
 #include <chrono>
+#include <exception>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -32,6 +35,7 @@
 #include <map>
 #include <mutex>
 #include <optional>
+#include <set>
 #include <sstream>
 #include <thread>
 #include <tuple>
@@ -345,8 +349,13 @@ struct StudySettings {
   // The work items: every (series, run), in the paired design once per arm (item i: case
   // i / arms(), the zoom-planning arm when i % arms() is 1).
   int items() const { return series * per_series * arms(); }
-  // Work item i belongs to shard i % shards + 1.
-  bool holds(int item) const { return item % shards == shard - 1; }
+  // Work item i belongs to shard c % shards + 1 of its case c = i / arms() (a case's arms in one
+  // shard: the shards stay balanced and paired).
+  bool holds(int item) const { return (item / arms()) % shards == shard - 1; }
+  // The work item of a run.
+  int item_of(const Experiment& e) const {
+    return (e.series * per_series + e.run) * arms() + (design == Design::paired && e.zoom_planning ? 1 : 0);
+  }
   const char* design_name() const { return design == Design::paired ? "paired" : "paper"; }
 
   std::map<std::string, std::string> to_map() const {
@@ -402,7 +411,15 @@ struct StudySettings {
     st.per_series = int(integer("per_series", 1, 100));
     st.trials = int(integer("trials", 4, 400));
     st.max_attempts = int(integer("max_attempts", 1, 10));
-    st.seed = std::uint64_t(integer("seed", 0, std::numeric_limits<long long>::max()));
+    {
+      const std::string t = text("seed");
+      char* end = nullptr;
+      errno = 0;
+      st.seed = std::strtoull(t.c_str(), &end, 10);
+      if (t.empty() || !std::isdigit(static_cast<unsigned char>(t[0])) || *end != '\0' || errno == ERANGE) {
+        throw as::core::ParseError(file, 0, "'seed' must be an unsigned 64-bit integer, got '" + t + "'");
+      }
+    }
     const std::string design = text("design");
     if (design != "paper" && design != "paired") {
       throw as::core::ParseError(file, 0, "'design' must be paper or paired, got '" + design + "'");
@@ -410,6 +427,13 @@ struct StudySettings {
     st.design = design == "paired" ? Design::paired : Design::paper;
     st.options.object_names = names("objects", as::sim::object_names());
     if (st.options.object_names.empty()) throw as::core::ParseError(file, 0, "'objects' names none");
+    for (std::size_t i = 0; i < st.options.object_names.size(); ++i) {
+      for (std::size_t j = 0; j < i; ++j) {
+        if (st.options.object_names[i] == st.options.object_names[j]) {
+          throw as::core::ParseError(file, 0, "'objects' names " + st.options.object_names[i] + " twice");
+        }
+      }
+    }
     st.options.ideal_names = names("ideal", demo::IdealParts::names());
     st.options.without_names = names("without", demo::Without::names());
     const std::string processing = text("processing_s");
@@ -419,7 +443,8 @@ struct StudySettings {
       throw as::core::ParseError(file, 0, "'processing_s' must be a number in [0, 5], got '" + processing + "'");
     }
     const std::string shard = text("shard");
-    if (std::sscanf(shard.c_str(), "%d/%d", &st.shard, &st.shards) != 2 || st.shards < 1 || st.shard < 1 ||
+    char rest = 0;
+    if (std::sscanf(shard.c_str(), "%d/%d%c", &st.shard, &st.shards, &rest) != 2 || st.shards < 1 || st.shard < 1 ||
         st.shard > st.shards) {
       throw as::core::ParseError(file, 0, "'shard' must be I/N with 1 <= I <= N, got '" + shard + "'");
     }
@@ -454,6 +479,11 @@ int report(const std::vector<Outcome>& all, const StudySettings& st, int threads
 
 // --merge: the shards' experiments.csv and study.yml; the report of all their runs.
 int merge(const std::vector<std::string>& folders, const std::string& json, const std::string& out) {
+  for (const auto& folder : folders) {
+    if (!out.empty() && fs::exists(out) && fs::exists(folder) && fs::equivalent(out, folder)) {
+      throw as::core::InvalidArgument("--out " + out + " is a shard's folder: the merge would overwrite its runs");
+    }
+  }
   std::vector<Outcome> all;
   std::optional<StudySettings> first;
   std::vector<int> seen;
@@ -477,7 +507,29 @@ int merge(const std::vector<std::string>& folders, const std::string& json, cons
     if (seen[std::size_t(st.shard - 1)]++ > 0) {
       throw as::core::ParseError(settings_file, 0, "shard " + std::to_string(st.shard) + " is given twice");
     }
-    const auto outcomes = study::read_outcomes(folder + "/experiments.csv", st.options.object_names);
+    const std::string csv = folder + "/experiments.csv";
+    const auto outcomes = study::read_outcomes(csv, st.options.object_names);
+    // Every row one of this shard's runs, each (item, attempt) once, every item of the shard there.
+    std::set<std::pair<int, int>> runs;
+    for (const auto& o : outcomes) {
+      const auto& e = o.experiment;
+      const int item = st.item_of(e);
+      if (e.series >= st.series || e.run >= st.per_series || e.attempt >= st.max_attempts || !st.holds(item) ||
+          (st.design == Design::paper && e.zoom_planning != (e.series >= st.series / 2))) {
+        throw as::core::ParseError(csv, 0, "holds a run that is not shard " + std::to_string(st.shard) + "'s (series " +
+                                               std::to_string(e.series + 1) + ", run " + std::to_string(e.run + 1) + ")");
+      }
+      if (!runs.insert({item, e.attempt}).second) {
+        throw as::core::ParseError(csv, 0, "holds series " + std::to_string(e.series + 1) + ", run " +
+                                               std::to_string(e.run + 1) + ", attempt " + std::to_string(e.attempt) +
+                                               " twice");
+      }
+    }
+    for (int item = 0; item < st.items(); ++item) {
+      if (st.holds(item) && runs.count({item, 0}) == 0) {
+        throw as::core::ParseError(csv, 0, "lacks work item " + std::to_string(item) + " of its shard");
+      }
+    }
     all.insert(all.end(), outcomes.begin(), outcomes.end());
     const auto times = as::core::read_yaml_file(folder + "/times.yml", [&](const YAML::Node& root) {
       const as::core::FileKey key{folder + "/times.yml", ""};
@@ -530,7 +582,7 @@ int run(int argc, char** argv) {
   CLI::Option* out_option =
       app.add_option("--out", out, "folder for experiments.csv and figure8.png (a shard's: also study.yml, times.yml)");
   CLI::Option* shard_option =
-      app.add_option("--shard", shard, "run part I of N of the runs (every N-th from the I-th); needs --out")
+      app.add_option("--shard", shard, "run part I of N of the runs (every N-th (series, run) from the I-th); needs --out")
           ->check(ShardValidator())
           ->needs(out_option);
   CLI::Option* merge_option =
@@ -539,6 +591,13 @@ int run(int argc, char** argv) {
   st.options.add_to(app, true);  // its callback checks --ideal time against --processing-s
   if (const auto status = program::parse(app, argc, argv)) return *status;
   if (merge_option->count() > 0) return merge(merge_folders, json, out);
+  // The objects in turn: every arm sees each equally often.
+  const int per_arm_series = st.design == Design::paper ? st.series / 2 : st.series;
+  if ((st.design == Design::paper && st.series % 2 != 0) || per_arm_series % int(st.options.object_names.size()) != 0) {
+    std::fprintf(stderr, "grip_experiment: --series %d does not give every object the same number of series in each "
+                 "arm (%zu objects, the %s design)\n", st.series, st.options.object_names.size(), st.design_name());
+    return program::usage_error;
+  }
   if (!shard.empty()) std::sscanf(shard.c_str(), "%d/%d", &st.shard, &st.shards);
   const auto& options = st.options;
   const auto ideal = options.ideal();
@@ -565,8 +624,8 @@ int run(int argc, char** argv) {
   const double training_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
   std::printf("training: %zu grip trials, %.1f s\n", learner.episodes().size(), training_s);
 
-  // The experiments: one work item per (series, run) of this shard; an early loss is repeated
-  // within the item.
+  // The experiments: one work item per (series, run) of this shard, in the paired design per arm
+  // of it; an early loss is repeated within the item.
   std::vector<int> items;
   for (int i = 0; i < st.items(); ++i) {
     if (st.holds(i)) items.push_back(i);
@@ -576,38 +635,48 @@ int run(int argc, char** argv) {
   std::size_t done = 0;
   std::mutex print;
   const auto runs_start = std::chrono::steady_clock::now();
+  std::exception_ptr failure;
   const auto worker = [&]() {
     for (std::size_t k = next++; k < items.size(); k = next++) {
-      const int i = items[k], c = i / st.arms(), s = c / st.per_series, r = c % st.per_series;
-      const bool planning_arm = i % st.arms() == 1;
-      for (int attempt = 0; attempt < st.max_attempts; ++attempt) {
-        auto o = run_experiment(
-            make_experiment(st.seed, s, r, attempt, st.series, objects.size(), st.design, planning_arm), classifier,
-            policy, experiment_world, objects, ideal, without, st.design);
-        const bool repeat = o.early_loss && attempt + 1 < st.max_attempts;
-        {
-          std::lock_guard<std::mutex> lock(print);
-          if (!repeat) ++done;
-          const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - runs_start).count();
-          const double left = done > 0 ? elapsed / double(done) * double(items.size() - done) : 0.0;
-          std::printf("[%zu/%zu %s, %s left] series %2d run %2d%s %-6s %-13s %s  pose err %6.1f  grip err %6.1f deg  "
-                      "grip pos %5.1f mm  (%d frames)\n",
-                      done, items.size(), clock_text(elapsed).c_str(), clock_text(left).c_str(), s + 1, r + 1,
-                      attempt > 0 ? "'" : " ", objects[o.experiment.object].name.c_str(),
-                      o.experiment.zoom_planning ? "zoom planning" : "fixed zoom",
-                      o.success ? "gripped " : (o.early_loss ? "lost early" : "failed  "), o.pose_error_deg,
-                      o.grip_angle_error_deg, o.grip_position_mm, o.frames);
-          if (!o.success) std::printf("    %s%s\n", o.failure.c_str(), o.knocked_over ? " (knocked the object over)" : "");
-          std::fflush(stdout);
+      try {
+        const int i = items[k], c = i / st.arms(), s = c / st.per_series, r = c % st.per_series;
+        const bool planning_arm = i % st.arms() == 1;
+        for (int attempt = 0; attempt < st.max_attempts; ++attempt) {
+          auto o = run_experiment(
+              make_experiment(st.seed, s, r, attempt, st.series, objects.size(), st.design, planning_arm), classifier,
+              policy, experiment_world, objects, ideal, without, st.design);
+          const bool repeat = o.early_loss && attempt + 1 < st.max_attempts;
+          {
+            std::lock_guard<std::mutex> lock(print);
+            if (!repeat) ++done;
+            const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - runs_start).count();
+            const double left = done > 0 ? elapsed / double(done) * double(items.size() - done) : 0.0;
+            std::printf("[%zu/%zu %s, %s left] series %2d run %2d%s %-6s %-13s %s  pose err %6.1f  grip err %6.1f deg  "
+                        "grip pos %5.1f mm  (%d frames)\n",
+                        done, items.size(), clock_text(elapsed).c_str(), clock_text(left).c_str(), s + 1, r + 1,
+                        attempt > 0 ? "'" : " ", objects[o.experiment.object].name.c_str(),
+                        o.experiment.zoom_planning ? "zoom planning" : "fixed zoom",
+                        o.success ? "gripped " : (o.early_loss ? "lost early" : "failed  "), o.pose_error_deg,
+                        o.grip_angle_error_deg, o.grip_position_mm, o.frames);
+            if (!o.success) {
+              std::printf("    %s%s\n", o.failure.c_str(), o.knocked_over ? " (knocked the object over)" : "");
+            }
+            std::fflush(stdout);
+          }
+          slots[k].push_back(std::move(o));
+          if (!repeat) break;
         }
-        slots[k].push_back(std::move(o));
-        if (!repeat) break;
+      } catch (...) {
+        const std::lock_guard<std::mutex> lock(print);
+        if (!failure) failure = std::current_exception();
+        next = items.size();  // the other workers stop after their run
       }
     }
   };
   std::vector<std::thread> pool;
   for (int t = 0; t < threads; ++t) pool.emplace_back(worker);
   for (auto& t : pool) t.join();
+  if (failure) std::rethrow_exception(failure);
   std::vector<Outcome> all;
   for (auto& slot : slots) all.insert(all.end(), slot.begin(), slot.end());
   const double wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
@@ -681,95 +750,129 @@ int report(const std::vector<Outcome>& all, const StudySettings& st, int threads
   const auto p = [](const std::vector<double>& v, double q) { return study::percentile(study::absolute(v), q); };
 
   // The arms, the fixed zoom and zoom planning (in the paper's design each its own series'
-  // starts, in the paired design the same): early and late losses with 95 % bootstrap intervals, and
-  // the 3-D error at the true surface point before classification (Outcome::surface_error_m)
-  // over the runs not lost.
+  // starts, in the paired design the same): early and late losses (the share of the arm's runs,
+  // repeated attempts included, as the paper counts them) and the 3-D error at the true surface
+  // point before classification (Outcome::surface_error_m) over the runs not lost, with 95 %
+  // intervals of a bootstrap that resamples whole series (a series' runs share its start).
+  using Runs = std::vector<const Outcome*>;
+  std::map<int, Runs> by_series;
+  for (const auto& o : all) by_series[o.experiment.series].push_back(&o);
+  // The series' runs of one arm, or of both (arm -1).
+  const auto clusters_of = [&](int arm) {
+    std::vector<study::Cluster<const Outcome*>> clusters;
+    for (const auto& [s, runs] : by_series) {
+      Runs in_arm;
+      for (const Outcome* o : runs) {
+        if (arm < 0 || int(o->experiment.zoom_planning) == arm) in_arm.push_back(o);
+      }
+      if (!in_arm.empty()) clusters.push_back(std::move(in_arm));
+    }
+    return clusters;
+  };
+  const auto arm_runs = [](const Runs& runs, int arm) {
+    Runs in_arm;
+    for (const Outcome* o : runs) {
+      if (int(o->experiment.zoom_planning) == arm) in_arm.push_back(o);
+    }
+    return in_arm;
+  };
+  const auto early_rate = [](const Runs& runs) {
+    int early = 0;
+    for (const Outcome* o : runs) early += o->early_loss;
+    return runs.empty() ? not_measured : double(early) / double(runs.size());
+  };
+  const auto late_rate = [](const Runs& runs) {
+    int late_losses = 0;
+    for (const Outcome* o : runs) late_losses += o->lost && !o->early_loss;
+    return runs.empty() ? not_measured : double(late_losses) / double(runs.size());
+  };
+  const auto errors_of = [](const Runs& runs) {
+    std::vector<double> errors;
+    for (const Outcome* o : runs) {
+      if (!o->lost && std::isfinite(o->surface_error_m())) errors.push_back(o->surface_error_m());
+    }
+    return errors;
+  };
+  const auto median_error = [&](const Runs& runs) { return study::percentile(errors_of(runs), 0.5); };
   struct ArmFigures {
     std::string name;
     int runs = 0, early = 0, late = 0;
-    std::vector<double> early_flags, late_flags, errors;
+    std::vector<double> errors;
     study::Interval early_ci, late_ci, median_ci;
     double median = not_measured, q25 = not_measured, q75 = not_measured;
   };
   std::vector<ArmFigures> arms(2);
   arms[0].name = "fixed_zoom";
   arms[1].name = "zoom_planning";
-  for (const auto& o : all) {
-    auto& arm = arms[o.experiment.zoom_planning ? 1 : 0];
-    ++arm.runs;
-    arm.early += o.early_loss;
-    arm.late += o.lost && !o.early_loss;
-    arm.early_flags.push_back(o.early_loss ? 1.0 : 0.0);
-    arm.late_flags.push_back(o.lost && !o.early_loss ? 1.0 : 0.0);
-    if (!o.lost && std::isfinite(o.surface_error_m())) arm.errors.push_back(o.surface_error_m());
-  }
-  const auto mean_of = [](const std::vector<double>& v) { return study::mean_sd(v).mean; };
-  const auto median_of = [](const std::vector<double>& v) { return study::percentile(v, 0.5); };
-  for (auto& arm : arms) {
-    arm.early_ci = study::bootstrap_95(arm.early_flags, mean_of, seed);
-    arm.late_ci = study::bootstrap_95(arm.late_flags, mean_of, seed);
-    arm.median = median_of(arm.errors);
+  for (int k = 0; k < 2; ++k) {
+    auto& arm = arms[std::size_t(k)];
+    Runs runs;
+    for (const auto& o : all) {
+      if (int(o.experiment.zoom_planning) == k) runs.push_back(&o);
+    }
+    arm.runs = int(runs.size());
+    for (const Outcome* o : runs) arm.early += o->early_loss, arm.late += o->lost && !o->early_loss;
+    arm.errors = errors_of(runs);
+    arm.median = study::percentile(arm.errors, 0.5);
     arm.q25 = study::percentile(arm.errors, 0.25);
     arm.q75 = study::percentile(arm.errors, 0.75);
-    arm.median_ci = study::bootstrap_95(arm.errors, median_of, seed);
+    const std::vector<std::vector<study::Cluster<const Outcome*>>> strata{clusters_of(k)};
+    arm.early_ci = study::bootstrap_95(strata, early_rate, seed);
+    arm.late_ci = study::bootstrap_95(strata, late_rate, seed);
+    arm.median_ci = study::bootstrap_95(strata, median_error, seed);
   }
   // The paper's claims: the zoom planning's lower 3-D error (the group's zoom paper: up to 42 %)
-  // and its fewer early losses (11 of 71 against 2 of 62); the arms resampled apart in the
-  // paper's design, the cases with both their arms in the paired one.
+  // and its fewer early losses (11 of 71 against 2 of 62). In the paper's design the arms'
+  // figures over all their runs, the arms' series resampled apart; in the paired design the
+  // first attempts of the cases (series, run), each compared with its own pair (the error over
+  // the cases where both arms have one), the series resampled with both arms. A verdict needs 10
+  // runs per arm (paper) or 10 pairs (paired).
   struct Claim {
     const char* name;
     double value = not_measured;
     study::Interval ci;
+    bool enough = false;
   };
-  const auto& fixed_arm = arms[0];
-  const auto& planned_arm = arms[1];
-  const auto reduction = [&](const std::vector<double>& f, const std::vector<double>& z) {
-    return 1.0 - median_of(z) / median_of(f);
-  };
-  const auto rate_drop = [&](const std::vector<double>& f, const std::vector<double>& z) {
-    return mean_of(f) - mean_of(z);
-  };
-  std::vector<Claim> claims{
-      {"zoom_3d_error_reduction",
-       fixed_arm.errors.empty() || planned_arm.errors.empty() ? not_measured
-                                                              : reduction(fixed_arm.errors, planned_arm.errors),
-       study::bootstrap_95_two(fixed_arm.errors, planned_arm.errors, reduction, seed)},
-      {"early_loss_reduction",
-       fixed_arm.runs == 0 || planned_arm.runs == 0 ? not_measured
-                                                    : rate_drop(fixed_arm.early_flags, planned_arm.early_flags),
-       study::bootstrap_95_two(fixed_arm.early_flags, planned_arm.early_flags, rate_drop, seed)}};
-  if (st.design == Design::paired) {
-    // Paired: the cases (series, run) resampled, each with both arms' runs. A case's early losses
-    // and attempts per arm, and its error per arm (its last attempt's, when not lost).
-    struct Case {
-      std::array<int, 2> early{}, attempts{};
-      std::array<double, 2> error{not_measured, not_measured};
-    };
-    std::map<std::pair<int, int>, Case> by_case;
-    for (const auto& o : all) {
-      auto& c = by_case[{o.experiment.series, o.experiment.run}];
-      const int arm = o.experiment.zoom_planning ? 1 : 0;
-      c.early[arm] += o.early_loss;
-      ++c.attempts[arm];
-      c.error[arm] = !o.lost ? o.surface_error_m() : not_measured;
+  // Per case, the two arms' first attempts (paired design).
+  const auto pairs_of = [](const Runs& runs) {
+    std::map<std::pair<int, int>, std::array<const Outcome*, 2>> pairs;
+    for (const Outcome* o : runs) {
+      if (o->experiment.attempt == 0) pairs[{o->experiment.series, o->experiment.run}][o->experiment.zoom_planning] = o;
     }
-    std::vector<Case> cases;
-    for (const auto& entry : by_case) cases.push_back(entry.second);
-    const auto paired_reduction = [&](const std::vector<Case>& sample) {
-      std::vector<double> f, z;
-      for (const auto& c : sample) f.push_back(c.error[0]), z.push_back(c.error[1]);
-      return 1.0 - median_of(z) / median_of(f);
-    };
-    const auto paired_drop = [&](const std::vector<Case>& sample) {
-      std::array<double, 2> early{}, tries{};
-      for (const auto& c : sample) {
-        for (int a = 0; a < 2; ++a) early[a] += c.early[a], tries[a] += c.attempts[a];
-      }
-      return early[0] / tries[0] - early[1] / tries[1];
-    };
-    claims[0].ci = study::bootstrap_95(cases, paired_reduction, seed);
-    claims[1].ci = study::bootstrap_95(cases, paired_drop, seed);
-  }
+    std::vector<std::array<const Outcome*, 2>> complete;
+    for (const auto& entry : pairs) {
+      if (entry.second[0] && entry.second[1]) complete.push_back(entry.second);
+    }
+    return complete;
+  };
+  const auto reduction = [&](const Runs& runs) {
+    if (st.design == Design::paper) return 1.0 - median_error(arm_runs(runs, 1)) / median_error(arm_runs(runs, 0));
+    std::vector<double> f, z;
+    for (const auto& pair : pairs_of(runs)) {
+      const auto& [fixed_run, planned_run] = pair;
+      if (fixed_run->lost || planned_run->lost) continue;
+      const double ef = fixed_run->surface_error_m(), ez = planned_run->surface_error_m();
+      if (std::isfinite(ef) && std::isfinite(ez)) f.push_back(ef), z.push_back(ez);
+    }
+    return 1.0 - study::percentile(z, 0.5) / study::percentile(f, 0.5);
+  };
+  const auto early_drop = [&](const Runs& runs) {
+    if (st.design == Design::paper) return early_rate(arm_runs(runs, 0)) - early_rate(arm_runs(runs, 1));
+    double drop = 0.0;
+    const auto pairs = pairs_of(runs);
+    for (const auto& pair : pairs) drop += double(pair[0]->early_loss) - double(pair[1]->early_loss);
+    return pairs.empty() ? not_measured : drop / double(pairs.size());
+  };
+  Runs every;
+  for (const auto& o : all) every.push_back(&o);
+  const auto claim_strata = st.design == Design::paper
+                                ? std::vector<std::vector<study::Cluster<const Outcome*>>>{clusters_of(0), clusters_of(1)}
+                                : std::vector<std::vector<study::Cluster<const Outcome*>>>{clusters_of(-1)};
+  const std::size_t pairs = pairs_of(every).size();
+  const bool enough = st.design == Design::paper ? arms[0].runs >= 10 && arms[1].runs >= 10 : pairs >= 10;
+  std::vector<Claim> claims{
+      {"zoom_3d_error_reduction", reduction(every), study::bootstrap_95(claim_strata, reduction, seed), enough},
+      {"early_loss_reduction", early_drop(every), study::bootstrap_95(claim_strata, early_drop, seed), enough}};
 
   std::printf("\n== %d experiments (%d series x %d, early losses repeated), seed %llu, %d threads, %.0f s ==\n",
               experiments, series, per_series, static_cast<unsigned long long>(seed), threads, wall_s);
@@ -804,7 +907,7 @@ int report(const std::vector<Outcome>& all, const StudySettings& st, int threads
   }
   for (const auto& claim : claims) {
     std::printf("claim %-24s %6.3f (%.3f to %.3f): %s\n", claim.name, claim.value, claim.ci.low, claim.ci.high,
-                study::verdict(claim.ci));
+                study::verdict(claim.ci, claim.enough));
   }
   // Per object: its runs, grips, grips within its limits, pose error.
   struct ObjectFigures {
@@ -900,7 +1003,7 @@ int report(const std::vector<Outcome>& all, const StudySettings& st, int threads
     fs << "claims" << "{";
     for (const auto& claim : claims) {
       fs << claim.name << "{" << "value" << claim.value << "ci95" << "[" << claim.ci.low << claim.ci.high << "]"
-         << "verdict" << study::verdict(claim.ci) << "}";
+         << "verdict" << study::verdict(claim.ci, claim.enough) << "}";
     }
     fs << "}";
     fs << "training_s" << training_s << "wall_s" << wall_s;

@@ -1,6 +1,6 @@
 // The statistics grip_experiment reports: percentiles, mean and standard deviation, and 95 %
-// bootstrap confidence intervals (percentile method, a fixed seed: the same interval for the same
-// data). Non-finite values are "not measured" and left out. Only grip_experiment includes it.
+// cluster bootstrap confidence intervals (percentile method, a fixed seed: the same interval for
+// the same data). Non-finite values are "not measured" and left out. Only grip_experiment includes it.
 #pragma once
 
 #include <algorithm>
@@ -8,7 +8,6 @@
 #include <cstdint>
 #include <limits>
 #include <random>
-#include <utility>
 #include <vector>
 
 namespace study {
@@ -65,46 +64,45 @@ struct Interval {
   double low = not_measured, high = not_measured;
 };
 
-/// The 95 % bootstrap interval of `statistic` over `samples` (the samples drawn with replacement
-/// `resamples` times, the 2.5 and 97.5 percentiles of the statistic's finite values), from
-/// `seed`. `statistic` takes a resample (a vector of samples) and returns a double.
+/// A cluster of samples that share what makes them alike (the runs of one series share its start).
+template <typename Sample>
+using Cluster = std::vector<Sample>;
+
+/// The 95 % bootstrap interval of `statistic` (a function of a vector of samples returning a
+/// double), resampling whole clusters with replacement within each stratum (each stratum keeps its
+/// number of clusters; the strata are the parts of a design drawn apart, such as two arms with
+/// their own series), `resamples` times from `seed`; the 2.5 and 97.5 percentiles of the
+/// statistic's finite values.
 template <typename Sample, typename Statistic>
-Interval bootstrap_95(const std::vector<Sample>& samples, Statistic&& statistic, std::uint64_t seed = 1,
-                      int resamples = 2000) {
-  if (samples.empty()) return {};
+Interval bootstrap_95(const std::vector<std::vector<Cluster<Sample>>>& strata, Statistic&& statistic,
+                      std::uint64_t seed = 1, int resamples = 2000) {
+  for (const auto& stratum : strata) {
+    if (stratum.empty()) return {};
+  }
+  if (strata.empty()) return {};
   std::mt19937_64 rng(seed);
-  std::uniform_int_distribution<std::size_t> pick(0, samples.size() - 1);
   std::vector<double> values;
   values.reserve(std::size_t(resamples));
-  std::vector<Sample> resample(samples.size());
+  std::vector<Sample> resample;
   for (int b = 0; b < resamples; ++b) {
-    for (auto& s : resample) s = samples[pick(rng)];
+    resample.clear();
+    for (const auto& stratum : strata) {
+      std::uniform_int_distribution<std::size_t> pick(0, stratum.size() - 1);
+      for (std::size_t k = 0; k < stratum.size(); ++k) {
+        const auto& cluster = stratum[pick(rng)];
+        resample.insert(resample.end(), cluster.begin(), cluster.end());
+      }
+    }
     values.push_back(statistic(resample));
   }
   return {percentile(values, 0.025), percentile(values, 0.975)};
 }
 
-/// The 95 % bootstrap interval of `statistic(a', b')` over two independent samples, each drawn
-/// with replacement from its own (`a` and `b` resampled apart: the arms of an unpaired design).
-template <typename Statistic>
-Interval bootstrap_95_two(const std::vector<double>& a, const std::vector<double>& b, Statistic&& statistic,
-                          std::uint64_t seed = 1, int resamples = 2000) {
-  if (a.empty() || b.empty()) return {};
-  std::mt19937_64 rng(seed);
-  std::uniform_int_distribution<std::size_t> pick_a(0, a.size() - 1), pick_b(0, b.size() - 1);
-  std::vector<double> values, ra(a.size()), rb(b.size());
-  values.reserve(std::size_t(resamples));
-  for (int k = 0; k < resamples; ++k) {
-    for (auto& x : ra) x = a[pick_a(rng)];
-    for (auto& x : rb) x = b[pick_b(rng)];
-    values.push_back(statistic(ra, rb));
-  }
-  return {percentile(values, 0.025), percentile(values, 0.975)};
-}
-
 /// What an interval says of a claim that a quantity is positive: "confirmed" when all of it is
-/// above zero, "refuted" when all of it is below, "not decidable" otherwise (or not measured).
-inline const char* verdict(const Interval& ci) {
+/// above zero, "refuted" when all of it is below, "not decidable" otherwise, or when the data
+/// are too few to say (`enough` false: an interval of a handful of runs is no evidence).
+inline const char* verdict(const Interval& ci, bool enough) {
+  if (!enough) return "not decidable";
   if (ci.low > 0.0) return "confirmed";
   if (ci.high < 0.0) return "refuted";
   return "not decidable";
