@@ -310,6 +310,31 @@ inline as::grip::MonteCarloLearner<double> train_grip(const as::sim::WorldParame
   return as::grip::learn_from_trials(run.trials);
 }
 
+// f(k) for every k in [0, n), on up to `threads` threads taking the next k as they finish; the
+// first exception f throws is rethrown here once every thread has stopped (the others take no
+// new k after it).
+template <typename F>
+void parallel_for(std::size_t n, int threads, F&& f) {
+  std::atomic<std::size_t> next{0};
+  std::exception_ptr failure;
+  std::mutex failure_mutex;
+  const auto worker = [&] {
+    for (std::size_t k = next++; k < n; k = next++) {
+      try {
+        f(k);
+      } catch (...) {
+        const std::lock_guard<std::mutex> lock(failure_mutex);
+        if (!failure) failure = std::current_exception();
+        next = n;
+      }
+    }
+  };
+  std::vector<std::thread> pool;
+  for (int t = 0; t < std::max(1, std::min(threads, int(n))); ++t) pool.emplace_back(worker);
+  for (auto& t : pool) t.join();
+  if (failure) std::rethrow_exception(failure);
+}
+
 // One training session of `trials` per object of `objects` (the k-th from seed + 1000 k, the
 // first as train_grip's), in parallel on up to `threads` threads, and the learner of all their
 // trials: a planner for every class. Prints each session's rated trials and why it stopped
@@ -321,26 +346,12 @@ inline as::grip::MonteCarloLearner<double> train_grip_objects(
     const as::sim::RatingOracleParameters& judge_parameters = {}, bool ideal_click = false,
     const Without& without = {}) {
   std::vector<TrainingRun> sessions(objects.size());
-  std::atomic<std::size_t> next{0};
-  std::exception_ptr failure;
-  std::mutex failure_mutex;
-  const auto worker = [&] {
-    for (std::size_t k = next++; k < objects.size(); k = next++) {
-      try {
-        as::sim::WorldParameters p = world_parameters;
-        p.object = objects[k];
-        sessions[k] = train_grip_trials(p, classifier, trials, seed + 1000 * k, false, false, judge_parameters,
-                                        ideal_click, without);
-      } catch (...) {
-        const std::lock_guard<std::mutex> lock(failure_mutex);
-        if (!failure) failure = std::current_exception();
-      }
-    }
-  };
-  std::vector<std::thread> pool;
-  for (int t = 0; t < std::max(1, std::min(threads, int(objects.size()))); ++t) pool.emplace_back(worker);
-  for (auto& t : pool) t.join();
-  if (failure) std::rethrow_exception(failure);
+  parallel_for(objects.size(), threads, [&](std::size_t k) {
+    as::sim::WorldParameters p = world_parameters;
+    p.object = objects[k];
+    sessions[k] = train_grip_trials(p, classifier, trials, seed + 1000 * k, false, false, judge_parameters,
+                                    ideal_click, without);
+  });
   std::vector<as::grip::GripStep<double>> all;
   for (std::size_t k = 0; k < objects.size(); ++k) {
     const auto& session = sessions[k];
@@ -378,11 +389,13 @@ inline TrainingSettings training_settings(const as::sim::WorldParameters& world,
     for (const auto& name : names) text += (text.empty() ? "" : ",") + name;
     return text;
   };
+  std::string objects;  // in their order: the k-th object's session is seeded by its place
+  for (const auto& name : options.object_names) objects += (objects.empty() ? "" : ",") + name;
   return {{"classifier", classifier},
           {"world_seed", std::to_string(world.seed)},
           {"training_seed", std::to_string(training_seed)},
           {"trials", std::to_string(trials)},
-          {"objects", joined(options.object_names)},
+          {"objects", objects},
           {"object_yaw_rad", as::core::yaml_number(world.object_pose.yaw_rad)},
           {"processing_s", as::core::yaml_number(world.robot.processing_s)},
           {"exposure_s", as::core::yaml_number(world.render.exposure_s)},

@@ -23,11 +23,9 @@
 // cluster.
 #include <algorithm>
 #include <array>
-#include <atomic>
 #include <cctype>
 #include <cerrno>
 #include <chrono>
-#include <exception>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -631,52 +629,38 @@ int run(int argc, char** argv) {
     if (st.holds(i)) items.push_back(i);
   }
   std::vector<std::vector<Outcome>> slots(items.size());
-  std::atomic<std::size_t> next{0};
   std::size_t done = 0;
   std::mutex print;
   const auto runs_start = std::chrono::steady_clock::now();
-  std::exception_ptr failure;
-  const auto worker = [&]() {
-    for (std::size_t k = next++; k < items.size(); k = next++) {
-      try {
-        const int i = items[k], c = i / st.arms(), s = c / st.per_series, r = c % st.per_series;
-        const bool planning_arm = i % st.arms() == 1;
-        for (int attempt = 0; attempt < st.max_attempts; ++attempt) {
-          auto o = run_experiment(
-              make_experiment(st.seed, s, r, attempt, st.series, objects.size(), st.design, planning_arm), classifier,
-              policy, experiment_world, objects, ideal, without, st.design);
-          const bool repeat = o.early_loss && attempt + 1 < st.max_attempts;
-          {
-            std::lock_guard<std::mutex> lock(print);
-            if (!repeat) ++done;
-            const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - runs_start).count();
-            const double left = done > 0 ? elapsed / double(done) * double(items.size() - done) : 0.0;
-            std::printf("[%zu/%zu %s, %s left] series %2d run %2d%s %-6s %-13s %s  pose err %6.1f  grip err %6.1f deg  "
-                        "grip pos %5.1f mm  (%d frames)\n",
-                        done, items.size(), clock_text(elapsed).c_str(), clock_text(left).c_str(), s + 1, r + 1,
-                        attempt > 0 ? "'" : " ", objects[o.experiment.object].name.c_str(),
-                        o.experiment.zoom_planning ? "zoom planning" : "fixed zoom",
-                        o.success ? "gripped " : (o.early_loss ? "lost early" : "failed  "), o.pose_error_deg,
-                        o.grip_angle_error_deg, o.grip_position_mm, o.frames);
-            if (!o.success) {
-              std::printf("    %s%s\n", o.failure.c_str(), o.knocked_over ? " (knocked the object over)" : "");
-            }
-            std::fflush(stdout);
-          }
-          slots[k].push_back(std::move(o));
-          if (!repeat) break;
+  demo::parallel_for(items.size(), threads, [&](std::size_t k) {
+    const int i = items[k], c = i / st.arms(), s = c / st.per_series, r = c % st.per_series;
+    const bool planning_arm = i % st.arms() == 1;
+    for (int attempt = 0; attempt < st.max_attempts; ++attempt) {
+      auto o = run_experiment(
+          make_experiment(st.seed, s, r, attempt, st.series, objects.size(), st.design, planning_arm), classifier,
+          policy, experiment_world, objects, ideal, without, st.design);
+      const bool repeat = o.early_loss && attempt + 1 < st.max_attempts;
+      {
+        std::lock_guard<std::mutex> lock(print);
+        if (!repeat) ++done;
+        const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - runs_start).count();
+        const double left = done > 0 ? elapsed / double(done) * double(items.size() - done) : 0.0;
+        std::printf("[%zu/%zu %s, %s left] series %2d run %2d%s %-6s %-13s %s  pose err %6.1f  grip err %6.1f deg  "
+                    "grip pos %5.1f mm  (%d frames)\n",
+                    done, items.size(), clock_text(elapsed).c_str(), clock_text(left).c_str(), s + 1, r + 1,
+                    attempt > 0 ? "'" : " ", objects[o.experiment.object].name.c_str(),
+                    o.experiment.zoom_planning ? "zoom planning" : "fixed zoom",
+                    o.success ? "gripped " : (o.early_loss ? "lost early" : "failed  "), o.pose_error_deg,
+                    o.grip_angle_error_deg, o.grip_position_mm, o.frames);
+        if (!o.success) {
+          std::printf("    %s%s\n", o.failure.c_str(), o.knocked_over ? " (knocked the object over)" : "");
         }
-      } catch (...) {
-        const std::lock_guard<std::mutex> lock(print);
-        if (!failure) failure = std::current_exception();
-        next = items.size();  // the other workers stop after their run
+        std::fflush(stdout);
       }
+      slots[k].push_back(std::move(o));
+      if (!repeat) break;
     }
-  };
-  std::vector<std::thread> pool;
-  for (int t = 0; t < threads; ++t) pool.emplace_back(worker);
-  for (auto& t : pool) t.join();
-  if (failure) std::rethrow_exception(failure);
+  });
   std::vector<Outcome> all;
   for (auto& slot : slots) all.insert(all.end(), slot.begin(), slot.end());
   const double wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
@@ -712,14 +696,12 @@ int report(const std::vector<Outcome>& all, const StudySettings& st, int threads
   const std::uint64_t seed = st.seed;
 
   // The figures.
-  int fixed = 0, planned = 0, early_fixed = 0, early_planned = 0, late = 0, attempts = 0, within = 0, gripped = 0,
+  int late = 0, attempts = 0, within = 0, gripped = 0,
       knocked = 0, classified = 0, class_correct = 0;
   std::vector<double> pose, planning, grip_angle, grip_position, distance_error;
   double se_fixed = 0.0, se_planned = 0.0;
   int n_fixed = 0, n_planned = 0;
   for (const auto& o : all) {
-    (o.experiment.zoom_planning ? planned : fixed) += 1;
-    if (o.early_loss) (o.experiment.zoom_planning ? early_planned : early_fixed) += 1;
     if (o.lost && !o.early_loss) ++late;
     if (o.success) ++gripped;
     if (o.knocked_over) ++knocked;
@@ -877,8 +859,8 @@ int report(const std::vector<Outcome>& all, const StudySettings& st, int threads
   std::printf("\n== %d experiments (%d series x %d, early losses repeated), seed %llu, %d threads, %.0f s ==\n",
               experiments, series, per_series, static_cast<unsigned long long>(seed), threads, wall_s);
   std::printf("%-44s %-22s %s\n", "figure", "ours", "paper");
-  std::printf("%-44s %3d of %-15d %s\n", "tracking lost early, fixed zoom", early_fixed, fixed, "11 of 71");
-  std::printf("%-44s %3d of %-15d %s\n", "tracking lost early, zoom planning", early_planned, planned, "2 of 62");
+  std::printf("%-44s %3d of %-15d %s\n", "tracking lost early, fixed zoom", arms[0].early, arms[0].runs, "11 of 71");
+  std::printf("%-44s %3d of %-15d %s\n", "tracking lost early, zoom planning", arms[1].early, arms[1].runs, "2 of 62");
   std::printf("%-44s %3d of %-15d %s\n", "tracking lost late", late, experiments, "10 of 133");
   std::printf("%-44s %3d of %-15d %s\n", "final orientation within the grip limits", within, attempts, "105 of 120");
   std::printf("%-44s %3d of %-15d %s\n", "gripped and placed", gripped, experiments, "-");
@@ -964,8 +946,8 @@ int report(const std::vector<Outcome>& all, const StudySettings& st, int threads
     for (const auto& part : options.without_names) fs << part;
     fs << "]";
     fs << "early_loss" << "{";
-    write_count(fs, "fixed_zoom", early_fixed, fixed);
-    write_count(fs, "zoom_planning", early_planned, planned);
+    write_count(fs, "fixed_zoom", arms[0].early, arms[0].runs);
+    write_count(fs, "zoom_planning", arms[1].early, arms[1].runs);
     fs << "}";
     write_count(fs, "late_loss", late, experiments);
     write_count(fs, "grip_within_limits", within, attempts);

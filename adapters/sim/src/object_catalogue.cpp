@@ -43,11 +43,11 @@ std::vector<std::string> object_names() {
 }
 
 ObjectParameters object_named(const std::string& name) {
-  std::string known;
   for (const auto& o : object_catalogue()) {
     if (o.name == name) return o;
-    known += (known.empty() ? "" : ", ") + o.name;
   }
+  std::string known;
+  for (const auto& n : object_names()) known += (known.empty() ? "" : ", ") + n;
   throw core::InvalidArgument("unknown object '" + name + "' (known: " + known + ")");
 }
 

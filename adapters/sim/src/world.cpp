@@ -223,7 +223,7 @@ const cv::Mat& World::image(Side side) {
     const WorldCamera view = camera(side);
     const double tau = parameters_.render.auto_exposure.time_constant_s;
     const bool first = rendered_frame_[i] == ~0ull;
-    const std::vector<BodyBox> bodies = parameters_.body.visible ? gripper_bodies() : std::vector<BodyBox>{};
+    const std::vector<BodyBox> bodies = bodies_in_view();
     if (first && tau > 0.0) {
       // The first image at the settled gain: the camera's control ran before the run.
       scene_.render(view, lighting_gain() * exposure_gain_[i], images_[i], bodies);
@@ -487,7 +487,7 @@ Eigen::Isometry3d World::world_from_head() const {
 
 Hit World::seen_at(geometry::Side side, const Eigen::Vector2d& px) const {
   core::require(px.allFinite(), "px", px.norm(), "must be finite");
-  const std::vector<BodyBox> bodies = parameters_.body.visible ? gripper_bodies() : std::vector<BodyBox>{};
+  const std::vector<BodyBox> bodies = bodies_in_view();
   Hit hit = scene_.trace(camera(side), px.x(), px.y(), bodies);
   const Eigen::Isometry3d head_from_world = world_from_head().inverse();
   hit.point = head_from_world * hit.point;
@@ -530,6 +530,10 @@ GroundTruth World::truth() const {
 // ---------------------------------------------------------------- bodies
 
 std::vector<BodyBox> World::gripper_bodies() const { return gripper_bodies(pose_); }
+
+std::vector<BodyBox> World::bodies_in_view() const {
+  return parameters_.body.visible ? gripper_bodies() : std::vector<BodyBox>{};
+}
 
 std::vector<BodyBox> World::gripper_bodies(const hw::Pose2& pose) const {
   const auto& r = parameters_.robot;

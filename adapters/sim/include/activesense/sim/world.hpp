@@ -222,6 +222,7 @@ class World {
   // obstacle the step does not move away from.
   unsigned blocking(const hw::Pose2& from, const hw::Pose2& to) const;
   std::vector<BodyBox> gripper_bodies(const hw::Pose2& pose) const;
+  std::vector<BodyBox> bodies_in_view() const;  // the gripper's boxes when bodies are visible, else none
   bool object_on_stand() const;
   double closing_half_gap() const;  // where the jaws stop when they close now
   void knock_over(const Eigen::Vector2d& push);
