@@ -324,3 +324,47 @@ TEST_CASE("sim: radial distortion bends the rays off the pinhole's, the renderer
   CHECK(cv::norm(pinhole(cv::Rect(310, 230, 20, 20)), barrel(cv::Rect(310, 230, 20, 20)), cv::NORM_INF) <= 2.0);
   CHECK(cv::norm(pinhole(cv::Rect(0, 0, 40, 40)), barrel(cv::Rect(0, 0, 40, 40)), cv::NORM_L1) > 1000.0);
 }
+
+TEST_CASE("sim: the renderer draws the object at exactly the pixels whose ray trace() finds on it") {
+  // The renderer's object pass (a row's rays in arrays, vectorised) against trace() (one ray,
+  // Scene::hit_object): the pixels that change when the object is taken away (the stand left, no
+  // shadows, so nothing else changes) are the pixels trace() finds on the object, from above and
+  // from the side, near and at full zoom, with the barrel distortion, under the headlight and
+  // under the room's lamps and window.
+  as::sim::World world(quiet_world());
+  as::sim::LightingParameters room;
+  room.shadows = false;
+  for (const auto& lighting : {as::sim::LightingParameters::headlight(), room}) {
+    for (const double yaw_deg : {0.0, 37.0, 90.0}) {
+      for (const auto& view : {as::sim::TurntableView{}, as::sim::TurntableView{2.5, 5000.0, 1.2}}) {
+        as::sim::Scene with(world.parameters().object, lighting);
+        const Eigen::Vector2d xy = world.scene().object_xy();  // where turntable_camera looks
+        with.set_object_pose(xy.x(), xy.y(), as::core::deg_to_rad(yaw_deg));
+        as::sim::Scene without = with;
+        without.set_object_pose(xy.x() + 3.0, xy.y() + 3.0, 0.0);
+        without.set_stand_xy(xy);
+        as::sim::WorldCamera camera = world.turntable_camera(0.0, view);
+        camera.distortion_k1 = 0.03;
+        cv::Mat a, b;
+        with.render(camera, 1.0, a);
+        without.render(camera, 1.0, b);
+        int object = 0, object_unchanged = 0, changed_elsewhere = 0;
+        for (int v = 0; v < a.rows; ++v) {
+          for (int u = 0; u < a.cols; ++u) {
+            const auto surface = with.trace(camera, u, v).surface;
+            const bool on_object = surface == as::sim::Surface::object_side || surface == as::sim::Surface::object_top;
+            const bool changed = a.at<std::uint8_t>(v, u) != b.at<std::uint8_t>(v, u);
+            object += on_object;
+            object_unchanged += on_object && !changed;
+            changed_elsewhere += !on_object && changed;
+          }
+        }
+        INFO("yaw " << yaw_deg << " focal " << view.focal_px << " object pixels " << object);
+        CHECK(object > 2000);
+        CHECK(changed_elsewhere == 0);
+        // An object pixel may match the room behind it by chance (the same grey level).
+        CHECK(object_unchanged < object / 50);
+      }
+    }
+  }
+}

@@ -135,18 +135,27 @@ class Scene {
   // Whether the object (and the stand, if `stand`) hides the light at `distance_m` along the
   // unit `direction` from `point`.
   bool shadowed(const Eigen::Vector3d& point, const Eigen::Vector3d& direction, double distance_m, bool stand) const;
-  // The irradiance at `point` on a surface with unit `normal`, the sources hidden by `occluders`
-  // left out; with `highlight`, also the sum of the sources' Blinn-Phong terms seen along the
-  // unit ray `view`. The room's sources reach the point as LightSource::at says, or, given
-  // `at_object` (one per source), as at the object's centre; a camera light always exactly.
+  // The irradiance at `point` on a surface with unit `normal` seen from `camera`, the sources
+  // hidden by `occluders` left out.
   enum class Occluders { none, object, object_and_stand };
   double light(const Eigen::Vector3d& point, const Eigen::Vector3d& normal, const Eigen::Vector3d& camera,
-               Occluders occluders, const LightSource::Incidence* at_object, const Eigen::Vector3d* view,
-               double* highlight) const;
-  // The grey level (gain 1) of a solid's hit at `point`, seen along the unit ray `direction`
-  // from `camera`; the object lit by `at_object` (light()), the stand exactly.
-  float shade(const SolidHit& hit, const Eigen::Vector3d& point, const Eigen::Vector3d& direction,
-              const Eigen::Vector3d& camera, const LightSource::Incidence* at_object) const;
+               Occluders occluders) const;
+  // The grey level (gain 1) of the stand's hit at `point` seen from `camera`.
+  float shade_stand(const SolidHit& hit, const Eigen::Vector3d& point, const Eigen::Vector3d& camera) const;
+  // The object along one image row, columns [begin, end): hit_object and the object's shading in
+  // arrays, so that the compiler vectorises them. Per column the hit's t (infinite where the ray
+  // misses), its surface (0: none, 1: side, 2: top) and grey level (gain 1); the room's sources
+  // light it as at its centre (`at_object`, one per source: the object is 22 cm tall and a lamp
+  // 2 m away or more, with the defaults within 3 degrees and 7 % over it), a camera light
+  // exactly; a Blinn-Phong highlight seen along the unit ray.
+  struct ObjectRow {
+    explicit ObjectRow(std::size_t columns)
+        : dx(columns), dy(columns), dz(columns), vx(columns), vy(columns), vz(columns), t(columns),
+          surface(columns), nx(columns), ny(columns), column(columns), row(columns), irradiance(columns),
+          highlight(columns), half_cosine(columns), grey(columns) {}
+    std::vector<double> dx, dy, dz, vx, vy, vz, t, surface, nx, ny, column, row, irradiance, highlight, half_cosine;
+    std::vector<float> grey;
+  };
   // The floor's shadows: where on the floor they may fall, per source, and that rectangle's box
   // in the image.
   struct FloorShadow {
@@ -183,8 +192,11 @@ class Scene {
       return x * c0 + y * c1 + c2 / (1.0 + k1 * (x * x + y * y));
     }
   };
+  // `scratch` holds 2 (end - begin) ints.
   void render_room_row(const Eigen::Vector3d& origin, const RowRays& rays, const std::uint8_t* lit, std::uint8_t* row,
-                       int begin, int end) const;
+                       int begin, int end, std::int32_t* scratch) const;
+  void render_object_row(const Eigen::Vector3d& origin, const RowRays& rays, int begin, int end,
+                         const LightSource::Incidence* at_object, ObjectRow& out) const;
 
   ObjectParameters object_;
   LightingParameters lighting_;
@@ -194,7 +206,8 @@ class Scene {
   Eigen::Vector2d stand_xy_ = Eigen::Vector2d::Zero();
   double object_yaw_ = 0.0, cos_yaw_ = 1.0, sin_yaw_ = 0.0;
   double lift_m_ = 0.0;
-  cv::Mat floor_, wall_, ceiling_, label_;  // CV_8U, power-of-two sizes for the room
+  std::vector<std::uint8_t> room_texels_;  // the floor's, ceiling's and walls' (power-of-two sizes)
+  cv::Mat label_;                          // CV_8U
 };
 
 }  // namespace activesense::sim
