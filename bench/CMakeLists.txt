@@ -35,6 +35,8 @@ endif()
 if(TARGET activesense_sim)
   activesense_add_benchmark(bench_sim bench_sim.cpp)
   target_link_libraries(bench_sim PRIVATE activesense_sim)
+  activesense_add_benchmark(bench_task bench_task.cpp)
+  target_link_libraries(bench_task PRIVATE activesense_sim)
 endif()
 
 activesense_add_benchmark(bench_classify bench_classify.cpp)

@@ -108,6 +108,15 @@ if(ACTIVESENSE_BUILD_TESTS AND TARGET grip_experiment)
                    -DFAKE_SBATCH=${PROJECT_SOURCE_DIR}/tests/support/fake_sbatch
                    -P ${CMAKE_CURRENT_SOURCE_DIR}/check_grip_experiment.cmake)
   set_tests_properties("${name}" PROPERTIES TIMEOUT 600)
+  find_package(Python3 COMPONENTS Interpreter)
+  if(Python3_Interpreter_FOUND)
+    set(name "examples: grip_experiment, the study's arms (wide, fixed1500, footprint, planner) and an ablation on a tuning and a test series, its figures drawn by matplotlib")
+    add_test(NAME "${name}"
+             COMMAND ${CMAKE_COMMAND} -DPROGRAM=$<TARGET_FILE:grip_experiment> -DOUT=${CMAKE_CURRENT_BINARY_DIR}/smoke_grip_study
+                     -DPYTHON=${Python3_EXECUTABLE} -DPLOT=${CMAKE_CURRENT_SOURCE_DIR}/python/plot_figures.py
+                     -P ${CMAKE_CURRENT_SOURCE_DIR}/check_grip_study.cmake)
+    set_tests_properties("${name}" PROPERTIES TIMEOUT 900)
+  endif()
 endif()
 if(ACTIVESENSE_BUILD_TESTS AND TARGET calibrate_zoom AND ACTIVESENSE_DATA_DIR AND
    EXISTS "${ACTIVESENSE_DATA_DIR}/opencv-stereo")

@@ -37,7 +37,7 @@ file(STRINGS ${OUT}/experiments.csv rows)
 list(REMOVE_AT rows 0)
 set(pairs 0)
 foreach(row ${rows})
-  string(REGEX MATCH "^([0-9]+),([0-9]+),0,[^,]*,[^,]*,([01]),([^,]*),([^,]*),([^,]*),([^,]*),([^,]*)," match "${row}")
+  string(REGEX MATCH "^([0-9]+),([0-9]+),0,[^,]*,[^,]*,(wide|planner),([^,]*),([^,]*),([^,]*),([^,]*),([^,]*)," match "${row}")
   if(match)
     set(key "${CMAKE_MATCH_1}_${CMAKE_MATCH_2}")
     set(start "${CMAKE_MATCH_4},${CMAKE_MATCH_5},${CMAKE_MATCH_6},${CMAKE_MATCH_7},${CMAKE_MATCH_8}")
@@ -123,6 +123,18 @@ foreach(claim zoom_3d_error_reduction early_loss_reduction)
     message(FATAL_ERROR "claims.${claim}.verdict = '${verdict}'")
   endif()
 endforeach()
+# The two arms are wide (against the planner) and planner; no ablation; the best fixed zoom is
+# the only fixed arm without tuning series.
+string(JSON name GET "${json}" arms 0 name)
+string(JSON planner GET "${json}" arms 1 name)
+string(JSON verdict GET "${json}" arms 0 planner error_reduction verdict)
+string(JSON ablations LENGTH "${json}" ablations)
+string(JSON best GET "${json}" best_fixed_zoom arm)
+string(JSON best_focal GET "${json}" best_fixed_zoom focal_px)
+if(NOT name STREQUAL "wide" OR NOT planner STREQUAL "planner" OR NOT verdict MATCHES "decidable|confirmed|refuted"
+   OR NOT ablations EQUAL 0 OR NOT best STREQUAL "wide" OR NOT best_focal MATCHES "^500(\\.0*)?$")
+  message(FATAL_ERROR "arms ${name}, ${planner} (${verdict}), ${ablations} ablations, best fixed ${best} at ${best_focal} px")
+endif()
 message(STATUS "grip_experiment: ${experiments} experiments, JSON figures sane")
 
 # Two shards and their merge against the unsharded run, submitted by scripts/slurm_experiment to

@@ -111,11 +111,11 @@ struct IdealParts {
 
 // Our additions beyond the paper's method that a program can switch off (`--without ...`; `all`
 // switches off every one of these: the paper's method but for the additions without a switch
-// here, such as the locate phase and the re-take after one-camera frames), for the ablations;
+// here, such as the re-take after one-camera frames and the lens-speed limit), for the ablations;
 // docs/paper_map.md lists them with their parameters.
 struct Without {
   bool align = false, confirm = false, height = false, turn = false, recentre = false, refresh = false,
-       search = false, shading = false, texture = false, visibility = false;
+       search = false, shading = false, texture = false, visibility = false, templates = false, locate = false;
 
   static constexpr const char* help =
       "our additions switched off (all: every one of these): align (the classifier's search over small shifts and "
@@ -124,10 +124,11 @@ struct Without {
       "recentre (the templates re-taken while circling), refresh "
       "(templates re-taken when their match drops), search (the classification searched over shifts), shading "
       "(the classifier's features normalised against shading), texture (the zoom's texture limit), visibility "
-      "(the zoom's visibility floor)";
+      "(the zoom's visibility floor), templates (the templates sized to cover the footprint), locate (the locate phase "
+      "after circling)";
   static std::vector<std::string> names() {
-    return {"all",     "align",  "confirm", "height",  "turn",      "recentre",
-            "refresh", "search", "shading", "texture", "visibility"};
+    return {"all",     "align",  "confirm", "height",  "turn",       "recentre",  "refresh",
+            "search",  "shading", "texture", "visibility", "templates", "locate"};
   }
 
   static Without from(const std::vector<std::string>& parts) {
@@ -135,8 +136,8 @@ struct Without {
       return std::find(parts.begin(), parts.end(), part) != parts.end() ||
              std::find(parts.begin(), parts.end(), "all") != parts.end();
     };
-    return {has("align"),   has("confirm"), has("height"),  has("turn"),    has("recentre"),
-            has("refresh"), has("search"),  has("shading"), has("texture"), has("visibility")};
+    return {has("align"),   has("confirm"), has("height"),  has("turn"),       has("recentre"),  has("refresh"),
+            has("search"),  has("shading"), has("texture"), has("visibility"), has("templates"), has("locate")};
   }
   // The classifier's parameters: the paper's features with `shading`, no alignment search with
   // `align`.
@@ -159,6 +160,8 @@ struct Without {
     if (align) p.pose_search.fine_step_px = 3;  // the steps of before the classifier searched alignments
     if (texture) p.vision.texture_limit = false;
     if (visibility) p.vision.planner.min_visibility = 0.0;
+    if (templates) p.vision.fit_templates = false;
+    if (locate) p.locate_after_circling = false;
   }
 };
 

@@ -13,6 +13,8 @@
 //                   [--objects bottle,can,flask] [--models DIR] [--json FILE] [--out DIR]
 //                   [--processing-s S] [--ideal head,lens,time,light,operator,judge,bodies]
 //                   [--without confirm,height,...|all] [--shard I/N]
+//                   [--design paired [--arms wide,fixed1500,...,footprint,entropy,planner]
+//                    [--ablations] [--tuning-series K]]
 //   grip_experiment --merge DIR... [--json FILE] [--out DIR]
 //
 // Runs are independent and seeded from (seed, series, run, attempt): the results are the same
@@ -21,12 +23,19 @@
 // DIR; `--merge DIR...` of all N shards' folders makes the same figures, JSON and experiments.csv
 // as the unsharded run (but for the wall-clock times). scripts/slurm_experiment runs it on a
 // cluster.
+//
+// The paired design is the study of issue #21: every case in every arm (`--arms`: fixed focal
+// lengths, the fixed-footprint rule, eq. (5)/(16) alone, the planner with its constraints;
+// `--ablations` adds the planner with each of our additions switched off, and all of them); the
+// best fixed focal length is chosen on the first K series (`--tuning-series`) and compared with
+// the planner on the others.
 #include <algorithm>
 #include <array>
 #include <cctype>
 #include <cerrno>
 #include <chrono>
 #include <cstdio>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <limits>
@@ -82,20 +91,61 @@ as::hw::Pose2 series_start(std::uint64_t seed, int series) {
 // objects in turn.
 enum class Design { paper, paired };
 
-// Run `run` (attempt `attempt`) of series `series`; `zoom_planning` is the arm of a paired design
-// (the paper's design takes it from the series).
+// An arm of the study: how its lenses zoom, and which of our additions it switches off (besides
+// the study's --without). Named `wide` (fixed at the lens's widest, the paper's "fixed minimal
+// zoom level"), `fixedN` (fixed at N px), `footprint` (the fixed-footprint rule:
+// ActiveVisionParameters::footprint_zoom), `entropy` (eq. (5)/(16) alone: the planner without
+// our texture limit and visibility floor), `planner` (eq. (5)/(16) with them, the default) and
+// `without-X` (the planner, our addition X switched off; X as --without, `all` too).
+struct Arm {
+  enum class Zoom { fixed, footprint, planner };
+  std::string name;
+  Zoom zoom = Zoom::planner;
+  double focal_px = 0.0;  // fixed: the focal length (0: the lens's widest)
+  std::vector<std::string> without;
+
+  bool fixed() const { return zoom == Zoom::fixed; }
+  bool ablation() const { return name.rfind("without-", 0) == 0; }
+
+  // The arm of a name; none for a name that is none of the above.
+  static std::optional<Arm> named(const std::string& name) {
+    if (name == "wide") return Arm{name, Zoom::fixed, 0.0, {}};
+    if (name == "footprint") return Arm{name, Zoom::footprint, 0.0, {}};
+    if (name == "entropy") return Arm{name, Zoom::planner, 0.0, {"texture", "visibility"}};
+    if (name == "planner") return Arm{name, Zoom::planner, 0.0, {}};
+    if (name.rfind("fixed", 0) == 0 && name.size() > 5 && name.size() <= 10 &&
+        std::all_of(name.begin() + 5, name.end(), [](char c) { return std::isdigit(static_cast<unsigned char>(c)); })) {
+      const double focal = std::stod(name.substr(5));
+      if (focal >= 100.0 && focal <= 100000.0) return Arm{name, Zoom::fixed, focal, {}};
+      return std::nullopt;
+    }
+    const std::string part = name.rfind("without-", 0) == 0 ? name.substr(8) : std::string();
+    const auto parts = demo::Without::names();
+    if (!part.empty() && std::find(parts.begin(), parts.end(), part) != parts.end()) {
+      return Arm{name, Zoom::planner, 0.0, {part}};
+    }
+    return std::nullopt;
+  }
+  static constexpr const char* help =
+      "the paired design's arms: wide (the widest focal length), fixedN (N px, e.g. fixed1500), footprint (the "
+      "fixed-footprint rule), entropy (eq. (5)/(16) alone), planner (with our constraints), without-X (the planner "
+      "with our addition X switched off)";
+};
+
+// Run `run` (attempt `attempt`) of series `series` in arm `arm` (the paper's design takes it from
+// the series: its arms are wide, then planner).
 Experiment make_experiment(std::uint64_t seed, int series, int run, int attempt, int series_count,
-                           std::size_t objects, Design design, bool zoom_planning) {
+                           std::size_t objects, Design design, std::size_t arm) {
   Experiment e;
   e.series = series;
   e.run = run;
   e.attempt = attempt;
   if (design == Design::paper) {
     e.object = std::size_t(series % (series_count / 2)) % objects;
-    e.zoom_planning = series >= series_count / 2;
+    e.arm = series >= series_count / 2 ? 1 : 0;
   } else {
     e.object = std::size_t(series) % objects;
-    e.zoom_planning = zoom_planning;
+    e.arm = arm;
   }
   e.seed = mix(mix(seed * 1000 + std::uint64_t(series)) + std::uint64_t(run) * 100 + std::uint64_t(attempt));
   std::mt19937_64 rng(e.seed);
@@ -117,25 +167,34 @@ double nearest_grip_error(double pose_rad, const std::vector<double>& grip_poses
   return best;
 }
 
-Outcome run_experiment(const Experiment& e, const as::classify::PoseClassifier& classifier,
+// The study's --without and the arm's own.
+demo::Without arm_without(const demo::WorldOptions& options, const Arm& arm) {
+  auto names = options.without_names;
+  names.insert(names.end(), arm.without.begin(), arm.without.end());
+  return demo::Without::from(names);
+}
+
+Outcome run_experiment(const Experiment& e, const Arm& arm, const as::classify::PoseClassifier& classifier,
                        const as::grip::GripPolicy<double>& policy, const as::sim::WorldParameters& base_world,
-                       const std::vector<as::sim::ObjectParameters>& objects, const demo::IdealParts& ideal,
-                       const demo::Without& without, Design design) {
+                       const std::vector<as::sim::ObjectParameters>& objects, const demo::WorldOptions& options,
+                       Design design) {
   as::sim::WorldParameters world = base_world;
   world.object = objects[e.object];
   world.seed = e.seed;
   world.robot_start = e.start;
   world.object_pose = {0.0, 0.0, e.object_yaw_rad};
-  auto parameters = demo::task_parameters(world, without);
-  parameters.vision.zoom_planning = e.zoom_planning;
-  parameters.vision.fixed_focal_px = world.robot.wide_focal_px;  // the paper's "fixed minimal zoom level"
+  auto parameters = demo::task_parameters(world, arm_without(options, arm));
+  parameters.vision.zoom_planning = arm.zoom == Arm::Zoom::planner;
+  parameters.vision.footprint_zoom = arm.zoom == Arm::Zoom::footprint;
+  // The paper's "fixed minimal zoom level", or the arm's focal length.
+  parameters.vision.fixed_focal_px = arm.focal_px > 0.0 ? arm.focal_px : world.robot.wide_focal_px;
   parameters.measure_pause_s = 2.0;
   as::sim::SimRobot robot(world);
-  // The paired design selects at one zoom for both arms: the zoom-planning arm's.
+  // The paired design selects at one zoom for every arm: the zoom planner's.
   auto selecting = parameters;
   if (design == Design::paired) selecting.vision.zoom_planning = true;
   as::task::GrippingTask task(demo::devices(robot), classifier, policy,
-                              demo::operator_selection(robot, selecting, ideal.click), parameters);
+                              demo::operator_selection(robot, selecting, options.ideal().click), parameters);
   Outcome out;
   out.experiment = e;
   const auto& grip_poses = robot.world().parameters().object.grip_poses_rad;
@@ -201,6 +260,41 @@ Outcome run_experiment(const Experiment& e, const as::classify::PoseClassifier& 
     out.grip_angle_error_deg = as::core::rad_to_deg(robot.world().truth().grip_angle_error_rad);
   }
   return out;
+}
+
+// Grip planning over training sessions (issue #21): each session's policy asked for every pose
+// of a 5-degree grid of each object, as the experiment asks it for a classified pose.
+std::vector<study::PlanningRow> plan_grid(int session, const as::grip::GripPolicy<double>& policy,
+                                   const std::vector<as::sim::ObjectParameters>& objects) {
+  std::vector<study::PlanningRow> rows;
+  for (std::size_t k = 0; k < objects.size(); ++k) {
+    const auto& grips = objects[k].grip_poses_rad;
+    for (int pose = 0; pose < 360; pose += 5) {
+      study::PlanningRow r;
+      r.session = session;
+      r.object = k;
+      r.pose_deg = pose;
+      const double phi = as::core::deg_to_rad(double(pose));
+      const auto decision = policy.decide({objects[k].object_class, phi});
+      r.planned = decision.ok();
+      if (r.planned) {
+        const double action = as::core::wrap_pi(decision.action_rad);
+        r.error_deg = as::core::rad_to_deg(nearest_grip_error(phi + action, grips));
+        r.movement_deg = as::core::rad_to_deg(std::abs(action));
+        // The grip pose the action goes to, and the one the shorter way round from the pose.
+        const auto nearest_to = [&](double angle) {
+          std::size_t best = 0;
+          for (std::size_t g = 1; g < grips.size(); ++g) {
+            if (std::abs(as::core::wrap_pi(angle - grips[g])) < std::abs(as::core::wrap_pi(angle - grips[best]))) best = g;
+          }
+          return best;
+        };
+        r.closer_side = nearest_to(phi + action) == nearest_to(phi);
+      }
+      rows.push_back(r);
+    }
+  }
+  return rows;
 }
 
 const char* label_name(as::sim::LabelDesign design) {
@@ -340,20 +434,33 @@ struct StudySettings {
   int series = 12, per_series = 10, trials = 30, max_attempts = 3;
   std::uint64_t seed = 1;
   Design design = Design::paper;
+  // The arms by name (Arm::named; the paper's design: wide, then planner, by series), and of the
+  // series the first tuning_series for choosing the best fixed focal length only.
+  std::vector<std::string> arm_names{"wide", "planner"};
+  int tuning_series = 0;
+  int planning_sessions = 0;  // grip-training sessions for the grip planning's figures (shard 1 trains them)
   demo::WorldOptions options;
   int shard = 1, shards = 1;  // this part, 1-based, of that many
 
-  int arms() const { return design == Design::paired ? 2 : 1; }
+  std::vector<Arm> arm_list() const {
+    std::vector<Arm> arms;
+    for (const auto& name : arm_names) arms.push_back(*Arm::named(name));
+    return arms;
+  }
+  // The work items of a case (series, run): one per arm in the paired design, one in the paper's.
+  int arms() const { return design == Design::paired ? int(arm_names.size()) : 1; }
   // The work items: every (series, run), in the paired design once per arm (item i: case
-  // i / arms(), the zoom-planning arm when i % arms() is 1).
+  // i / arms(), arm i % arms()).
   int items() const { return series * per_series * arms(); }
   // Work item i belongs to shard c % shards + 1 of its case c = i / arms() (a case's arms in one
   // shard: the shards stay balanced and paired).
   bool holds(int item) const { return (item / arms()) % shards == shard - 1; }
   // The work item of a run.
   int item_of(const Experiment& e) const {
-    return (e.series * per_series + e.run) * arms() + (design == Design::paired && e.zoom_planning ? 1 : 0);
+    return (e.series * per_series + e.run) * arms() + (design == Design::paired ? int(e.arm) : 0);
   }
+  // Whether a series is for tuning only.
+  bool tuning(int s) const { return s < tuning_series; }
   const char* design_name() const { return design == Design::paired ? "paired" : "paper"; }
 
   std::map<std::string, std::string> to_map() const {
@@ -368,6 +475,9 @@ struct StudySettings {
             {"max_attempts", std::to_string(max_attempts)},
             {"seed", std::to_string(seed)},
             {"design", design_name()},
+            {"arms", joined(arm_names)},
+            {"tuning_series", std::to_string(tuning_series)},
+            {"planning_sessions", std::to_string(planning_sessions)},
             {"objects", joined(options.object_names)},
             {"processing_s", as::core::yaml_number(options.processing_s)},
             {"ideal", joined(options.ideal_names)},
@@ -446,7 +556,42 @@ struct StudySettings {
         st.shard > st.shards) {
       throw as::core::ParseError(file, 0, "'shard' must be I/N with 1 <= I <= N, got '" + shard + "'");
     }
+    st.arm_names.clear();
+    std::stringstream arms(text("arms"));
+    for (std::string name; std::getline(arms, name, ',');) st.arm_names.push_back(name);
+    st.tuning_series = int(integer("tuning_series", 0, 99));
+    st.planning_sessions = int(integer("planning_sessions", 0, 100));
+    if (const auto problem = st.problem()) throw as::core::ParseError(file, 0, *problem);
     return st;
+  }
+
+  // What makes the settings no study, if anything: arms unknown, repeated, without the planner
+  // or (the paper's design) other than wide and planner; tuning series in the paper's design or
+  // leaving no series to test; an object with fewer series than another in an arm, or among the
+  // tuning or test series.
+  std::optional<std::string> problem() const {
+    for (std::size_t i = 0; i < arm_names.size(); ++i) {
+      if (!Arm::named(arm_names[i])) return "arm '" + arm_names[i] + "' is unknown (" + Arm::help + ")";
+      if (std::find(arm_names.begin(), arm_names.begin() + long(i), arm_names[i]) != arm_names.begin() + long(i)) {
+        return "arm '" + arm_names[i] + "' is named twice";
+      }
+    }
+    if (design == Design::paper && arm_names != std::vector<std::string>{"wide", "planner"}) {
+      return std::string("the paper's design has the arms wide and planner only (--arms needs --design paired)");
+    }
+    if (std::find(arm_names.begin(), arm_names.end(), "planner") == arm_names.end() || arm_names.size() < 2) {
+      return std::string("the arms must include planner and another");
+    }
+    if (tuning_series > 0 && design == Design::paper) return std::string("--tuning-series needs --design paired");
+    if (tuning_series >= series) return "--tuning-series " + std::to_string(tuning_series) + " leaves no series to test";
+    const int objects = int(options.object_names.size());
+    const int per_arm = design == Design::paper ? series / 2 : series - tuning_series;
+    if ((design == Design::paper && series % 2 != 0) || per_arm % objects != 0 || tuning_series % objects != 0) {
+      return "--series " + std::to_string(series) + (tuning_series > 0 ? " (" + std::to_string(tuning_series) + " for tuning)" : "") +
+             " does not give every object the same number of series in each arm (" + std::to_string(objects) +
+             " objects, the " + design_name() + " design)";
+    }
+    return std::nullopt;
   }
 };
 
@@ -472,8 +617,9 @@ std::string clock_text(double seconds) {
   return text;
 }
 
-int report(const std::vector<Outcome>& all, const StudySettings& st, int threads, double training_s, double wall_s,
-           const std::string& json, const std::string& out);
+int report(const std::vector<Outcome>& all, const std::vector<study::PlanningRow>& planning_rows,
+           const StudySettings& st, int threads, double training_s, double wall_s, const std::string& json,
+           const std::string& out);
 
 // --merge: the shards' experiments.csv and study.yml; the report of all their runs.
 int merge(const std::vector<std::string>& folders, const std::string& json, const std::string& out) {
@@ -483,6 +629,7 @@ int merge(const std::vector<std::string>& folders, const std::string& json, cons
     }
   }
   std::vector<Outcome> all;
+  std::vector<study::PlanningRow> planning;  // shard 1's
   std::optional<StudySettings> first;
   std::vector<int> seen;
   double training_s = 0.0, wall_s = 0.0;
@@ -506,14 +653,14 @@ int merge(const std::vector<std::string>& folders, const std::string& json, cons
       throw as::core::ParseError(settings_file, 0, "shard " + std::to_string(st.shard) + " is given twice");
     }
     const std::string csv = folder + "/experiments.csv";
-    const auto outcomes = study::read_outcomes(csv, st.options.object_names);
+    const auto outcomes = study::read_outcomes(csv, st.options.object_names, st.arm_names);
     // Every row one of this shard's runs, each (item, attempt) once, every item of the shard there.
     std::set<std::pair<int, int>> runs;
     for (const auto& o : outcomes) {
       const auto& e = o.experiment;
       const int item = st.item_of(e);
       if (e.series >= st.series || e.run >= st.per_series || e.attempt >= st.max_attempts || !st.holds(item) ||
-          (st.design == Design::paper && e.zoom_planning != (e.series >= st.series / 2))) {
+          (st.design == Design::paper && e.arm != (e.series >= st.series / 2 ? 1u : 0u))) {
         throw as::core::ParseError(csv, 0, "holds a run that is not shard " + std::to_string(st.shard) + "'s (series " +
                                                std::to_string(e.series + 1) + ", run " + std::to_string(e.run + 1) + ")");
       }
@@ -529,6 +676,16 @@ int merge(const std::vector<std::string>& folders, const std::string& json, cons
       }
     }
     all.insert(all.end(), outcomes.begin(), outcomes.end());
+    if (st.shard == 1 && st.planning_sessions > 0) {
+      planning = study::read_planning(folder + "/planning.csv", st.options.object_names);
+      std::set<int> sessions;
+      for (const auto& r : planning) sessions.insert(r.session);
+      if (int(sessions.size()) != st.planning_sessions || *sessions.rbegin() != st.planning_sessions - 1) {
+        throw as::core::ParseError(folder + "/planning.csv", 0,
+                                   "holds " + std::to_string(sessions.size()) + " sessions, not the study's " +
+                                       std::to_string(st.planning_sessions));
+      }
+    }
     const auto times = as::core::read_yaml_file(folder + "/times.yml", [&](const YAML::Node& root) {
       const as::core::FileKey key{folder + "/times.yml", ""};
       return std::tuple{key.finite(root, "training_s"), key.finite(root, "wall_s"), key.integer(root, "threads", 1, 64)};
@@ -547,12 +704,12 @@ int merge(const std::vector<std::string>& folders, const std::string& json, cons
   std::sort(all.begin(), all.end(), [](const Outcome& x, const Outcome& y) {
     const auto& a = x.experiment;
     const auto& b = y.experiment;
-    return std::tie(a.series, a.run, a.zoom_planning, a.attempt) < std::tie(b.series, b.run, b.zoom_planning, b.attempt);
+    return std::tie(a.series, a.run, a.arm, a.attempt) < std::tie(b.series, b.run, b.arm, b.attempt);
   });
   StudySettings whole = *first;
   whole.shard = whole.shards = 1;
   std::printf("merged %zu runs from %zu shards\n", all.size(), folders.size());
-  return report(all, whole, threads, training_s, wall_s, json, out);
+  return report(all, planning, whole, threads, training_s, wall_s, json, out);
 }
 
 int run(int argc, char** argv) {
@@ -586,14 +743,28 @@ int run(int argc, char** argv) {
   CLI::Option* merge_option =
       app.add_option("--merge", merge_folders, "make the figures of the shards' --out folders instead of running")
           ->excludes(shard_option);
+  app.add_option("--arms", st.arm_names, Arm::help)->delimiter(',');
+  bool ablations = false;
+  app.add_flag("--ablations", ablations,
+               "add an arm per addition of ours switched off (without-X, the planner otherwise), and without-all");
+  app.add_option("--planning-sessions", st.planning_sessions,
+                 "train this many more grip sessions (seeds of their own) for the grip planning's figures over sessions")
+      ->check(CLI::Range(0, 100));
+  app.add_option("--tuning-series", st.tuning_series,
+                 "the first this many series choose the best fixed focal length and are left out of the figures")
+      ->check(CLI::Range(0, 99));
   st.options.add_to(app, true);  // its callback checks --ideal time against --processing-s
   if (const auto status = program::parse(app, argc, argv)) return *status;
   if (merge_option->count() > 0) return merge(merge_folders, json, out);
+  if (ablations) {
+    for (const auto& part : demo::Without::names()) {
+      const std::string name = "without-" + part;
+      if (std::find(st.arm_names.begin(), st.arm_names.end(), name) == st.arm_names.end()) st.arm_names.push_back(name);
+    }
+  }
   // The objects in turn: every arm sees each equally often.
-  const int per_arm_series = st.design == Design::paper ? st.series / 2 : st.series;
-  if ((st.design == Design::paper && st.series % 2 != 0) || per_arm_series % int(st.options.object_names.size()) != 0) {
-    std::fprintf(stderr, "grip_experiment: --series %d does not give every object the same number of series in each "
-                 "arm (%zu objects, the %s design)\n", st.series, st.options.object_names.size(), st.design_name());
+  if (const auto problem = st.problem()) {
+    std::fprintf(stderr, "grip_experiment: %s\n", problem->c_str());
     return program::usage_error;
   }
   if (!shard.empty()) std::sscanf(shard.c_str(), "%d/%d", &st.shard, &st.shards);
@@ -601,6 +772,7 @@ int run(int argc, char** argv) {
   const auto ideal = options.ideal();
   const auto without = options.without();
   const auto objects = options.objects();
+  const auto arms = st.arm_list();
   const auto wall_start = std::chrono::steady_clock::now();
 
   // Training (section 3.1), once for all experiments.
@@ -616,11 +788,56 @@ int run(int argc, char** argv) {
         return demo::train_grip_objects(world, objects, c, st.trials, st.seed + 100, threads, ideal.judge_parameters(),
                                         ideal.click, without);
       });
-  const auto& classifier = trained.classifier;
   const auto& learner = trained.learner;
   const auto policy = learner.policy();
+  // Each arm's classifier: the trained one, or, for an arm that switches off one of the
+  // classifier's additions (align, shading), one trained without it (deterministic: every shard
+  // trains the same); the grip policy is the trained one in every arm.
+  std::vector<const as::classify::WaveletPoseClassifier*> arm_classifier;
+  std::vector<std::unique_ptr<as::classify::WaveletPoseClassifier>> variants;
+  {
+    const auto same = [](const as::classify::WaveletClassifierParameters& a,
+                         const as::classify::WaveletClassifierParameters& b) {
+      return a.normalise_shading == b.normalise_shading && a.alignment.searches() == b.alignment.searches();
+    };
+    std::vector<as::classify::WaveletClassifierParameters> variant_parameters;
+    for (const auto& arm : arms) {
+      const auto arm_off = arm_without(options, arm);
+      const auto wanted = arm_off.classifier();
+      if (same(wanted, without.classifier())) {
+        arm_classifier.push_back(&trained.classifier);
+        continue;
+      }
+      std::size_t k = 0;
+      while (k < variants.size() && !same(variant_parameters[k], wanted)) ++k;
+      if (k == variants.size()) {
+        variants.push_back(std::make_unique<as::classify::WaveletPoseClassifier>());
+        variant_parameters.push_back(wanted);
+        demo::train_classifier(*variants.back(), world, demo::task_parameters(world, arm_off), arm_off);
+        std::printf("classifier trained for arm %s (its own additions off)\n", arm.name.c_str());
+      }
+      arm_classifier.push_back(variants[k].get());
+    }
+  }
   const double training_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
   std::printf("training: %zu grip trials, %.1f s\n", learner.episodes().size(), training_s);
+
+  // Grip planning over sessions (shard 1): planning_sessions more training sessions, each with
+  // its own seeds, every session's policy asked for a 5-degree grid of each object's poses.
+  std::vector<study::PlanningRow> planning;
+  if (st.planning_sessions > 0 && st.shard == 1) {
+    std::vector<std::vector<study::PlanningRow>> per_session(std::size_t(st.planning_sessions));
+    const auto planning_start = std::chrono::steady_clock::now();
+    demo::parallel_for(per_session.size(), threads, [&](std::size_t k) {
+      const std::uint64_t session_seed = mix(st.seed * 1000 + 500 + k);
+      const auto session = demo::train_grip_objects(world, objects, trained.classifier, st.trials, session_seed, 1,
+                                                    ideal.judge_parameters(), ideal.click, without);
+      per_session[k] = plan_grid(int(k), session.policy(), objects);
+    });
+    for (const auto& rows : per_session) planning.insert(planning.end(), rows.begin(), rows.end());
+    std::printf("grip planning: %d sessions of %d trials per object, %.1f s\n", st.planning_sessions, st.trials,
+                std::chrono::duration<double>(std::chrono::steady_clock::now() - planning_start).count());
+  }
 
   // The experiments: one work item per (series, run) of this shard, in the paired design per arm
   // of it; an early loss is repeated within the item.
@@ -634,11 +851,11 @@ int run(int argc, char** argv) {
   const auto runs_start = std::chrono::steady_clock::now();
   demo::parallel_for(items.size(), threads, [&](std::size_t k) {
     const int i = items[k], c = i / st.arms(), s = c / st.per_series, r = c % st.per_series;
-    const bool planning_arm = i % st.arms() == 1;
     for (int attempt = 0; attempt < st.max_attempts; ++attempt) {
-      auto o = run_experiment(
-          make_experiment(st.seed, s, r, attempt, st.series, objects.size(), st.design, planning_arm), classifier,
-          policy, experiment_world, objects, ideal, without, st.design);
+      const auto e = make_experiment(st.seed, s, r, attempt, st.series, objects.size(), st.design,
+                                     std::size_t(i % st.arms()));
+      auto o = run_experiment(e, arms[e.arm], *arm_classifier[e.arm], policy, experiment_world, objects, options,
+                              st.design);
       const bool repeat = o.early_loss && attempt + 1 < st.max_attempts;
       {
         std::lock_guard<std::mutex> lock(print);
@@ -649,7 +866,7 @@ int run(int argc, char** argv) {
                     "grip pos %5.1f mm  (%d frames)\n",
                     done, items.size(), clock_text(elapsed).c_str(), clock_text(left).c_str(), s + 1, r + 1,
                     attempt > 0 ? "'" : " ", objects[o.experiment.object].name.c_str(),
-                    o.experiment.zoom_planning ? "zoom planning" : "fixed zoom",
+                    arms[o.experiment.arm].name.c_str(),
                     o.success ? "gripped " : (o.early_loss ? "lost early" : "failed  "), o.pose_error_deg,
                     o.grip_angle_error_deg, o.grip_position_mm, o.frames);
         if (!o.success) {
@@ -675,17 +892,33 @@ int run(int argc, char** argv) {
           << YAML::Value << threads << YAML::EndMap;
     as::core::write_yaml_file(out + "/times.yml", times);
   }
-  return report(all, st, threads, training_s, wall_s, json, out);
+  return report(all, planning, st, threads, training_s, wall_s, json, out);
+}
+
+// cv::FileStorage writes a non-finite number as .Nan / .Inf, which is not JSON: the file's
+// not-measured figures become null.
+void json_nulls(const std::string& file) {
+  std::ifstream in(file);
+  std::stringstream text;
+  text << in.rdbuf();
+  in.close();
+  std::string s = text.str();
+  for (const char* token : {"-.Inf", ".Inf", ".Nan"}) {
+    for (std::size_t at = s.find(token); at != std::string::npos; at = s.find(token, at)) s.replace(at, std::strlen(token), "null");
+  }
+  std::ofstream(file) << s;
 }
 
 // The figures of `all` (every run of the study `st`, or of its shard), printed beside the
 // paper's, as JSON (`json`) and as experiments.csv and figure8.png in `out`.
-int report(const std::vector<Outcome>& all, const StudySettings& st, int threads, double training_s, double wall_s,
-           const std::string& json, const std::string& out) {
+int report(const std::vector<Outcome>& all, const std::vector<study::PlanningRow>& planning_rows,
+           const StudySettings& st, int threads, double training_s, double wall_s, const std::string& json,
+           const std::string& out) {
   const auto& options = st.options;
   const auto ideal = options.ideal();
   const auto without = options.without();
   const auto objects = options.objects();
+  const auto arm_specs = st.arm_list();
   std::vector<std::string> object_names;
   for (const auto& o : objects) object_names.push_back(o.name);
   as::sim::WorldParameters world;
@@ -694,14 +927,25 @@ int report(const std::vector<Outcome>& all, const StudySettings& st, int threads
   const auto parameters = demo::task_parameters(world, without);
   const int series = st.series, per_series = st.per_series;
   const std::uint64_t seed = st.seed;
+  const auto arm_index = [&](const char* name) {
+    const auto it = std::find(st.arm_names.begin(), st.arm_names.end(), name);
+    return it == st.arm_names.end() ? -1 : int(it - st.arm_names.begin());
+  };
+  const int wide = arm_index("wide"), planner = arm_index("planner");
 
-  // The figures.
-  int late = 0, attempts = 0, within = 0, gripped = 0,
-      knocked = 0, classified = 0, class_correct = 0;
+  // The paper's table: the test series' runs of the paper's two arms, the fixed minimal zoom
+  // (wide) and zoom planning (planner); every run of the paper's design.
+  std::vector<Outcome> headline;
+  for (const auto& o : all) {
+    if (!st.tuning(o.experiment.series) && (int(o.experiment.arm) == wide || int(o.experiment.arm) == planner)) {
+      headline.push_back(o);
+    }
+  }
+  int late = 0, attempts = 0, within = 0, gripped = 0, knocked = 0, classified = 0, class_correct = 0;
   std::vector<double> pose, planning, grip_angle, grip_position, distance_error;
   double se_fixed = 0.0, se_planned = 0.0;
   int n_fixed = 0, n_planned = 0;
-  for (const auto& o : all) {
+  for (const auto& o : headline) {
     if (o.lost && !o.early_loss) ++late;
     if (o.success) ++gripped;
     if (o.knocked_over) ++knocked;
@@ -709,7 +953,7 @@ int report(const std::vector<Outcome>& all, const StudySettings& st, int threads
       ++classified;
       if (o.classified_class == objects[o.experiment.object].object_class) ++class_correct;
     }
-    if (o.experiment.zoom_planning) {
+    if (int(o.experiment.arm) == planner) {
       se_planned += o.squared_position_error_m2, n_planned += o.position_frames;
     } else {
       se_fixed += o.squared_position_error_m2, n_fixed += o.position_frames;
@@ -724,39 +968,36 @@ int report(const std::vector<Outcome>& all, const StudySettings& st, int threads
     grip_position.push_back(o.grip_position_mm);
     distance_error.push_back(1000.0 * (o.measured_distance_m - o.true_distance_m));
   }
-  const int experiments = int(all.size());
+  const int experiments = int(headline.size());
   const auto planning_stats = study::mean_sd(planning), position_stats = study::mean_sd(grip_position),
              distance_stats = study::mean_sd(distance_error);
   const double rms_fixed = n_fixed > 0 ? std::sqrt(se_fixed / n_fixed) : not_measured;
   const double rms_planned = n_planned > 0 ? std::sqrt(se_planned / n_planned) : not_measured;
   const auto p = [](const std::vector<double>& v, double q) { return study::percentile(study::absolute(v), q); };
 
-  // The arms, the fixed zoom and zoom planning (in the paper's design each its own series'
-  // starts, in the paired design the same): early and late losses (the share of the arm's runs,
-  // repeated attempts included, as the paper counts them) and the 3-D error at the true surface
-  // point before classification (Outcome::surface_error_m) over the runs not lost, with 95 %
-  // intervals of a bootstrap that resamples whole series (a series' runs share its start).
+  // Every arm on the test series (in the paper's design each arm its own series' starts, in the
+  // paired design the same): early and late losses (the share of the arm's runs, repeated
+  // attempts included, as the paper counts them) and the 3-D error at the true surface point
+  // before classification (Outcome::surface_error_m) over the runs not lost, with 95 % intervals
+  // of a bootstrap that resamples whole series (a series' runs share its start).
   using Runs = std::vector<const Outcome*>;
-  std::map<int, Runs> by_series;
-  for (const auto& o : all) by_series[o.experiment.series].push_back(&o);
-  // The series' runs of one arm, or of both (arm -1).
-  const auto clusters_of = [&](int arm) {
+  std::map<int, Runs> by_series, tuning_by_series;
+  for (const auto& o : all) (st.tuning(o.experiment.series) ? tuning_by_series : by_series)[o.experiment.series].push_back(&o);
+  const auto in_arms = [](const Runs& runs, std::initializer_list<int> arms) {
+    Runs kept;
+    for (const Outcome* o : runs) {
+      if (std::find(arms.begin(), arms.end(), int(o->experiment.arm)) != arms.end()) kept.push_back(o);
+    }
+    return kept;
+  };
+  // The test series' runs of the given arms, as clusters (one per series).
+  const auto clusters_of = [&](std::initializer_list<int> arms) {
     std::vector<study::Cluster<const Outcome*>> clusters;
-    for (const auto& [s, runs] : by_series) {
-      Runs in_arm;
-      for (const Outcome* o : runs) {
-        if (arm < 0 || int(o->experiment.zoom_planning) == arm) in_arm.push_back(o);
-      }
-      if (!in_arm.empty()) clusters.push_back(std::move(in_arm));
+    for (const auto& entry : by_series) {
+      Runs runs = in_arms(entry.second, arms);
+      if (!runs.empty()) clusters.push_back(std::move(runs));
     }
     return clusters;
-  };
-  const auto arm_runs = [](const Runs& runs, int arm) {
-    Runs in_arm;
-    for (const Outcome* o : runs) {
-      if (int(o->experiment.zoom_planning) == arm) in_arm.push_back(o);
-    }
-    return in_arm;
   };
   const auto early_rate = [](const Runs& runs) {
     int early = 0;
@@ -776,50 +1017,13 @@ int report(const std::vector<Outcome>& all, const StudySettings& st, int threads
     return errors;
   };
   const auto median_error = [&](const Runs& runs) { return study::percentile(errors_of(runs), 0.5); };
-  struct ArmFigures {
-    std::string name;
-    int runs = 0, early = 0, late = 0;
-    std::vector<double> errors;
-    study::Interval early_ci, late_ci, median_ci;
-    double median = not_measured, q25 = not_measured, q75 = not_measured;
-  };
-  std::vector<ArmFigures> arms(2);
-  arms[0].name = "fixed_zoom";
-  arms[1].name = "zoom_planning";
-  for (int k = 0; k < 2; ++k) {
-    auto& arm = arms[std::size_t(k)];
-    Runs runs;
-    for (const auto& o : all) {
-      if (int(o.experiment.zoom_planning) == k) runs.push_back(&o);
-    }
-    arm.runs = int(runs.size());
-    for (const Outcome* o : runs) arm.early += o->early_loss, arm.late += o->lost && !o->early_loss;
-    arm.errors = errors_of(runs);
-    arm.median = study::percentile(arm.errors, 0.5);
-    arm.q25 = study::percentile(arm.errors, 0.25);
-    arm.q75 = study::percentile(arm.errors, 0.75);
-    const std::vector<std::vector<study::Cluster<const Outcome*>>> strata{clusters_of(k)};
-    arm.early_ci = study::bootstrap_95(strata, early_rate, seed);
-    arm.late_ci = study::bootstrap_95(strata, late_rate, seed);
-    arm.median_ci = study::bootstrap_95(strata, median_error, seed);
-  }
-  // The paper's claims: the zoom planning's lower 3-D error (the group's zoom paper: up to 42 %)
-  // and its fewer early losses (11 of 71 against 2 of 62). In the paper's design the arms'
-  // figures over all their runs, the arms' series resampled apart; in the paired design the
-  // first attempts of the cases (series, run), each compared with its own pair (the error over
-  // the cases where both arms have one), the series resampled with both arms. A verdict needs 10
-  // runs per arm (paper) or 10 pairs (paired).
-  struct Claim {
-    const char* name;
-    double value = not_measured;
-    study::Interval ci;
-    bool enough = false;
-  };
-  // Per case, the two arms' first attempts (paired design).
-  const auto pairs_of = [](const Runs& runs) {
+  // Per case, two arms' first attempts (the paired design's pairs).
+  const auto pairs_of = [](const Runs& runs, int a, int b) {
     std::map<std::pair<int, int>, std::array<const Outcome*, 2>> pairs;
     for (const Outcome* o : runs) {
-      if (o->experiment.attempt == 0) pairs[{o->experiment.series, o->experiment.run}][o->experiment.zoom_planning] = o;
+      if (o->experiment.attempt != 0) continue;
+      const int arm = int(o->experiment.arm);
+      if (arm == a || arm == b) pairs[{o->experiment.series, o->experiment.run}][arm == a ? 0 : 1] = o;
     }
     std::vector<std::array<const Outcome*, 2>> complete;
     for (const auto& entry : pairs) {
@@ -827,40 +1031,193 @@ int report(const std::vector<Outcome>& all, const StudySettings& st, int threads
     }
     return complete;
   };
-  const auto reduction = [&](const Runs& runs) {
-    if (st.design == Design::paper) return 1.0 - median_error(arm_runs(runs, 1)) / median_error(arm_runs(runs, 0));
-    std::vector<double> f, z;
-    for (const auto& pair : pairs_of(runs)) {
-      const auto& [fixed_run, planned_run] = pair;
-      if (fixed_run->lost || planned_run->lost) continue;
-      const double ef = fixed_run->surface_error_m(), ez = planned_run->surface_error_m();
-      if (std::isfinite(ef) && std::isfinite(ez)) f.push_back(ef), z.push_back(ez);
+  // How much lower arm b's 3-D error is than arm a's: 1 - median(b) / median(a); in the paired
+  // design over the cases where neither run was lost, in the paper's over each arm's runs.
+  const auto reduction = [&](const Runs& runs, int a, int b) {
+    if (st.design == Design::paper) return 1.0 - median_error(in_arms(runs, {b})) / median_error(in_arms(runs, {a}));
+    std::vector<double> ea, eb;
+    for (const auto& pair : pairs_of(runs, a, b)) {
+      if (pair[0]->lost || pair[1]->lost) continue;
+      const double x = pair[0]->surface_error_m(), y = pair[1]->surface_error_m();
+      if (std::isfinite(x) && std::isfinite(y)) ea.push_back(x), eb.push_back(y);
     }
-    return 1.0 - study::percentile(z, 0.5) / study::percentile(f, 0.5);
+    return 1.0 - study::percentile(eb, 0.5) / study::percentile(ea, 0.5);
   };
-  const auto early_drop = [&](const Runs& runs) {
-    if (st.design == Design::paper) return early_rate(arm_runs(runs, 0)) - early_rate(arm_runs(runs, 1));
+  // How many fewer early losses arm b has than arm a, as a share of the runs (paired: of the
+  // cases' first attempts).
+  const auto early_drop = [&](const Runs& runs, int a, int b) {
+    if (st.design == Design::paper) return early_rate(in_arms(runs, {a})) - early_rate(in_arms(runs, {b}));
     double drop = 0.0;
-    const auto pairs = pairs_of(runs);
+    const auto pairs = pairs_of(runs, a, b);
     for (const auto& pair : pairs) drop += double(pair[0]->early_loss) - double(pair[1]->early_loss);
     return pairs.empty() ? not_measured : drop / double(pairs.size());
   };
-  Runs every;
-  for (const auto& o : all) every.push_back(&o);
-  const auto claim_strata = st.design == Design::paper
-                                ? std::vector<std::vector<study::Cluster<const Outcome*>>>{clusters_of(0), clusters_of(1)}
-                                : std::vector<std::vector<study::Cluster<const Outcome*>>>{clusters_of(-1)};
-  const std::size_t pairs = pairs_of(every).size();
-  const bool enough = st.design == Design::paper ? arms[0].runs >= 10 && arms[1].runs >= 10 : pairs >= 10;
-  std::vector<Claim> claims{
-      {"zoom_3d_error_reduction", reduction(every), study::bootstrap_95(claim_strata, reduction, seed), enough},
-      {"early_loss_reduction", early_drop(every), study::bootstrap_95(claim_strata, early_drop, seed), enough}};
+  // A comparison of arms a and b: its value and interval (paired: the series resampled with both
+  // arms; paper: each arm's series apart), and whether there are runs enough for a verdict (10
+  // per arm, or 10 pairs).
+  struct Comparison {
+    double value = not_measured;
+    study::Interval ci;
+    bool enough = false;
+  };
+  const auto compare = [&](int a, int b, const auto& statistic) {
+    Comparison c;
+    if (a < 0 || b < 0 || a == b) return c;
+    const auto strata = st.design == Design::paper
+                            ? std::vector<std::vector<study::Cluster<const Outcome*>>>{clusters_of({a}), clusters_of({b})}
+                            : std::vector<std::vector<study::Cluster<const Outcome*>>>{clusters_of({a, b})};
+    Runs both;
+    for (const auto& cluster : strata) {
+      for (const auto& runs : cluster) both.insert(both.end(), runs.begin(), runs.end());
+    }
+    const auto of = [&](const Runs& runs) { return statistic(runs, a, b); };
+    c.value = of(both);
+    c.ci = study::bootstrap_95(strata, of, seed);
+    c.enough = st.design == Design::paper ? in_arms(both, {a}).size() >= 10 && in_arms(both, {b}).size() >= 10
+                                          : pairs_of(both, a, b).size() >= 10;
+    return c;
+  };
+  struct ArmFigures {
+    std::string name;
+    int runs = 0, early = 0, late = 0, gripped = 0, attempts = 0, within = 0;
+    std::vector<double> errors, pose, grip_angle;
+    study::Interval early_ci, late_ci, median_ci;
+    double median = not_measured, q25 = not_measured, q75 = not_measured;
+    Comparison error_reduction, early_drop;  // by the planner, against this arm
+  };
+  std::vector<ArmFigures> arms(arm_specs.size());
+  for (std::size_t k = 0; k < arms.size(); ++k) {
+    auto& arm = arms[k];
+    arm.name = arm_specs[k].name;
+    Runs runs;
+    for (const auto& entry : by_series) {
+      const Runs in_arm = in_arms(entry.second, {int(k)});
+      runs.insert(runs.end(), in_arm.begin(), in_arm.end());
+    }
+    arm.runs = int(runs.size());
+    for (const Outcome* o : runs) {
+      arm.early += o->early_loss, arm.late += o->lost && !o->early_loss, arm.gripped += o->success;
+      if (std::isfinite(o->grip_angle_error_deg)) {
+        ++arm.attempts;
+        arm.within += std::abs(o->grip_angle_error_deg) <=
+                      as::core::rad_to_deg(objects[o->experiment.object].grip_acceptance_rad);
+      }
+      arm.pose.push_back(o->pose_error_deg);
+      arm.grip_angle.push_back(o->grip_angle_error_deg);
+    }
+    arm.errors = errors_of(runs);
+    arm.median = study::percentile(arm.errors, 0.5);
+    arm.q25 = study::percentile(arm.errors, 0.25);
+    arm.q75 = study::percentile(arm.errors, 0.75);
+    const std::vector<std::vector<study::Cluster<const Outcome*>>> strata{clusters_of({int(k)})};
+    arm.early_ci = study::bootstrap_95(strata, early_rate, seed);
+    arm.late_ci = study::bootstrap_95(strata, late_rate, seed);
+    arm.median_ci = study::bootstrap_95(strata, median_error, seed);
+    arm.error_reduction = compare(int(k), planner, reduction);
+    arm.early_drop = compare(int(k), planner, early_drop);
+  }
+  // The best fixed focal length: on the tuning series, the fixed arm whose median 3-D error is
+  // lowest, a lost run counting as the worst error (so an arm that loses the target does not win
+  // on the few runs it keeps); without tuning series the wide arm (the paper's).
+  struct Tuned {
+    std::string arm;
+    double criterion = not_measured;
+  };
+  std::vector<Tuned> tuned;
+  int best_fixed = -1;
+  double best = std::numeric_limits<double>::infinity();
+  for (std::size_t k = 0; k < arm_specs.size(); ++k) {
+    if (!arm_specs[k].fixed() || st.tuning_series == 0) continue;
+    std::vector<double> errors;
+    for (const auto& entry : tuning_by_series) {
+      for (const Outcome* o : in_arms(entry.second, {int(k)})) {
+        const double e = o->surface_error_m();
+        errors.push_back(o->lost || !std::isfinite(e) ? std::numeric_limits<double>::max() : e);
+      }
+    }
+    tuned.push_back({arm_specs[k].name, study::percentile(errors, 0.5)});
+    if (tuned.back().criterion < best) best = tuned.back().criterion, best_fixed = int(k);
+  }
+  if (best_fixed < 0) best_fixed = wide;
+  for (std::size_t k = 0; k < arm_specs.size() && best_fixed < 0; ++k) {
+    if (arm_specs[k].fixed()) best_fixed = int(k);
+  }
+  const auto criterion_text = [](double c) {
+    char text[32];
+    if (c == std::numeric_limits<double>::max()) return std::string("lost");
+    std::snprintf(text, sizeof text, "%.1f mm", 1000.0 * c);
+    return std::string(text);
+  };
+  // The paper's claims: the zoom planning's lower 3-D error (the group's zoom paper: up to 42 %
+  // lower than a fixed focal length; against the best fixed focal length) and its fewer early
+  // losses (11 of 71 against 2 of 62; against the fixed minimal zoom, as the paper ran it).
+  struct Claim {
+    const char* name;
+    Comparison comparison;
+  };
+  const std::vector<Claim> claims{{"zoom_3d_error_reduction", compare(best_fixed, planner, reduction)},
+                                  {"early_loss_reduction", compare(wide, planner, early_drop)}};
+  const auto arm_of = [&](int k) -> const ArmFigures& {
+    static const ArmFigures none = [] {
+      ArmFigures f;
+      f.name = "-";
+      return f;
+    }();
+    return k >= 0 ? arms[std::size_t(k)] : none;
+  };
+
+  // Grip planning over the sessions: the planning error (the pose after the action less the
+  // nearest grip pose) over every session's planned poses, its mean's 95 % interval resampling
+  // whole sessions, the share of poses planned to the grip pose the shorter way round, and how
+  // far round the object the plans go.
+  struct PlanningFigures {
+    int sessions = 0, poses = 0, planned = 0, closer = 0;
+    study::MeanSd error, movement;
+    study::Interval mean_ci;
+    std::vector<study::MeanSd> per_session;
+  } grip_planning;
+  {
+    std::map<int, std::vector<const study::PlanningRow*>> sessions;
+    for (const auto& r : planning_rows) sessions[r.session].push_back(&r);
+    std::vector<double> errors, movements;
+    for (const auto& r : planning_rows) {
+      ++grip_planning.poses;
+      if (!r.planned) continue;
+      ++grip_planning.planned;
+      grip_planning.closer += r.closer_side;
+      errors.push_back(r.error_deg);
+      movements.push_back(r.movement_deg);
+    }
+    grip_planning.sessions = int(sessions.size());
+    grip_planning.error = study::mean_sd(errors);
+    grip_planning.movement = study::mean_sd(movements);
+    std::vector<study::Cluster<const study::PlanningRow*>> clusters;
+    for (const auto& [session, rows] : sessions) {
+      clusters.push_back(rows);
+      std::vector<double> e;
+      for (const auto* r : rows) e.push_back(r->error_deg);
+      grip_planning.per_session.push_back(study::mean_sd(e));
+    }
+    const auto mean_error = [](const std::vector<const study::PlanningRow*>& rows) {
+      std::vector<double> e;
+      for (const auto* r : rows) e.push_back(r->error_deg);
+      return study::mean_sd(e).mean;
+    };
+    grip_planning.mean_ci =
+        study::bootstrap_95(std::vector<std::vector<study::Cluster<const study::PlanningRow*>>>{clusters}, mean_error, seed);
+  }
 
   std::printf("\n== %d experiments (%d series x %d, early losses repeated), seed %llu, %d threads, %.0f s ==\n",
               experiments, series, per_series, static_cast<unsigned long long>(seed), threads, wall_s);
+  if (st.design == Design::paired && (st.tuning_series > 0 || arms.size() > 2)) {
+    std::printf("(the paper's table: the wide and planner arms on the %d test series; %zu runs in all)\n",
+                series - st.tuning_series, all.size());
+  }
   std::printf("%-44s %-22s %s\n", "figure", "ours", "paper");
-  std::printf("%-44s %3d of %-15d %s\n", "tracking lost early, fixed zoom", arms[0].early, arms[0].runs, "11 of 71");
-  std::printf("%-44s %3d of %-15d %s\n", "tracking lost early, zoom planning", arms[1].early, arms[1].runs, "2 of 62");
+  std::printf("%-44s %3d of %-15d %s\n", "tracking lost early, fixed zoom", arm_of(wide).early, arm_of(wide).runs,
+              "11 of 71");
+  std::printf("%-44s %3d of %-15d %s\n", "tracking lost early, zoom planning", arm_of(planner).early,
+              arm_of(planner).runs, "2 of 62");
   std::printf("%-44s %3d of %-15d %s\n", "tracking lost late", late, experiments, "10 of 133");
   std::printf("%-44s %3d of %-15d %s\n", "final orientation within the grip limits", within, attempts, "105 of 120");
   std::printf("%-44s %3d of %-15d %s\n", "gripped and placed", gripped, experiments, "-");
@@ -878,18 +1235,39 @@ int report(const std::vector<Outcome>& all, const StudySettings& st, int threads
   std::printf("%-44s %.4f / %-12.4f %s\n", "3-D position RMS before classification, m", rms_fixed, rms_planned,
               "up to 42 % lower with zoom");
   std::printf("    (fixed zoom / zoom planning)\n");
-  std::printf("per arm (%s design; 95 %% bootstrap intervals): early losses, late losses, 3-D error at the true "
-              "surface point before classification over the runs not lost, median [IQR] (interval of the median), mm\n",
-              st.design_name());
-  for (const auto& arm : arms) {
-    std::printf("  %-14s %3d runs  early %2d (%.2f-%.2f)  late %2d (%.2f-%.2f)  error %6.1f [%.1f, %.1f] (%.1f-%.1f)\n",
+  std::printf("per arm (%s design%s; 95 %% bootstrap intervals): early losses, late losses, 3-D error at the true "
+              "surface point before classification over the runs not lost, median [IQR] (interval of the median), mm; "
+              "the planner's error reduction against the arm\n",
+              st.design_name(), st.tuning_series > 0 ? ", test series" : "");
+  for (std::size_t k = 0; k < arms.size(); ++k) {
+    const auto& arm = arms[k];
+    char against[64] = "";
+    if (int(k) != planner) {
+      std::snprintf(against, sizeof against, "  planner %+.3f (%.3f to %.3f)", arm.error_reduction.value,
+                    arm.error_reduction.ci.low, arm.error_reduction.ci.high);
+    }
+    std::printf("  %-18s %3d runs  early %2d (%.2f-%.2f)  late %2d (%.2f-%.2f)  error %6.1f [%.1f, %.1f] (%.1f-%.1f)%s\n",
                 arm.name.c_str(), arm.runs, arm.early, arm.early_ci.low, arm.early_ci.high, arm.late, arm.late_ci.low,
                 arm.late_ci.high, 1000.0 * arm.median, 1000.0 * arm.q25, 1000.0 * arm.q75, 1000.0 * arm.median_ci.low,
-                1000.0 * arm.median_ci.high);
+                1000.0 * arm.median_ci.high, against);
+  }
+  if (!tuned.empty()) {
+    std::printf("best fixed focal length on the %d tuning series (median 3-D error, a lost run the worst):", st.tuning_series);
+    for (const auto& t : tuned) std::printf(" %s %s", t.arm.c_str(), criterion_text(t.criterion).c_str());
+    std::printf(" -> %s\n", arm_of(best_fixed).name.c_str());
   }
   for (const auto& claim : claims) {
-    std::printf("claim %-24s %6.3f (%.3f to %.3f): %s\n", claim.name, claim.value, claim.ci.low, claim.ci.high,
-                study::verdict(claim.ci, claim.enough));
+    std::printf("claim %-24s %6.3f (%.3f to %.3f): %s\n", claim.name, claim.comparison.value, claim.comparison.ci.low,
+                claim.comparison.ci.high, study::verdict(claim.comparison.ci, claim.comparison.enough));
+  }
+  if (grip_planning.sessions > 0) {
+    std::printf("grip planning over %d sessions (%d poses, %d planned): error mean %.2f (%.2f to %.2f) sd %.2f deg, "
+                "the shorter way round %d of %d, movement %.1f deg (sd %.1f); per session mean / sd:",
+                grip_planning.sessions, grip_planning.poses, grip_planning.planned, grip_planning.error.mean,
+                grip_planning.mean_ci.low, grip_planning.mean_ci.high, grip_planning.error.sd, grip_planning.closer,
+                grip_planning.planned, grip_planning.movement.mean, grip_planning.movement.sd);
+    for (const auto& m : grip_planning.per_session) std::printf(" %.2f/%.2f", m.mean, m.sd);
+    std::printf("\n");
   }
   // Per object: its runs, grips, grips within its limits, pose error.
   struct ObjectFigures {
@@ -897,7 +1275,7 @@ int report(const std::vector<Outcome>& all, const StudySettings& st, int threads
     std::vector<double> pose;
   };
   std::vector<ObjectFigures> per_object(objects.size());
-  for (const auto& o : all) {
+  for (const auto& o : headline) {
     auto& f = per_object[o.experiment.object];
     const auto& object = objects[o.experiment.object];
     ++f.runs;
@@ -922,7 +1300,7 @@ int report(const std::vector<Outcome>& all, const StudySettings& st, int threads
   std::printf("distance estimation error by ground-truth distance:\n");
   for (double lo = 1.0; lo < 3.5; lo += 0.5) {
     std::vector<double> bin;
-    for (const auto& o : all) {
+    for (const auto& o : headline) {
       if (o.true_distance_m >= lo && o.true_distance_m < lo + 0.5) bin.push_back(1000.0 * (o.measured_distance_m - o.true_distance_m));
     }
     const auto m = study::mean_sd(bin);
@@ -937,8 +1315,7 @@ int report(const std::vector<Outcome>& all, const StudySettings& st, int threads
       return 1;
     }
     fs << "experiments" << experiments << "seed" << int(seed) << "design" << st.design_name() << "series" << series
-       << "per_series" << per_series
-       << "threads" << threads;
+       << "per_series" << per_series << "tuning_series" << st.tuning_series << "threads" << threads;
     fs << "ideal" << "[";  // the parts of the world made ideal (--ideal)
     for (const auto& part : options.ideal_names) fs << part;
     fs << "]";
@@ -946,8 +1323,8 @@ int report(const std::vector<Outcome>& all, const StudySettings& st, int threads
     for (const auto& part : options.without_names) fs << part;
     fs << "]";
     fs << "early_loss" << "{";
-    write_count(fs, "fixed_zoom", arms[0].early, arms[0].runs);
-    write_count(fs, "zoom_planning", arms[1].early, arms[1].runs);
+    write_count(fs, "fixed_zoom", arm_of(wide).early, arm_of(wide).runs);
+    write_count(fs, "zoom_planning", arm_of(planner).early, arm_of(planner).runs);
     fs << "}";
     write_count(fs, "late_loss", late, experiments);
     write_count(fs, "grip_within_limits", within, attempts);
@@ -970,36 +1347,78 @@ int report(const std::vector<Outcome>& all, const StudySettings& st, int threads
     fs << "grip_position_mm" << "{" << "mean" << position_stats.mean << "sd" << position_stats.sd << "}";
     fs << "distance_error_mm" << "{" << "mean" << distance_stats.mean << "sd" << distance_stats.sd << "}";
     fs << "position_rms_m" << "{" << "fixed_zoom" << rms_fixed << "zoom_planning" << rms_planned << "}";
-    fs << "arms" << "[";
-    for (const auto& arm : arms) {
-      fs << "{" << "name" << arm.name << "runs" << arm.runs;
-      fs << "early_loss" << "{" << "count" << arm.early << "ci95" << "[" << arm.early_ci.low << arm.early_ci.high << "]"
-         << "}";
-      fs << "late_loss" << "{" << "count" << arm.late << "ci95" << "[" << arm.late_ci.low << arm.late_ci.high << "]"
-         << "}";
-      fs << "error_m" << "{" << "runs" << int(arm.errors.size()) << "median" << arm.median << "iqr" << "[" << arm.q25
-         << arm.q75 << "]" << "ci95" << "[" << arm.median_ci.low << arm.median_ci.high << "]" << "}";
-      fs << "}";
+    const auto write_comparison = [&](const char* key, const Comparison& c) {
+      fs << key << "{" << "value" << c.value << "ci95" << "[" << c.ci.low << c.ci.high << "]" << "verdict"
+         << study::verdict(c.ci, c.enough) << "}";
+    };
+    // The zoom arms in `arms`, the arms that switch one of our additions off in `ablations`.
+    for (const bool ablation : {false, true}) {
+      fs << (ablation ? "ablations" : "arms") << "[";
+      for (std::size_t k = 0; k < arms.size(); ++k) {
+        if (arm_specs[k].ablation() != ablation) continue;
+        const auto& arm = arms[k];
+        fs << "{" << "name" << arm.name << "runs" << arm.runs;
+        if (arm_specs[k].fixed()) fs << "focal_px" << (arm_specs[k].focal_px > 0.0 ? arm_specs[k].focal_px : world.robot.wide_focal_px);
+        fs << "early_loss" << "{" << "count" << arm.early << "ci95" << "[" << arm.early_ci.low << arm.early_ci.high
+           << "]" << "}";
+        fs << "late_loss" << "{" << "count" << arm.late << "ci95" << "[" << arm.late_ci.low << arm.late_ci.high << "]"
+           << "}";
+        fs << "error_m" << "{" << "runs" << int(arm.errors.size()) << "median" << arm.median << "iqr" << "[" << arm.q25
+           << arm.q75 << "]" << "ci95" << "[" << arm.median_ci.low << arm.median_ci.high << "]" << "}";
+        write_count(fs, "gripped", arm.gripped, arm.runs);
+        write_count(fs, "grip_within_limits", arm.within, arm.attempts);
+        fs << "pose_error_p50_deg" << p(arm.pose, 0.5) << "grip_angle_error_p50_deg" << p(arm.grip_angle, 0.5);
+        if (int(k) != planner) {
+          fs << "planner" << "{";
+          write_comparison("error_reduction", arm.error_reduction);
+          write_comparison("early_loss_reduction", arm.early_drop);
+          fs << "}";
+        }
+        fs << "}";
+      }
+      fs << "]";
     }
-    fs << "]";
+    fs << "best_fixed_zoom" << "{" << "arm" << arm_of(best_fixed).name << "focal_px"
+       << (best_fixed >= 0 ? (arm_specs[std::size_t(best_fixed)].focal_px > 0.0 ? arm_specs[std::size_t(best_fixed)].focal_px
+                                                                               : world.robot.wide_focal_px)
+                           : not_measured)
+       << "tuning_series" << st.tuning_series << "tuning_seeds" << "[";  // the series (1-based), seeded (seed, series)
+    for (int s = 0; s < st.tuning_series; ++s) fs << s + 1;
+    fs << "]" << "criterion" << "median 3-D error at the true surface point over the tuning runs, a lost run the worst"
+       << "tuning" << "[";
+    for (const auto& t : tuned) {
+      fs << "{" << "arm" << t.arm << "median_m"
+         << (t.criterion == std::numeric_limits<double>::max() ? std::numeric_limits<double>::infinity() : t.criterion)
+         << "}";
+    }
+    fs << "]" << "}";
     fs << "claims" << "{";
-    for (const auto& claim : claims) {
-      fs << claim.name << "{" << "value" << claim.value << "ci95" << "[" << claim.ci.low << claim.ci.high << "]"
-         << "verdict" << study::verdict(claim.ci, claim.enough) << "}";
-    }
+    for (const auto& claim : claims) write_comparison(claim.name, claim.comparison);
     fs << "}";
+    fs << "grip_planning" << "{" << "sessions" << grip_planning.sessions << "poses" << grip_planning.poses << "planned"
+       << grip_planning.planned << "mean_deg" << grip_planning.error.mean << "sd_deg" << grip_planning.error.sd
+       << "ci95" << "[" << grip_planning.mean_ci.low << grip_planning.mean_ci.high << "]" << "closer_side_share"
+       << (grip_planning.planned > 0 ? double(grip_planning.closer) / grip_planning.planned : not_measured)
+       << "movement_deg" << grip_planning.movement.mean << "per_session" << "[";
+    for (const auto& m : grip_planning.per_session) fs << "{" << "mean_deg" << m.mean << "sd_deg" << m.sd << "}";
+    fs << "]" << "}";
     fs << "training_s" << training_s << "wall_s" << wall_s;
     auto zoomed = parameters;
     zoomed.vision.zoom_planning = true;
     write_world(fs, world, objects, demo::operator_parameters(zoomed, ideal.click), ideal.judge_parameters());
     fs.release();
+    json_nulls(json);
     std::printf("figures written to %s\n", json.c_str());
   }
   if (!out.empty()) {
     fs::create_directories(out);
     std::ofstream csv(out + "/experiments.csv");
-    study::write_outcomes(csv, all, object_names);
-    cv::imwrite(out + "/figure8.png", figure8(all));
+    study::write_outcomes(csv, all, object_names, st.arm_names);
+    if (!planning_rows.empty()) {
+      std::ofstream planning_csv(out + "/planning.csv");
+      study::write_planning(planning_csv, planning_rows, object_names);
+    }
+    cv::imwrite(out + "/figure8.png", figure8(headline));
     std::printf("experiments.csv and figure8.png written to %s\n", out.c_str());
   }
   return 0;

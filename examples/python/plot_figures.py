@@ -2,13 +2,17 @@
 """The figures of a simulated gripping run and of the experiment, drawn with matplotlib.
 
     /usr/bin/python3 examples/python/plot_figures.py experiment EXPERIMENT/experiments.csv --out figure8.png
+    /usr/bin/python3 examples/python/plot_figures.py study FIGURES.json EXPERIMENT/experiments.csv --out DIR
     /usr/bin/python3 examples/python/plot_figures.py run REPORT/frames.csv --out run.png
 
 `experiment` reads grip_experiment's experiments.csv (--out DIR of grip_experiment) and draws the
 paper's Fig. 8: the distance estimation error and the final grip position against the true
-distance, fixed zoom and zoom planning apart. `run` reads grip_demo's frames.csv (its report
-folder) and draws the zoom levels, the position uncertainty and error, and the estimated and
-true distance over time, the phases marked.
+distance, the fixed minimal zoom (arm `wide`) and zoom planning (arm `planner`) apart. `study`
+reads grip_experiment's JSON (--json) and experiments.csv and writes into DIR, as PNG and PDF,
+Fig. 8, the 3-D error per arm with its interval, the loss rates per arm with theirs, the
+planner's error reduction against each ablation, and the grip planning error. `run` reads
+grip_demo's frames.csv (its report folder) and draws the zoom levels, the position uncertainty
+and error, and the estimated and true distance over time, the phases marked.
 
 Readable at a glance where the C++ charts (cv::line and putText) were not: ticks and labels by
 matplotlib, and no single value decides an axis: values outside the range that holds the bulk
@@ -55,7 +59,7 @@ def _number(text):
         return math.nan
 
 
-EXPERIMENT_COLUMNS = ("zoom_planning", "true_distance_m", "measured_distance_m", "grip_position_mm")
+EXPERIMENT_COLUMNS = ("arm", "series", "true_distance_m", "measured_distance_m", "grip_position_mm")
 RUN_COLUMNS = ("t_s", "phase", "sd_mm", "error_mm", "distance_est_m", "distance_true_m", "focal_left_px",
                "focal_right_px")
 
@@ -83,9 +87,11 @@ def _clipped_scatter(axis, x, y, low, high, colour, label):
                          label="%s off the axis: %s" % (label, values))
 
 
-def experiment_figure(rows):
-    """Fig. 8 from experiments.csv rows: the figure and its two axes (error, grip position)."""
-    arms = (("0", "tab:orange", "fixed zoom"), ("1", "tab:blue", "zoom planning"))
+def experiment_figure(rows, tuning_series=0):
+    """Fig. 8 from experiments.csv rows (the paper's two arms, the series after the first
+    `tuning_series`): the figure and its two axes (error, grip position)."""
+    arms = (("wide", "tab:orange", "fixed zoom"), ("planner", "tab:blue", "zoom planning"))
+    rows = [r for r in rows if r.get("arm") in ("wide", "planner") and int(_number(r.get("series"))) > tuning_series]
     panels = (("distance estimation error (estimate - truth)", 0.0,
                lambda r: 1000.0 * (_number(r["measured_distance_m"]) - _number(r["true_distance_m"]))),
               ("final grip position (ideal 80 mm)", 80.0, lambda r: _number(r["grip_position_mm"])))
@@ -94,7 +100,7 @@ def experiment_figure(rows):
         series = []
         for planning, colour, label in arms:
             points = [(1000.0 * _number(r["true_distance_m"]), value_of(r)) for r in rows
-                      if r.get("zoom_planning") == planning]
+                      if r.get("arm") == planning]
             points = [(d, v) for d, v in points if math.isfinite(d) and math.isfinite(v)]
             series.append((points, colour, label))
         low, high, _ = robust_range([v for points, _, _ in series for _, v in points] + [reference])
@@ -155,25 +161,171 @@ def run_figure(rows):
     return figure, zoom_axis, sd_axis, distance_axis
 
 
+def _value(x):
+    """A JSON figure as a float: null (not measured) is NaN."""
+    return math.nan if x is None else float(x)
+
+
+def _interval_bars(axis, names, values, intervals, colour, label=None):
+    """Points with their 95 % intervals as error bars; a value without an interval stands alone."""
+    y = np.arange(len(names))
+    v = np.asarray([_value(x) for x in values])
+    low = np.asarray([_value(i[0]) for i in intervals])
+    high = np.asarray([_value(i[1]) for i in intervals])
+    spread = np.vstack([np.where(np.isfinite(low), v - low, 0.0), np.where(np.isfinite(high), high - v, 0.0)])
+    spread = np.clip(np.nan_to_num(spread), 0.0, None)
+    axis.errorbar(v, y, xerr=spread, fmt="o", color=colour, capsize=4, label=label)
+    axis.set_yticks(y)
+    axis.set_yticklabels(names)
+    axis.invert_yaxis()
+    axis.grid(True, axis="x", alpha=0.3)
+
+
+def arms_figure(figures):
+    """The 3-D error at the true surface point per arm: median (point), its 95 % interval (bar)
+    and the interquartile range (grey), runs not lost."""
+    arms = figures["arms"] + figures.get("ablations", [])
+    names = ["%s (%d)" % (a["name"], a["error_m"]["runs"]) for a in arms]
+    figure, axis = plt.subplots(figsize=(8, 0.45 * len(arms) + 1.8))
+    for k, a in enumerate(arms):
+        q = [1000.0 * _value(x) for x in a["error_m"]["iqr"]]
+        if all(math.isfinite(x) for x in q):
+            axis.plot(q, [k, k], color="lightgrey", linewidth=8, solid_capstyle="butt",
+                      label="interquartile range" if k == 0 else None)
+    _interval_bars(axis, names, [1000.0 * _value(a["error_m"]["median"]) for a in arms],
+                   [[1000.0 * _value(x) for x in a["error_m"]["ci95"]] for a in arms], "tab:blue",
+                   "median, 95 % interval")
+    axis.set_xlabel("3-D error at the true surface point before classification (mm)")
+    axis.set_title("error per arm (runs not lost in brackets)")
+    axis.legend(fontsize=8, loc="best")
+    figure.tight_layout()
+    return figure, axis
+
+
+def losses_figure(figures):
+    """Early and late losses per arm, as shares of the arm's runs, with 95 % intervals."""
+    arms = figures["arms"] + figures.get("ablations", [])
+    names = ["%s (%d)" % (a["name"], a["runs"]) for a in arms]
+    figure, axis = plt.subplots(figsize=(8, 0.45 * len(arms) + 1.8))
+    for kind, colour, shift in (("early_loss", "tab:red", -0.15), ("late_loss", "tab:purple", 0.15)):
+        rates = [a[kind]["count"] / a["runs"] if a["runs"] else math.nan for a in arms]
+        y = np.arange(len(arms)) + shift
+        v = np.asarray(rates)
+        ci = np.asarray([[_value(x) for x in a[kind]["ci95"]] for a in arms])
+        spread = np.clip(np.nan_to_num(np.vstack([v - ci[:, 0], ci[:, 1] - v])), 0.0, None)
+        axis.errorbar(v, y, xerr=spread, fmt="o", color=colour, capsize=4, label=kind.replace("_", " "))
+    axis.set_yticks(np.arange(len(arms)))
+    axis.set_yticklabels(names)
+    axis.invert_yaxis()
+    axis.set_xlim(-0.02, 1.02)
+    axis.set_xlabel("share of the arm's runs (repeated attempts included)")
+    axis.set_title("losses per arm (runs in brackets)")
+    axis.grid(True, axis="x", alpha=0.3)
+    axis.legend(fontsize=8, loc="best")
+    figure.tight_layout()
+    return figure, axis
+
+
+def ablations_figure(figures):
+    """The planner's 3-D error reduction against each arm (1 - planner / arm over their pairs):
+    above 0 the planner, or the addition switched off, helps; None without other arms."""
+    arms = [a for a in figures["arms"] + figures.get("ablations", []) if "planner" in a]
+    if not arms:
+        return None, None
+    figure, axis = plt.subplots(figsize=(8, 0.45 * len(arms) + 1.8))
+    _interval_bars(axis, [a["name"] for a in arms], [a["planner"]["error_reduction"]["value"] for a in arms],
+                   [a["planner"]["error_reduction"]["ci95"] for a in arms], "tab:green", "value, 95 % interval")
+    axis.axvline(0.0, color="grey", linewidth=0.8)
+    axis.set_xlabel("1 - median error of the planner / median error of the arm (paired runs)")
+    axis.set_title("the planner against each arm (the paper's claim: up to 0.42 against a fixed focal length)")
+    axis.legend(fontsize=8, loc="best")
+    figure.tight_layout()
+    return figure, axis
+
+
+def planning_figure(rows, figures):
+    """The grip planning error of the paper's two arms' runs: a histogram, mean and sd."""
+    tuning = int(figures.get("tuning_series", 0))
+    errors = [_number(r.get("planning_error_deg")) for r in rows
+              if r.get("arm") in ("wide", "planner") and int(_number(r.get("series"))) > tuning]
+    errors = [e for e in errors if math.isfinite(e)]
+    figure, axis = plt.subplots(figsize=(8, 4))
+    if errors:
+        low, high, outliers = robust_range(errors)
+        inside = [min(max(e, low), high) for e in errors]
+        axis.hist(inside, bins=max(5, min(40, len(errors) // 2)), color="tab:blue", alpha=0.8,
+                  label="%d runs%s" % (len(errors), ", %d clipped at the edges" % len(outliers) if outliers else ""))
+    stats = figures.get("planning_error_deg", {})
+    axis.axvline(0.0, color="grey", linewidth=0.8)
+    axis.set_xlabel("grip planning error: classified pose + planned action - nearest grip pose (deg)")
+    axis.set_ylabel("runs")
+    axis.set_title("grip planning error: mean %.2f, sd %.2f deg (the paper: -1.52, 1.36)" %
+                   (_value(stats.get("mean")), _value(stats.get("sd"))))
+    axis.grid(True, alpha=0.3)
+    axis.legend(fontsize=8, loc="best")
+    figure.tight_layout()
+    return figure, axis
+
+
+def study_figures(figures, rows, out):
+    """Writes the study's figures into the folder `out` as PNG and PDF; returns their paths."""
+    import os
+    os.makedirs(out, exist_ok=True)
+    drawn = [("figure8", experiment_figure(rows, int(figures.get("tuning_series", 0)))[0]),
+             ("arms", arms_figure(figures)[0]), ("losses", losses_figure(figures)[0]),
+             ("planner_against_arms", ablations_figure(figures)[0]), ("planning", planning_figure(rows, figures)[0])]
+    paths = []
+    for name, figure in drawn:
+        if figure is None:
+            continue
+        for extension in ("png", "pdf"):
+            path = os.path.join(out, "%s.%s" % (name, extension))
+            figure.savefig(path, dpi=110)
+            paths.append(path)
+        plt.close(figure)
+    return paths
+
+
 def main(argv=None):
+    import json
     parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
-    parser.add_argument("kind", choices=("experiment", "run"), help="experiments.csv or frames.csv")
-    parser.add_argument("csv", help="grip_experiment's experiments.csv or grip_demo's frames.csv")
-    parser.add_argument("--out", required=True, help="the picture to write (.png, .pdf, .svg)")
+    parser.add_argument("kind", choices=("experiment", "study", "run"),
+                        help="experiments.csv, grip_experiment's JSON and experiments.csv, or frames.csv")
+    parser.add_argument("files", nargs="+", help="grip_experiment's experiments.csv, its JSON and experiments.csv, "
+                        "or grip_demo's frames.csv")
+    parser.add_argument("--out", required=True, help="the picture to write (.png, .pdf, .svg); for study a folder")
     args = parser.parse_args(argv)
-    experiment = args.kind == "experiment"
+    wanted = 2 if args.kind == "study" else 1
+    if len(args.files) != wanted:
+        parser.error("%s takes %d file%s" % (args.kind, wanted, "s" if wanted > 1 else ""))
+    csv_file = args.files[-1]
+    experiment = args.kind != "run"
     try:
-        rows = read_rows(args.csv, EXPERIMENT_COLUMNS if experiment else RUN_COLUMNS)
+        rows = read_rows(csv_file, EXPERIMENT_COLUMNS if experiment else RUN_COLUMNS)
+        figures = None
+        if args.kind == "study":
+            with open(args.files[0]) as f:
+                figures = json.load(f)
     except OSError as error:
         print("plot_figures.py: %s" % error, file=sys.stderr)
         return 1
     except KeyError as missing:
         print("plot_figures.py: %s lacks the column %s: not a %s file" %
-              (args.csv, missing, "experiments.csv" if experiment else "frames.csv"), file=sys.stderr)
+              (csv_file, missing, "experiments.csv" if experiment else "frames.csv"), file=sys.stderr)
+        return 1
+    except ValueError as error:
+        print("plot_figures.py: %s is not JSON: %s" % (args.files[0], error), file=sys.stderr)
         return 1
     if not rows:
-        print("plot_figures.py: %s has no rows" % args.csv, file=sys.stderr)
+        print("plot_figures.py: %s has no rows" % csv_file, file=sys.stderr)
         return 1
+    if args.kind == "study":
+        if "arms" not in figures:
+            print("plot_figures.py: %s has no arms: not grip_experiment's JSON" % args.files[0], file=sys.stderr)
+            return 1
+        for path in study_figures(figures, rows, args.out):
+            print("%s written" % path)
+        return 0
     figure = (experiment_figure if experiment else run_figure)(rows)[0]
     figure.savefig(args.out, dpi=110)
     print("%s written" % args.out)

@@ -11,7 +11,7 @@ spec = importlib.util.spec_from_file_location(
 plot_figures = importlib.util.module_from_spec(spec)
 spec.loader.exec_module(plot_figures)
 
-EXPERIMENT_COLUMNS = ("series,run,attempt,object,classified_class,zoom_planning,start_x_m,start_y_m,start_yaw_deg,"
+EXPERIMENT_COLUMNS = ("series,run,attempt,object,classified_class,arm,start_x_m,start_y_m,start_yaw_deg,"
                       "object_yaw_deg,success,early_loss,late_loss,lost_in,true_distance_m,measured_distance_m,pose_error_deg,"
                       "planning_error_deg,grip_angle_error_deg,grip_position_mm,knocked_over,frames,failure").split(",")
 FRAME_COLUMNS = ("t_s,phase,target,est_x_m,est_y_m,est_z_m,true_x_m,true_y_m,true_z_m,error_mm,sd_mm,distance_est_m,"
@@ -40,7 +40,7 @@ def test_fig8_axis_is_not_flattened_by_one_run(tmp_path):
     rows = []
     for i in range(40):
         distance = 2.0 + 0.03 * i
-        rows.append({"zoom_planning": str(i % 2), "true_distance_m": distance,
+        rows.append({"arm": ("wide", "planner")[i % 2], "series": 1 + i % 4, "true_distance_m": distance,
                      "measured_distance_m": distance + 0.05 + 0.05 * (distance - 2.0),
                      "grip_position_mm": 80.0 + (i % 5)})
     rows[7]["grip_position_mm"] = 2971.0
@@ -91,3 +91,37 @@ def test_it_writes_the_picture(tmp_path):
     out = tmp_path / "figure8.png"
     assert plot_figures.main(["experiment", str(path), "--out", str(out)]) == 0
     assert out.stat().st_size > 10000
+
+
+def study_json(arms, ablations):
+    def arm(name, runs, median):
+        return {"name": name, "runs": runs, "early_loss": {"count": 1, "ci95": [0.0, 0.4]},
+                "late_loss": {"count": 0, "ci95": [0.0, None]},
+                "error_m": {"runs": runs - 1, "median": median, "iqr": [median * 0.8, median * 1.3],
+                            "ci95": [median * 0.7, median * 1.4]},
+                "planner": {"error_reduction": {"value": 0.2, "ci95": [-0.1, 0.5], "verdict": "not decidable"},
+                            "early_loss_reduction": {"value": 0.0, "ci95": [None, None], "verdict": "not decidable"}}}
+    return {"tuning_series": 1, "planning_error_deg": {"mean": 1.0, "sd": None},
+            "arms": [arm(name, 6, 0.1 + 0.01 * k) for k, name in enumerate(arms)],
+            "ablations": [arm(name, 6, 0.12) for name in ablations]}
+
+
+def test_study_figures_are_written_as_png_and_pdf_with_every_arm(tmp_path):
+    rows = []
+    for i in range(24):
+        rows.append({"arm": ("wide", "planner", "fixed1500")[i % 3], "series": 1 + i % 4, "true_distance_m": 2.0 + 0.05 * i,
+                     "measured_distance_m": 2.1 + 0.05 * i, "grip_position_mm": 80.0, "planning_error_deg": i - 12.0})
+    path = tmp_path / "experiments.csv"
+    write_csv(path, EXPERIMENT_COLUMNS, rows)
+    figures = study_json(["wide", "fixed1500", "planner"], ["without-locate"])
+    paths = plot_figures.study_figures(figures, plot_figures.read_rows(path), str(tmp_path / "figures"))
+    names = sorted(os.path.basename(p) for p in paths)
+    for name in ("figure8", "arms", "losses", "planner_against_arms", "planning"):
+        assert name + ".png" in names and name + ".pdf" in names, names
+    _, axis = plot_figures.arms_figure(figures)
+    labels = [t.get_text() for t in axis.get_yticklabels()]
+    assert labels == ["wide (5)", "fixed1500 (5)", "planner (5)", "without-locate (5)"], labels
+    # The tuning series (series 1) are left out of Fig. 8: 18 of the 24 rows are test series' and
+    # two thirds of those are the wide and planner arms'.
+    figure, error_axis, _ = plot_figures.experiment_figure(plot_figures.read_rows(path), 1)
+    assert "12 runs" in figure._suptitle.get_text()

@@ -94,6 +94,34 @@ TEST_CASE("active vision: without zoom planning the lenses go to the fixed focal
   CHECK_FALSE(c.right_position);
 }
 
+TEST_CASE("active vision: the fixed-footprint rule zooms so that a template covers the footprint at the target's distance") {
+  as::task::ActiveVisionParameters p;
+  p.zoom_planning = false;
+  p.footprint_zoom = true;
+  p.fixed_focal_px = 700.0;  // not used by the rule
+  Selected s(p);
+  const double focal = p.tracking.template_px * s.vision->target().norm() / p.template_footprint_m;
+  REQUIRE(focal > 1000.0);
+  const auto c = s.vision->command(s.frame, std::nullopt);
+  REQUIRE(c.left_position);
+  REQUIRE(c.right_position);
+  CHECK(*c.left_position == Approx(s.robot.left_lens().calibration().focal_to_position(focal)));
+  CHECK(*c.right_position == Approx(s.robot.right_lens().calibration().focal_to_position(focal)));
+  // While classifying the left lens goes to the classifier's focal length.
+  const auto classifying = s.vision->command(s.frame, as::task::ClassifierZoom{1500.0});
+  REQUIRE(classifying.left_position);
+  CHECK(*classifying.left_position == Approx(s.robot.left_lens().calibration().focal_to_position(1500.0)));
+}
+
+TEST_CASE("active vision: without fitted templates they keep tracking.template_px") {
+  as::task::ActiveVisionParameters p;
+  p.fit_templates = false;
+  Selected s(p);
+  CHECK(s.vision->tracker().parameters().template_px == p.tracking.template_px);
+  s.next();
+  CHECK(s.vision->tracker().parameters().template_px == p.tracking.template_px);
+}
+
 TEST_CASE("active vision: before the frame period is known the lenses stay and the gaze fixates") {
   Selected s;
   const auto c = s.vision->command(s.frame, std::nullopt);

@@ -176,18 +176,24 @@ std::vector<Phase> phases_of(const as::task::TaskReport& report) {
   return out;
 }
 
-}  // namespace
-
-TEST_CASE("task: a whole run in the sim passes the phases of Fig. 6 in order and grips within the limits") {
-  // The headlight at a fixed exposure: under the room's light this run (seed 5, the code of
-  // 6374cdc) closed the gripper without holding the object, a run of d5a4d9c's code gripped; the
-  // task's coping with the room's light is measured in docs/sim.md, not asserted here.
+// The world of the whole runs below: the headlight at a fixed exposure (under the room's light
+// this run, seed 5, the code of 6374cdc, closed the gripper without holding the object, a run of
+// d5a4d9c's code gripped; the task's coping with the room's light is measured in docs/sim.md,
+// not asserted here).
+as::sim::WorldParameters whole_run_world() {
   as::sim::WorldParameters w;
   w.lighting = as::sim::LightingParameters::headlight();
   w.render.auto_exposure = as::sim::AutoExposure::fixed();
   w.seed = 5;
   w.robot_start = {-2.2, 0.3, as::core::deg_to_rad(-8.0)};
   w.object_pose = {0.0, 0.0, as::core::deg_to_rad(200.0)};
+  return w;
+}
+
+}  // namespace
+
+TEST_CASE("task: a whole run in the sim passes the phases of Fig. 6 in order and grips within the limits") {
+  const auto w = whole_run_world();
   as::sim::SimRobot robot(w);
   auto parameters = task_parameters(w);
   parameters.measure_pause_s = 1.0;
@@ -232,6 +238,28 @@ TEST_CASE("task: a whole run in the sim passes the phases of Fig. 6 in order and
   // (The sim's gripper holds only from within 20 degrees of a grip pose: success means within.)
   // The base stands at the end.
   CHECK(robot.world().odometry().velocity.vx_m_s == 0.0);
+}
+
+TEST_CASE("task: without the locate phase the run goes from the circle to the final approach") {
+  // The run of the test above, our locate phase switched off (the paper's Fig. 6: circle, then
+  // the final approach).
+  const auto w = whole_run_world();
+  as::sim::SimRobot robot(w);
+  auto parameters = task_parameters(w);
+  parameters.locate_after_circling = false;
+  as::classify::WaveletPoseClassifier classifier;
+  classifier.train(turntable_views(w, 20));
+  as::task::GrippingTask task({robot.rig(), robot.base(), robot.gripper()}, classifier, knowing_policy(),
+                              operator_selection(robot, parameters), parameters);
+  const auto& report = task.run(3000);
+  INFO(report.failure_message());
+  const auto phases = phases_of(report);
+  CHECK(std::find(phases.begin(), phases.end(), Phase::locate) == phases.end());
+  const auto circle = std::find(phases.begin(), phases.end(), Phase::circle);
+  REQUIRE(circle != phases.end());
+  REQUIRE(circle + 1 != phases.end());
+  CHECK(*(circle + 1) == Phase::final_approach);
+  CHECK(std::isnan(report.located_pose_rad));
 }
 
 namespace {

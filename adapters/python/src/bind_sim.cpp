@@ -356,6 +356,8 @@ void bind_task(py::module_& m) {
       .def_readwrite("classifier_focal_px", &P::classifier_focal_px, "the left focal length the classifier was trained at")
       .def_readwrite("classifier_focal_tolerance", &P::classifier_focal_tolerance, "a fraction of it")
       .def_readwrite("locate_tolerance_rad", &P::locate_tolerance_rad)
+      .def_readwrite("locate_after_circling", &P::locate_after_circling,
+                     "ours: the locate phase after circling; off: circle, then the final approach")
       .def_readwrite("recentre_while_circling", &P::recentre_while_circling, "ours: the templates re-taken while circling")
       .def_readwrite("recentre_every_frames", &P::recentre_every_frames)
       .def_readwrite("confirm_relocation", &P::confirm_relocation,

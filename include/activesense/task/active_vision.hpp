@@ -47,6 +47,11 @@ struct ActiveVisionParameters {
   zoom::ZoomPlannerParameters<double> planner;
   bool zoom_planning = true;         ///< eq. (5)/(16) every frame; otherwise fixed_focal_px
   double fixed_focal_px = 1000.0;    ///< both lenses without zoom planning (the right one also while classifying)
+  /// Without zoom planning: both lenses (the left one but while classifying) at the focal length
+  /// at which a full template covers template_footprint_m at the target's distance, the
+  /// fixed-footprint rule, instead of fixed_focal_px (the study's baseline, issue #21).
+  bool footprint_zoom = false;
+  bool fit_templates = true;         ///< the templates sized to cover template_footprint_m (ours); otherwise tracking.template_px
   bool texture_limit = true;         ///< no focal length at which a full template covers less than template_footprint_m (ours)
   double template_footprint_m = 0.04;  ///< a template covers at most this much of the target (ours)
   int min_template_px = 16;          ///< ... and is never smaller than this
@@ -154,8 +159,9 @@ class ActiveVision {
     double left = frame.left_lens.position, right = frame.right_lens.position;
     const auto period = period_.period();
     if (!parameters_.zoom_planning) {
-      left = left_lens_.focal_to_position(classifier ? classifier->focal_px : parameters_.fixed_focal_px);
-      right = right_lens_.focal_to_position(parameters_.fixed_focal_px);
+      const double focal = parameters_.footprint_zoom ? footprint_focal_px(target) : parameters_.fixed_focal_px;
+      left = left_lens_.focal_to_position(classifier ? classifier->focal_px : focal);
+      right = right_lens_.focal_to_position(focal);
     } else if (period) {  // (before the second frame the next frame's time is not known: the lenses stay)
       // Eq. (5) on the belief predicted to the next frame, over what the lenses reach before it;
       // w_c of eq. (16) while classifying.
@@ -170,9 +176,7 @@ class ActiveVision {
       in.left_reach = lens_speeds_.left_per_s * period_s;
       in.right_reach = lens_speeds_.right_per_s * period_s;
       if (parameters_.texture_limit) {
-        // A template of template_px covering template_footprint_m at the target's distance.
-        const double cap = parameters_.tracking.template_px * std::max(0.05, target.norm()) /
-                           parameters_.template_footprint_m;
+        const double cap = footprint_focal_px(target);
         in.max_right_focal_px = cap;
         if (!classifier) in.max_left_focal_px = cap;
       }
@@ -205,9 +209,16 @@ class ActiveVision {
     return parameters;
   }
 
+  // The focal length at which a template of tracking.template_px covers template_footprint_m
+  // at the target's distance.
+  double footprint_focal_px(const Eigen::Vector3d& target) const {
+    return parameters_.tracking.template_px * std::max(0.05, target.norm()) / parameters_.template_footprint_m;
+  }
+
   // The templates cover at most template_footprint_m of the target (less texture of the
-  // background), at least min_template_px, at most tracking.template_px.
+  // background), at least min_template_px, at most tracking.template_px (with fit_templates).
   void size_templates(const hw::StereoFrame& frame) {
+    if (!parameters_.fit_templates) return;
     const double focal = std::min(frame.left_lens.intrinsics.fx, frame.right_lens.intrinsics.fx);
     const double fitting = parameters_.template_footprint_m * focal / std::max(0.05, target().norm());
     if (!std::isfinite(fitting)) return;

@@ -22,7 +22,7 @@
 ///                  -> plan_grip (training: -> explore)
 ///   plan_grip      the policy's action for the pose relative to the base's heading -> circle
 ///   circle         move on the circle around the target by the action, facing it -> locate
-///                  (training: -> rate)
+///                  (training: -> rate; without locate_after_circling: -> final_approach)
 ///   locate         the base stands; as in classify, the pose search finds the object's centre;
 ///                  the tracker is re-centred there (the template has slid over the turning
 ///                  surface while circling) -> final_approach
@@ -85,6 +85,7 @@ struct GrippingTaskParameters {
   double classifier_focal_px = 1000.0;      ///< the left focal length the classifier was trained at
   double classifier_focal_tolerance = 0.01; ///< classify once the left lens is still and within this fraction of it
   double locate_tolerance_rad = 0.5;        ///< locate: the pose seen vs the one expected after circling
+  bool locate_after_circling = true;        ///< ours: the locate phase; otherwise circle -> final_approach
   bool recentre_while_circling = true;      ///< ours: while circling, the templates are taken again ...
   int recentre_every_frames = 8;            ///< ... every this many frames, at the front of the object
   /// Ours: the pose search's region and the circle's recentring move the tracked point only where
@@ -388,7 +389,10 @@ class GrippingTask {
     if (c.done) {
       report_.circled_rad = circle_->travelled_rad(odometry.pose.yaw_rad, bearing);
       turned_since_front_rad_ = report_.circled_rad - front_travelled_rad_;
-      stop_and_enter(training() ? Phase::rate : Phase::locate, frame.stamp);
+      stop_and_enter(training()                         ? Phase::rate
+                     : parameters_.locate_after_circling ? Phase::locate
+                                                         : Phase::final_approach,
+                     frame.stamp);
       return;
     }
     // The tracked surface point turns away with the object as the robot circles it: every few
