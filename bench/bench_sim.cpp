@@ -3,6 +3,8 @@
 // image with the object tested at every pixel (no projected bounding box).
 #include <benchmark/benchmark.h>
 
+#include <opencv2/core/utility.hpp>
+
 #include <map>
 #include <memory>
 
@@ -52,6 +54,16 @@ void BM_Sim_RenderStereo(benchmark::State& state) {
   state.counters["stereo_fps"] = benchmark::Counter(double(state.iterations()), benchmark::Counter::kIsRate);
 }
 BENCHMARK(BM_Sim_RenderStereo)->Arg(0)->Arg(500)->Arg(1000)->Unit(benchmark::kMillisecond)->UseRealTime();
+
+// The same on one thread (the renderer's bands of rows not in parallel): its peer, the cost a
+// study pays per frame when its runs already fill the cores.
+void BM_Sim_RenderStereoOneThread(benchmark::State& state) {
+  const int threads = cv::getNumThreads();
+  cv::setNumThreads(1);
+  BM_Sim_RenderStereo(state);
+  cv::setNumThreads(threads);
+}
+BENCHMARK(BM_Sim_RenderStereoOneThread)->Arg(0)->Arg(500)->Arg(1000)->Unit(benchmark::kMillisecond)->UseRealTime();
 
 // One stereo frame while the base turns at 0.3 rad/s, the head still (zoom as range(0)):
 // the exposure's motion blur on (range(1): exposure in ms) or off, side by side.

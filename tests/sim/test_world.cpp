@@ -2,6 +2,7 @@
 // determinism, the gripper's acceptance, the turntable, the robot's mechanics.
 #include <catch2/catch.hpp>
 
+#include <opencv2/core/utility.hpp>
 #include <opencv2/imgproc.hpp>
 
 #include "activesense/geometry/projection.hpp"
@@ -323,6 +324,22 @@ TEST_CASE("sim: radial distortion bends the rays off the pinhole's, the renderer
   world.scene().render(camera, 1.0, barrel);
   CHECK(cv::norm(pinhole(cv::Rect(310, 230, 20, 20)), barrel(cv::Rect(310, 230, 20, 20)), cv::NORM_INF) <= 2.0);
   CHECK(cv::norm(pinhole(cv::Rect(0, 0, 40, 40)), barrel(cv::Rect(0, 0, 40, 40)), cv::NORM_L1) > 1000.0);
+}
+
+TEST_CASE("sim: the renderer's bands of rows give the same image on one thread and on several") {
+  as::sim::World world(as::sim::WorldParameters{});
+  world.command_head(world.head_model().fixate(world.truth().object_in_head).joints, {});
+  world.command_lens(Side::left, 700.0);
+  settle(world);
+  const as::sim::WorldCamera camera = world.turntable_camera(0.4, {});
+  const int threads = cv::getNumThreads();
+  cv::Mat one, several;
+  cv::setNumThreads(1);
+  world.scene().render(camera, 1.0, one, world.gripper_bodies());
+  cv::setNumThreads(4);
+  world.scene().render(camera, 1.0, several, world.gripper_bodies());
+  cv::setNumThreads(threads);
+  CHECK(cv::countNonZero(one != several) == 0);
 }
 
 TEST_CASE("sim: the renderer draws the object at exactly the pixels whose ray trace() finds on it") {

@@ -6,6 +6,7 @@
 #include <limits>
 #include <vector>
 
+#include <opencv2/core/utility.hpp>
 #include <opencv2/imgproc.hpp>
 
 #include "activesense/core/check.hpp"
@@ -609,8 +610,9 @@ std::vector<cv::Rect> Scene::body_boxes(const WorldCamera& camera, const std::ve
 
 // Compiled for AVX2 as well as the baseline, chosen at load time by the processor (GCC's and
 // Clang's function multiversioning): eight rays at once where the processor has it.
-ACTIVESENSE_VECTOR_CLONES void Scene::render_room_row(const Eigen::Vector3d& o, const RowRays& rays, const std::uint8_t* lit, std::uint8_t* row,
-                            int begin, int end, std::int32_t* scratch) const {
+ACTIVESENSE_VECTOR_CLONES void Scene::render_room_row(const Eigen::Vector3d& o, const RowRays& rays,
+                                                     const std::uint8_t* lit, std::uint8_t* row, int begin, int end,
+                                                     std::int32_t* scratch) const {
   // The same surfaces and texels as room_texel(), in single precision and without branches, so
   // that the compiler vectorises the first pass (the rays, their hits and each hit's index in
   // room_texels_ and in `lit`); the second looks the texels up. Positions in the room are below
@@ -755,94 +757,100 @@ void Scene::render(const WorldCamera& camera, double gain, cv::Mat& out, const s
   // them was hit (in runs), then the floor's shadows on the room's pixels.
   const auto in_rows = [](const cv::Rect& box, int v) { return v >= box.y && v < box.br().y; };
   const auto in_columns = [](const cv::Rect& box, int u) { return u >= box.x && u < box.br().x; };
-  std::vector<std::uint8_t> covered(std::size_t(k.width), 0);
-  std::vector<std::int32_t> room_scratch(2 * std::size_t(k.width));
-  ObjectRow object_pixels(std::size_t(boxes.object.width));
-  for (int v = 0; v < k.height; ++v) {
-    std::uint8_t* row = out.ptr<std::uint8_t>(v);
-    const RowRays rays{r.col(0), r.col(1), r.col(2), (v - k.cy) / k.fy, k.cx, 1.0 / k.fx, camera.distortion_k1};
-    const bool object_row = in_rows(boxes.object, v), stand_row = in_rows(boxes.stand, v),
-               body_row = in_rows(body_box, v);
-    int begin = k.width, end = 0;  // the span the three boxes cover in this row
-    for (const auto& [box, holds] : {std::pair{boxes.object, object_row}, std::pair{boxes.stand, stand_row},
-                                     std::pair{body_box, body_row}}) {
-      if (holds) begin = std::min(begin, box.x), end = std::max(end, box.br().x);
-    }
-    if (object_row) render_object_row(o, rays, boxes.object.x, boxes.object.br().x, at_object.data(), object_pixels);
-    for (int u = begin; u < end; ++u) {
-      const std::size_t i = std::size_t(u - boxes.object.x);
-      const bool on_object = object_row && in_columns(boxes.object, u) && object_pixels.surface[i] != 0.0;
-      double t = on_object ? object_pixels.t[i] : inf;
-      const bool stand_column = stand_row && in_columns(boxes.stand, u), body_column = body_row && in_columns(body_box, u);
-      covered[std::size_t(u)] = 1;
-      if (stand_column || body_column) {
-        const Eigen::Vector3d d = rays.at(u);
-        SolidHit stand;
-        const bool on_stand = stand_column && hit_stand(o, d, stand) && (!on_object || stand.t < t);
-        if (on_stand) t = stand.t;
-        Eigen::Vector3d normal;
-        if (const BodyBox* body = body_column ? hit_bodies(bodies, o, d, t, normal, &per_body, u, v) : nullptr) {
-          row[u] = cv::saturate_cast<std::uint8_t>(gain * body->albedo * light(o + t * d, normal, o, Occluders::none));
-          continue;
-        }
-        if (on_stand) {
-          row[u] = cv::saturate_cast<std::uint8_t>(gain * shade_stand(stand, o + stand.t * d, o));
-          continue;
-        }
+  // Bands of rows in parallel (cv::parallel_for_, each band with its own scratch): every pixel
+  // is computed alike whatever the bands, so the image is the same for any thread count.
+  const auto render_rows = [&](const cv::Range& rows) {
+    std::vector<std::uint8_t> covered(std::size_t(k.width), 0);
+    std::vector<std::int32_t> room_scratch(2 * std::size_t(k.width));
+    ObjectRow object_pixels(std::size_t(boxes.object.width));
+    for (int v = rows.start; v < rows.end; ++v) {
+      std::uint8_t* row = out.ptr<std::uint8_t>(v);
+      const RowRays rays{r.col(0), r.col(1), r.col(2), (v - k.cy) / k.fy, k.cx, 1.0 / k.fx, camera.distortion_k1};
+      const bool object_row = in_rows(boxes.object, v), stand_row = in_rows(boxes.stand, v),
+                 body_row = in_rows(body_box, v);
+      int begin = k.width, end = 0;  // the span the three boxes cover in this row
+      for (const auto& [box, holds] : {std::pair{boxes.object, object_row}, std::pair{boxes.stand, stand_row},
+                                       std::pair{body_box, body_row}}) {
+        if (holds) begin = std::min(begin, box.x), end = std::max(end, box.br().x);
       }
-      if (on_object) {
-        row[u] = cv::saturate_cast<std::uint8_t>(gain * object_pixels.grey[i]);
-      } else {
-        covered[std::size_t(u)] = 0;
-      }
-    }
-    // The room: before the span, the runs in it that no solid or body covers, after it.
-    render_room_row(o, rays, lit.data(), row, 0, std::min(begin, k.width), room_scratch.data());
-    for (int u = begin; u < end;) {
-      if (covered[std::size_t(u)]) {
-        ++u;
-        continue;
-      }
-      int run_end = u;
-      while (run_end < end && !covered[std::size_t(run_end)]) ++run_end;
-      render_room_row(o, rays, lit.data(), row, u, run_end, room_scratch.data());
-      u = run_end;
-    }
-    render_room_row(o, rays, lit.data(), row, std::max(end, begin), k.width, room_scratch.data());
-    if (in_rows(shadow_box, v)) {
-      // The floor's shadows: the point's light with its hidden sources left out, against the
-      // light the row was drawn with.
-      for (int u = shadow_box.x; u < shadow_box.br().x; ++u) {
-        if (u >= begin && u < end && covered[std::size_t(u)]) continue;  // a solid or body is nearer
-        const Eigen::Vector3d d = rays.at(u);
-        if (!(d.z() < 0.0)) continue;
-        const Eigen::Vector3d p = o - (o.z() / d.z()) * d;
-        if (!(std::abs(p.x()) < room_half_m && std::abs(p.y()) < room_half_m)) continue;  // a wall is nearer
-        // The light the point gets and the part of it the object and stand hide, from the
-        // sources whose shadow rectangle holds it.
-        const Eigen::Vector2d on_floor = p.head<2>();
-        if (std::none_of(shadows.begin(), shadows.end(), [&](const FloorShadow& rectangle) { return rectangle.holds(on_floor); })) {
-          continue;
-        }
-        double total = lighting_.ambient, lost = 0.0;
-        for (std::size_t i = 0, next = 0; i < lighting_.sources.size(); ++i) {
-          const auto& source = lighting_.sources[i];
-          const auto incidence = source.at(p, o);
-          // A camera light lights the room as if facing it (the tables above); never shadowed.
-          const double term = source.kind == LightSource::Kind::camera
-                                  ? incidence.irradiance
-                                  : incidence.irradiance * std::max(0.0, incidence.direction.z());
-          total += term;
-          if (next == shadows.size() || shadows[next].source != i) continue;
-          const auto& shadow = shadows[next++];
-          if (term > 0.0 && shadow.holds(on_floor) && shadowed(p, incidence.direction, incidence.distance_m, true)) {
-            lost += term;
+      if (object_row) render_object_row(o, rays, boxes.object.x, boxes.object.br().x, at_object.data(), object_pixels);
+      for (int u = begin; u < end; ++u) {
+        const std::size_t i = std::size_t(u - boxes.object.x);
+        const bool on_object = object_row && in_columns(boxes.object, u) && object_pixels.surface[i] != 0.0;
+        double t = on_object ? object_pixels.t[i] : inf;
+        const bool stand_column = stand_row && in_columns(boxes.stand, u);
+        const bool body_column = body_row && in_columns(body_box, u);
+        covered[std::size_t(u)] = 1;
+        if (stand_column || body_column) {
+          const Eigen::Vector3d d = rays.at(u);
+          SolidHit stand;
+          const bool on_stand = stand_column && hit_stand(o, d, stand) && (!on_object || stand.t < t);
+          if (on_stand) t = stand.t;
+          Eigen::Vector3d normal;
+          if (const BodyBox* body = body_column ? hit_bodies(bodies, o, d, t, normal, &per_body, u, v) : nullptr) {
+            row[u] = cv::saturate_cast<std::uint8_t>(gain * body->albedo * light(o + t * d, normal, o, Occluders::none));
+            continue;
+          }
+          if (on_stand) {
+            row[u] = cv::saturate_cast<std::uint8_t>(gain * shade_stand(stand, o + stand.t * d, o));
+            continue;
           }
         }
-        if (lost > 0.0) row[u] = cv::saturate_cast<std::uint8_t>(row[u] * ((total - lost) / total));
+        if (on_object) {
+          row[u] = cv::saturate_cast<std::uint8_t>(gain * object_pixels.grey[i]);
+        } else {
+          covered[std::size_t(u)] = 0;
+        }
+      }
+      // The room: before the span, the runs in it that no solid or body covers, after it.
+      render_room_row(o, rays, lit.data(), row, 0, std::min(begin, k.width), room_scratch.data());
+      for (int u = begin; u < end;) {
+        if (covered[std::size_t(u)]) {
+          ++u;
+          continue;
+        }
+        int run_end = u;
+        while (run_end < end && !covered[std::size_t(run_end)]) ++run_end;
+        render_room_row(o, rays, lit.data(), row, u, run_end, room_scratch.data());
+        u = run_end;
+      }
+      render_room_row(o, rays, lit.data(), row, std::max(end, begin), k.width, room_scratch.data());
+      if (in_rows(shadow_box, v)) {
+        // The floor's shadows: the point's light with its hidden sources left out, against the
+        // light the row was drawn with.
+        for (int u = shadow_box.x; u < shadow_box.br().x; ++u) {
+          if (u >= begin && u < end && covered[std::size_t(u)]) continue;  // a solid or body is nearer
+          const Eigen::Vector3d d = rays.at(u);
+          if (!(d.z() < 0.0)) continue;
+          const Eigen::Vector3d p = o - (o.z() / d.z()) * d;
+          if (!(std::abs(p.x()) < room_half_m && std::abs(p.y()) < room_half_m)) continue;  // a wall is nearer
+          // The light the point gets and the part of it the object and stand hide, from the
+          // sources whose shadow rectangle holds it.
+          const Eigen::Vector2d on_floor = p.head<2>();
+          if (std::none_of(shadows.begin(), shadows.end(), [&](const FloorShadow& rectangle) { return rectangle.holds(on_floor); })) {
+            continue;
+          }
+          double total = lighting_.ambient, lost = 0.0;
+          for (std::size_t i = 0, next = 0; i < lighting_.sources.size(); ++i) {
+            const auto& source = lighting_.sources[i];
+            const auto incidence = source.at(p, o);
+            // A camera light lights the room as if facing it (the tables above); never shadowed.
+            const double term = source.kind == LightSource::Kind::camera
+                                    ? incidence.irradiance
+                                    : incidence.irradiance * std::max(0.0, incidence.direction.z());
+            total += term;
+            if (next == shadows.size() || shadows[next].source != i) continue;
+            const auto& shadow = shadows[next++];
+            if (term > 0.0 && shadow.holds(on_floor) && shadowed(p, incidence.direction, incidence.distance_m, true)) {
+              lost += term;
+            }
+          }
+          if (lost > 0.0) row[u] = cv::saturate_cast<std::uint8_t>(row[u] * ((total - lost) / total));
+        }
       }
     }
-  }
+  };
+  cv::parallel_for_(cv::Range(0, k.height), render_rows, 8.0);
 }
 
 Hit Scene::trace(const WorldCamera& camera, double u, double v, const std::vector<BodyBox>& bodies) const {

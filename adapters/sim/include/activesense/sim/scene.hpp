@@ -82,7 +82,9 @@ struct Hit {
 /// stand are ray cast inside their projected bounding box, the room everywhere else, the
 /// shadows on the floor inside the image box of the floor they may fall on. Textures are
 /// generated once from the seed. Immutable after construction except for the object's pose;
-/// render() is const and safe to call from several threads on distinct output images.
+/// render() is const and safe to call from several threads on distinct output images; it
+/// renders bands of rows on OpenCV's threads (cv::setNumThreads), the image the same for any
+/// number of them.
 class Scene {
  public:
   explicit Scene(const ObjectParameters& object, const LightingParameters& lighting = {});
