@@ -30,11 +30,14 @@ struct Recording {
     o.focal_px = 1500.0;
     const auto selector = as::sim::operator_selection(robot, o);
     auto& world = robot.world();
+    // The first frame is the operator's: the region is selected on it.
     as::hw::StereoFrame frame;
     robot.rig().grab(frame, 100ms);
     region = selector(frame);
+    frames.push_back(frame);
+    odometry.push_back(world.odometry().pose);
     world.command_base_velocity({0.2, 0.0, 0.0});
-    for (int i = 0; i < 100; ++i) {
+    for (int i = 1; i < 100; ++i) {
       world.command_head(world.head_model().fixate(world.truth().object_in_head).joints, {});
       robot.rig().grab(frame, 100ms);
       frames.push_back(frame);
@@ -67,7 +70,10 @@ void BM_Task_Step(benchmark::State& state) {
   for (auto _ : state) {
     if (i % r.frames.size() == 0) {
       state.PauseTiming();
-      vision.select(r.frames.front(), *r.region, r.odometry.front());
+      if (!vision.select(r.frames.front(), *r.region, r.odometry.front())) {
+        state.SkipWithError("the selected region has no match in the right image");
+        return;
+      }
       state.ResumeTiming();
       i = 1;
     }

@@ -14,12 +14,12 @@
 //                   [--processing-s S] [--ideal head,lens,time,light,operator,judge,bodies]
 //                   [--without confirm,height,...|all] [--shard I/N]
 //                   [--design paired [--arms wide,fixed1500,...,footprint,entropy,planner]
-//                    [--ablations] [--tuning-series K]]
+//                    [--ablations] [--tuning-series K]] [--planning-sessions N]
 //   grip_experiment --merge DIR... [--json FILE] [--out DIR]
 //
 // Runs are independent and seeded from (seed, series, run, attempt): the results are the same
 // whatever the thread count, and whatever the shards: `--shard I/N --out DIR` runs every N-th
-// case (series, run; in the paired design both its arms) from the I-th and keeps its runs (experiments.csv) and settings (study.yml) in
+// case (series, run; in the paired design all its arms) from the I-th and keeps its runs (experiments.csv) and settings (study.yml) in
 // DIR; `--merge DIR...` of all N shards' folders makes the same figures, JSON and experiments.csv
 // as the unsharded run (but for the wall-clock times). scripts/slurm_experiment runs it on a
 // cluster.
@@ -35,13 +35,13 @@
 #include <cerrno>
 #include <chrono>
 #include <cstdio>
-#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <limits>
 #include <map>
 #include <mutex>
 #include <optional>
+#include <regex>
 #include <set>
 #include <sstream>
 #include <thread>
@@ -113,7 +113,7 @@ struct Arm {
     if (name == "footprint") return Arm{name, Zoom::footprint, 0.0, {}};
     if (name == "entropy") return Arm{name, Zoom::planner, 0.0, {"texture", "visibility"}};
     if (name == "planner") return Arm{name, Zoom::planner, 0.0, {}};
-    if (name.rfind("fixed", 0) == 0 && name.size() > 5 && name.size() <= 10 &&
+    if (name.rfind("fixed", 0) == 0 && name.size() > 5 && name.size() <= 10 && name[5] != '0' &&
         std::all_of(name.begin() + 5, name.end(), [](char c) { return std::isdigit(static_cast<unsigned char>(c)); })) {
       const double focal = std::stod(name.substr(5));
       if (focal >= 100.0 && focal <= 100000.0) return Arm{name, Zoom::fixed, focal, {}};
@@ -577,7 +577,8 @@ struct StudySettings {
       }
     }
     if (design == Design::paper && arm_names != std::vector<std::string>{"wide", "planner"}) {
-      return std::string("the paper's design has the arms wide and planner only (--arms needs --design paired)");
+      return std::string("the paper's design has the arms wide and planner only (--arms and --ablations need "
+                         "--design paired)");
     }
     if (std::find(arm_names.begin(), arm_names.end(), "planner") == arm_names.end() || arm_names.size() < 2) {
       return std::string("the arms must include planner and another");
@@ -675,15 +676,31 @@ int merge(const std::vector<std::string>& folders, const std::string& json, cons
         throw as::core::ParseError(csv, 0, "lacks work item " + std::to_string(item) + " of its shard");
       }
     }
+    // An item's attempts run 0, 1, ... without a gap, each but the last lost early.
+    for (const auto& o : outcomes) {
+      const auto& e = o.experiment;
+      const bool next = runs.count({st.item_of(e), e.attempt + 1}) > 0;
+      if ((e.attempt > 0 && runs.count({st.item_of(e), e.attempt - 1}) == 0) || (next && !o.early_loss)) {
+        throw as::core::ParseError(csv, 0, "holds series " + std::to_string(e.series + 1) + ", run " +
+                                               std::to_string(e.run + 1) + "'s attempts out of order");
+      }
+    }
     all.insert(all.end(), outcomes.begin(), outcomes.end());
     if (st.shard == 1 && st.planning_sessions > 0) {
       planning = study::read_planning(folder + "/planning.csv", st.options.object_names);
-      std::set<int> sessions;
-      for (const auto& r : planning) sessions.insert(r.session);
-      if (int(sessions.size()) != st.planning_sessions || *sessions.rbegin() != st.planning_sessions - 1) {
+      // Every session's every object at every pose of the grid, once.
+      std::set<std::tuple<int, std::size_t, double>> poses;
+      bool on_grid = true;
+      for (const auto& r : planning) {
+        poses.insert({r.session, r.object, r.pose_deg});
+        on_grid = on_grid && r.session < st.planning_sessions && r.pose_deg >= 0.0 && r.pose_deg < 360.0 &&
+                  std::fmod(r.pose_deg, 5.0) == 0.0;
+      }
+      const std::size_t expected = std::size_t(st.planning_sessions) * st.options.object_names.size() * 72;
+      if (!on_grid || poses.size() != planning.size() || planning.size() != expected) {
         throw as::core::ParseError(folder + "/planning.csv", 0,
-                                   "holds " + std::to_string(sessions.size()) + " sessions, not the study's " +
-                                       std::to_string(st.planning_sessions));
+                                   "holds " + std::to_string(planning.size()) + " poses, not the study's " +
+                                       std::to_string(expected) + " (sessions x objects x 72, each once)");
       }
     }
     const auto times = as::core::read_yaml_file(folder + "/times.yml", [&](const YAML::Node& root) {
@@ -725,7 +742,7 @@ int run(int argc, char** argv) {
   app.add_option("--seed", st.seed, "random seed of everything");
   app.add_option("--design", st.design,
                  "paper: the first half of the series with the fixed zoom, the second with zoom planning; paired: "
-                 "every run by both arms from the same start, object, yaw, noise and selection zoom")
+                 "every run by every arm (--arms) from the same start, object, yaw, noise and selection zoom")
       ->transform(CLI::CheckedTransformer(std::map<std::string, Design>{{"paper", Design::paper},
                                                                         {"paired", Design::paired}}));
   app.add_option("--threads", threads, "experiments run in parallel")->check(CLI::Range(1, 64));
@@ -743,16 +760,19 @@ int run(int argc, char** argv) {
   CLI::Option* merge_option =
       app.add_option("--merge", merge_folders, "make the figures of the shards' --out folders instead of running")
           ->excludes(shard_option);
-  app.add_option("--arms", st.arm_names, Arm::help)->delimiter(',');
+  app.add_option("--arms", st.arm_names, Arm::help)->delimiter(',')->excludes(merge_option);
   bool ablations = false;
   app.add_flag("--ablations", ablations,
-               "add an arm per addition of ours switched off (without-X, the planner otherwise), and without-all");
+               "add an arm per addition of ours switched off (without-X, the planner otherwise), and without-all")
+      ->excludes(merge_option);
   app.add_option("--planning-sessions", st.planning_sessions,
                  "train this many more grip sessions (seeds of their own) for the grip planning's figures over sessions")
-      ->check(CLI::Range(0, 100));
+      ->check(CLI::Range(0, 100))
+      ->excludes(merge_option);
   app.add_option("--tuning-series", st.tuning_series,
                  "the first this many series choose the best fixed focal length and are left out of the figures")
-      ->check(CLI::Range(0, 99));
+      ->check(CLI::Range(0, 99))
+      ->excludes(merge_option);
   st.options.add_to(app, true);  // its callback checks --ideal time against --processing-s
   if (const auto status = program::parse(app, argc, argv)) return *status;
   if (merge_option->count() > 0) return merge(merge_folders, json, out);
@@ -778,6 +798,14 @@ int run(int argc, char** argv) {
   // Training (section 3.1), once for all experiments.
   as::sim::WorldParameters world;
   options.apply(world);
+  for (const auto& arm : arms) {
+    const double widest = world.robot.wide_focal_px, longest = widest * world.robot.zoom_ratio;
+    if (arm.fixed() && arm.focal_px > 0.0 && !(arm.focal_px >= widest && arm.focal_px <= longest)) {
+      std::fprintf(stderr, "grip_experiment: arm %s is beyond the lenses' %.0f-%.0f px\n", arm.name.c_str(), widest,
+                   longest);
+      return program::usage_error;
+    }
+  }
   const as::sim::WorldParameters experiment_world = world;
   world.seed = st.seed;
   const auto parameters = demo::task_parameters(world, without);
@@ -902,11 +930,9 @@ void json_nulls(const std::string& file) {
   std::stringstream text;
   text << in.rdbuf();
   in.close();
-  std::string s = text.str();
-  for (const char* token : {"-.Inf", ".Inf", ".Nan"}) {
-    for (std::size_t at = s.find(token); at != std::string::npos; at = s.find(token, at)) s.replace(at, std::strlen(token), "null");
-  }
-  std::ofstream(file) << s;
+  // Only where a value stands: after a key's colon, an array's bracket or a comma.
+  static const std::regex non_finite(R"(([:\[,]\s*)(-?\.Inf|\.Nan)\b)");
+  std::ofstream(file) << std::regex_replace(text.str(), non_finite, "$1null");
 }
 
 // The figures of `all` (every run of the study `st`, or of its shard), printed beside the
@@ -1018,63 +1044,90 @@ int report(const std::vector<Outcome>& all, const std::vector<study::PlanningRow
   };
   const auto median_error = [&](const Runs& runs) { return study::percentile(errors_of(runs), 0.5); };
   // Per case, two arms' first attempts (the paired design's pairs).
+  using Pair = std::array<const Outcome*, 2>;
   const auto pairs_of = [](const Runs& runs, int a, int b) {
-    std::map<std::pair<int, int>, std::array<const Outcome*, 2>> pairs;
+    std::map<std::pair<int, int>, Pair> pairs;
     for (const Outcome* o : runs) {
       if (o->experiment.attempt != 0) continue;
       const int arm = int(o->experiment.arm);
       if (arm == a || arm == b) pairs[{o->experiment.series, o->experiment.run}][arm == a ? 0 : 1] = o;
     }
-    std::vector<std::array<const Outcome*, 2>> complete;
+    std::vector<Pair> complete;
     for (const auto& entry : pairs) {
       if (entry.second[0] && entry.second[1]) complete.push_back(entry.second);
     }
     return complete;
   };
-  // How much lower arm b's 3-D error is than arm a's: 1 - median(b) / median(a); in the paired
-  // design over the cases where neither run was lost, in the paper's over each arm's runs.
-  const auto reduction = [&](const Runs& runs, int a, int b) {
-    if (st.design == Design::paper) return 1.0 - median_error(in_arms(runs, {b})) / median_error(in_arms(runs, {a}));
-    std::vector<double> ea, eb;
-    for (const auto& pair : pairs_of(runs, a, b)) {
-      if (pair[0]->lost || pair[1]->lost) continue;
-      const double x = pair[0]->surface_error_m(), y = pair[1]->surface_error_m();
-      if (std::isfinite(x) && std::isfinite(y)) ea.push_back(x), eb.push_back(y);
+  // The pairs the error comparison uses: neither run lost, both with an error.
+  const auto error_pairs = [](const std::vector<Pair>& pairs) {
+    std::vector<Pair> kept;
+    for (const auto& pair : pairs) {
+      if (!pair[0]->lost && !pair[1]->lost && std::isfinite(pair[0]->surface_error_m()) &&
+          std::isfinite(pair[1]->surface_error_m())) {
+        kept.push_back(pair);
+      }
     }
-    return 1.0 - study::percentile(eb, 0.5) / study::percentile(ea, 0.5);
+    return kept;
   };
-  // How many fewer early losses arm b has than arm a, as a share of the runs (paired: of the
-  // cases' first attempts).
-  const auto early_drop = [&](const Runs& runs, int a, int b) {
-    if (st.design == Design::paper) return early_rate(in_arms(runs, {a})) - early_rate(in_arms(runs, {b}));
+  // Two comparisons of arm b with arm a. `error`: how much lower b's 3-D error is than a's,
+  // 1 - median(b) / median(a) (paired: over the pairs neither lost; paper: each arm's runs not
+  // lost); otherwise how many fewer early losses b has than a, as a share of the runs (paired: of
+  // the pairs).
+  enum class Compared { error, early_losses };
+  const auto of_pairs = [&](const std::vector<Pair>& pairs, Compared what) {
+    if (what == Compared::error) {
+      std::vector<double> ea, eb;
+      for (const auto& pair : error_pairs(pairs)) {
+        ea.push_back(pair[0]->surface_error_m()), eb.push_back(pair[1]->surface_error_m());
+      }
+      return 1.0 - study::percentile(eb, 0.5) / study::percentile(ea, 0.5);
+    }
     double drop = 0.0;
-    const auto pairs = pairs_of(runs, a, b);
     for (const auto& pair : pairs) drop += double(pair[0]->early_loss) - double(pair[1]->early_loss);
     return pairs.empty() ? not_measured : drop / double(pairs.size());
   };
-  // A comparison of arms a and b: its value and interval (paired: the series resampled with both
-  // arms; paper: each arm's series apart), and whether there are runs enough for a verdict (10
-  // per arm, or 10 pairs).
+  const auto of_runs = [&](const Runs& runs, int a, int b, Compared what) {
+    if (what == Compared::error) return 1.0 - median_error(in_arms(runs, {b})) / median_error(in_arms(runs, {a}));
+    return early_rate(in_arms(runs, {a})) - early_rate(in_arms(runs, {b}));
+  };
+  // A comparison of arms a and b: its value and 95 % interval, resampling whole series (paired:
+  // the series' pairs, a series drawn twice counted twice; paper: each arm's series apart), and
+  // whether the runs the comparison uses are enough for a verdict (10 pairs, or 10 runs per arm).
   struct Comparison {
     double value = not_measured;
     study::Interval ci;
     bool enough = false;
   };
-  const auto compare = [&](int a, int b, const auto& statistic) {
+  const auto compare = [&](int a, int b, Compared what) {
     Comparison c;
     if (a < 0 || b < 0 || a == b) return c;
-    const auto strata = st.design == Design::paper
-                            ? std::vector<std::vector<study::Cluster<const Outcome*>>>{clusters_of({a}), clusters_of({b})}
-                            : std::vector<std::vector<study::Cluster<const Outcome*>>>{clusters_of({a, b})};
-    Runs both;
-    for (const auto& cluster : strata) {
-      for (const auto& runs : cluster) both.insert(both.end(), runs.begin(), runs.end());
+    if (st.design == Design::paired) {
+      std::vector<study::Cluster<Pair>> clusters;
+      std::vector<Pair> every_pair;
+      for (const auto& entry : by_series) {
+        auto pairs = pairs_of(entry.second, a, b);
+        every_pair.insert(every_pair.end(), pairs.begin(), pairs.end());
+        if (!pairs.empty()) clusters.push_back(std::move(pairs));
+      }
+      const auto of = [&](const std::vector<Pair>& pairs) { return of_pairs(pairs, what); };
+      c.value = of(every_pair);
+      c.ci = study::bootstrap_95(std::vector<std::vector<study::Cluster<Pair>>>{clusters}, of, seed);
+      c.enough = (what == Compared::error ? error_pairs(every_pair).size() : every_pair.size()) >= 10;
+      return c;
     }
-    const auto of = [&](const Runs& runs) { return statistic(runs, a, b); };
+    const std::vector<std::vector<study::Cluster<const Outcome*>>> strata{clusters_of({a}), clusters_of({b})};
+    Runs both;
+    for (const auto& stratum : strata) {
+      for (const auto& runs : stratum) both.insert(both.end(), runs.begin(), runs.end());
+    }
+    const auto of = [&](const Runs& runs) { return of_runs(runs, a, b, what); };
     c.value = of(both);
     c.ci = study::bootstrap_95(strata, of, seed);
-    c.enough = st.design == Design::paper ? in_arms(both, {a}).size() >= 10 && in_arms(both, {b}).size() >= 10
-                                          : pairs_of(both, a, b).size() >= 10;
+    const auto used = [&](int arm) {
+      const Runs runs = in_arms(both, {arm});
+      return what == Compared::error ? errors_of(runs).size() : runs.size();
+    };
+    c.enough = used(a) >= 10 && used(b) >= 10;
     return c;
   };
   struct ArmFigures {
@@ -1113,8 +1166,8 @@ int report(const std::vector<Outcome>& all, const std::vector<study::PlanningRow
     arm.early_ci = study::bootstrap_95(strata, early_rate, seed);
     arm.late_ci = study::bootstrap_95(strata, late_rate, seed);
     arm.median_ci = study::bootstrap_95(strata, median_error, seed);
-    arm.error_reduction = compare(int(k), planner, reduction);
-    arm.early_drop = compare(int(k), planner, early_drop);
+    arm.error_reduction = compare(int(k), planner, Compared::error);
+    arm.early_drop = compare(int(k), planner, Compared::early_losses);
   }
   // The best fixed focal length: on the tuning series, the fixed arm whose median 3-D error is
   // lowest, a lost run counting as the worst error (so an arm that loses the target does not win
@@ -1142,9 +1195,11 @@ int report(const std::vector<Outcome>& all, const std::vector<study::PlanningRow
   for (std::size_t k = 0; k < arm_specs.size() && best_fixed < 0; ++k) {
     if (arm_specs[k].fixed()) best_fixed = int(k);
   }
-  const auto criterion_text = [](double c) {
+  // A median within the lost runs (at or beyond half the sentinel) is "lost".
+  const auto lost_criterion = [](double c) { return c >= 0.5 * std::numeric_limits<double>::max(); };
+  const auto criterion_text = [&](double c) {
     char text[32];
-    if (c == std::numeric_limits<double>::max()) return std::string("lost");
+    if (lost_criterion(c)) return std::string("lost");
     std::snprintf(text, sizeof text, "%.1f mm", 1000.0 * c);
     return std::string(text);
   };
@@ -1155,8 +1210,8 @@ int report(const std::vector<Outcome>& all, const std::vector<study::PlanningRow
     const char* name;
     Comparison comparison;
   };
-  const std::vector<Claim> claims{{"zoom_3d_error_reduction", compare(best_fixed, planner, reduction)},
-                                  {"early_loss_reduction", compare(wide, planner, early_drop)}};
+  const std::vector<Claim> claims{{"zoom_3d_error_reduction", compare(best_fixed, planner, Compared::error)},
+                                  {"early_loss_reduction", compare(wide, planner, Compared::early_losses)}};
   const auto arm_of = [&](int k) -> const ArmFigures& {
     static const ArmFigures none = [] {
       ArmFigures f;
@@ -1387,9 +1442,8 @@ int report(const std::vector<Outcome>& all, const std::vector<study::PlanningRow
     fs << "]" << "criterion" << "median 3-D error at the true surface point over the tuning runs, a lost run the worst"
        << "tuning" << "[";
     for (const auto& t : tuned) {
-      fs << "{" << "arm" << t.arm << "median_m"
-         << (t.criterion == std::numeric_limits<double>::max() ? std::numeric_limits<double>::infinity() : t.criterion)
-         << "}";
+      fs << "{" << "arm" << t.arm << "median_m" << (lost_criterion(t.criterion) ? not_measured : t.criterion)
+         << "lost" << int(lost_criterion(t.criterion)) << "}";
     }
     fs << "]" << "}";
     fs << "claims" << "{";

@@ -91,7 +91,7 @@ def experiment_figure(rows, tuning_series=0):
     """Fig. 8 from experiments.csv rows (the paper's two arms, the series after the first
     `tuning_series`): the figure and its two axes (error, grip position)."""
     arms = (("wide", "tab:orange", "fixed zoom"), ("planner", "tab:blue", "zoom planning"))
-    rows = [r for r in rows if r.get("arm") in ("wide", "planner") and int(_number(r.get("series"))) > tuning_series]
+    rows = [r for r in rows if r.get("arm") in ("wide", "planner") and _number(r.get("series")) > tuning_series]
     panels = (("distance estimation error (estimate - truth)", 0.0,
                lambda r: 1000.0 * (_number(r["measured_distance_m"]) - _number(r["true_distance_m"]))),
               ("final grip position (ideal 80 mm)", 80.0, lambda r: _number(r["grip_position_mm"])))
@@ -228,7 +228,8 @@ def losses_figure(figures):
 
 def ablations_figure(figures):
     """The planner's 3-D error reduction against each arm (1 - planner / arm over their pairs):
-    above 0 the planner, or the addition switched off, helps; None without other arms."""
+    above 0 the planner is better than the arm (for an ablation without-X: addition X helps);
+    None without other arms."""
     arms = [a for a in figures["arms"] + figures.get("ablations", []) if "planner" in a]
     if not arms:
         return None, None
@@ -247,7 +248,7 @@ def planning_figure(rows, figures):
     """The grip planning error of the paper's two arms' runs: a histogram, mean and sd."""
     tuning = int(figures.get("tuning_series", 0))
     errors = [_number(r.get("planning_error_deg")) for r in rows
-              if r.get("arm") in ("wide", "planner") and int(_number(r.get("series"))) > tuning]
+              if r.get("arm") in ("wide", "planner") and _number(r.get("series")) > tuning]
     errors = [e for e in errors if math.isfinite(e)]
     figure, axis = plt.subplots(figsize=(8, 4))
     if errors:

@@ -84,13 +84,16 @@ def test_files_it_cannot_use_give_a_message_and_status_1(tmp_path, capsys):
 
 
 def test_it_writes_the_picture(tmp_path):
-    rows = [{"zoom_planning": "1", "true_distance_m": 2.0 + 0.1 * i, "measured_distance_m": 2.1 + 0.1 * i,
+    rows = [{"arm": "planner", "series": 1, "true_distance_m": 2.0 + 0.1 * i, "measured_distance_m": 2.1 + 0.1 * i,
              "grip_position_mm": 81.0} for i in range(5)]
     path = tmp_path / "experiments.csv"
     write_csv(path, EXPERIMENT_COLUMNS, rows)
     out = tmp_path / "figure8.png"
     assert plot_figures.main(["experiment", str(path), "--out", str(out)]) == 0
     assert out.stat().st_size > 10000
+    figure, error_axis, _ = plot_figures.experiment_figure(plot_figures.read_rows(path))
+    assert "5 runs" in figure._suptitle.get_text()
+    assert len(error_axis.collections) == 1  # the planner's points drawn
 
 
 def study_json(arms, ablations):
