@@ -57,12 +57,15 @@ class StaleCamera final : public as::hw::Camera {
   std::chrono::steady_clock::time_point first_;
 };
 
-// The reading time each read was asked at, and a status to answer with.
+// The reading time each read was asked at, and a status to answer with; too_old for a stamp
+// before `kept_from` (the device's history).
 struct ScriptedReading {
   std::optional<as::hw::ReadingTime> asked;
   DeviceStatus read_status = DeviceStatus::ok;
+  std::optional<as::core::Stamp> kept_from;
   DeviceStatus read(as::hw::ReadingTime when) {
     asked = when;
+    if (kept_from && when.stamp() && *when.stamp() < *kept_from) return DeviceStatus::too_old;
     return read_status;
   }
 };
@@ -82,7 +85,7 @@ class FakeLens final : public as::hw::Lens, public ScriptedReading {
   }
   DeviceStatus read_state(as::hw::LensState& state, as::hw::ReadingTime when, std::chrono::nanoseconds) override {
     if (!active()) return DeviceStatus::not_active;
-    if (read(when) != DeviceStatus::ok) return read_status;
+    if (const DeviceStatus status = read(when); status != DeviceStatus::ok) return status;
     state.intrinsics = model.intrinsics(0.0);
     state.intrinsics.fx = reported_fx;
     return DeviceStatus::ok;
@@ -99,7 +102,7 @@ class FakeHead final : public as::hw::Head, public ScriptedReading {
     return goal_allowed(goal) ? DeviceStatus::ok : DeviceStatus::invalid_argument;
   }
   DeviceStatus read_state(as::hw::HeadState& state, as::hw::ReadingTime when, std::chrono::nanoseconds) override {
-    if (read(when) != DeviceStatus::ok) return read_status;
+    if (const DeviceStatus status = read(when); status != DeviceStatus::ok) return status;
     state.joints.tilt_rad = tilt;
     return DeviceStatus::ok;
   }
@@ -153,7 +156,7 @@ TEST_CASE("hw: the stereo rig pairs frames by stamp and drops the lagging camera
 }
 
 TEST_CASE("hw: a reading the devices cannot give at the frame's stamp reaches the caller as it is") {
-  for (const DeviceStatus status : {DeviceStatus::too_old, DeviceStatus::not_yet}) {
+  for (const DeviceStatus status : {DeviceStatus::not_yet, DeviceStatus::fault}) {
     INFO(as::hw::to_string(status));
     Rig r;
     ScriptedReading* devices[] = {&r.head, &r.left_lens, &r.right_lens};
@@ -170,6 +173,43 @@ TEST_CASE("hw: a reading the devices cannot give at the frame's stamp reaches th
   }
   CHECK(std::string(as::hw::to_string(DeviceStatus::too_old)) == "too_old");
   CHECK(std::string(as::hw::to_string(DeviceStatus::not_yet)) == "not_yet");
+}
+
+TEST_CASE("hw: a pair older than a device's readings is dropped for the next one, too_old at the timeout") {
+  for (const int failing : {0, 1, 2}) {
+    INFO("device " << failing);
+    Rig r;
+    ScriptedReading* reading[] = {&r.head, &r.left_lens, &r.right_lens};
+    // The joint states began at 40 ms: the frames queued before them cannot be used.
+    reading[failing]->kept_from = as::core::Stamp(40'000'000);
+    r.left.script = {{DeviceStatus::ok, 0}, {DeviceStatus::ok, 20'000'000}, {DeviceStatus::ok, 40'000'000}};
+    r.right.script = {{DeviceStatus::ok, 0}, {DeviceStatus::ok, 20'000'000}, {DeviceStatus::ok, 40'000'000}};
+    as::hw::StereoFrame frame;
+    REQUIRE(r.rig.grab(frame, 100ms) == DeviceStatus::ok);
+    CHECK(frame.stamp.ns() == 40'000'000);
+    CHECK(r.left.grabs == 3);
+    CHECK(r.right.grabs == 3);
+  }
+  // Every pair too old (a camera stuck on a stale frame): too_old once the timeout has passed,
+  // the frame left as it was.
+  ScriptedCamera right;
+  StaleCamera left;
+  FakeLens left_lens, right_lens;
+  FakeHead head;
+  for (as::hw::Device* d : std::initializer_list<as::hw::Device*>{&left, &right, &left_lens, &right_lens, &head}) {
+    REQUIRE(as::hw::bring_up(*d) == DeviceStatus::ok);
+  }
+  for (int i = 0; i < 100000; ++i) right.script.push_back({DeviceStatus::ok, 0});
+  head.kept_from = as::core::Stamp(1);
+  as::hw::StereoRig rig{left, right, left_lens, right_lens, head, 5ms};
+  as::hw::StereoFrame frame;
+  frame.stamp = as::core::Stamp(7);
+  const auto start = std::chrono::steady_clock::now();
+  CHECK(rig.grab(frame, 50ms) == DeviceStatus::too_old);
+  CHECK(std::chrono::steady_clock::now() - start < std::chrono::seconds(1));  // the deadline, not the stale camera's fault at 2 s
+  CHECK(left.grabs > 1);
+  CHECK(frame.stamp.ns() == 7);
+  CHECK(frame.left.empty());
 }
 
 TEST_CASE("hw: a camera's timeout or fault reaches the caller and leaves the frame as it was") {

@@ -47,14 +47,26 @@ class StereoRig {
 
   /// The next synchronised frame. On any status but ok, `frame` is left as it was. A camera
   /// that lags is grabbed again (its older frame dropped) until the pair agrees or the timeout
-  /// (timeout). A device that cannot give its reading at the frame's stamp returns too_old or
-  /// not_yet, which reach the caller as they are.
+  /// (timeout). A pair older than a device keeps readings for (too_old: a frame queued before
+  /// the joint states began, a task far behind its topics) is dropped and the next one grabbed,
+  /// until the timeout, when too_old reaches the caller; not_yet and the devices' failures reach
+  /// it as they are.
   DeviceStatus grab(StereoFrame& frame, std::chrono::nanoseconds timeout) {
     const auto deadline = std::chrono::steady_clock::now() + timeout;
     const auto remaining = [&] {
       return std::max(std::chrono::nanoseconds(0), std::chrono::duration_cast<std::chrono::nanoseconds>(
                                                        deadline - std::chrono::steady_clock::now()));
     };
+    for (;;) {
+      const DeviceStatus status = grab_once(frame, remaining);
+      if (status != DeviceStatus::too_old || remaining() == std::chrono::nanoseconds(0)) return status;
+    }
+  }
+
+ private:
+  // One pair and its readings; too_old for a pair the devices no longer know.
+  template <typename Remaining>
+  DeviceStatus grab_once(StereoFrame& frame, const Remaining& remaining) {
     Frame l, r;
     DeviceStatus status = left_.grab(l, remaining());
     if (status != DeviceStatus::ok) return status;
@@ -84,7 +96,6 @@ class StereoRig {
     return DeviceStatus::ok;
   }
 
- private:
   Camera& left_;
   Camera& right_;
   Lens& left_lens_;
