@@ -25,13 +25,25 @@
   <depend>nav_msgs</depend>
   <depend>trajectory_msgs</depend>
   <depend>diagnostic_msgs</depend>
+  <depend>visualization_msgs</depend>
+  <build_depend>cli11</build_depend>  <!-- the programs' command lines (examples/, activesense_head_description) -->
   <exec_depend>roslaunch</exec_depend>
+  <exec_depend>rosbash</exec_depend>  <!-- rosrun: the launch files run activesense_head_description -->
+  <exec_depend>robot_state_publisher</exec_depend>
+  <exec_depend>rviz</exec_depend>
+  <test_depend>urdf</test_depend>
+  <test_depend>liburdfdom-tools</test_depend>  <!-- check_urdf -->
   <!-- The Python package (adapters/python) -->
   <build_depend>pybind11-dev</build_depend>
   <depend>python3-dev</depend>
   <exec_depend>python3-numpy</exec_depend>
+  <exec_depend>python3-matplotlib</exec_depend>  <!-- examples/python: the figures -->
+  <exec_depend>python3-yaml</exec_depend>
   <test_depend>catch2</test_depend>
   <test_depend>python3-pytest</test_depend>
+  <test_depend>benchmark</test_depend>  <!-- bench/ (Google Benchmark); ViSP, the tracker's peer there, has no
+                                             rosdep key for Debian's libvisp-dev ('visp' is ROS's build of it) -->
+  <test_depend>clang</test_depend>  <!-- scripts/test's sanitizer build and tests/fuzz (libFuzzer) -->
   <export>
     <build_type>cmake</build_type>
   </export>

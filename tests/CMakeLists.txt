@@ -205,13 +205,29 @@ if(ACTIVESENSE_UNIT_TESTS AND TARGET activesense_head)
 endif()
 
 if(TARGET activesense_ros)
-  # The ROS adapters: conversions and bags without a master; the topic devices and the whole
-  # sim.launch graph on a rosmaster the tests start on a free loopback port.
-  activesense_add_test_module(ros ros/test_conversions.cpp ros/test_bag.cpp ros/test_topic_devices.cpp
-                              ros/test_launch.cpp)
-  target_link_libraries(test_ros PRIVATE activesense_ros activesense_sim)
+  # The ROS adapters: conversions, bags, the head's URDF (read by liburdf) and the markers
+  # without a master; the topic devices and the whole sim.launch graph on a rosmaster the tests
+  # start on a free loopback port.
+  find_package(urdf REQUIRED CONFIG)
+  activesense_add_test_module(ros ros/test_conversions.cpp ros/test_bag.cpp ros/test_head_description.cpp
+                              ros/test_markers.cpp ros/test_topic_devices.cpp ros/test_launch.cpp)
+  target_link_libraries(test_ros PRIVATE activesense_ros activesense_sim ${urdf_LIBRARIES})
+  target_include_directories(test_ros SYSTEM PRIVATE ${urdf_INCLUDE_DIRS})
   target_compile_definitions(test_ros PRIVATE ACTIVESENSE_ROS_PACKAGE_DIR="${ACTIVESENSE_ROS_PACKAGE_DIR}")
-  add_dependencies(test_ros activesense_node activesense_sim_bridge)
+  add_dependencies(test_ros activesense_node activesense_sim_bridge activesense_head_description)
+  # The URDF program as the launch files run it: check_urdf (liburdfdom-tools) accepts its output
+  # from config/robot.yaml; roslaunch resolves both launch files (the URDF by rosrun, the
+  # parameter file loaded); --version, a usage error and a malformed file exit 0, 2 and 1.
+  find_program(ACTIVESENSE_CHECK_URDF check_urdf)
+  find_program(ACTIVESENSE_ROSLAUNCH roslaunch)
+  add_test(NAME "ros: the head's URDF passes check_urdf, the launch files resolve, exit statuses"
+           COMMAND ${CMAKE_COMMAND} -DPROGRAM=$<TARGET_FILE:activesense_head_description>
+                   -DCHECK_URDF=${ACTIVESENSE_CHECK_URDF} -DROSLAUNCH=${ACTIVESENSE_ROSLAUNCH}
+                   -DPACKAGE_DIR=${ACTIVESENSE_ROS_PACKAGE_DIR} -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/head_urdf
+                   -DPYTHON=/usr/bin/python3
+                   -P ${CMAKE_CURRENT_SOURCE_DIR}/ros/check_head_description.cmake)
+  set_tests_properties("ros: the head's URDF passes check_urdf, the launch files resolve, exit statuses"
+                       PROPERTIES LABELS ros)
   if(ACTIVESENSE_DATA_DIR AND EXISTS "${ACTIVESENSE_DATA_DIR}/rosbag-fiducials")
     activesense_add_test_module(ros_data ros/data_bags.cpp)
     target_link_libraries(test_ros_data PRIVATE activesense_ros)

@@ -1,7 +1,9 @@
 # ROS 1 (component `ros`), built when Debian's ROS 1 development packages are found: the hw/
-# devices on ROS topics, rosbag replay and recording, and two programs, activesense_node (the
-# gripping task as a ROS node) and activesense_sim_bridge (the simulated robot on the same
-# topics), with a launch file that runs both on one machine (docs/ros.md).
+# devices on ROS topics, rosbag replay and recording, the head's URDF and the task's rviz
+# markers, and three programs, activesense_node (the gripping task as a ROS node),
+# activesense_sim_bridge (the simulated robot on the same topics) and
+# activesense_head_description (the head's URDF for robot_description), with launch files for the
+# simulated robot on one machine and for a real robot, and an rviz configuration (docs/ros.md).
 #
 option(ACTIVESENSE_BUILD_ROS "Build the ros component when ROS 1 is found" ON)
 if(NOT ACTIVESENSE_BUILD_ROS)
@@ -21,7 +23,7 @@ if(NOT DEFINED CACHE{BUILD_SHARED_LIBS})
 endif()
 
 set(_activesense_ros_packages roscpp rosbag cv_bridge message_filters tf2_ros std_msgs std_srvs sensor_msgs
-    geometry_msgs nav_msgs trajectory_msgs diagnostic_msgs)
+    geometry_msgs nav_msgs trajectory_msgs diagnostic_msgs visualization_msgs)
 # roscpp first: the others' configs require it. The first one missing ends the search.
 foreach(package IN LISTS _activesense_ros_packages)
   find_package(${package} QUIET CONFIG)
@@ -48,7 +50,7 @@ find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc imgcodecs)
 activesense_add_component(ros
   SOURCES src/conversions.cpp src/joint_topics.cpp src/topic_camera.cpp src/topic_head.cpp src/topic_lens.cpp
           src/topic_base.cpp src/topic_gripper.cpp src/bag_replay.cpp src/bag_recorder.cpp src/topic_robot.cpp
-          src/task_publisher.cpp src/node_parameters.cpp
+          src/task_publisher.cpp src/task_markers.cpp src/head_description.cpp src/node_parameters.cpp
   PUBLIC_LINK opencv_core opencv_imgproc opencv_imgcodecs ${_activesense_ros_libraries}
   DEPENDENCIES "OpenCV 4 COMPONENTS core imgproc imgcodecs")
 # ROS's headers are system headers: their warnings are not ours.
@@ -58,20 +60,30 @@ target_include_directories(activesense_ros SYSTEM PUBLIC ${_activesense_ros_incl
 # folder, found by roslaunch through ROS_PACKAGE_PATH=<build>/ros.
 set(ACTIVESENSE_ROS_PACKAGE_DIR "${PROJECT_BINARY_DIR}/ros/activesense" CACHE INTERNAL "")
 configure_file("${PROJECT_SOURCE_DIR}/package.xml" "${ACTIVESENSE_ROS_PACKAGE_DIR}/package.xml" COPYONLY)
-configure_file(launch/sim.launch "${ACTIVESENSE_ROS_PACKAGE_DIR}/launch/sim.launch" COPYONLY)
+set(_activesense_ros_share_files launch/sim.launch launch/robot.launch config/robot.yaml rviz/activesense.rviz)
+foreach(file IN LISTS _activesense_ros_share_files)
+  configure_file(${file} "${ACTIVESENSE_ROS_PACKAGE_DIR}/${file}" COPYONLY)
+endforeach()
 
 add_executable(activesense_node nodes/activesense_node.cpp)
 target_link_libraries(activesense_node PRIVATE activesense_ros activesense_project_options)
 add_executable(activesense_sim_bridge nodes/sim_bridge.cpp)
 target_link_libraries(activesense_sim_bridge PRIVATE activesense_ros activesense_sim activesense_project_options)
-set_target_properties(activesense_node activesense_sim_bridge PROPERTIES
+find_package(CLI11 2 REQUIRED)
+add_executable(activesense_head_description nodes/head_description.cpp)
+target_link_libraries(activesense_head_description PRIVATE activesense_ros CLI11::CLI11 activesense_project_options)
+set_target_properties(activesense_node activesense_sim_bridge activesense_head_description PROPERTIES
   RUNTIME_OUTPUT_DIRECTORY "${ACTIVESENSE_ROS_PACKAGE_DIR}")
 
 if(ACTIVESENSE_INSTALL)
   # catkin's install layout: share/<package> for package.xml and launch files, lib/<package>
   # for the programs, and the marker that makes the prefix a workspace roslaunch searches.
   install(FILES "${PROJECT_SOURCE_DIR}/package.xml" DESTINATION share/activesense)
-  install(FILES launch/sim.launch DESTINATION share/activesense/launch)
-  install(TARGETS activesense_node activesense_sim_bridge RUNTIME DESTINATION lib/activesense)
+  foreach(file IN LISTS _activesense_ros_share_files)
+    get_filename_component(folder ${file} DIRECTORY)
+    install(FILES ${file} DESTINATION share/activesense/${folder})
+  endforeach()
+  install(TARGETS activesense_node activesense_sim_bridge activesense_head_description
+          RUNTIME DESTINATION lib/activesense)
   install(FILES marker.catkin DESTINATION . RENAME .catkin)
 endif()

@@ -1,6 +1,8 @@
 // The whole graph of sim.launch on the test's own master: roslaunch starts the simulated robot
-// (activesense_sim_bridge) and the gripping task (activesense_node); the node's published
-// estimate of the target must converge on the simulator's ground truth; ~stop and Ctrl-C end
+// (activesense_sim_bridge), the gripping task (activesense_node) and robot_state_publisher with
+// the head's URDF; the node's published estimate of the target must converge on the simulator's
+// ground truth, TF must place the images' optical frames as geometry::StereoHead does at the
+// published joint states, the node's markers must show the target; ~stop and Ctrl-C end
 // everything, and no process of the launch is left behind.
 #include <catch2/catch.hpp>
 
@@ -11,11 +13,17 @@
 
 #include <geometry_msgs/PointStamped.h>
 #include <geometry_msgs/PoseWithCovarianceStamped.h>
+#include <sensor_msgs/CameraInfo.h>
+#include <sensor_msgs/JointState.h>
+#include <tf2_ros/buffer.h>
+#include <tf2_ros/transform_listener.h>
+#include <visualization_msgs/MarkerArray.h>
 #include <std_msgs/Int32.h>
 #include <std_msgs/String.h>
 #include <std_srvs/Trigger.h>
 
 #include "activesense/classify/wavelet_classifier.hpp"
+#include "activesense/geometry/stereo_head.hpp"
 #include "activesense/grip/sample_file.hpp"
 #include "activesense/ros/bag_replay.hpp"
 #include "activesense/ros/robot_topics.hpp"
@@ -70,6 +78,19 @@ TEST_CASE("ros launch: sim.launch runs the task, its estimate converges on the s
       });
   auto phase_subscriber =
       node.subscribe<std_msgs::String>("/activesense_node/phase", 10, [&](const std_msgs::StringConstPtr& m) { phase = m->data; });
+  sensor_msgs::JointState joints;
+  auto joint_subscriber = node.subscribe<sensor_msgs::JointState>(
+      "/joint_states", 10, [&](const sensor_msgs::JointStateConstPtr& m) { joints = *m; });
+  std::string image_frame;
+  auto info_subscriber = node.subscribe<sensor_msgs::CameraInfo>(
+      "/stereo/left/camera_info", 2, [&](const sensor_msgs::CameraInfoConstPtr& m) { image_frame = m->header.frame_id; });
+  visualization_msgs::MarkerArray target_markers;
+  auto marker_subscriber = node.subscribe<visualization_msgs::MarkerArray>(
+      "/activesense_node/markers", 10, [&](const visualization_msgs::MarkerArrayConstPtr& m) {
+        if (!m->markers.empty() && m->markers[0].ns == "target") target_markers = *m;
+      });
+  tf2_ros::Buffer tf_buffer;
+  tf2_ros::TransformListener tf_listener(tf_buffer);
 
   // 10 frames per wall second, not the launch file's 25: the tests beside this one take the
   // cores. (With two busy loops beside it on the 2 cores, the run passed 4 of 4 at 25 and at 10;
@@ -109,6 +130,34 @@ TEST_CASE("ros launch: sim.launch runs the task, its estimate converges on the s
   CHECK(median < 0.15);
   CHECK(sd.back() < 0.5 * sd.front());  // measured 0.34
   CHECK(phase != "failed");
+
+  // TF from the URDF: the left image's frame in the head frame at a joint state's stamp is
+  // StereoHead's camera pose at that state's angles (the nominal head the node knows).
+  CHECK(image_frame == "left_camera_optical_frame");
+  const sensor_msgs::JointState at = joints;
+  REQUIRE(at.name.size() >= 3);
+  std::map<std::string, double> angle;
+  for (std::size_t i = 0; i < at.name.size(); ++i) angle[at.name[i]] = at.position[i];
+  const bool placed = as::test::wait_until(
+      [&] {
+        return tf_buffer.canTransform("activesense_head", "left_camera_optical_frame", at.header.stamp) &&
+               tf_buffer.canTransform("base_link", "right_camera_optical_frame", at.header.stamp);
+      },
+      std::chrono::seconds(10));
+  REQUIRE(placed);
+  const auto t = tf_buffer.lookupTransform("activesense_head", "left_camera_optical_frame", at.header.stamp).transform;
+  Eigen::Isometry3d tf_pose = Eigen::Isometry3d::Identity();
+  tf_pose.linear() = Eigen::Quaterniond(t.rotation.w, t.rotation.x, t.rotation.y, t.rotation.z).toRotationMatrix();
+  tf_pose.translation() = Eigen::Vector3d(t.translation.x, t.translation.y, t.translation.z);
+  const as::geometry::HeadJointState<double> q{angle.at("head_tilt"), angle.at("head_vergence_left"),
+                                               angle.at("head_vergence_right")};
+  const Eigen::Isometry3d expected = as::geometry::StereoHead<double>(0.30).head_from_camera(as::geometry::Side::left, q);
+  CHECK((tf_pose.matrix() - expected.matrix()).cwiseAbs().maxCoeff() < 1e-9);
+  // The markers: the tracked point and its ellipsoid in the head frame.
+  REQUIRE(target_markers.markers.size() >= 2);
+  CHECK(target_markers.markers[0].header.frame_id == "activesense_head");
+  CHECK(target_markers.markers[1].type == visualization_msgs::Marker::SPHERE);
+  CHECK(target_markers.markers[1].scale.x > 0.0);
 
   std_srvs::Trigger stop;
   REQUIRE(ros::service::call("/activesense_node/stop", stop));

@@ -9,6 +9,13 @@
   <arg name="rate_hz" default="25" doc="simulated frames per wall-clock second at most (0: as fast as it renders)"/>
   <arg name="record_bag" default="" doc="a bag file to record the run to (empty: no recording)"/>
   <arg name="training_trials" default="30" doc="trials of a grip-training session (each rated on ~rate_trial)"/>
+  <arg name="rviz" default="false" doc="start rviz with rviz/activesense.rviz (Debian 12: apt-get install rviz)"/>
+
+  <!-- The head's URDF (the simulated head's 0.30 m baseline, the node's default limits) and TF
+       of its links from the joint states: the images' optical frames, the head on base_link. -->
+  <param name="robot_description" command="rosrun activesense activesense_head_description --baseline-m 0.30"/>
+  <node pkg="robot_state_publisher" type="robot_state_publisher" name="robot_state_publisher"/>
+  <node if="$(arg rviz)" pkg="rviz" type="rviz" name="rviz" args="-d $(find activesense)/rviz/activesense.rviz"/>
 
   <node pkg="activesense" type="activesense_sim_bridge" name="activesense_sim_bridge" output="screen" required="true">
     <param name="seed" value="$(arg seed)"/>

@@ -96,6 +96,8 @@ class TaskNode {
     f.head = p.param("head_frame", f.head);
     f.base = p.param("base_frame", f.base);
     f.target = p.param("target_frame", f.target);
+    f.camera = p.param("camera_frame", f.camera);
+    f.odom = p.param("odom_frame", f.odom);
     return f;
   }
 
@@ -123,7 +125,7 @@ class TaskNode {
     std::unique_ptr<as::ros::BagRecorder> recorder;
     if (!record_bag_.empty()) recorder = std::make_unique<as::ros::BagRecorder>(record_bag_, robot_.topics());
     task.on_frame = [&](const as::task::FrameRecord& record, const as::hw::StereoFrame& frame) {
-      publisher_.publish(record, frame, task.tracker().filter().covariance().topLeftCorner<3, 3>());
+      publisher_.publish(record, frame, task.tracker().filter().covariance().topLeftCorner<3, 3>(), task.report());
       if (!recorder) return;
       try {
         recorder->write(frame);
@@ -133,6 +135,7 @@ class TaskNode {
         recorder.reset();
       }
     };
+    publisher_.begin_run();
     ROS_INFO("activesense_node: %s started", training ? "grip training" : "gripping run");
     while (ros::ok() && !stop_requested_ && task.step()) {
     }

@@ -2,7 +2,8 @@
 // (RobotTopics), so that activesense_node, rviz or any ROS tool run against it as against a robot.
 //
 // Publishes, every frame, stamped with the bridge's start time plus the simulated time:
-//   stereo/{left,right}/image_raw (sensor_msgs/Image), stereo/{left,right}/camera_info,
+//   stereo/{left,right}/image_raw (sensor_msgs/Image), stereo/{left,right}/camera_info (both in
+//   the cameras' optical frames, head_description.hpp, which robot_state_publisher places),
 //   joint_states (head tilt and vergences, zoom motors, gripper jaw and lift, with velocities;
 //   the jaw's effort shows holding), odom (nav_msgs/Odometry) and TF odom -> base_link,
 //   sim/target_roi (sensor_msgs/RegionOfInterest: the operator's selection of the target in the
@@ -37,6 +38,7 @@
 #include <trajectory_msgs/JointTrajectory.h>
 
 #include "activesense/ros/conversions.hpp"
+#include "activesense/ros/head_description.hpp"
 #include "activesense/ros/robot_topics.hpp"
 #include "activesense/sim/operator.hpp"
 
@@ -72,6 +74,7 @@ class SimBridge {
   SimBridge(ros::NodeHandle& node, ros::NodeHandle& private_node, const as::sim::WorldParameters& world)
       : robot_(world) {
     private_node.param<std::string>("frame_prefix", prefix_, "");
+    links_ = as::ros::HeadLinks().with_prefix(prefix_);
     const as::ros::RobotTopics& t = topics_;
     left_image_ = node.advertise<sensor_msgs::Image>(t.left_camera.image, 2);
     right_image_ = node.advertise<sensor_msgs::Image>(t.right_camera.image, 2);
@@ -89,7 +92,7 @@ class SimBridge {
     // The head frame on the base (REP 105: base_link; the head frame of StereoHead, REP 103).
     static_tf_.sendTransform(as::ros::translation_transform(world.robot.head_in_base_m,
                                                             as::ros::to_stamp(ros::Time::now()), prefix_ + "base_link",
-                                                            prefix_ + "activesense_head"));
+                                                            links_.head));
 
     selector_ = as::sim::operator_selection(robot_);
     epoch_ = as::core::Stamp(std::int64_t(ros::Time::now().toNSec())) - (robot_.world().now() - as::core::Stamp(0));
@@ -102,10 +105,11 @@ class SimBridge {
     if (robot_.rig().grab(frame, 100ms) != as::hw::DeviceStatus::ok) return;
     const as::core::Stamp stamp = epoch_ + (frame.stamp - as::core::Stamp(0));
     const as::ros::RobotTopics& t = topics_;
-    left_image_.publish(as::ros::to_image_message(frame.left, stamp, prefix_ + "left_camera"));
-    right_image_.publish(as::ros::to_image_message(frame.right, stamp, prefix_ + "right_camera"));
-    left_info_.publish(as::ros::to_camera_info(frame.left_lens.intrinsics, stamp, prefix_ + "left_camera"));
-    right_info_.publish(as::ros::to_camera_info(frame.right_lens.intrinsics, stamp, prefix_ + "right_camera"));
+    const auto& optical = links_.optical;  // placed by robot_state_publisher from the URDF
+    left_image_.publish(as::ros::to_image_message(frame.left, stamp, optical[0]));
+    right_image_.publish(as::ros::to_image_message(frame.right, stamp, optical[1]));
+    left_info_.publish(as::ros::to_camera_info(frame.left_lens.intrinsics, stamp, optical[0]));
+    right_info_.publish(as::ros::to_camera_info(frame.right_lens.intrinsics, stamp, optical[1]));
 
     as::hw::GripperState gripper;
     const auto at_frame = as::hw::ReadingTime::at(frame.stamp);
@@ -144,7 +148,7 @@ class SimBridge {
     const auto truth = robot_.world().truth();
     geometry_msgs::PointStamped point;
     point.header.stamp = as::ros::to_ros_time(stamp);
-    point.header.frame_id = prefix_ + "activesense_head";
+    point.header.frame_id = links_.head;
     point.point.x = truth.object_in_head.x();
     point.point.y = truth.object_in_head.y();
     point.point.z = truth.object_in_head.z();
@@ -224,6 +228,7 @@ class SimBridge {
   as::sim::SimRobot robot_;
   as::ros::RobotTopics topics_;
   std::string prefix_;
+  as::ros::HeadLinks links_;
   as::sim::RegionSelector selector_;
   as::core::Stamp epoch_;
   std::mutex mutex_;

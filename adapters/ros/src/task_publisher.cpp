@@ -1,5 +1,7 @@
 #include "activesense/ros/task_publisher.hpp"
 
+#include <cmath>
+
 #include <geometry_msgs/PointStamped.h>
 #include <geometry_msgs/PoseWithCovarianceStamped.h>
 #include <opencv2/imgproc.hpp>
@@ -7,28 +9,44 @@
 #include <std_msgs/String.h>
 
 #include "activesense/ros/conversions.hpp"
+#include "activesense/ros/task_markers.hpp"
 
 namespace activesense::ros {
 
 TaskPublisher::TaskPublisher(::ros::NodeHandle& p, TaskFrames frames, const Eigen::Vector3d& head_in_base_m)
-    : frames_(std::move(frames)) {
+    : frames_(std::move(frames)), head_in_base_m_(head_in_base_m) {
   target_ = p.advertise<geometry_msgs::PointStamped>("target", 10);
   target_covariance_ = p.advertise<geometry_msgs::PoseWithCovarianceStamped>("target_with_covariance", 10);
   tracker_ = p.advertise<diagnostic_msgs::DiagnosticArray>("tracker", 10);
   debug_image_ = p.advertise<sensor_msgs::Image>("debug_image", 2);
+  markers_ = p.advertise<visualization_msgs::MarkerArray>("markers", 10);
   phase_ = p.advertise<std_msgs::String>("phase", 1, true);
   report_ = p.advertise<std_msgs::String>("report", 1, true);
   static_tf_.sendTransform(translation_transform(head_in_base_m, to_stamp(::ros::Time::now()), frames_.base,
                                                  frames_.head));
 }
 
+void TaskPublisher::begin_run() {
+  markers_.publish(clear_markers());
+  plan_markers_.markers.clear();
+  last_phase_ = task::Phase::failed;
+}
+
 void TaskPublisher::publish(const task::FrameRecord& record, const hw::StereoFrame& frame,
-                            const Eigen::Matrix3d& covariance) {
+                            const Eigen::Matrix3d& covariance, const task::TaskReport& report) {
+  const ::ros::Time stamp = to_ros_time(record.stamp);
   if (record.phase != last_phase_) {
     publish_phase(task::to_string(record.phase));
+    // The frame that planned the grip (or the training's random movement) starts the circle.
+    if (record.phase == task::Phase::circle && std::isfinite(report.planned_action_rad)) {
+      std_msgs::Header header;
+      header.stamp = stamp;
+      header.frame_id = frames_.odom;
+      plan_markers_ = grip_plan_markers(
+          circle_path(record.odometry, record.position + head_in_base_m_, report.planned_action_rad), header);
+    }
     last_phase_ = record.phase;
   }
-  const ::ros::Time stamp = to_ros_time(record.stamp);
   if (record.target != task::TargetStatus::not_initialised) {
     geometry_msgs::PointStamped point;
     point.header.stamp = stamp;
@@ -47,6 +65,10 @@ void TaskPublisher::publish(const task::FrameRecord& record, const hw::StereoFra
     for (int i = 3; i < 6; ++i) pose.pose.covariance[std::size_t(7 * i)] = 1e6;
     target_covariance_.publish(pose);
     tf_.sendTransform(translation_transform(record.position, record.stamp, frames_.head, frames_.target));
+    // The plan goes with every frame's markers: an rviz started during the circle shows it too.
+    auto markers = target_markers(record.position, covariance, point.header);
+    markers.markers.insert(markers.markers.end(), plan_markers_.markers.begin(), plan_markers_.markers.end());
+    markers_.publish(markers);
   }
   diagnostic_msgs::DiagnosticArray diagnostics;
   diagnostics.header.stamp = stamp;
