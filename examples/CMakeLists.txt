@@ -9,6 +9,15 @@ function(activesense_add_example name)
 endfunction()
 
 activesense_add_example(stereo_tracking stereo_tracking.cpp)
+# The README's C++ example and docs/bring-up.md's real-robot program; their tests check that the
+# documents show these files as they are.
+add_executable(quick_start quick_start.cpp)
+target_link_libraries(quick_start PRIVATE activesense activesense_project_options)
+if(TARGET activesense_v4l2 AND TARGET activesense_head AND TARGET activesense_dynamixel AND TARGET activesense_ros)
+  add_executable(real_robot real_robot.cpp)
+  target_link_libraries(real_robot PRIVATE activesense_v4l2 activesense_head activesense_dynamixel activesense_ros
+                                           activesense_project_options)
+endif()
 activesense_add_example(grip_cost_bias grip_cost_bias.cpp)
 
 if(TARGET activesense_v4l2)
@@ -33,10 +42,10 @@ if(TARGET activesense_head)
   target_link_libraries(head_bringup PRIVATE activesense_head)
 endif()
 
-# The bring-up tools a real robot needs go into the prefix's bin/ (the simulated programs are run
-# from the build tree).
+# The bring-up tools a real robot needs, and the demo, go into the prefix's bin/ (the other
+# simulated programs are run from the build tree).
 if(ACTIVESENSE_INSTALL)
-  foreach(tool calibrate_zoom head_bringup track_sequence)
+  foreach(tool calibrate_zoom head_bringup track_sequence grip_demo)
     if(TARGET ${tool})
       install(TARGETS ${tool} RUNTIME DESTINATION "${CMAKE_INSTALL_BINDIR}")
     endif()
@@ -52,10 +61,37 @@ function(activesense_add_exit_status_test name program status)
                    -DWORK=${CMAKE_CURRENT_BINARY_DIR}/exit_status/${program}
                    -P ${CMAKE_CURRENT_SOURCE_DIR}/check_exit_status.cmake)
 endfunction()
+# Every program: --version ends with 0, an unknown option with 2.
+if(ACTIVESENSE_BUILD_TESTS)
+  foreach(program stereo_tracking grip_cost_bias track_sequence calibrate_zoom eval_pose grip_demo train_grip
+                  grip_experiment head_bringup)
+    if(TARGET ${program})
+      activesense_add_exit_status_test("${program} --version prints the version and ends with 0" ${program} 0
+                                       ARGS --version MATCH "^ActiveSense [0-9]+\\.[0-9]+\\.[0-9]+")
+      activesense_add_exit_status_test("${program} with an unknown option ends with 2" ${program} 2
+                                       ARGS --no-such-option)
+    endif()
+  endforeach()
+endif()
+# The bring-up tools: a file that cannot be used ends with 1 and is named.
+if(ACTIVESENSE_BUILD_TESTS AND TARGET head_bringup)
+  activesense_add_exit_status_test("head_bringup with a malformed configuration says which and ends with 1"
+                                   head_bringup 1 ARGS bad_head.yml SETUP "bad_head.yml=ptu: [\n"
+                                   MATCH "bad_head.yml:2: malformed")
+endif()
+if(ACTIVESENSE_BUILD_TESTS AND TARGET track_sequence)
+  activesense_add_exit_status_test("track_sequence with an input that is no sequence says so and ends with 1"
+                                   track_sequence 1 ARGS --init 1,2,8,8 no_such_folder MATCH "no_such_folder: neither")
+endif()
+if(ACTIVESENSE_BUILD_TESTS AND TARGET calibrate_zoom)
+  activesense_add_exit_status_test("calibrate_zoom with a setting without views says which and ends with 1"
+                                   calibrate_zoom 1 ARGS --setting 100=no_such_views MATCH "setting 100 \\(0 views")
+endif()
+if(ACTIVESENSE_BUILD_TESTS AND TARGET eval_pose)
+  activesense_add_exit_status_test("eval_pose with a folder without views says so and ends with 1" eval_pose 1
+                                   ARGS --data . MATCH "no obj<O>__<deg>.png files")
+endif()
 if(ACTIVESENSE_BUILD_TESTS AND TARGET grip_demo)
-  activesense_add_exit_status_test("grip_demo --version prints the version and ends with 0" grip_demo 0
-                                   ARGS --version MATCH "ActiveSense [0-9]+\\.[0-9]+\\.[0-9]+")
-  activesense_add_exit_status_test("grip_demo with an unknown option ends with 2" grip_demo 2 ARGS --no-such-option)
   activesense_add_exit_status_test("grip_demo with --trials out of range ends with 2" grip_demo 2 ARGS --trials 1)
   activesense_add_exit_status_test("grip_demo with an unknown --object ends with 2 and names the known ones" grip_demo 2
                                    ARGS --object cup MATCH "bottle")
@@ -66,8 +102,6 @@ if(ACTIVESENSE_BUILD_TESTS AND TARGET grip_demo)
                                    ARGS --ideal time --processing-s 0.16 MATCH "cannot be given with --ideal time")
 endif()
 if(ACTIVESENSE_BUILD_TESTS AND TARGET train_grip)
-  activesense_add_exit_status_test("train_grip --version prints the version and ends with 0" train_grip 0
-                                   ARGS --version MATCH "ActiveSense")
   activesense_add_exit_status_test("train_grip with a missing --classifier file ends with 1" train_grip 1
                                    ARGS --classifier no_such_classifier.yml MATCH "no_such_classifier.yml")
   activesense_add_exit_status_test("train_grip with a corrupt --classifier file says which and ends with 1" train_grip 1
@@ -93,11 +127,52 @@ if(ACTIVESENSE_BUILD_TESTS AND TARGET grip_experiment)
                                    grip_experiment 2 ARGS --series 4 MATCH "same number of series")
 endif()
 
+# The examples the documentation shows are the files as they are (so they compile); quick_start
+# tracks the ViSP target to its last frame; real_robot ends with 2 on a usage error and with 1,
+# naming the file, on a configuration it cannot read (no hardware needed for either).
+if(ACTIVESENSE_BUILD_TESTS)
+  foreach(shown "README.md:quick_start" "docs/bring-up.md:real_robot")
+    string(REPLACE ":" ";" shown "${shown}")
+    list(GET shown 0 doc)
+    list(GET shown 1 program)
+    if(TARGET ${program})
+      add_test(NAME "examples: ${doc} shows ${program}.cpp as it is"
+               COMMAND ${CMAKE_COMMAND} -DDOC=${PROJECT_SOURCE_DIR}/${doc}
+                       -DSOURCE=${CMAKE_CURRENT_SOURCE_DIR}/${program}.cpp
+                       -P ${CMAKE_CURRENT_SOURCE_DIR}/check_doc_shows_source.cmake)
+    endif()
+  endforeach()
+  activesense_add_exit_status_test("quick_start without its arguments ends with 2" quick_start 2)
+  if(ACTIVESENSE_DATA_DIR AND EXISTS "${ACTIVESENSE_DATA_DIR}/visp-mire2/image.0200.pgm")
+    activesense_add_exit_status_test("quick_start tracks the ViSP target to frame 200" quick_start 0
+                                     ARGS "${ACTIVESENSE_DATA_DIR}/visp-mire2/image.%04d.pgm" 184 165 32 32
+                                     MATCH "200 [-0-9.]+ [-0-9.]+ [0-9.]+ tracking")
+  endif()
+  if(TARGET real_robot)
+    activesense_add_exit_status_test("real_robot without its arguments ends with 2" real_robot 2)
+    activesense_add_exit_status_test("real_robot with a missing head configuration says which and ends with 1"
+                                     real_robot 1 ARGS no_head.yml l.yml r.yml c.yml s.txt 1,2,30,30
+                                     MATCH "no_head.yml")
+  endif()
+endif()
+
 # Smoke tests of the programs: they run, and end with success.
 if(ACTIVESENSE_BUILD_TESTS AND TARGET train_grip)
   add_test(NAME "examples: train_grip runs two rated trials and writes the sample file"
            COMMAND train_grip --trials 2 --out "${CMAKE_CURRENT_BINARY_DIR}/smoke_grip_samples.txt")
   set_tests_properties("examples: train_grip runs two rated trials and writes the sample file" PROPERTIES TIMEOUT 300)
+endif()
+if(ACTIVESENSE_BUILD_TESTS AND TARGET grip_demo)
+  find_package(Python3 COMPONENTS Interpreter)
+  if(Python3_Interpreter_FOUND)
+    set(name "examples: grip_demo's report of a small run: summary.json agrees with frames.csv, matplotlib draws it, cached models of other settings trained again")
+    add_test(NAME "${name}"
+             COMMAND ${CMAKE_COMMAND} -DPROGRAM=$<TARGET_FILE:grip_demo> -DPYTHON=${Python3_EXECUTABLE}
+                     -DPLOT=${CMAKE_CURRENT_SOURCE_DIR}/python/plot_figures.py
+                     -DWORK=${CMAKE_CURRENT_BINARY_DIR}/smoke_grip_demo
+                     -P ${CMAKE_CURRENT_SOURCE_DIR}/check_grip_demo_report.cmake)
+    set_tests_properties("${name}" PROPERTIES TIMEOUT 900)
+  endif()
 endif()
 if(ACTIVESENSE_BUILD_TESTS AND TARGET grip_experiment)
   set(name "examples: grip_experiment, paired, 2 series x 1 x 2 arms, loads train_grip's models, writes sane JSON figures, and two shards by scripts/slurm_experiment merge into the same")

@@ -1,6 +1,7 @@
-// The report of a simulated gripping run: every frame's estimate beside the ground truth, the
-// camera views with the tracker's regions at key moments, a top view of the robot's path, and the
-// zoom levels and position uncertainty over time, as PNG pictures, frames.csv and summary.json.
+// The report of a simulated gripping run: every frame's estimate beside the ground truth
+// (frames.csv, from which examples/python/plot_figures.py draws the zoom levels, the position
+// uncertainty and the distance over time), the camera views with the tracker's regions at key
+// moments and a top view of the robot's path (PNG), and summary.json.
 #pragma once
 
 #include <cmath>
@@ -25,53 +26,6 @@ struct FrameRow {
   as::sim::GroundTruth truth;
 };
 
-// A line chart of several series over time.
-inline cv::Mat chart(const std::string& title, const std::vector<double>& t,
-                     const std::vector<std::pair<std::string, std::vector<double>>>& series, const std::string& unit,
-                     const std::vector<std::pair<double, std::string>>& marks = {}) {
-  const int w = 900, h = 320, left = 70, right = 20, top = 40, bottom = 40;
-  cv::Mat image(h, w, CV_8UC3, cv::Scalar(255, 255, 255));
-  double lo = 1e300, hi = -1e300;
-  for (const auto& [name, v] : series) {
-    for (const double x : v) {
-      if (std::isfinite(x)) lo = std::min(lo, x), hi = std::max(hi, x);
-    }
-  }
-  if (!(hi > lo)) hi = lo + 1.0;
-  const double t0 = t.empty() ? 0.0 : t.front(), t1 = t.empty() ? 1.0 : std::max(t.back(), t0 + 1e-9);
-  const auto px = [&](double time, double value) {
-    return cv::Point(int(left + (time - t0) / (t1 - t0) * (w - left - right)),
-                     int(h - bottom - (value - lo) / (hi - lo) * (h - top - bottom)));
-  };
-  cv::rectangle(image, cv::Point(left, top), cv::Point(w - right, h - bottom), cv::Scalar(0, 0, 0));
-  cv::putText(image, title, {left, 25}, cv::FONT_HERSHEY_SIMPLEX, 0.6, cv::Scalar(0, 0, 0), 1, cv::LINE_AA);
-  char text[64];
-  for (const double v : {lo, 0.5 * (lo + hi), hi}) {
-    std::snprintf(text, sizeof text, "%.3g", v);
-    cv::putText(image, text, {5, px(t0, v).y + 4}, cv::FONT_HERSHEY_SIMPLEX, 0.4, cv::Scalar(0, 0, 0), 1, cv::LINE_AA);
-  }
-  cv::putText(image, unit, {5, top - 5}, cv::FONT_HERSHEY_SIMPLEX, 0.4, cv::Scalar(0, 0, 0), 1, cv::LINE_AA);
-  std::snprintf(text, sizeof text, "time (s), %.0f .. %.0f", t0, t1);
-  cv::putText(image, text, {w / 2 - 60, h - 12}, cv::FONT_HERSHEY_SIMPLEX, 0.45, cv::Scalar(0, 0, 0), 1, cv::LINE_AA);
-  for (const auto& [time, label] : marks) {
-    cv::line(image, px(time, lo), px(time, hi), cv::Scalar(200, 200, 200));
-    cv::putText(image, label, px(time, hi) + cv::Point(2, 12), cv::FONT_HERSHEY_SIMPLEX, 0.35, cv::Scalar(90, 90, 90), 1,
-                cv::LINE_AA);
-  }
-  const cv::Scalar colours[] = {{200, 60, 20}, {20, 120, 220}, {40, 160, 40}, {120, 40, 160}};
-  for (std::size_t s = 0; s < series.size(); ++s) {
-    const auto& v = series[s].second;
-    for (std::size_t i = 1; i < v.size() && i < t.size(); ++i) {
-      if (std::isfinite(v[i - 1]) && std::isfinite(v[i])) {
-        cv::line(image, px(t[i - 1], v[i - 1]), px(t[i], v[i]), colours[s % 4], 2, cv::LINE_AA);
-      }
-    }
-    cv::putText(image, series[s].first, {w - right - 240, top + 18 + 18 * int(s)}, cv::FONT_HERSHEY_SIMPLEX, 0.5,
-                colours[s % 4], 1, cv::LINE_AA);
-  }
-  return image;
-}
-
 // Records a run frame by frame; writes the report folder at the end.
 class RunRecorder {
  public:
@@ -94,7 +48,6 @@ class RunRecorder {
     std::ofstream csv(folder_ + "/frames.csv");
     csv << "t_s,phase,target,est_x_m,est_y_m,est_z_m,true_x_m,true_y_m,true_z_m,error_mm,sd_mm,distance_est_m,"
            "distance_true_m,focal_left_px,focal_right_px,robot_x_m,robot_y_m,robot_yaw_deg,zoom_bound\n";
-    std::vector<double> t, sd, error, fl, fr, de, dt, bound;
     for (const auto& row : rows_) {
       const auto& r = row.record;
       const Eigen::Vector3d truth = row.truth.object_in_head;
@@ -108,26 +61,8 @@ class RunRecorder {
                     row.truth.robot.x_m, row.truth.robot.y_m, as::core::rad_to_deg(row.truth.robot.yaw_rad),
                     r.zoom_bound ? as::zoom::to_string(*r.zoom_bound) : "");
       csv << line;
-      t.push_back(r.stamp.seconds());
-      sd.push_back(1000.0 * r.position_sd_m);
-      error.push_back(1000.0 * e);
-      fl.push_back(r.focal_left_px);
-      fr.push_back(r.focal_right_px);
-      de.push_back(r.distance_m);
-      dt.push_back(true_distance + world_.parameters().object.semi_axis_x_m);
-      bound.push_back(r.zoom_bound ? double(int(*r.zoom_bound)) : std::nan(""));
     }
-    std::vector<std::pair<double, std::string>> marks;
-    for (const auto& span : report.phases) marks.push_back({span.start.seconds(), as::task::to_string(span.phase)});
-    cv::Mat zoom = chart("focal lengths chosen by the zoom planner", t, {{"left", fl}, {"right", fr}}, "px", marks);
-    cv::Mat decided = chart("what decided the zoom: 0 eq. (5), 1 w_c, 2 visibility floor, 3 texture limit, 4 reach", t,
-                            {{"bound", bound}}, "", marks);
-    cv::Mat uncertainty = chart("3-D position: filter sd and true error", t, {{"sd (filter)", sd}, {"error (truth)", error}},
-                                "mm", marks);
-    cv::Mat distance = chart("head-to-axis distance", t, {{"estimate", de}, {"truth", dt}}, "m", marks);
-    cv::Mat stacked;
-    cv::vconcat(std::vector<cv::Mat>{zoom, decided, uncertainty, distance}, stacked);
-    cv::imwrite(folder_ + "/zoom_uncertainty_distance.png", stacked);
+    // The charts over time: examples/python/plot_figures.py run frames.csv (matplotlib).
     cv::imwrite(folder_ + "/top_view.png", top_view(report));
   }
 

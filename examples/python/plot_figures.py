@@ -25,6 +25,7 @@ Needs Debian's python3-matplotlib and python3-numpy; not the activesense binding
 import argparse
 import csv
 import math
+import os
 import sys
 
 import matplotlib
@@ -121,15 +122,31 @@ def experiment_figure(rows, tuning_series=0):
     return figure, axes[0], axes[1]
 
 
+# What decided a frame's zoom (zoom::ZoomBound, frames.csv's zoom_bound; empty: not planned).
+ZOOM_BOUNDS = ("none", "classifier", "visibility", "texture", "reach")
+
+
 def run_figure(rows):
-    """The run from frames.csv rows: the figure and its three axes (zoom, uncertainty, distance)."""
+    """The run from frames.csv rows: the figure and its three axes (zoom, uncertainty, distance);
+    a fourth, what decided the zoom, when the rows have zoom_bound."""
     t = np.asarray([_number(r["t_s"]) for r in rows])
     phases = [r["phase"] for r in rows]
-    figure, (zoom_axis, sd_axis, distance_axis) = plt.subplots(3, 1, figsize=(10, 9), sharex=True)
+    with_bounds = "zoom_bound" in rows[0]
+    figure, axes = plt.subplots(4 if with_bounds else 3, 1, figsize=(10, 11 if with_bounds else 9), sharex=True,
+                                gridspec_kw={"height_ratios": [3, 3, 3, 1.4] if with_bounds else [3, 3, 3]})
+    zoom_axis, sd_axis, distance_axis = axes[:3]
     zoom_axis.plot(t, [_number(r["focal_left_px"]) for r in rows], label="left")
     zoom_axis.plot(t, [_number(r["focal_right_px"]) for r in rows], label="right")
     zoom_axis.set_ylabel("focal length (px)")
     zoom_axis.set_title("focal lengths chosen by the zoom planner")
+    if with_bounds:
+        bound_axis = axes[3]
+        codes = [ZOOM_BOUNDS.index(r["zoom_bound"]) if r["zoom_bound"] in ZOOM_BOUNDS else np.nan for r in rows]
+        bound_axis.plot(t, codes, ".", markersize=2, label="zoom bound")
+        bound_axis.set_yticks(range(len(ZOOM_BOUNDS)))
+        bound_axis.set_yticklabels(["eq. (5)", "w_c (16)", "visibility", "texture", "reach"], fontsize=7)
+        bound_axis.set_ylim(-0.5, len(ZOOM_BOUNDS) - 0.5)
+        bound_axis.set_title("what decided the zoom")
 
     sd = np.asarray([_number(r["sd_mm"]) for r in rows])
     error = np.asarray([_number(r["error_mm"]) for r in rows])
@@ -145,11 +162,11 @@ def run_figure(rows):
     distance_axis.plot(t, [_number(r["distance_est_m"]) for r in rows], label="estimated")
     distance_axis.plot(t, [_number(r["distance_true_m"]) for r in rows], label="true")
     distance_axis.set_ylabel("m")
-    distance_axis.set_xlabel("time (s)")
+    axes[-1].set_xlabel("time (s)")
     distance_axis.set_title("distance to the object")
 
     changes = [i for i in range(len(phases)) if i == 0 or phases[i] != phases[i - 1]]
-    for axis in (zoom_axis, sd_axis, distance_axis):
+    for axis in axes:
         for i in changes:
             axis.axvline(t[i], color="grey", linewidth=0.5, alpha=0.6)
         axis.grid(True, alpha=0.3)
@@ -270,7 +287,6 @@ def planning_figure(rows, figures):
 
 def study_figures(figures, rows, out):
     """Writes the study's figures into the folder `out` as PNG and PDF; returns their paths."""
-    import os
     os.makedirs(out, exist_ok=True)
     drawn = [("figure8", experiment_figure(rows, int(figures.get("tuning_series", 0)))[0]),
              ("arms", arms_figure(figures)[0]), ("losses", losses_figure(figures)[0]),
@@ -294,7 +310,8 @@ def main(argv=None):
                         help="experiments.csv, grip_experiment's JSON and experiments.csv, or frames.csv")
     parser.add_argument("files", nargs="+", help="grip_experiment's experiments.csv, its JSON and experiments.csv, "
                         "or grip_demo's frames.csv")
-    parser.add_argument("--out", required=True, help="the picture to write (.png, .pdf, .svg); for study a folder")
+    parser.add_argument("--out", required=True, help="the picture to write (.png or .pdf: both are written; .svg); "
+                        "for study a folder")
     args = parser.parse_args(argv)
     wanted = 2 if args.kind == "study" else 1
     if len(args.files) != wanted:
@@ -328,9 +345,16 @@ def main(argv=None):
             print("%s written" % path)
         return 0
     figure = (experiment_figure if experiment else run_figure)(rows)[0]
-    figure.savefig(args.out, dpi=110)
-    print("%s written" % args.out)
+    for path in both_formats(args.out):
+        figure.savefig(path, dpi=110)
+        print("%s written" % path)
     return 0
+
+
+def both_formats(out):
+    """A .png or .pdf picture in both formats (the same name); another (.svg) as it is."""
+    stem, extension = os.path.splitext(out)
+    return [stem + ".png", stem + ".pdf"] if extension.lower() in (".png", ".pdf") else [out]
 
 
 if __name__ == "__main__":

@@ -91,6 +91,8 @@ def test_it_writes_the_picture(tmp_path):
     out = tmp_path / "figure8.png"
     assert plot_figures.main(["experiment", str(path), "--out", str(out)]) == 0
     assert out.stat().st_size > 10000
+    assert (tmp_path / "figure8.pdf").read_bytes().startswith(b"%PDF")  # both formats
+    assert plot_figures.both_formats("a/run.svg") == ["a/run.svg"]
     figure, error_axis, _ = plot_figures.experiment_figure(plot_figures.read_rows(path))
     assert "5 runs" in figure._suptitle.get_text()
     assert len(error_axis.collections) == 1  # the planner's points drawn

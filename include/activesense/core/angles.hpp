@@ -2,7 +2,7 @@
 /// \file
 /// Angles in radians: wrapping, circular differences, and degree conversion for I/O.
 ///
-/// The API is in radians throughout (ARCHITECTURE.md, "Units"); degrees appear only at I/O
+/// The API is in radians throughout (docs/architecture.md, "Conventions": units); degrees appear only at I/O
 /// boundaries. The grip planner's poses and actions (eq. (6), (7), (13) of the paper) live on
 /// the circle, and their distances (eq. (14)) must be circular: circular_difference() is that
 /// distance with its sign. Non-finite input yields NaN (never a silently wrapped number).

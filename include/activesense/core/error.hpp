@@ -1,7 +1,7 @@
 #pragma once
 /// \file
 /// The library's exception types. Exceptions are for misuse at construction or configuration
-/// time only (ARCHITECTURE.md, "Errors, two tiers"); outcomes in the per-frame loop are status
+/// time only (docs/architecture.md, "Conventions": errors in two tiers); outcomes in the per-frame loop are status
 /// values.
 
 #include <cstddef>

@@ -1,6 +1,6 @@
 #pragma once
 /// \file
-/// Acquisition timestamps: signed 64-bit nanoseconds (ARCHITECTURE.md, "Frames"). Algorithms
+/// Acquisition timestamps: signed 64-bit nanoseconds (docs/architecture.md, "Conventions": frames). Algorithms
 /// never read a clock; stamps are inputs, and the filter's time step is the difference of two.
 
 #include <chrono>

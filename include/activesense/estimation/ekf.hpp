@@ -4,7 +4,7 @@
 /// Shalom and Fortmann, 1988): the belief N(x, P), a predict step with a process model (F, Q),
 /// and an update with a measurement of any dimension (z, h(x), H, R).
 ///
-/// Numerics (ARCHITECTURE.md): the covariance update is in Joseph form,
+/// Numerics: the covariance update is in Joseph form,
 /// P+ = (I - K H) P (I - K H)^T + K R K^T, followed by symmetrisation; the innovation
 /// covariance S = H P H^T + R is solved by Cholesky, never inverted. Per-frame outcomes are
 /// status values: an update can be accepted, gated out by a Mahalanobis (chi-square) gate,

@@ -1,6 +1,6 @@
 #pragma once
 /// \file
-/// The lifecycle every adapter shares (ARCHITECTURE.md, "Conventions"): unconfigured ->
+/// The lifecycle every adapter shares (docs/architecture.md, "Conventions"): unconfigured ->
 /// configure() -> inactive -> activate() -> active -> deactivate() -> inactive. Commands and
 /// reads of a device that is not active return DeviceStatus::not_active. Devices are
 /// non-copyable and non-movable: they own connections and are referred to by the task layer.

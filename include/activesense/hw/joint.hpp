@@ -1,7 +1,7 @@
 #pragma once
 /// \file
 /// One position-controlled rotary joint, the building block of heads put together from
-/// different devices (ARCHITECTURE.md, adapters): the paper's head (section 2.1, Fig. 1) has a
+/// different devices (docs/architecture.md, "Modules": the adapters): the paper's head (section 2.1, Fig. 1) has a
 /// tilt and two vergence joints, which on a lab's robot are often a pan-tilt unit's tilt axis
 /// and two servos.
 

@@ -1,6 +1,6 @@
 #pragma once
 /// \file
-/// When a device's reading should hold (ARCHITECTURE.md, "How data flows through one frame"):
+/// When a device's reading should hold (docs/architecture.md, "Data flow of one frame"):
 /// the newest the device has, or the one that held at a stamp, e.g. a frame's acquisition
 /// stamp, so that the head's joint angles and the lenses' intrinsics belong to the images they
 /// go with. Every reading call of the device interfaces (Head, Lens, Gripper, Base) takes one;

@@ -1,6 +1,6 @@
 #pragma once
 /// \file
-/// The outcome of a device call (ARCHITECTURE.md, "Errors, two tiers"): a timeout, a fault or a
+/// The outcome of a device call (docs/architecture.md, "Conventions": errors in two tiers): a timeout, a fault or a
 /// device in the wrong lifecycle state is a status the caller handles, never an exception.
 
 #include <string>

@@ -1,7 +1,7 @@
 #pragma once
 /// \file
 /// Two cameras, two zoom lenses and the head combined into one synchronised StereoFrame
-/// (ARCHITECTURE.md, "How data flows through one frame"): both images, one stamp, and the
+/// (docs/architecture.md, "Data flow of one frame"): both images, one stamp, and the
 /// joint angles and intrinsics that held when they were taken.
 
 #include <algorithm>

@@ -1,7 +1,7 @@
 #pragma once
 /// \file
 /// How the topic devices wait: each serves its own callback queue until what it waits for has
-/// arrived or a deadline passes (no spinner thread; ARCHITECTURE.md's timeouts on every
+/// arrived or a deadline passes (no spinner thread; a timeout on every
 /// blocking call).
 
 #include <algorithm>
