@@ -184,6 +184,9 @@ inline std::size_t train_classifier(as::classify::WaveletPoseClassifier& classif
 struct WorldOptions {
   double processing_s = as::sim::RobotParameters{}.processing_s;
   std::vector<std::string> object_names{"bottle"}, ideal_names, without_names;
+  /// A grip-training session whose target is lost starts again (the experimenter puts the
+  /// object back and selects it anew) up to this many times; 0: the session ends there.
+  int training_restarts = 10;
 
   /// Adds the options to `app`; the lifetime of *this must span app.parse().
   void add_to(CLI::App& app, bool several_objects = false) {
@@ -199,6 +202,11 @@ struct WorldOptions {
         app.add_option("--processing-s", processing_s, processing_help)->check(CLI::Range(0.0, 5.0));
     app.add_option("--ideal", ideal_names, IdealParts::help)->delimiter(',')->check(CLI::IsMember(IdealParts::names()));
     app.add_option("--without", without_names, Without::help)->delimiter(',')->check(CLI::IsMember(Without::names()));
+    app.add_option("--training-restarts", training_restarts,
+                   "a grip-training session whose target is lost starts again from the start, the object back on "
+                   "its stand and selected anew, up to this many times (0: it ends there)")
+        ->capture_default_str()
+        ->check(CLI::Range(0, 1000));
     app.callback([this, processing] {
       if (ideal().time && processing->count() > 0) {
         throw CLI::ValidationError("--processing-s", "cannot be given with --ideal time (lock-step: no processing time)");
@@ -245,59 +253,78 @@ inline as::task::GrippingTaskParameters task_parameters(const as::sim::WorldPara
 struct TrainingRun {
   std::vector<as::grip::GripStep<double>> trials;
   std::string stopped;  // empty: every trial was rated
+  int restarts = 0;     // how often the session started again after a lost target
 };
 
 // Section 3.1: the robot in front of the world's object classifies it, moves around it by a
 // random amount, and the judge (the rating oracle, one session's) rates the result; `trials`
-// times.
+// times. A trial that loses the target (or fails otherwise) is not rated; the session then
+// starts again, up to `restarts` times, as an experimenter would: the same robot from the same
+// start, the object back on its stand, the target selected anew, the judge the same, the
+// exploration from a seed of the attempt's. `stopped` says why the last attempt ended early.
 inline TrainingRun train_grip_trials(
     const as::sim::WorldParameters& world_parameters, const as::classify::PoseClassifier& classifier, int trials,
     std::uint64_t seed, bool verbose, bool trace = false, const as::sim::RatingOracleParameters& judge_parameters = {},
-    bool ideal_click = false, const Without& without = {}) {
+    bool ideal_click = false, const Without& without = {}, int restarts = 0) {
   as::sim::WorldParameters p = world_parameters;
   p.seed = seed;
   p.robot_start = {-1.5, 0.0, 0.0};
-  as::sim::SimRobot robot(p);
   auto parameters = task_parameters(p, without);
   parameters.phase_timeout_s = 120.0;
   std::mt19937_64 judge_rng(seed + 7);
   const as::sim::RatingOracle oracle(judge_parameters, judge_rng);
-  const as::task::GrippingTask* running = nullptr;
-  const as::task::Judge judge = [&](int) {
-    const int rating = oracle.rate(robot.world(), judge_rng);
-    if (verbose) {
-      const auto& r = running->report();
-      std::printf("  trial %2zu: classified pose %5.1f deg, moved for %6.1f deg: planned pose %5.1f, true %5.1f deg; "
-                  "rating %d (class %d)\n",
-                  r.training.size() + 1, as::core::rad_to_deg(r.classified_pose_rad),
-                  as::core::rad_to_deg(as::core::wrap_pi(r.planned_action_rad)),
-                  as::core::rad_to_deg(as::core::wrap_two_pi(r.classified_pose_rad + r.planned_action_rad)),
-                  as::core::rad_to_deg(robot.world().truth().gripper_pose_rad), rating, r.object_class);
-    }
-    return as::task::JudgeAnswer::rated(rating);
-  };
-  as::task::GrippingTask task(devices(robot), classifier, as::task::TrainingSession(trials, judge, seed),
-                              operator_selection(robot, parameters, ideal_click), parameters);
-  running = &task;
-  if (trace) {
-    task.on_frame = [&](const as::task::FrameRecord& r, const as::hw::StereoFrame&) {
-      const auto t = robot.world().truth();
-      // The estimated axis (tracked surface point plus the nominal radius) against the true one.
-      const Eigen::Vector3d axis = as::task::axis_behind(r.position, parameters.object_radius_m);
-      const Eigen::Vector3d e = 1000.0 * (axis - t.object_in_head);
-      std::printf("%6.2f %-12s %-8s d %.3f (true %.3f) fL %.0f fR %.0f axis err (%.0f,%.0f,%.0f) mm L(%.1f,%.1f)%d "
-                  "R(%.1f,%.1f)%d%s\n",
-                  r.stamp.seconds(), as::task::to_string(r.phase), as::task::to_string(r.target), r.distance_m,
-                  std::hypot(t.object_in_head.x(), t.object_in_head.y()), r.focal_left_px, r.focal_right_px, e.x(),
-                  e.y(), e.z(), r.image_position[0].x(), r.image_position[0].y(), int(r.tracking[0]),
-                  r.image_position[1].x(), r.image_position[1].y(), int(r.tracking[1]),
-                  r.relocated ? " relocated" : "");
+  TrainingRun run;
+  for (int attempt = 0; attempt <= restarts && int(run.trials.size()) < trials; ++attempt) {
+    // The same robot and world (the calibration errors and noise drawn from the seed); each
+    // attempt's exploration from a seed of its own.
+    as::sim::SimRobot robot(p);
+    const as::task::GrippingTask* running = nullptr;
+    const std::size_t before = run.trials.size();
+    const as::task::Judge judge = [&](int) {
+      const int rating = oracle.rate(robot.world(), judge_rng);
+      if (verbose) {
+        const auto& r = running->report();
+        std::printf("  trial %2zu: classified pose %5.1f deg, moved for %6.1f deg: planned pose %5.1f, true %5.1f deg; "
+                    "rating %d (class %d)\n",
+                    before + r.training.size() + 1, as::core::rad_to_deg(r.classified_pose_rad),
+                    as::core::rad_to_deg(as::core::wrap_pi(r.planned_action_rad)),
+                    as::core::rad_to_deg(as::core::wrap_two_pi(r.classified_pose_rad + r.planned_action_rad)),
+                    as::core::rad_to_deg(robot.world().truth().gripper_pose_rad), rating, r.object_class);
+      }
+      return as::task::JudgeAnswer::rated(rating);
     };
+    as::task::GrippingTask task(devices(robot), classifier,
+                                as::task::TrainingSession(trials - int(before), judge, seed + 104729 * std::uint64_t(attempt)),
+                                operator_selection(robot, parameters, ideal_click), parameters);
+    running = &task;
+    if (trace) {
+      task.on_frame = [&](const as::task::FrameRecord& r, const as::hw::StereoFrame&) {
+        const auto t = robot.world().truth();
+        // The estimated axis (tracked surface point plus the nominal radius) against the true one.
+        const Eigen::Vector3d axis = as::task::axis_behind(r.position, parameters.object_radius_m);
+        const Eigen::Vector3d e = 1000.0 * (axis - t.object_in_head);
+        std::printf("%6.2f %-12s %-8s d %.3f (true %.3f) fL %.0f fR %.0f axis err (%.0f,%.0f,%.0f) mm L(%.1f,%.1f)%d "
+                    "R(%.1f,%.1f)%d%s\n",
+                    r.stamp.seconds(), as::task::to_string(r.phase), as::task::to_string(r.target), r.distance_m,
+                    std::hypot(t.object_in_head.x(), t.object_in_head.y()), r.focal_left_px, r.focal_right_px, e.x(),
+                    e.y(), e.z(), r.image_position[0].x(), r.image_position[0].y(), int(r.tracking[0]),
+                    r.image_position[1].x(), r.image_position[1].y(), int(r.tracking[1]),
+                    r.relocated ? " relocated" : "");
+      };
+    }
+    const auto& report = task.run();
+    run.trials.insert(run.trials.end(), report.training.begin(), report.training.end());
+    run.stopped = report.success ? "" : report.failure_message();
+    run.restarts = attempt;
+    if (verbose && !report.success) {
+      std::printf("  training stopped early: %s%s\n", report.failure_message().c_str(),
+                  robot.world().truth().knocked_over ? " (the robot knocked the object off its stand)" : "");
+      if (attempt < restarts && int(run.trials.size()) < trials) {
+        std::printf("  the session starts again (%d of %d restarts)\n", attempt + 1, restarts);
+      }
+    }
   }
-  const auto& report = task.run();
-  if (verbose && !report.success) std::printf("  training stopped early: %s\n", report.failure_message().c_str());
-  if (verbose && robot.world().truth().knocked_over) std::printf("  the robot knocked the object off its stand\n");
-  return {report.training, report.success ? "" : report.failure_message()};
+  return run;
 }
 
 // The learner of train_grip_trials() on the world's object; throws std::runtime_error when no
@@ -306,9 +333,10 @@ inline as::grip::MonteCarloLearner<double> train_grip(const as::sim::WorldParame
                                                       const as::classify::PoseClassifier& classifier, int trials,
                                                       std::uint64_t seed, bool verbose, bool trace = false,
                                                       const as::sim::RatingOracleParameters& judge_parameters = {},
-                                                      bool ideal_click = false, const Without& without = {}) {
-  const TrainingRun run =
-      train_grip_trials(world_parameters, classifier, trials, seed, verbose, trace, judge_parameters, ideal_click, without);
+                                                      bool ideal_click = false, const Without& without = {},
+                                                      int restarts = 0) {
+  const TrainingRun run = train_grip_trials(world_parameters, classifier, trials, seed, verbose, trace, judge_parameters,
+                                            ideal_click, without, restarts);
   if (run.trials.empty()) throw std::runtime_error("grip training failed: " + run.stopped);
   return as::grip::learn_from_trials(run.trials);
 }
@@ -347,19 +375,20 @@ inline as::grip::MonteCarloLearner<double> train_grip_objects(
     const as::sim::WorldParameters& world_parameters, const std::vector<as::sim::ObjectParameters>& objects,
     const as::classify::PoseClassifier& classifier, int trials, std::uint64_t seed, int threads,
     const as::sim::RatingOracleParameters& judge_parameters = {}, bool ideal_click = false,
-    const Without& without = {}) {
+    const Without& without = {}, int restarts = 0) {
   std::vector<TrainingRun> sessions(objects.size());
   parallel_for(objects.size(), threads, [&](std::size_t k) {
     as::sim::WorldParameters p = world_parameters;
     p.object = objects[k];
     sessions[k] = train_grip_trials(p, classifier, trials, seed + 1000 * k, false, false, judge_parameters,
-                                    ideal_click, without);
+                                    ideal_click, without, restarts);
   });
   std::vector<as::grip::GripStep<double>> all;
   for (std::size_t k = 0; k < objects.size(); ++k) {
     const auto& session = sessions[k];
-    std::printf("grip training on the %s: %zu of %d trials rated%s%s\n", objects[k].name.c_str(),
-                session.trials.size(), trials, session.stopped.empty() ? "" : "; stopped: ", session.stopped.c_str());
+    std::printf("grip training on the %s: %zu of %d trials rated, %d restart%s%s%s\n", objects[k].name.c_str(),
+                session.trials.size(), trials, session.restarts, session.restarts == 1 ? "" : "s",
+                session.stopped.empty() ? "" : "; the last stopped: ", session.stopped.c_str());
     all.insert(all.end(), session.trials.begin(), session.trials.end());
   }
   if (all.empty()) throw std::runtime_error("grip training failed: no session rated a trial");
@@ -404,6 +433,7 @@ inline TrainingSettings training_settings(const as::sim::WorldParameters& world,
           {"exposure_s", as::core::yaml_number(world.render.exposure_s)},
           {"ideal", joined(options.ideal_names)},
           {"without", joined(options.without_names)},
+          {"training_restarts", std::to_string(options.training_restarts)},
           {"software_version", program::version_text()}};
 }
 

@@ -71,7 +71,7 @@ int run(int argc, char** argv) {
       [&](const as::classify::WaveletPoseClassifier& c) {
         std::printf("grip planner: training, %d trials rated by the oracle\n", trials);
         return demo::train_grip(world, c, trials, seed + 100, true, trace, ideal_parts.judge_parameters(),
-                                ideal_parts.click, without);
+                                ideal_parts.click, without, options.training_restarts);
       });
   const auto& classifier = trained.classifier;
   const auto& learner = trained.learner;

@@ -49,8 +49,6 @@
 
 #include <CLI/CLI.hpp>
 #include <opencv2/core/persistence.hpp>
-#include <opencv2/imgcodecs.hpp>
-#include <opencv2/imgproc.hpp>
 
 #include "experiment_outcome.hpp"
 #include "grip_common.hpp"
@@ -380,49 +378,6 @@ void write_world(cv::FileStorage& fs, const as::sim::WorldParameters& w,
   fs << "}";
 }
 
-// The paper's Fig. 8: distance estimation error and final grip position against the
-// ground-truth distance.
-cv::Mat figure8(const std::vector<Outcome>& outcomes) {
-  const int w = 900, h = 420, left = 80, right = 20, top = 40, bottom = 50;
-  cv::Mat image(h, w, CV_8UC3, cv::Scalar(255, 255, 255));
-  double d0 = 1e9, d1 = -1e9, v0 = 0.0, v1 = 100.0;
-  for (const auto& o : outcomes) {
-    if (!std::isfinite(o.true_distance_m)) continue;
-    d0 = std::min(d0, 1000 * o.true_distance_m), d1 = std::max(d1, 1000 * o.true_distance_m);
-    for (const double v : {1000 * (o.measured_distance_m - o.true_distance_m), o.grip_position_mm}) {
-      if (std::isfinite(v)) v0 = std::min(v0, v), v1 = std::max(v1, v);
-    }
-  }
-  if (!(d1 > d0)) d0 = 1500, d1 = 3500;
-  const auto px = [&](double d, double v) {
-    return cv::Point(int(left + (d - d0) / (d1 - d0) * (w - left - right)), int(h - bottom - (v - v0) / (v1 - v0) * (h - top - bottom)));
-  };
-  cv::rectangle(image, cv::Point(left, top), cv::Point(w - right, h - bottom), cv::Scalar(0, 0, 0));
-  cv::line(image, px(d0, 0.0), px(d1, 0.0), cv::Scalar(200, 200, 200));
-  cv::line(image, px(d0, 80.0), px(d1, 80.0), cv::Scalar(180, 230, 180));
-  cv::putText(image, "distance estimation error (blue) and final grip position (green, ideal 80 mm), mm",
-              {left, 25}, cv::FONT_HERSHEY_SIMPLEX, 0.5, cv::Scalar(0, 0, 0), 1, cv::LINE_AA);
-  char text[64];
-  for (const double v : {v0, 0.0, 80.0, v1}) {
-    std::snprintf(text, sizeof text, "%.0f", v);
-    cv::putText(image, text, {10, px(d0, v).y + 4}, cv::FONT_HERSHEY_SIMPLEX, 0.4, cv::Scalar(0, 0, 0), 1, cv::LINE_AA);
-  }
-  std::snprintf(text, sizeof text, "ground-truth distance (mm), %.0f .. %.0f", d0, d1);
-  cv::putText(image, text, {w / 2 - 120, h - 15}, cv::FONT_HERSHEY_SIMPLEX, 0.45, cv::Scalar(0, 0, 0), 1, cv::LINE_AA);
-  for (const auto& o : outcomes) {
-    if (!std::isfinite(o.true_distance_m)) continue;
-    const double d = 1000 * o.true_distance_m;
-    if (std::isfinite(o.measured_distance_m)) {
-      cv::circle(image, px(d, 1000 * (o.measured_distance_m - o.true_distance_m)), 4, cv::Scalar(200, 80, 20), cv::FILLED,
-                 cv::LINE_AA);
-    }
-    if (std::isfinite(o.grip_position_mm)) {
-      cv::circle(image, px(d, o.grip_position_mm), 4, cv::Scalar(40, 160, 40), cv::FILLED, cv::LINE_AA);
-    }
-  }
-  return image;
-}
-
 void write_count(cv::FileStorage& fs, const std::string& key, int count, int of) {
   fs << key << "[" << count << of << "]";
 }
@@ -482,6 +437,7 @@ struct StudySettings {
             {"processing_s", as::core::yaml_number(options.processing_s)},
             {"ideal", joined(options.ideal_names)},
             {"without", joined(options.without_names)},
+            {"training_restarts", std::to_string(options.training_restarts)},
             {"shard", std::to_string(shard) + "/" + std::to_string(shards)},
             {"software_version", program::version_text()}};
   }
@@ -550,6 +506,7 @@ struct StudySettings {
     if (processing.empty() || *end != '\0' || !(st.options.processing_s >= 0.0 && st.options.processing_s <= 5.0)) {
       throw as::core::ParseError(file, 0, "'processing_s' must be a number in [0, 5], got '" + processing + "'");
     }
+    st.options.training_restarts = int(integer("training_restarts", 0, 1000));
     const std::string shard = text("shard");
     char rest = 0;
     if (std::sscanf(shard.c_str(), "%d/%d%c", &st.shard, &st.shards, &rest) != 2 || st.shards < 1 || st.shard < 1 ||
@@ -752,7 +709,7 @@ int run(int argc, char** argv) {
   app.add_option("--models", models, "folder to load the trained models from, or to save them to");
   app.add_option("--json", json, "write the figures as JSON");
   CLI::Option* out_option =
-      app.add_option("--out", out, "folder for experiments.csv and figure8.png (a shard's: also study.yml, times.yml)");
+      app.add_option("--out", out, "folder for experiments.csv and planning.csv (a shard's: also study.yml, times.yml); plot_figures.py draws them");
   CLI::Option* shard_option =
       app.add_option("--shard", shard, "run part I of N of the runs (every N-th (series, run) from the I-th); needs --out")
           ->check(ShardValidator())
@@ -814,7 +771,7 @@ int run(int argc, char** argv) {
       [&](as::classify::WaveletPoseClassifier& c) { demo::train_classifier(c, world, parameters, without); },
       [&](const as::classify::WaveletPoseClassifier& c) {
         return demo::train_grip_objects(world, objects, c, st.trials, st.seed + 100, threads, ideal.judge_parameters(),
-                                        ideal.click, without);
+                                        ideal.click, without, st.options.training_restarts);
       });
   const auto& learner = trained.learner;
   const auto policy = learner.policy();
@@ -859,7 +816,8 @@ int run(int argc, char** argv) {
     demo::parallel_for(per_session.size(), threads, [&](std::size_t k) {
       const std::uint64_t session_seed = mix(st.seed * 1000 + 500 + k);
       const auto session = demo::train_grip_objects(world, objects, trained.classifier, st.trials, session_seed, 1,
-                                                    ideal.judge_parameters(), ideal.click, without);
+                                                    ideal.judge_parameters(), ideal.click, without,
+                                                    st.options.training_restarts);
       per_session[k] = plan_grid(int(k), session.policy(), objects);
     });
     for (const auto& rows : per_session) planning.insert(planning.end(), rows.begin(), rows.end());
@@ -936,7 +894,7 @@ void json_nulls(const std::string& file) {
 }
 
 // The figures of `all` (every run of the study `st`, or of its shard), printed beside the
-// paper's, as JSON (`json`) and as experiments.csv and figure8.png in `out`.
+// paper's, as JSON (`json`) and as experiments.csv (and planning.csv) in `out`.
 int report(const std::vector<Outcome>& all, const std::vector<study::PlanningRow>& planning_rows,
            const StudySettings& st, int threads, double training_s, double wall_s, const std::string& json,
            const std::string& out) {
@@ -1472,8 +1430,9 @@ int report(const std::vector<Outcome>& all, const std::vector<study::PlanningRow
       std::ofstream planning_csv(out + "/planning.csv");
       study::write_planning(planning_csv, planning_rows, object_names);
     }
-    cv::imwrite(out + "/figure8.png", figure8(headline));
-    std::printf("experiments.csv and figure8.png written to %s\n", out.c_str());
+    std::printf("experiments.csv written to %s; the figures: /usr/bin/python3 examples/python/plot_figures.py "
+                "experiment %s/experiments.csv --out figure8.png (study FIGURES.json %s/experiments.csv --out DIR "
+                "with --json)\n", out.c_str(), out.c_str(), out.c_str());
   }
   return 0;
 }

@@ -54,7 +54,7 @@ int run(int argc, char** argv) {
     demo::train_classifier(trained.classifier, world, demo::task_parameters(world, without), without);
   }
   trained.learner = demo::train_grip(world, trained.classifier, trials, seed + 100, true, trace,
-                                     ideal.judge_parameters(), ideal.click, without);
+                                     ideal.judge_parameters(), ideal.click, without, options.training_restarts);
   const auto& learner = trained.learner;
   if (const auto folder = std::filesystem::path(out).parent_path(); !folder.empty()) std::filesystem::create_directories(folder);
   as::grip::save_learner(learner, out);
