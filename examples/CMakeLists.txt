@@ -111,6 +111,14 @@ if(ACTIVESENSE_BUILD_TESTS AND TARGET train_grip)
                                    ARGS --processing-s 0.1 --ideal head,time MATCH "cannot be given with --ideal time")
   activesense_add_exit_status_test("train_grip with an unknown --without part ends with 2" train_grip 2
                                    ARGS --without nothing)
+  # A session whose target is lost in trial 8 (seed 2, 0.16 s processing) starts again and rates
+  # its 10 trials, numbered on; without restarts it ends with 7 (saved) and exit status 1.
+  activesense_add_exit_status_test("train_grip restarts a session whose target is lost and rates every trial" train_grip 0
+                                   ARGS --seed 2 --trials 10 --processing-s 0.16 --out restarted.txt
+                                   MATCH "trial  7:[^\n]*\n  training stopped early: target lost in circle\n  the session starts again \\(1 of 10 restarts\\)\n  trial  8:.*10 rated trials saved")
+  activesense_add_exit_status_test("train_grip --training-restarts 0 ends the session at its lost target, with 1" train_grip 1
+                                   ARGS --seed 2 --trials 10 --processing-s 0.16 --training-restarts 0 --out ended.txt
+                                   MATCH "stopped early: target lost in circle\ntrain_grip: 7 rated trials saved")
 endif()
 if(ACTIVESENSE_BUILD_TESTS AND TARGET grip_experiment)
   activesense_add_exit_status_test("grip_experiment with --ideal time and --processing-s ends with 2" grip_experiment 2

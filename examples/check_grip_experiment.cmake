@@ -201,4 +201,29 @@ execute_process(COMMAND ${PROGRAM} --merge ${OUT}/slurm/shard_1 ${OUT}/slurm/sha
 if(NOT result EQUAL 1 OR NOT output MATCHES "shard's folder")
   message(FATAL_ERROR "--merge into a shard's folder: exit ${result}:\n${output}")
 endif()
+# Shards written before the training restarts (their study.yml without training_restarts) merge
+# as shards run without them; one such shard beside a new one is refused (other settings).
+foreach(shard 1 2)
+  file(REMOVE_RECURSE ${OUT}/old_shard_${shard})
+  file(COPY ${OUT}/slurm/shard_${shard}/ DESTINATION ${OUT}/old_shard_${shard})
+  file(STRINGS ${OUT}/old_shard_${shard}/study.yml lines)
+  list(FILTER lines EXCLUDE REGEX "^training_restarts:")
+  list(JOIN lines "\n" text)
+  file(WRITE ${OUT}/old_shard_${shard}/study.yml "${text}\n")
+endforeach()
+execute_process(COMMAND ${PROGRAM} --merge ${OUT}/old_shard_1 ${OUT}/old_shard_2 --out ${OUT}/old_merged
+                RESULT_VARIABLE result OUTPUT_VARIABLE output ERROR_VARIABLE output)
+if(NOT result EQUAL 0)
+  message(FATAL_ERROR "--merge of shards without training_restarts: exit ${result}:\n${output}")
+endif()
+execute_process(COMMAND ${CMAKE_COMMAND} -E compare_files ${OUT}/experiments.csv ${OUT}/old_merged/experiments.csv
+                RESULT_VARIABLE differ)
+if(differ)
+  message(FATAL_ERROR "the merge of the old shards' folders differs from the unsharded run's experiments.csv")
+endif()
+execute_process(COMMAND ${PROGRAM} --merge ${OUT}/old_shard_1 ${OUT}/slurm/shard_2 --json ${OUT}/bad.json
+                RESULT_VARIABLE result OUTPUT_VARIABLE output ERROR_VARIABLE output)
+if(NOT result EQUAL 1 OR NOT output MATCHES "another study")
+  message(FATAL_ERROR "--merge of an old and a new shard: exit ${result}:\n${output}")
+endif()
 message(STATUS "grip_experiment: two shards (scripts/slurm_experiment) merged into the unsharded run's figures and experiments.csv")

@@ -184,8 +184,9 @@ inline std::size_t train_classifier(as::classify::WaveletPoseClassifier& classif
 struct WorldOptions {
   double processing_s = as::sim::RobotParameters{}.processing_s;
   std::vector<std::string> object_names{"bottle"}, ideal_names, without_names;
-  /// A grip-training session whose target is lost starts again (the experimenter puts the
-  /// object back and selects it anew) up to this many times; 0: the session ends there.
+  /// A grip-training session whose trial fails (the target lost, the object knocked over, a
+  /// phase timed out) starts again (the experimenter puts the object back and selects it anew)
+  /// up to this many times; 0: the session ends there.
   int training_restarts = 10;
 
   /// Adds the options to `app`; the lifetime of *this must span app.parse().
@@ -203,8 +204,9 @@ struct WorldOptions {
     app.add_option("--ideal", ideal_names, IdealParts::help)->delimiter(',')->check(CLI::IsMember(IdealParts::names()));
     app.add_option("--without", without_names, Without::help)->delimiter(',')->check(CLI::IsMember(Without::names()));
     app.add_option("--training-restarts", training_restarts,
-                   "a grip-training session whose target is lost starts again from the start, the object back on "
-                   "its stand and selected anew, up to this many times (0: it ends there)")
+                   "a grip-training session whose trial fails (the target lost, the object knocked over, a phase "
+                   "timed out) starts again from the start, the object back on its stand and selected anew, up to "
+                   "this many times (0: it ends there)")
         ->capture_default_str()
         ->check(CLI::Range(0, 1000));
     app.callback([this, processing] {
@@ -258,8 +260,9 @@ struct TrainingRun {
 
 // Section 3.1: the robot in front of the world's object classifies it, moves around it by a
 // random amount, and the judge (the rating oracle, one session's) rates the result; `trials`
-// times. A trial that loses the target (or fails otherwise) is not rated; the session then
-// starts again, up to `restarts` times, as an experimenter would: the same robot from the same
+// times. A trial that loses the target (or fails otherwise: the circle timed out, the object
+// knocked over) is not rated; the session then starts again, up to `restarts` times (not after a
+// failure before the first random movement, which would repeat), as an experimenter would: the same robot from the same
 // start, the object back on its stand, the target selected anew, the judge the same, the
 // exploration from a seed of the attempt's. `stopped` says why the last attempt ended early.
 inline TrainingRun train_grip_trials(
@@ -316,13 +319,18 @@ inline TrainingRun train_grip_trials(
     run.trials.insert(run.trials.end(), report.training.begin(), report.training.end());
     run.stopped = report.success ? "" : report.failure_message();
     run.restarts = attempt;
+    // An attempt that failed before its first random movement fails the same way again (the
+    // world and the selection are the attempt's before): no restart helps.
+    const bool explored = std::any_of(report.phases.begin(), report.phases.end(),
+                                      [](const as::task::PhaseSpan& span) { return span.phase == as::task::Phase::explore; });
     if (verbose && !report.success) {
       std::printf("  training stopped early: %s%s\n", report.failure_message().c_str(),
                   robot.world().truth().knocked_over ? " (the robot knocked the object off its stand)" : "");
-      if (attempt < restarts && int(run.trials.size()) < trials) {
+      if (explored && attempt < restarts && int(run.trials.size()) < trials) {
         std::printf("  the session starts again (%d of %d restarts)\n", attempt + 1, restarts);
       }
     }
+    if (!explored) break;
   }
   return run;
 }

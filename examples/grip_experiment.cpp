@@ -506,7 +506,8 @@ struct StudySettings {
     if (processing.empty() || *end != '\0' || !(st.options.processing_s >= 0.0 && st.options.processing_s <= 5.0)) {
       throw as::core::ParseError(file, 0, "'processing_s' must be a number in [0, 5], got '" + processing + "'");
     }
-    st.options.training_restarts = int(integer("training_restarts", 0, 1000));
+    // Shards written before the restarts (2026-12-24) ran without them.
+    st.options.training_restarts = map.count("training_restarts") ? int(integer("training_restarts", 0, 1000)) : 0;
     const std::string shard = text("shard");
     char rest = 0;
     if (std::sscanf(shard.c_str(), "%d/%d%c", &st.shard, &st.shards, &rest) != 2 || st.shards < 1 || st.shard < 1 ||
@@ -1431,8 +1432,8 @@ int report(const std::vector<Outcome>& all, const std::vector<study::PlanningRow
       study::write_planning(planning_csv, planning_rows, object_names);
     }
     std::printf("experiments.csv written to %s; the figures: /usr/bin/python3 examples/python/plot_figures.py "
-                "experiment %s/experiments.csv --out figure8.png (study FIGURES.json %s/experiments.csv --out DIR "
-                "with --json)\n", out.c_str(), out.c_str(), out.c_str());
+                "experiment %s/experiments.csv --out %s/figure8.png (with --json: study FIGURES.json "
+                "%s/experiments.csv --out DIR)\n", out.c_str(), out.c_str(), out.c_str(), out.c_str());
   }
   return 0;
 }

@@ -208,9 +208,16 @@ if(TARGET activesense_ros)
   # The ROS adapters: conversions, bags, the head's URDF (read by liburdf) and the markers
   # without a master; the topic devices and the whole sim.launch graph on a rosmaster the tests
   # start on a free loopback port.
-  find_package(urdf REQUIRED CONFIG)
-  activesense_add_test_module(ros ros/test_conversions.cpp ros/test_bag.cpp ros/test_head_description.cpp
-                              ros/test_markers.cpp ros/test_topic_devices.cpp ros/test_launch.cpp)
+  # The URDF's test needs ROS's parser (liburdf-dev, scripts/setup installs it).
+  find_package(urdf QUIET CONFIG)
+  set(_ros_test_sources ros/test_conversions.cpp ros/test_bag.cpp ros/test_markers.cpp ros/test_topic_devices.cpp
+      ros/test_launch.cpp)
+  if(urdf_FOUND)
+    list(APPEND _ros_test_sources ros/test_head_description.cpp)
+  else()
+    message(STATUS "ActiveSense: liburdf not found, the head URDF's parser test not built")
+  endif()
+  activesense_add_test_module(ros ${_ros_test_sources})
   target_link_libraries(test_ros PRIVATE activesense_ros activesense_sim ${urdf_LIBRARIES})
   target_include_directories(test_ros SYSTEM PRIVATE ${urdf_INCLUDE_DIRS})
   target_compile_definitions(test_ros PRIVATE ACTIVESENSE_ROS_PACKAGE_DIR="${ACTIVESENSE_ROS_PACKAGE_DIR}")
@@ -220,14 +227,17 @@ if(TARGET activesense_ros)
   # parameter file loaded); --version, a usage error and a malformed file exit 0, 2 and 1.
   find_program(ACTIVESENSE_CHECK_URDF check_urdf)
   find_program(ACTIVESENSE_ROSLAUNCH roslaunch)
-  add_test(NAME "ros: the head's URDF passes check_urdf, the launch files resolve, exit statuses"
-           COMMAND ${CMAKE_COMMAND} -DPROGRAM=$<TARGET_FILE:activesense_head_description>
-                   -DCHECK_URDF=${ACTIVESENSE_CHECK_URDF} -DROSLAUNCH=${ACTIVESENSE_ROSLAUNCH}
-                   -DPACKAGE_DIR=${ACTIVESENSE_ROS_PACKAGE_DIR} -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/head_urdf
-                   -DPYTHON=/usr/bin/python3
-                   -P ${CMAKE_CURRENT_SOURCE_DIR}/ros/check_head_description.cmake)
-  set_tests_properties("ros: the head's URDF passes check_urdf, the launch files resolve, exit statuses"
-                       PROPERTIES LABELS ros)
+  find_package(Python3 COMPONENTS Interpreter)
+  if(ACTIVESENSE_CHECK_URDF AND ACTIVESENSE_ROSLAUNCH AND Python3_Interpreter_FOUND)
+    add_test(NAME "ros: the head's URDF passes check_urdf, the launch files resolve, exit statuses"
+             COMMAND ${CMAKE_COMMAND} -DPROGRAM=$<TARGET_FILE:activesense_head_description>
+                     -DCHECK_URDF=${ACTIVESENSE_CHECK_URDF} -DROSLAUNCH=${ACTIVESENSE_ROSLAUNCH}
+                     -DPACKAGE_DIR=${ACTIVESENSE_ROS_PACKAGE_DIR} -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/head_urdf
+                     -DPYTHON=${Python3_EXECUTABLE}
+                     -P ${CMAKE_CURRENT_SOURCE_DIR}/ros/check_head_description.cmake)
+  else()
+    message(STATUS "ActiveSense: check_urdf (liburdfdom-tools), roslaunch or python3 not found, the URDF program's test not registered")
+  endif()
   if(ACTIVESENSE_DATA_DIR AND EXISTS "${ACTIVESENSE_DATA_DIR}/rosbag-fiducials")
     activesense_add_test_module(ros_data ros/data_bags.cpp)
     target_link_libraries(test_ros_data PRIVATE activesense_ros)

@@ -190,6 +190,16 @@ TEST_CASE("hw: a pair older than a device's readings is dropped for the next one
     CHECK(r.left.grabs == 3);
     CHECK(r.right.grabs == 3);
   }
+  // A stale pair, then the camera times out: too_old (why there is no frame), not timeout.
+  {
+    Rig r;
+    r.head.kept_from = as::core::Stamp(40'000'000);
+    r.left.script = {{DeviceStatus::ok, 0}, {DeviceStatus::timeout, 0}};
+    r.right.script = {{DeviceStatus::ok, 0}, {DeviceStatus::ok, 40'000'000}};
+    as::hw::StereoFrame frame;
+    CHECK(r.rig.grab(frame, 100ms) == DeviceStatus::too_old);
+    CHECK(frame.left.empty());
+  }
   // Every pair too old (a camera stuck on a stale frame): too_old once the timeout has passed,
   // the frame left as it was.
   ScriptedCamera right;

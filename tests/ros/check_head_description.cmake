@@ -41,7 +41,7 @@ require_in("${out}" "<origin xyz=\"0 0.1 0\"")
 # Exit statuses: 0 --version, 2 a usage error, 1 a file that cannot be used (named).
 run(0 "${PROGRAM}" --version)
 require_in("${out}" "ActiveSense ")
-run(2 "${PROGRAM}" --baseline-m -1)
+run(2 "${PROGRAM}" --baseline-m 20)  # beyond its range (10 m)
 run(2 "${PROGRAM}" --no-such-option)
 file(WRITE "${WORK_DIR}/broken.yaml" "head_baseline_m: [0.3\n")
 run(1 "${PROGRAM}" --parameters "${WORK_DIR}/broken.yaml")

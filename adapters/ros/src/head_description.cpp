@@ -44,8 +44,9 @@ std::string origin(const Isometry& pose) {
     roll = std::atan2(-r(1, 2), r(1, 1));
   }
   const Eigen::Vector3d t = pose.translation();
-  return "<origin xyz=\"" + number(t.x()) + " " + number(t.y()) + " " + number(t.z()) + "\" rpy=\"" + number(roll) +
-         " " + number(pitch) + " " + number(yaw) + "\"/>";
+  // + 0.0: no "-0" in the file.
+  return "<origin xyz=\"" + number(t.x() + 0.0) + " " + number(t.y() + 0.0) + " " + number(t.z() + 0.0) + "\" rpy=\"" +
+         number(roll + 0.0) + " " + number(pitch + 0.0) + " " + number(yaw + 0.0) + "\"/>";
 }
 
 Isometry translation(double x, double y, double z) {

@@ -49,17 +49,23 @@ class StereoRig {
   /// that lags is grabbed again (its older frame dropped) until the pair agrees or the timeout
   /// (timeout). A pair older than a device keeps readings for (too_old: a frame queued before
   /// the joint states began, a task far behind its topics) is dropped and the next one grabbed,
-  /// until the timeout, when too_old reaches the caller; not_yet and the devices' failures reach
-  /// it as they are.
+  /// until the timeout, when too_old reaches the caller (also when the last grab timed out); not_yet
+  /// and the devices' failures reach it as they are.
   DeviceStatus grab(StereoFrame& frame, std::chrono::nanoseconds timeout) {
     const auto deadline = std::chrono::steady_clock::now() + timeout;
     const auto remaining = [&] {
       return std::max(std::chrono::nanoseconds(0), std::chrono::duration_cast<std::chrono::nanoseconds>(
                                                        deadline - std::chrono::steady_clock::now()));
     };
+    bool stale = false;  // a pair was dropped as too old
     for (;;) {
       const DeviceStatus status = grab_once(frame, remaining);
-      if (status != DeviceStatus::too_old || remaining() == std::chrono::nanoseconds(0)) return status;
+      if (status == DeviceStatus::too_old) {
+        stale = true;
+        if (remaining() > std::chrono::nanoseconds(0)) continue;
+      }
+      // The deadline passed while the pairs were too old: that, not the camera's timeout.
+      return stale && status == DeviceStatus::timeout ? DeviceStatus::too_old : status;
     }
   }
 
