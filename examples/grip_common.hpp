@@ -255,16 +255,17 @@ inline as::task::GrippingTaskParameters task_parameters(const as::sim::WorldPara
 struct TrainingRun {
   std::vector<as::grip::GripStep<double>> trials;
   std::string stopped;  // empty: every trial was rated
-  int restarts = 0;     // how often the session started again after a lost target
+  int restarts = 0;     // how often the session started again after a failed trial
 };
 
 // Section 3.1: the robot in front of the world's object classifies it, moves around it by a
 // random amount, and the judge (the rating oracle, one session's) rates the result; `trials`
 // times. A trial that loses the target (or fails otherwise: the circle timed out, the object
-// knocked over) is not rated; the session then starts again, up to `restarts` times (not after a
-// failure before the first random movement, which would repeat), as an experimenter would: the same robot from the same
-// start, the object back on its stand, the target selected anew, the judge the same, the
-// exploration from a seed of the attempt's. `stopped` says why the last attempt ended early.
+// knocked over) is not rated; the session then starts again, up to `restarts` times, as an
+// experimenter would: the same robot from the same start, the object back on its stand, the
+// target selected anew, the judge the same, the exploration from a seed of the attempt's. Not
+// after a failure before the first random movement, which the same world would repeat.
+// `stopped` says why the last attempt ended early.
 inline TrainingRun train_grip_trials(
     const as::sim::WorldParameters& world_parameters, const as::classify::PoseClassifier& classifier, int trials,
     std::uint64_t seed, bool verbose, bool trace = false, const as::sim::RatingOracleParameters& judge_parameters = {},

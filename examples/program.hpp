@@ -19,10 +19,7 @@ inline constexpr int run_failed = 1;
 inline constexpr int usage_error = 2;
 
 /// "ActiveSense 0.1.0".
-inline std::string version_text() {
-  const auto& v = activesense::version;
-  return "ActiveSense " + std::to_string(v.major) + "." + std::to_string(v.minor) + "." + std::to_string(v.patch);
-}
+inline std::string version_text() { return "ActiveSense " + activesense::version_string(); }
 
 /// Adds `--version` and parses the command line: the status to end with (CLI11's message
 /// printed) when the program should not go on, nothing otherwise.

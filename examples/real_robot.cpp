@@ -22,7 +22,8 @@ int main(int argc, char** argv) {
   ros::init(argc, argv, "real_robot");  // the base's driver speaks ROS
   cv::Rect2d region;
   if (argc != 7 || std::sscanf(argv[6], "%lf,%lf,%lf,%lf", &region.x, &region.y, &region.width, &region.height) != 4) {
-    std::fprintf(stderr, "usage: real_robot HEAD.yml LEFT_LENS.yml RIGHT_LENS.yml CLASSIFIER.yml SAMPLES.txt X,Y,W,H\n");
+    std::fprintf(stderr,
+                 "usage: real_robot HEAD.yml LEFT_LENS.yml RIGHT_LENS.yml CLASSIFIER.yml SAMPLES.txt X,Y,W,H\n");
     return 2;
   }
   try {

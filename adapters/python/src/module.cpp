@@ -22,8 +22,7 @@ py::module_ submodule(py::module_& parent, const char* name, const char* doc) {
 PYBIND11_MODULE(_activesense, m) {
   namespace ap = activesense::python;
   m.doc() = "ActiveSense: active vision for mobile robots (the compiled part of the package activesense)";
-  m.attr("__version__") = std::to_string(activesense::version.major) + "." + std::to_string(activesense::version.minor) +
-                           "." + std::to_string(activesense::version.patch);
+  m.attr("__version__") = activesense::version_string();
   auto core = submodule(m, "core", "The library's exception types and angle helpers (activesense::core).");
   ap::bind_core(core);
   auto geometry = submodule(m, "geometry",

@@ -1,8 +1,9 @@
 // activesense_head_description: prints the stereo head's URDF (head_description.hpp) for
 // robot_description, from the same figures activesense_node reads: its parameter file, and
-// options that override it. In a launch file:
+// options that override it. In a launch file (rosrun finds the program in the build tree's
+// package folder and in an installed lib/activesense alike; $(find) names only share/):
 //   <param name="robot_description"
-//          command="$(find activesense)/activesense_head_description --parameters $(arg parameters)"/>
+//          command="rosrun activesense activesense_head_description --parameters $(arg parameters)"/>
 // Exit status: 0 done, 1 a file that cannot be read or a head that cannot be described, 2 a
 // usage error (as the programs of examples/).
 
@@ -50,9 +51,7 @@ void read_parameters(const std::string& file, HeadFigures& figures) {
 
 int main(int argc, char** argv) {
   CLI::App app{"Prints the ActiveSense stereo head's URDF (robot_description)."};
-  const auto& v = as::version;
-  app.set_version_flag("--version", "ActiveSense " + std::to_string(v.major) + "." + std::to_string(v.minor) + "." +
-                                        std::to_string(v.patch));
+  app.set_version_flag("--version", "ActiveSense " + as::version_string());
   std::string parameters, output, prefix;
   std::optional<double> baseline, tilt_min, tilt_max, vergence_min, vergence_max;
   double speed_deg_s = 90.0;
