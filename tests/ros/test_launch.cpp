@@ -78,6 +78,9 @@ TEST_CASE("ros launch: sim.launch runs the task, its estimate converges on the s
       });
   auto phase_subscriber =
       node.subscribe<std_msgs::String>("/activesense_node/phase", 10, [&](const std_msgs::StringConstPtr& m) { phase = m->data; });
+  std::string report;
+  auto report_subscriber = node.subscribe<std_msgs::String>(
+      "/activesense_node/report", 1, [&](const std_msgs::StringConstPtr& m) { report = m->data; });
   sensor_msgs::JointState joints;
   auto joint_subscriber = node.subscribe<sensor_msgs::JointState>(
       "/joint_states", 10, [&](const sensor_msgs::JointStateConstPtr& m) { joints = *m; });
@@ -96,8 +99,10 @@ TEST_CASE("ros launch: sim.launch runs the task, its estimate converges on the s
   // cores. (With two busy loops beside it on the 2 cores, the run passed 4 of 4 at 25 and at 10;
   // before the readings were aligned with the frames' stamps it lost the target at both.)
   const fs::path bag_file = graph.home() / "run.bag";
+  const fs::path launch_output = graph.home() / "sim_launch_run.txt";
   as::test::ChildProcess launch({"roslaunch", "activesense", "sim.launch", "models:=" + models.string(),
-                                 "autostart:=run", "rate_hz:=10", "record_bag:=" + bag_file.string()});
+                                 "autostart:=run", "rate_hz:=10", "record_bag:=" + bag_file.string()},
+                                launch_output);
   // 75 estimates (3 s of the run) matched with the truth of the same frame.
   std::vector<double> errors;
   const bool converged = as::test::wait_until(
@@ -114,7 +119,9 @@ TEST_CASE("ros launch: sim.launch runs the task, its estimate converges on the s
         return errors.size() >= 75 || !launch.running() || phase == "failed";
       },
       std::chrono::seconds(240));
-  INFO("phase " << phase << ", " << errors.size() << " estimates matched");
+  INFO("phase " << phase << " (report: " << report << "), " << errors.size() << " estimates matched, roslaunch "
+                 << (launch.running() ? "running" : "ended") << "; the end of its output:\n"
+                 << as::test::tail(launch_output, 40));
   REQUIRE(converged);
   REQUIRE(errors.size() >= 75);
   // The first estimate triangulates the operator's selection; after 3 s of tracking while the
@@ -205,8 +212,10 @@ TEST_CASE("ros launch: a training session waits for ratings that come seconds af
       [&](const geometry_msgs::PoseWithCovarianceStampedConstPtr&) { ++estimates; });
   auto rating = node.advertise<std_msgs::Int32>("/activesense_node/rate_trial", 1);
 
+  const fs::path launch_output = graph.home() / "sim_launch_training.txt";
   as::test::ChildProcess launch({"roslaunch", "activesense", "sim.launch", "models:=" + models.string(),
-                                 "autostart:=training", "training_trials:=2", "rate_hz:=10"});
+                                 "autostart:=training", "training_trials:=2", "rate_hz:=10"},
+                                launch_output);
   // Each time the node asks (the rate phase), a person takes 4 s of wall time (40 frames at
   // 10 Hz) before rating; meanwhile the node keeps stepping and publishing its estimate.
   int rated = 0;
@@ -234,7 +243,8 @@ TEST_CASE("ros launch: a training session waits for ratings that come seconds af
     std::string all;
     for (const auto& p : phases) all += p + " ";
     return all;
-  }() << "; report: " << report);
+  }() << "; report: " << report << "; the end of roslaunch's output:\n"
+          << as::test::tail(launch_output, 40));
   REQUIRE(finished);
   CHECK(rated == 2);
   CHECK(report.rfind("success", 0) == 0);

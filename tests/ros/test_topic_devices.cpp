@@ -4,6 +4,9 @@
 // give statuses, not crashes.
 #include <catch2/catch.hpp>
 
+#include <atomic>
+#include <thread>
+
 #include <geometry_msgs/Twist.h>
 #include <nav_msgs/Odometry.h>
 #include <opencv2/imgcodecs.hpp>
@@ -16,6 +19,7 @@
 #include "activesense/core/error.hpp"
 #include "activesense/ros/conversions.hpp"
 #include "activesense/ros/robot_topics.hpp"
+#include "activesense/ros/topic_robot.hpp"
 #include "activesense/task/base_controllers.hpp"
 #include "support/device_contract.hpp"
 #include "support/ros_graph.hpp"
@@ -587,4 +591,46 @@ TEST_CASE("ros devices: the topic devices keep the reading contract, interpolati
     TopicBaseFixture fixture;
     as::test::check_reading_contract(fixture);
   }
+}
+
+TEST_CASE("ros devices: a robot whose drivers are silent does not deliver, naming the device, until they publish") {
+  as::test::RosGraph::instance();
+  ros::NodeHandle node(unique("robot"));
+  const auto lens = as::geometry::ZoomLensModel<double>::parametric({}, 10.0);
+  as::ros::TopicRobot robot(node, as::ros::TopicRobotConfiguration(lens, lens));
+  std::string failure;
+  auto start = std::chrono::steady_clock::now();
+  CHECK(robot.wait_until_delivering(300ms, failure) == DeviceStatus::timeout);
+  CHECK(failure == "camera");
+  CHECK(std::chrono::steady_clock::now() - start >= 300ms);
+  CHECK(std::chrono::steady_clock::now() - start < 3s);
+
+  // The drivers come up: images and joint states every 20 ms (odometry only once asked).
+  const as::ros::RobotTopics topics;
+  auto left = node.advertise<sensor_msgs::Image>(topics.left_camera.image, 5);
+  auto right = node.advertise<sensor_msgs::Image>(topics.right_camera.image, 5);
+  auto joints = node.advertise<sensor_msgs::JointState>(topics.joint_states, 5);
+  auto odom = node.advertise<nav_msgs::Odometry>(topics.base.odometry, 5);
+  std::atomic<bool> with_odometry{false}, running{true};
+  std::thread drivers([&] {
+    const cv::Mat grey(48, 64, CV_8UC1, cv::Scalar(90));
+    for (std::int64_t t = 1000000000; running; t += 20000000) {
+      const as::core::Stamp stamp(t);
+      joints.publish(joint_state({"head_tilt", "head_vergence_left", "head_vergence_right", "zoom_left", "zoom_right"},
+                                 {0.0, 0.0, 0.0, 100.0, 100.0}, {}, {}, t));
+      if (with_odometry) odom.publish(as::ros::to_odometry_message(as::hw::Odometry{{}, {}, false, stamp}, stamp, "odom", "base_link"));
+      left.publish(as::ros::to_image_message(grey, stamp, "l"));
+      right.publish(as::ros::to_image_message(grey, stamp, "r"));
+      std::this_thread::sleep_for(20ms);
+    }
+  });
+  CHECK(robot.wait_until_delivering(1500ms, failure) != DeviceStatus::ok);
+  CHECK(failure == "base_odometry");
+  with_odometry = true;
+  start = std::chrono::steady_clock::now();
+  CHECK(robot.wait_until_delivering(10s, failure) == DeviceStatus::ok);
+  CHECK(failure.empty());
+  CHECK(std::chrono::steady_clock::now() - start < 5s);
+  running = false;
+  drivers.join();
 }

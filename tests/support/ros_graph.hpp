@@ -15,7 +15,9 @@
 #include <cstdint>
 #include <cstdio>
 #include <cstdlib>
+#include <deque>
 #include <filesystem>
+#include <fstream>
 #include <stdexcept>
 #include <string>
 #include <thread>
@@ -29,11 +31,19 @@ namespace activesense::test {
 /// A child process in its own process group.
 class ChildProcess {
  public:
-  explicit ChildProcess(const std::vector<std::string>& arguments) {
+  /// Runs `arguments`; its standard output and error go to `output` when given (the test shows
+  /// the file's end when it fails, tail()), else to the test's.
+  explicit ChildProcess(const std::vector<std::string>& arguments, const std::filesystem::path& output = {}) {
     pid_ = ::fork();
     if (pid_ < 0) throw std::runtime_error("fork failed");
     if (pid_ == 0) {
       ::setpgid(0, 0);
+      if (!output.empty()) {
+        if (std::FILE* file = std::fopen(output.c_str(), "w")) {
+          ::dup2(::fileno(file), STDOUT_FILENO);
+          ::dup2(::fileno(file), STDERR_FILENO);
+        }
+      }
       std::vector<char*> argv;
       for (const auto& argument : arguments) argv.push_back(const_cast<char*>(argument.c_str()));
       argv.push_back(nullptr);
@@ -87,6 +97,19 @@ class ChildProcess {
   int status_ = 0;
 };
 
+/// The last `lines` lines of a text file (a child's output), for a failing test's message.
+inline std::string tail(const std::filesystem::path& file, std::size_t lines) {
+  std::ifstream in(file);
+  std::deque<std::string> kept;
+  for (std::string line; std::getline(in, line);) {
+    kept.push_back(line);
+    if (kept.size() > lines) kept.pop_front();
+  }
+  std::string text;
+  for (const auto& line : kept) text += line + "\n";
+  return text;
+}
+
 /// The test's ROS master and this process's roscpp node.
 class RosGraph {
  public:
@@ -108,6 +131,8 @@ class RosGraph {
     ::unsetenv("ROS_HOSTNAME");
     ::setenv("ROS_HOME", home_.c_str(), 1);
     ::setenv("ROS_LOG_DIR", (home_ / "log").c_str(), 1);
+    // The nodes' ROS_INFO lines reach a child's output file as they are written (tail()).
+    ::setenv("ROSCONSOLE_STDOUT_LINE_BUFFERED", "1", 1);
     // ROS's Python tools need Debian's python3 (a pyenv or virtualenv one lacks their modules).
     const char* path = std::getenv("PATH");
     ::setenv("PATH", ("/usr/bin:/bin:" + std::string(path ? path : "")).c_str(), 1);

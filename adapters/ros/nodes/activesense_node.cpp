@@ -12,10 +12,13 @@
 // Publishes: see task_publisher.hpp.
 
 #include <atomic>
+#include <chrono>
 #include <condition_variable>
 #include <filesystem>
 #include <mutex>
 #include <optional>
+#include <stdexcept>
+#include <string>
 
 #include <ros/ros.h>
 #include <sensor_msgs/RegionOfInterest.h>
@@ -43,6 +46,11 @@ class TaskNode {
     seed_ = std::uint64_t(p.param("seed", 1));
     samples_file_ = p.param<std::string>("grip_samples_file", "");
     record_bag_ = p.param<std::string>("record_bag", "");
+    const double startup_timeout_s = p.param("startup_timeout_s", 30.0);
+    if (!(startup_timeout_s > 0.0 && startup_timeout_s <= 3600.0)) {
+      throw as::core::InvalidArgument("~startup_timeout_s must be in (0, 3600] s, got " + std::to_string(startup_timeout_s));
+    }
+    startup_timeout_ = std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::duration<double>(startup_timeout_s));
     const std::string classifier_file = p.param<std::string>("classifier_file", "");
     if (classifier_file.empty()) throw as::core::InvalidArgument("~classifier_file must name a trained classifier");
     classifier_.load(classifier_file);
@@ -79,6 +87,15 @@ class TaskNode {
         busy_ = true;
       }
       try {
+        // The robot's topics may still be connecting (the node started with or before its
+        // drivers): a run starts once a frame and its readings arrive.
+        std::string device;
+        const auto ready = robot_.wait_until_delivering(startup_timeout_, device);
+        if (ready != as::hw::DeviceStatus::ok) {
+          throw std::runtime_error("the robot did not deliver a frame with its readings within " +
+                                   std::to_string(std::chrono::duration<double>(startup_timeout_).count()) +
+                                   " s (~startup_timeout_s): " + device + ": " + as::hw::to_string(ready));
+        }
         run(request == "training");
       } catch (const std::exception& error) {  // a task that cannot start, a bag that cannot be written
         robot_.base().stop();
@@ -218,6 +235,7 @@ class TaskNode {
 
   as::task::GrippingTaskParameters parameters_;
   as::ros::TopicRobot robot_;
+  std::chrono::nanoseconds startup_timeout_{};
   as::ros::TaskPublisher publisher_;
   std::string samples_file_, record_bag_;
   int training_trials_ = 30, asked_trial_ = 0;

@@ -1,7 +1,9 @@
 #include "activesense/ros/topic_robot.hpp"
 
+#include <algorithm>
 #include <stdexcept>
 #include <string>
+#include <thread>
 
 namespace activesense::ros {
 
@@ -33,5 +35,27 @@ TopicRobot::TopicRobot(const ::ros::NodeHandle& node, const TopicRobotConfigurat
 }
 
 TopicRobot::~TopicRobot() { base_->stop(); }
+
+hw::DeviceStatus TopicRobot::wait_until_delivering(std::chrono::nanoseconds timeout, std::string& failure) {
+  const auto deadline = std::chrono::steady_clock::now() + timeout;
+  for (;;) {
+    const auto left = std::max(std::chrono::nanoseconds(std::chrono::milliseconds(1)),
+                               std::chrono::duration_cast<std::chrono::nanoseconds>(deadline - std::chrono::steady_clock::now()));
+    hw::StereoFrame frame;
+    hw::DeviceStatus status = rig_->grab(frame, std::min(left, std::chrono::nanoseconds(std::chrono::seconds(1))));
+    failure = "camera";
+    if (status == hw::DeviceStatus::ok) {
+      hw::Odometry odometry;
+      status = base_->read_odometry(odometry, hw::ReadingTime::at(frame.stamp), std::chrono::seconds(1));
+      failure = "base_odometry";
+      if (status == hw::DeviceStatus::ok) {
+        failure.clear();
+        return status;
+      }
+    }
+    if (std::chrono::steady_clock::now() >= deadline) return status;
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  }
+}
 
 }  // namespace activesense::ros

@@ -8,6 +8,7 @@
 #include <chrono>
 #include <limits>
 #include <memory>
+#include <string>
 
 #include "activesense/geometry/stereo_head.hpp"
 #include "activesense/geometry/zoom_lens.hpp"
@@ -41,6 +42,12 @@ class TopicRobot {
   TopicRobot& operator=(const TopicRobot&) = delete;
 
   hw::StereoRig& rig() { return *rig_; }
+  /// Waits until the robot delivers what a frame of the task needs: a stereo pair with the
+  /// head's and lenses' readings at its stamp (StereoRig::grab) and the base's odometry at that
+  /// stamp. Retries within `timeout` (a node started before its drivers, topics connected in any
+  /// order, the first joint state after the first images); ok, or the last attempt's failure
+  /// with the device that gave it in `failure`. The frame it grabbed is dropped.
+  hw::DeviceStatus wait_until_delivering(std::chrono::nanoseconds timeout, std::string& failure);
   TopicBase& base() { return *base_; }
   TopicGripper& gripper() { return *gripper_; }
   const RobotTopics& topics() const { return topics_; }
