@@ -33,6 +33,7 @@
   <exec_depend>rviz</exec_depend>
   <test_depend>urdf</test_depend>
   <test_depend>liburdfdom-tools</test_depend>  <!-- check_urdf -->
+  <test_depend>camera_calibration_parsers</test_depend>  <!-- the camera_info round trip with ROS -->
   <!-- The Python package (adapters/python) -->
   <build_depend>pybind11-dev</build_depend>
   <depend>python3-dev</depend>

@@ -201,6 +201,13 @@ if(ACTIVESENSE_BUILD_TESTS AND TARGET grip_experiment)
     set_tests_properties("${name}" PROPERTIES TIMEOUT 900)
   endif()
 endif()
+find_package(Python3 COMPONENTS Interpreter)
+if(ACTIVESENSE_BUILD_TESTS AND TARGET calibrate_zoom AND Python3_Interpreter_FOUND)
+  add_test(NAME "examples: calibrate_zoom builds a lens table from camera_info files, keeping their distortion"
+           COMMAND ${CMAKE_COMMAND} -DPROGRAM=$<TARGET_FILE:calibrate_zoom> -DPYTHON=${Python3_EXECUTABLE}
+                   -DWORK=${CMAKE_CURRENT_BINARY_DIR}/smoke_calibrate_zoom
+                   -P ${CMAKE_CURRENT_SOURCE_DIR}/check_calibrate_zoom_camera_info.cmake)
+endif()
 if(ACTIVESENSE_BUILD_TESTS AND TARGET calibrate_zoom AND ACTIVESENSE_DATA_DIR AND
    EXISTS "${ACTIVESENSE_DATA_DIR}/opencv-stereo")
   add_test(NAME "examples: calibrate_zoom calibrates one setting from the OpenCV chessboard samples"
@@ -209,7 +216,7 @@ if(ACTIVESENSE_BUILD_TESTS AND TARGET calibrate_zoom AND ACTIVESENSE_DATA_DIR AN
                        PROPERTIES PASS_REGULAR_EXPRESSION "13/13 +53[0-9]\\.")
   activesense_add_exit_status_test("calibrate_zoom writes a setting as a ROS camera_info file" calibrate_zoom 0
                                    ARGS --setting "0=${ACTIVESENSE_DATA_DIR}/opencv-stereo/left*.jpg" --board 9x6
-                                        --camera-info zoom_
+                                        --write-camera-info zoom_
                                    MATCH "camera_info written to zoom_0.yaml")
 endif()
 if(ACTIVESENSE_BUILD_TESTS AND ACTIVESENSE_DATA_DIR AND EXISTS "${ACTIVESENSE_DATA_DIR}/coil20")

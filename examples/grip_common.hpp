@@ -115,7 +115,8 @@ struct IdealParts {
 // docs/paper_map.md lists them with their parameters.
 struct Without {
   bool align = false, confirm = false, height = false, turn = false, recentre = false, refresh = false,
-       search = false, shading = false, texture = false, visibility = false, templates = false, locate = false;
+       search = false, shading = false, texture = false, visibility = false, templates = false, locate = false,
+       undistort = false;
 
   static constexpr const char* help =
       "our additions switched off (all: every one of these): align (the classifier's search over small shifts and "
@@ -125,10 +126,10 @@ struct Without {
       "(templates re-taken when their match drops), search (the classification searched over shifts), shading "
       "(the classifier's features normalised against shading), texture (the zoom's texture limit), visibility "
       "(the zoom's visibility floor), templates (the templates sized to cover the footprint), locate (the locate phase "
-      "after circling)";
+      "after circling), undistort (the trackers' positions undistorted by the lens calibration before the filter)";
   static std::vector<std::string> names() {
     return {"all",     "align",  "confirm", "height",  "turn",       "recentre",  "refresh",
-            "search",  "shading", "texture", "visibility", "templates", "locate"};
+            "search",  "shading", "texture", "visibility", "templates", "locate", "undistort"};
   }
 
   static Without from(const std::vector<std::string>& parts) {
@@ -137,7 +138,8 @@ struct Without {
              std::find(parts.begin(), parts.end(), "all") != parts.end();
     };
     return {has("align"),   has("confirm"), has("height"),  has("turn"),       has("recentre"),  has("refresh"),
-            has("search"),  has("shading"), has("texture"), has("visibility"), has("templates"), has("locate")};
+            has("search"),  has("shading"), has("texture"), has("visibility"), has("templates"), has("locate"),
+            has("undistort")};
   }
   // The classifier's parameters: the paper's features with `shading`, no alignment search with
   // `align`.
@@ -162,6 +164,7 @@ struct Without {
     if (visibility) p.vision.planner.min_visibility = 0.0;
     if (templates) p.vision.fit_templates = false;
     if (locate) p.locate_after_circling = false;
+    if (undistort) p.vision.tracking.undistort = false;
   }
 };
 

@@ -58,12 +58,16 @@ if(ACTIVESENSE_UNIT_TESTS)
   activesense_add_test_module(geometry
     geometry/test_camera_info_file.cpp
     geometry/test_intrinsics.cpp
+    geometry/test_lens_distortion.cpp
     geometry/test_projection.cpp
     geometry/test_stereo_cameras.cpp
     geometry/test_stereo_head.cpp
     geometry/test_triangulation.cpp
     geometry/test_zoom_lens.cpp
     geometry/test_zoom_lens_file.cpp)
+  # The distortion's test compares with cv::projectPoints and cv::undistortPoints.
+  find_package(OpenCV 4 REQUIRED COMPONENTS calib3d)
+  target_link_libraries(test_geometry PRIVATE opencv_calib3d)
 
   activesense_add_test_module(estimation
     estimation/test_consistency.cpp
@@ -217,9 +221,17 @@ if(TARGET activesense_ros)
   else()
     message(STATUS "ActiveSense: liburdf not found, the head URDF's parser test not built")
   endif()
+  # The camera_info round trip with ROS's own reader and writer (libcamera-calibration-parsers-dev).
+  find_package(camera_calibration_parsers QUIET CONFIG)
+  if(camera_calibration_parsers_FOUND)
+    list(APPEND _ros_test_sources ros/test_camera_info_parsers.cpp)
+  else()
+    message(STATUS "ActiveSense: camera_calibration_parsers not found, the camera_info round trip with ROS not built")
+  endif()
   activesense_add_test_module(ros ${_ros_test_sources})
-  target_link_libraries(test_ros PRIVATE activesense_ros activesense_sim ${urdf_LIBRARIES})
-  target_include_directories(test_ros SYSTEM PRIVATE ${urdf_INCLUDE_DIRS})
+  target_link_libraries(test_ros PRIVATE activesense_ros activesense_sim ${urdf_LIBRARIES}
+                                         ${camera_calibration_parsers_LIBRARIES})
+  target_include_directories(test_ros SYSTEM PRIVATE ${urdf_INCLUDE_DIRS} ${camera_calibration_parsers_INCLUDE_DIRS})
   target_compile_definitions(test_ros PRIVATE ACTIVESENSE_ROS_PACKAGE_DIR="${ACTIVESENSE_ROS_PACKAGE_DIR}")
   add_dependencies(test_ros activesense_node activesense_sim_bridge activesense_head_description)
   # The URDF program as the launch files run it: check_urdf (liburdfdom-tools) accepts its output

@@ -1,7 +1,8 @@
 // The zoom lens table (geometry/zoom_lens_file.hpp): only ParseError leaves
 // load_lens_calibration(); a table that loads has at least two rows with positions and focal
 // lengths strictly increasing, an image size in [1, max_lens_image_px], and finite intrinsics
-// with positive focal lengths and noise at every position between its ends.
+// with positive focal lengths and noise, and a finite distortion, at every position between its
+// ends; a corner pixel the distortion undistorts distorts back to itself.
 #include <cmath>
 #include <optional>
 
@@ -28,6 +29,16 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     ACTIVESENSE_FUZZ_REQUIRE(intrinsics.fy > 0 && std::isfinite(intrinsics.fy));
     ACTIVESENSE_FUZZ_REQUIRE(std::isfinite(intrinsics.cx) && std::isfinite(intrinsics.cy));
     ACTIVESENSE_FUZZ_REQUIRE(lens->sigma_px(position) > 0 && std::isfinite(lens->sigma_px(position)));
+    const auto distortion = lens->distortion(position);
+    for (const double c : distortion.coefficients()) ACTIVESENSE_FUZZ_REQUIRE(std::isfinite(c));
+    const Eigen::Vector2d corner(-0.5, -0.5);
+    if (const auto pinhole = distortion.undistort_pixel(intrinsics, corner)) {
+      const Eigen::Vector2d back = distortion.distort_pixel(intrinsics, *pinhole);
+      // Newton's tolerance (1e-9 in normalised units, as pixels at this focal length) with room,
+      // and the rounding of a far principal point.
+      const double scale = 1.0 + intrinsics.fx + intrinsics.fy + std::abs(intrinsics.cx) + std::abs(intrinsics.cy);
+      ACTIVESENSE_FUZZ_REQUIRE((back - corner).norm() <= 1e-6 * scale);
+    }
   }
   return 0;
 }

@@ -2,6 +2,8 @@
 
 #include <catch2/catch.hpp>
 
+#include <array>
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <limits>
@@ -172,4 +174,29 @@ TEST_CASE("camera_info: files with mistakes are refused, naming the key", "[geom
   const CameraInfo other = load_camera_info(written("other.yaml", replaced(ros_file, "distortion_model: plumb_bob",
                                                                            "distortion_model: my_model")));
   CHECK(other.distortion.size() == 5);
+}
+
+TEST_CASE("camera_info: D as the plumb_bob the tracker undistorts by, and a lens setting as camera_info",
+          "[geometry][camera_info]") {
+  using activesense::geometry::plumb_bob_distortion;
+  const auto d = plumb_bob_distortion("plumb_bob", {-0.337, 0.119, 0.002, -0.0003, 0.0});
+  CHECK(d.coefficients() == std::array<double, 5>{-0.337, 0.119, 0.002, -0.0003, 0.0});
+  CHECK(plumb_bob_distortion("plumb_bob", {}).is_zero());          // ROS leaves D empty without distortion
+  CHECK(plumb_bob_distortion("equidistant", {0, 0, 0, 0}).is_zero());  // zeros under any model
+  CHECK(plumb_bob_distortion("rational_polynomial", {-0.3, 0.1, 0, 0, 0.01, 0, 0, 0}).k3 == 0.01);
+  CHECK_THROWS_WITH(plumb_bob_distortion("rational_polynomial", {-0.3, 0.1, 0, 0, 0, 0.2, 0, 0}),
+                    Catch::Contains("k4"));
+  CHECK_THROWS_WITH(plumb_bob_distortion("equidistant", {0.1, 0, 0, 0}), Catch::Contains("is not modelled"));
+  CHECK_THROWS_WITH(plumb_bob_distortion("plumb_bob", {-0.3, 0.1, 0, 0}), Catch::Contains("do not fit"));
+  CHECK_THROWS_AS(plumb_bob_distortion("plumb_bob", {-0.3, std::nan(""), 0, 0, 0}), activesense::core::InvalidArgument);
+
+  std::vector<activesense::geometry::ZoomCalibrationPoint<double>> rows{{0, 500, 501, 320, 240, 0.5},
+                                                                        {100, 900, 901, 322, 238, 0.5}};
+  rows[1].distortion = {-0.1, 0.02, 0.0, 0.0, 0.0};
+  const activesense::geometry::ZoomLensModel<double> lens(rows, 640, 480);
+  const auto info = activesense::geometry::camera_info_at(lens, 100, "zoom_100");
+  CHECK(info.intrinsics.fx == 900);
+  CHECK(info.distortion == std::vector<double>{-0.1, 0.02, 0.0, 0.0, 0.0});
+  CHECK(info.projection(0, 0) == 900);
+  CHECK(info.camera_name == "zoom_100");
 }

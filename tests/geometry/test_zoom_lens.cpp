@@ -1,5 +1,6 @@
 #include "activesense/geometry/zoom_lens.hpp"
 
+#include <limits>
 #include <vector>
 
 #include <catch2/catch.hpp>
@@ -76,4 +77,28 @@ TEMPLATE_TEST_CASE("zoom lens: bad tables are rejected", "[geometry][zoom_lens]"
   CHECK((ZoomLensModel<S>(ok, 100000, 100000)).width() == 100000);
   const PinholeIntrinsics<S> wide;
   CHECK_THROWS_WITH(ZoomLensModel<S>::parametric(wide, S(0.5)), Catch::Contains("zoom_ratio"));
+}
+
+TEST_CASE("zoom lens: the distortion is interpolated between rows without overshoot, clamped outside",
+          "[geometry][zoom_lens]") {
+  std::vector<ZoomCalibrationPoint<double>> table{{0, 500, 500, 320, 240, 0.5},
+                                                  {200, 900, 900, 320, 240, 0.5},
+                                                  {500, 2000, 2000, 320, 240, 0.5},
+                                                  {1000, 5000, 5000, 320, 240, 0.5}};
+  table[0].distortion = {-0.30, 0.10, 0.001, 0.0, 0.0};
+  table[1].distortion = {-0.12, 0.03, 0.0, 0.0, 0.0};
+  table[2].distortion = {-0.10, 0.01, 0.0, 0.0, 0.0};
+  const ZoomLensModel<double> lens(table, 640, 480);
+  for (std::size_t i = 0; i < table.size(); ++i) {
+    CHECK(lens.distortion(table[i].motor_position).coefficients() == table[i].distortion.coefficients());
+  }
+  for (double p = 0.0; p <= 1000.0; p += 10.0) {
+    const double k1 = lens.distortion(p).k1;
+    CHECK(k1 >= -0.30);
+    CHECK(k1 <= 0.0);
+  }
+  CHECK(lens.distortion(-50.0).k1 == -0.30);
+  CHECK(lens.distortion(2000.0).is_zero());
+  table[3].distortion.k2 = std::numeric_limits<double>::quiet_NaN();
+  CHECK_THROWS_AS(ZoomLensModel<double>(table, 640, 480), InvalidArgument);
 }

@@ -5,6 +5,8 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
+#include <string>
 
 using activesense::core::ParseError;
 using activesense::geometry::load_lens_calibration;
@@ -93,5 +95,44 @@ TEST_CASE("Lens calibration files: hostile headers are refused before allocation
                    std::string("table_position_fx_fy_cx_cy_sigma: !!opencv-matrix\n  rows: 2\n  cols: 6\n  dt: f\n"
                                "  data: [0, 500, 500, 320, 240, 0.5, 100, 900, 900, 320, 240, 0.5]\n"));
   CHECK_THROWS_WITH(load_lens_calibration(file), Catch::Contains("type 'd'"));
+  std::remove(file.c_str());
+}
+
+TEST_CASE("Lens calibration files keep the distortion row for row, and files without it read as none",
+          "[geometry][lens]") {
+  std::vector<activesense::geometry::ZoomCalibrationPoint<double>> rows{
+      {0, 500.5, 501.25, 320.125, 240.5, 0.5}, {120, 900.0, 901.0, 322.0, 238.0, 0.6}, {400, 2400.0, 2398.0, 325.5, 236.0, 0.9}};
+  const ZoomLensModel<double> pinhole(rows, 640, 480);
+  rows[0].distortion = {-0.28, 0.09, 0.0012, -0.0007, -0.012};
+  rows[1].distortion = {-0.1, 0.02, 0.0, 0.0, 0.0};
+  const ZoomLensModel<double> lens(rows, 640, 480);
+  CHECK(lens.has_distortion());
+  CHECK_FALSE(pinhole.has_distortion());
+  const std::string file = temporary("distortion.yml");
+  save_lens_calibration(file, lens);
+  const auto back = load_lens_calibration(file);
+  for (std::size_t i = 0; i < rows.size(); ++i) {
+    CHECK(back.table()[i].distortion.coefficients() == rows[i].distortion.coefficients());
+  }
+  // A table without distortion is written as before (no key) and reads as none.
+  save_lens_calibration(file, pinhole);
+  std::ifstream in(file);
+  const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  CHECK(text.find("distortion") == std::string::npos);
+  CHECK_FALSE(load_lens_calibration(file).has_distortion());
+  // A distortion matrix whose rows are not the table's, or that holds a non-number, is refused.
+  const std::string head = "format: activesense-lens\nformat_version: 1\nwidth: 640\nheight: 480\n"
+                           "table_position_fx_fy_cx_cy_sigma: {rows: 2, cols: 6, dt: d, data: [0, 500, 500, 320, 240, 0.5, "
+                           "100, 900, 900, 320, 240, 0.5]}\n";
+  write_text(file, head + "distortion_k1_k2_p1_p2_k3: {rows: 1, cols: 5, dt: d, data: [-0.1, 0, 0, 0, 0]}\n");
+  CHECK_THROWS_WITH(load_lens_calibration(file), Catch::Contains("must have one row per row"));
+  write_text(file, head + "distortion_k1_k2_p1_p2_k3: {rows: 2, cols: 4, dt: d, data: [-0.1, 0, 0, 0, 0, 0, 0, 0]}\n");
+  CHECK_THROWS_AS(load_lens_calibration(file), ParseError);
+  write_text(file, head + "distortion_k1_k2_p1_p2_k3: {rows: 2, cols: 5, dt: d, data: [-0.1, 0, 0, 0, 0, nan, 0, 0, 0, 0]}\n");
+  CHECK_THROWS_AS(load_lens_calibration(file), ParseError);
+  write_text(file, head + "distortion_k1_k2_p1_p2_k3: {rows: 2, cols: 5, dt: d, data: [-0.1, 0, 0, 0, 0, -0.05, 0, 0, 0, 0]}\n");
+  const auto read = load_lens_calibration(file);
+  CHECK(read.distortion(0.0).k1 == -0.1);
+  CHECK(read.distortion(50.0).k1 == Approx(-0.075));  // two rows: the interpolation is linear
   std::remove(file.c_str());
 }

@@ -86,3 +86,32 @@ def test_bad_geometry_raises():
                                 geometry.ZoomCalibrationPoint(10, 500, 500, 320, 240)], 640, 480)
     with pytest.raises(ParseError):
         geometry.load_lens_calibration("/nonexistent/lens.yml")
+
+
+def test_distortion_in_the_lens_table_and_file_agrees_with_opencv_conventions(tmp_path):
+    d = geometry.PlumbBobDistortion(k1=-0.28, k2=0.09, p1=0.0012, p2=-0.0007, k3=-0.012)
+    k = geometry.PinholeIntrinsics(fx=532.8, fy=531.2, cx=342.5, cy=233.9, width=640, height=480)
+    raw = d.distort_pixel(k, np.array([20.0, 15.0]))
+    # The plumb_bob formula written out (cv.projectPoints' model).
+    x, y = (20.0 - k.cx) / k.fx, (15.0 - k.cy) / k.fy
+    r2 = x * x + y * y
+    radial = 1 + d.k1 * r2 + d.k2 * r2 ** 2 + d.k3 * r2 ** 3
+    xd = x * radial + 2 * d.p1 * x * y + d.p2 * (r2 + 2 * x * x)
+    yd = y * radial + d.p1 * (r2 + 2 * y * y) + 2 * d.p2 * x * y
+    np.testing.assert_allclose(raw, [k.fx * xd + k.cx, k.fy * yd + k.cy], rtol=0, atol=1e-9)
+    np.testing.assert_allclose(d.undistort_pixel(k, raw), [20.0, 15.0], rtol=0, atol=1e-8)
+    assert d.undistort_pixel(k, np.array([np.nan, 1.0])) is None
+    with pytest.raises(InvalidArgument, match="k2"):
+        geometry.PlumbBobDistortion(k2=float("inf"))
+
+    rows = [geometry.ZoomCalibrationPoint(0.0, 500.0, 500.0, 320.0, 240.0, distortion=d),
+            geometry.ZoomCalibrationPoint(100.0, 900.0, 900.0, 320.0, 240.0)]
+    lens = geometry.ZoomLensModel(rows, 640, 480)
+    assert lens.has_distortion() and lens.distortion(0.0).coefficients() == d.coefficients()
+    path = tmp_path / "lens.yml"
+    geometry.save_lens_calibration(str(path), lens)
+    document = yaml.safe_load(path.read_text())
+    table = document["distortion_k1_k2_p1_p2_k3"]
+    assert (table["rows"], table["cols"]) == (2, 5)
+    assert table["data"] == list(d.coefficients()) + [0.0] * 5
+    assert geometry.load_lens_calibration(str(path)).distortion(0.0).k3 == -0.012

@@ -142,3 +142,23 @@ TEST_CASE("ros conversions: odometry and translations fill the REP 105 frames") 
   CHECK(transform.transform.translation.z == 0.8);
   CHECK(transform.transform.rotation.w == 1.0);
 }
+
+TEST_CASE("ros conversions: D carries the distortion both ways, what the library does not model is refused") {
+  const as::geometry::PinholeIntrinsics<double> k{532.8, 531.2, 342.5, 233.9, 640, 480};
+  const as::geometry::PlumbBobDistortion<double> d{-0.28, 0.09, 0.0012, -0.0007, -0.012};
+  const auto info = as::ros::to_camera_info(k, as::core::Stamp(7), "left_camera_optical_frame", d);
+  CHECK(info.distortion_model == "plumb_bob");
+  CHECK(info.D == std::vector<double>{-0.28, 0.09, 0.0012, -0.0007, -0.012});
+  CHECK(as::ros::to_distortion(info).coefficients() == d.coefficients());
+  CHECK(as::ros::to_camera_info(k, as::core::Stamp(7), "cam").D == std::vector<double>(5, 0.0));
+  auto none = info;
+  none.D.clear();
+  CHECK(as::ros::to_distortion(none).is_zero());
+  auto fisheye = info;
+  fisheye.distortion_model = "equidistant";
+  fisheye.D = {0.1, 0.01, 0.0, 0.0};
+  CHECK_THROWS_WITH(as::ros::to_distortion(fisheye), Contains("not modelled"));
+  auto nan = info;
+  nan.D[1] = std::numeric_limits<double>::quiet_NaN();
+  CHECK_THROWS_AS(as::ros::to_distortion(nan), as::core::InvalidArgument);
+}

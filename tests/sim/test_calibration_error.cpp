@@ -207,3 +207,52 @@ TEST_CASE("calibration error: the distance is overestimated, the more the farthe
   CHECK(below > 0);
   CHECK(below < 12);
 }
+
+namespace test_calibration_error {
+
+TEST_CASE("calibration error: the table's distortion is the true lens' within 0.005 px over the image") {
+  // The true lens bends rays as WorldCamera::pixel; the table carries the plumb_bob coefficients
+  // a chessboard calibration would fit (least squares over the image), in its own normalised
+  // coordinates (its focal error included). Mapped by the table, a point lands where the truth
+  // puts it but for the calibration's focal and principal point errors: with those removed,
+  // within the fit's residual (measured 0.0016 px at k1 = 0.05; a third-order series inverse
+  // was 0.076 px off).
+  as::sim::LensCalibrationError error;
+  error.distortion_k1_wide = 0.05;  // the strongest the default draw gives at 2.5 sd above its mean
+  error.principal_point_error_sd_px = 0.0;
+  const auto lens = as::geometry::ZoomLensModel<double>::parametric({500, 500, 319.5, 239.5, 640, 480}, 10.0);
+  std::mt19937_64 rng(11);
+  const auto draw = as::sim::draw_lens(lens, error, rng);
+  double worst = 0.0;
+  for (const double position : {0.0, 100.0, 450.0, 1000.0}) {
+    const auto truth = draw.truth.intrinsics(position);
+    const double t = position / 1000.0;
+    const as::sim::WorldCamera camera{Eigen::Isometry3d::Identity(), truth, draw.distortion_k1_wide * (1.0 - t)};
+    // The calibration's intrinsics with the truth's focal lengths and principal point: only its
+    // distortion differs, scaled into its own units by its focal error.
+    const auto calibrated = draw.calibration.intrinsics(position);
+    const auto distortion = draw.calibration.distortion(position);
+    for (int v = 0; v < 480; v += 30) {
+      for (int u = 0; u < 640; u += 40) {
+        // The ray the truth sends to (u, v), through the calibration's model: K_c x_c with
+        // x_c the ray in the calibration's normalised units.
+        const double xd = (u - truth.cx) / truth.fx, yd = (v - truth.cy) / truth.fy;
+        const double r2 = xd * xd + yd * yd, k1 = draw.distortion_k1_wide * (1.0 - t);
+        const Eigen::Vector3d ray(xd * (1.0 + k1 * r2), yd * (1.0 + k1 * r2), 1.0);
+        REQUIRE((camera.pixel(ray) - Eigen::Vector2d(u, v)).norm() < 1e-9);
+        const double scale = truth.fx / calibrated.fx;
+        const Eigen::Vector2d modelled =
+            distortion.distort(Eigen::Vector2d(scale * ray.x(), scale * ray.y())) / scale;
+        const Eigen::Vector2d pixel(truth.fx * modelled.x() + truth.cx, truth.fy * modelled.y() + truth.cy);
+        worst = std::max(worst, (pixel - Eigen::Vector2d(u, v)).norm());
+      }
+    }
+  }
+  INFO("largest distance from the true pixel " << worst << " px");
+  CHECK(worst < 0.005);
+  CHECK(worst > 0.0);
+  CHECK(draw.calibration.has_distortion());
+  CHECK_FALSE(as::sim::draw_lens(lens, as::sim::LensCalibrationError::ideal(), rng).calibration.has_distortion());
+}
+
+}  // namespace test_calibration_error

@@ -1,6 +1,10 @@
 // The stereo target tracker on the simulated robot: initialisation on the true regions, the
 // loss count, re-centring on a point, the ego-motion's and the prediction's refusals.
+#include <algorithm>
+#include <array>
+#include <cmath>
 #include <limits>
+#include <vector>
 
 #include <catch2/catch.hpp>
 #include <opencv2/core.hpp>
@@ -252,4 +256,65 @@ TEST_CASE("stereo target tracker: holding until a later stamp moves the filter's
   t.tracker.hold_until(next.stamp);
   CHECK(t.tracker.filter().covariance() == covariance);
   CHECK(t.tracker.predicted(later).covariance() == covariance);
+}
+
+TEST_CASE("stereo target tracker: undistorted by the lens calibration, an off-centre target triangulates where it is") {
+  // Only the lenses' distortion differs from the nominal robot (strong barrel at the wide end);
+  // the calibration table carries it (sim::draw_lens). The object is brought 20 degrees off the
+  // image centre, where the distortion moves it by pixels; both trackers start on its true
+  // (distorted) image positions and track it over ten frames.
+  as::sim::WorldParameters p = calibrated_world();
+  p.lens_error.distortion_k1_wide = 0.12;
+  as::sim::SimRobot robot{p};
+  as::sim::OperatorParameters o;
+  o.focal_px = 500.0;
+  o.zoom_settle_frames = 60;
+  as::sim::operator_selection(robot, o);
+  as::hw::HeadState state;
+  REQUIRE(robot.head().read_state(state, as::hw::ReadingTime::latest(), 100ms) == DeviceStatus::ok);
+  auto goal = state.joints;
+  goal.tilt_rad += 0.15;
+  goal.vergence_left_rad += 0.35;
+  goal.vergence_right_rad += 0.35;
+  REQUIRE(robot.head().command(goal, {}, 100ms) == DeviceStatus::ok);
+  as::hw::StereoFrame frame;
+  for (int i = 0; i < 60; ++i) REQUIRE(robot.rig().grab(frame, 100ms) == DeviceStatus::ok);
+  const auto truth = robot.world().truth();
+  std::array<Eigen::Vector2d, 2> seen;
+  for (int i = 0; i < 2; ++i) {
+    const auto& camera = truth.cameras[std::size_t(i)];
+    const as::sim::WorldCamera lens{Eigen::Isometry3d::Identity(), camera.intrinsics, truth.distortion_k1[std::size_t(i)]};
+    seen[std::size_t(i)] = lens.pixel(camera.head_from_camera.inverse() * truth.object_in_head);
+    REQUIRE(camera.intrinsics.contains(seen[std::size_t(i)].x(), seen[std::size_t(i)].y(), 40.0));
+  }
+  const double off_centre_px = (seen[0] - Eigen::Vector2d(truth.cameras[0].intrinsics.cx, truth.cameras[0].intrinsics.cy)).norm();
+  REQUIRE(frame.left_lens.distortion.k1 < 0.0);  // barrel, as plumb_bob writes it
+  std::vector<as::hw::StereoFrame> next(10);
+  for (auto& f : next) REQUIRE(robot.rig().grab(f, 100ms) == DeviceStatus::ok);
+  // The error of the direction from the left camera: the distortion moves the target radially
+  // in the image, a bearing error; the range's error at the wide end is the disparity's
+  // (0.5 px of the template's placement is 2 cm at 2.4 m), the same either way.
+  const Eigen::Vector3d c = truth.cameras[0].centre();
+  const auto bearing_error = [&](const Eigen::Vector3d& p) {
+    return std::acos(std::min(1.0, (p - c).normalized().dot((truth.object_in_head - c).normalized())));
+  };
+  std::array<double, 2> at_start{}, tracked{};
+  for (const bool undistort : {true, false}) {
+    as::task::StereoTrackerParameters parameters;
+    parameters.undistort = undistort;
+    as::task::StereoTargetTracker tracker(parameters);
+    REQUIRE(tracker.initialise(frame, robot.head().geometry(), square_at(seen[0], 32), square_at(seen[1], 32)));
+    at_start[undistort ? 0 : 1] = bearing_error(tracker.filter().state().head<3>());
+    for (const auto& f : next) CHECK(tracker.update(f, robot.head().geometry()).status == as::task::TargetStatus::stereo);
+    tracked[undistort ? 0 : 1] = bearing_error(tracker.filter().state().head<3>());
+  }
+  WARN("target " << off_centre_px << " px off the centre at " << truth.object_in_head.norm()
+                 << " m: bearing error undistorted " << at_start[0] << " rad (after 10 frames " << tracked[0]
+                 << "), raw " << at_start[1] << " (" << tracked[1] << ")");
+  CHECK(off_centre_px > 150.0);
+  // 0.5 px is 1 mrad at 500 px; the distortion there moves the target by about 4 px.
+  CHECK(at_start[0] < 0.002);
+  CHECK(tracked[0] < 0.002);
+  CHECK(at_start[1] > 3.0 * at_start[0]);
+  CHECK(tracked[1] > 3.0 * tracked[0]);
 }

@@ -8,6 +8,7 @@
 
 #include "activesense/core/check.hpp"
 #include "activesense/geometry/intrinsics.hpp"
+#include "activesense/geometry/lens_distortion.hpp"
 #include "activesense/geometry/projection.hpp"
 #include "activesense/geometry/stereo_cameras.hpp"
 #include "activesense/geometry/stereo_head.hpp"
@@ -74,21 +75,45 @@ void bind_geometry(py::module_& m) {
                ", width=" + std::to_string(k.width) + ", height=" + std::to_string(k.height) + ")";
       });
 
+  py::class_<PlumbBobDistortion<double>>(m, "PlumbBobDistortion",
+                                         "Lens distortion, plumb_bob (camera_info's D = k1 k2 p1 p2 k3, as OpenCV's "
+                                         "calibrateCamera); all zeros is a pinhole.")
+      .def(py::init([](double k1, double k2, double p1, double p2, double k3) {
+             const PlumbBobDistortion<double> d{k1, k2, p1, p2, k3};
+             d.validate();
+             return d;
+           }),
+           py::arg("k1") = 0.0, py::arg("k2") = 0.0, py::arg("p1") = 0.0, py::arg("p2") = 0.0, py::arg("k3") = 0.0)
+      .def_readwrite("k1", &PlumbBobDistortion<double>::k1)
+      .def_readwrite("k2", &PlumbBobDistortion<double>::k2)
+      .def_readwrite("p1", &PlumbBobDistortion<double>::p1)
+      .def_readwrite("p2", &PlumbBobDistortion<double>::p2)
+      .def_readwrite("k3", &PlumbBobDistortion<double>::k3)
+      .def("coefficients", &PlumbBobDistortion<double>::coefficients, "D in camera_info's order k1 k2 p1 p2 k3.")
+      .def("is_zero", &PlumbBobDistortion<double>::is_zero)
+      .def("distort_pixel", &PlumbBobDistortion<double>::distort_pixel, py::arg("intrinsics"), py::arg("pixel"),
+           "The raw-image pixel of a pinhole-image pixel (as cv.projectPoints).")
+      .def("undistort_pixel", &PlumbBobDistortion<double>::undistort_pixel, py::arg("intrinsics"), py::arg("pixel"),
+           "The pinhole-image pixel of a raw-image pixel (as cv.undistortPoints with P = K); None where the model "
+           "folds over or the pixel is not finite.");
+
   py::class_<ZoomCalibrationPoint<double>>(m, "ZoomCalibrationPoint",
                                            "One row of a lens calibration: the intrinsics measured at one motor "
                                            "position.")
-      .def(py::init([](double motor_position, double fx, double fy, double cx, double cy, double sigma_px) {
-             return ZoomCalibrationPoint<double>{motor_position, fx, fy, cx, cy, sigma_px};
+      .def(py::init([](double motor_position, double fx, double fy, double cx, double cy, double sigma_px,
+                       const PlumbBobDistortion<double>& distortion) {
+             return ZoomCalibrationPoint<double>{motor_position, fx, fy, cx, cy, sigma_px, distortion};
            }),
            py::arg("motor_position"), py::arg("fx"), py::arg("fy"), py::arg("cx"), py::arg("cy"),
-           py::arg("sigma_px") = 0.5)
+           py::arg("sigma_px") = 0.5, py::arg("distortion") = PlumbBobDistortion<double>{})
       .def_readwrite("motor_position", &ZoomCalibrationPoint<double>::motor_position, "the lens' own zoom units")
       .def_readwrite("fx", &ZoomCalibrationPoint<double>::fx, "pixels")
       .def_readwrite("fy", &ZoomCalibrationPoint<double>::fy, "pixels")
       .def_readwrite("cx", &ZoomCalibrationPoint<double>::cx, "pixels")
       .def_readwrite("cy", &ZoomCalibrationPoint<double>::cy, "pixels")
       .def_readwrite("sigma_px", &ZoomCalibrationPoint<double>::sigma_px,
-                     "standard deviation of a tracked image position, pixels");
+                     "standard deviation of a tracked image position, pixels")
+      .def_readwrite("distortion", &ZoomCalibrationPoint<double>::distortion, "the lens' distortion at this setting");
 
   py::class_<ZoomLensModeld>(m, "ZoomLensModel",
                              "Motor position <-> intrinsics and pixel noise of one zoom lens, a monotone cubic "
@@ -110,6 +135,9 @@ void bind_geometry(py::module_& m) {
       .def("clamp_position", &ZoomLensModeld::clamp_position, py::arg("position"))
       .def("intrinsics", &ZoomLensModeld::intrinsics, py::arg("position"),
            "The intrinsics in force at a motor position (clamped to the calibrated range).")
+      .def("distortion", &ZoomLensModeld::distortion, py::arg("position"),
+           "The lens' distortion at a motor position (clamped); zeros when the table has none.")
+      .def("has_distortion", &ZoomLensModeld::has_distortion)
       .def("sigma_px", &ZoomLensModeld::sigma_px, py::arg("position"),
            "The standard deviation of a tracked image position at a motor position, pixels.")
       .def("focal_to_position", &ZoomLensModeld::focal_to_position, py::arg("fx_px"),

@@ -284,6 +284,8 @@ DeviceStatus ReplayLens::read_state(hw::LensState& state, hw::ReadingTime when, 
   state.position = number(run_, r, 0);
   state.intrinsics = {number(run_, r, 1), number(run_, r, 2), number(run_, r, 3),
                       number(run_, r, 4), int(number(run_, r, 5)), int(number(run_, r, 6))};
+  // The record keeps the intrinsics; the distortion is the recorded calibration's at the position.
+  state.distortion = calibration_.distortion(calibration_.clamp_position(state.position));
   state.moving = number(run_, r, 7) != 0.0;
   state.stamp = core::Stamp(r.stamp_ns);
   return DeviceStatus::ok;

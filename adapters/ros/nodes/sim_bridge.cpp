@@ -108,8 +108,10 @@ class SimBridge {
     const auto& optical = links_.optical;  // placed by robot_state_publisher from the URDF
     left_image_.publish(as::ros::to_image_message(frame.left, stamp, optical[0]));
     right_image_.publish(as::ros::to_image_message(frame.right, stamp, optical[1]));
-    left_info_.publish(as::ros::to_camera_info(frame.left_lens.intrinsics, stamp, optical[0]));
-    right_info_.publish(as::ros::to_camera_info(frame.right_lens.intrinsics, stamp, optical[1]));
+    left_info_.publish(
+        as::ros::to_camera_info(frame.left_lens.intrinsics, stamp, optical[0], frame.left_lens.distortion));
+    right_info_.publish(
+        as::ros::to_camera_info(frame.right_lens.intrinsics, stamp, optical[1], frame.right_lens.distortion));
 
     as::hw::GripperState gripper;
     const auto at_frame = as::hw::ReadingTime::at(frame.stamp);

@@ -54,11 +54,11 @@ void BagRecorder::write(const hw::StereoFrame& frame) {
   const std::string& prefix = impl_->frame_prefix;
   impl_->write(t.left_camera.image, frame.stamp, to_image_message(frame.left, frame.stamp, prefix + "left_camera"));
   impl_->write(t.left_camera.camera_info, frame.stamp,
-               to_camera_info(frame.left_lens.intrinsics, frame.stamp, prefix + "left_camera"));
+               to_camera_info(frame.left_lens.intrinsics, frame.stamp, prefix + "left_camera", frame.left_lens.distortion));
   impl_->write(t.right_camera.image, frame.stamp,
                to_image_message(frame.right, frame.stamp, prefix + "right_camera"));
   impl_->write(t.right_camera.camera_info, frame.stamp,
-               to_camera_info(frame.right_lens.intrinsics, frame.stamp, prefix + "right_camera"));
+               to_camera_info(frame.right_lens.intrinsics, frame.stamp, prefix + "right_camera", frame.right_lens.distortion));
   sensor_msgs::JointState joints;
   joints.header.stamp = to_ros_time(frame.stamp);
   joints.name = {t.head_joints.tilt, t.head_joints.vergence_left, t.head_joints.vergence_right, t.zoom_left_joint,

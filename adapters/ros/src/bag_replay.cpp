@@ -170,7 +170,9 @@ BagCamera::BagCamera(BagReader& bag, const CameraTopics& topics) : bag_(bag) {
       const auto message = m.instantiate<sensor_msgs::CameraInfo>();
       if (!message) continue;
       try {
+        const auto distortion = to_distortion(*message);  // before either is kept
         calibration_.insert(stamp_of(*message, m), to_intrinsics(*message));
+        distortion_.insert(stamp_of(*message, m), distortion);
       } catch (const core::InvalidArgument&) {
         // A malformed camera_info is skipped; none valid at all is an error below.
       }
@@ -220,6 +222,10 @@ hw::DeviceStatus BagCamera::grab(hw::Frame& frame, std::chrono::nanoseconds) {
 
 const geometry::PinholeIntrinsics<double>& BagCamera::intrinsics(core::Stamp stamp) const {
   return calibration_.in_force(stamp);
+}
+
+const geometry::PlumbBobDistortion<double>& BagCamera::distortion(core::Stamp stamp) const {
+  return distortion_.in_force(stamp);
 }
 
 // ---- joints -------------------------------------------------------------------------------
@@ -299,6 +305,8 @@ hw::DeviceStatus BagLens::read_state(hw::LensState& state, hw::ReadingTime when,
   state.position = sample.position;
   state.intrinsics = camera_ ? camera_->intrinsics(sample.stamp)
                              : calibration_.intrinsics(calibration_.clamp_position(sample.position));
+  state.distortion = camera_ ? camera_->distortion(sample.stamp)
+                              : calibration_.distortion(calibration_.clamp_position(sample.position));
   state.moving = joints_moving({sample}, {}, 1e-3, 0.0);
   state.stamp = sample.stamp;
   return hw::DeviceStatus::ok;

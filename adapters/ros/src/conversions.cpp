@@ -8,6 +8,7 @@
 
 #include "activesense/core/check.hpp"
 #include "activesense/core/error.hpp"
+#include "activesense/geometry/camera_info_file.hpp"
 
 namespace activesense::ros {
 
@@ -50,15 +51,21 @@ geometry::PinholeIntrinsics<double> to_intrinsics(const sensor_msgs::CameraInfo&
   return intrinsics;
 }
 
+geometry::PlumbBobDistortion<double> to_distortion(const sensor_msgs::CameraInfo& info) {
+  return geometry::plumb_bob_distortion(info.distortion_model, info.D);
+}
+
 sensor_msgs::CameraInfo to_camera_info(const geometry::PinholeIntrinsics<double>& intrinsics, core::Stamp stamp,
-                                       const std::string& frame_id) {
+                                       const std::string& frame_id,
+                                       const geometry::PlumbBobDistortion<double>& distortion) {
   sensor_msgs::CameraInfo info;
   info.header.stamp = to_ros_time(stamp);
   info.header.frame_id = frame_id;
   info.width = std::uint32_t(intrinsics.width);
   info.height = std::uint32_t(intrinsics.height);
   info.distortion_model = "plumb_bob";
-  info.D.assign(5, 0.0);
+  const auto d = distortion.coefficients();
+  info.D.assign(d.begin(), d.end());
   info.K = {intrinsics.fx, 0.0, intrinsics.cx, 0.0, intrinsics.fy, intrinsics.cy, 0.0, 0.0, 1.0};
   info.R = {1.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 1.0};
   info.P = {intrinsics.fx, 0.0, intrinsics.cx, 0.0, 0.0, intrinsics.fy, intrinsics.cy, 0.0, 0.0, 0.0, 1.0, 0.0};

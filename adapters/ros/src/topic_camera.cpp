@@ -36,11 +36,11 @@ std::optional<hw::Frame> decode(const Message& message, std::uint64_t sequence, 
   }
 }
 
-// The latest valid camera_info, as intrinsics.
+// The latest valid camera_info, as intrinsics and distortion.
 void take_calibration(const sensor_msgs::CameraInfo& info, std::optional<CameraCalibration>& calibration,
                       std::size_t& errors, std::string& error) {
   try {
-    calibration = CameraCalibration{to_intrinsics(info), to_stamp(info.header.stamp)};
+    calibration = CameraCalibration{to_intrinsics(info), to_distortion(info), to_stamp(info.header.stamp)};
   } catch (const core::InvalidArgument& e) {
     ++errors;
     error = std::string("camera_info: ") + e.what();

@@ -30,6 +30,7 @@ hw::DeviceStatus TopicLens::read_state(hw::LensState& state, hw::ReadingTime whe
   }
   state.position = position;
   state.intrinsics = calibration_.intrinsics(calibration_.clamp_position(position));
+  state.distortion = calibration_.distortion(calibration_.clamp_position(position));
   state.moving = joints_moving(samples, goal_ ? std::vector<double>{*goal_} : std::vector<double>{}, moving_per_s,
                                goal_tolerance);
   state.stamp = samples[0].stamp;

@@ -1,7 +1,10 @@
 #include "activesense/sim/calibration_error.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <vector>
+
+#include <Eigen/Cholesky>
 
 #include "activesense/core/check.hpp"
 
@@ -10,6 +13,37 @@ namespace {
 
 void require_sd(const char* name, double value) {
   core::require(std::isfinite(value) && value >= 0.0, name, value, "must be finite and non-negative");
+}
+
+// The radial plumb_bob distortion (k1 k2 k3) a chessboard calibration fits to the true lens
+// x_u = x_d (1 + a |x_d|^2) over the image of `k` (its corners' radius), by least squares on the
+// distorted radius against the undistorted one, weighted by the image area at each radius; in
+// the calibration's own normalised units, which its focal error `scale` (true / calibrated
+// focal length) stretches by that factor: k_n' = k_n / scale^(2n). Within 0.002 px of the truth
+// over 640 x 480 at 500 px for a = 0.05 (tests/sim).
+geometry::PlumbBobDistortion<double> fitted_distortion(double a, const geometry::ZoomCalibrationPoint<double>& k,
+                                                       int width, int height, double scale) {
+  if (a == 0.0) return {};
+  double rd_max = 0.0;
+  for (const double u : {-0.5, width - 0.5}) {
+    for (const double v : {-0.5, height - 0.5}) {
+      rd_max = std::max(rd_max, std::hypot((u - k.cx) / k.fx, (v - k.cy) / k.fy));
+    }
+  }
+  // Samples over the distorted radius, each with its undistorted radius ru = rd (1 + a rd^2);
+  // the fit: rd = ru (1 + k1 ru^2 + k2 ru^4 + k3 ru^6).
+  Eigen::Matrix3d normal = Eigen::Matrix3d::Zero();
+  Eigen::Vector3d right = Eigen::Vector3d::Zero();
+  const int samples = 200;
+  for (int j = 1; j <= samples; ++j) {
+    const double rd = rd_max * j / samples, ru = rd * (1.0 + a * rd * rd), r2 = ru * ru;
+    const Eigen::Vector3d row(ru * r2, ru * r2 * r2, ru * r2 * r2 * r2);
+    normal += rd * row * row.transpose();
+    right += rd * row * (rd - ru);
+  }
+  const Eigen::Vector3d c = normal.ldlt().solve(right);
+  const double s2 = scale * scale;
+  return {c[0] / s2, c[1] / (s2 * s2), 0.0, 0.0, c[2] / (s2 * s2 * s2)};
 }
 
 }  // namespace
@@ -83,6 +117,9 @@ LensDraw draw_lens(const geometry::ZoomLensModel<double>& design, const LensCali
     calibration[i].fy = truth[i].fy / scale;
     calibration[i].cx = truth[i].cx + pp_sd * unit(rng);
     calibration[i].cy = truth[i].cy + pp_sd * unit(rng);
+    // The distortion a chessboard calibration fits to the true lens: no draw of its own (the
+    // world is the same either way).
+    calibration[i].distortion = fitted_distortion(k1 * (1.0 - t), truth[i], design.width(), design.height(), scale);
   }
   return {geometry::ZoomLensModel<double>(truth, design.width(), design.height()),
           geometry::ZoomLensModel<double>(calibration, design.width(), design.height()), k1};

@@ -50,6 +50,7 @@ DeviceStatus SimLens::read_state(hw::LensState& state, hw::ReadingTime when, std
   return read_world(world_, when, timeout, [&] {
     state.position = world_.lens_position(side_);
     state.intrinsics = calibration().intrinsics(state.position);
+    state.distortion = calibration().distortion(state.position);
     state.moving = world_.lens_moving(side_);
     state.stamp = world_.now();
   });

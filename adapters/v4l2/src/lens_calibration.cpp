@@ -61,7 +61,8 @@ ZoomSettingCalibration calibrate_zoom_setting(double motor_position, const std::
                                       cv::CALIB_ZERO_TANGENT_DIST | cv::CALIB_FIX_K3);
   result.intrinsics = {camera.at<double>(0, 0), camera.at<double>(1, 1), camera.at<double>(0, 2),
                        camera.at<double>(1, 2), size.width, size.height};
-  result.distortion = distortion;
+  result.distortion = {distortion.at<double>(0), distortion.at<double>(1), distortion.at<double>(2),
+                       distortion.at<double>(3), distortion.at<double>(4)};
   return result;
 }
 
@@ -74,7 +75,8 @@ geometry::ZoomLensModel<double> zoom_lens_model(std::vector<ZoomSettingCalibrati
     core::require(s.intrinsics.width == settings.front().intrinsics.width &&
                       s.intrinsics.height == settings.front().intrinsics.height,
                   "image size", s.intrinsics.width, "must be the same at every zoom setting");
-    rows.push_back({s.motor_position, s.intrinsics.fx, s.intrinsics.fy, s.intrinsics.cx, s.intrinsics.cy, sigma_px});
+    rows.push_back(
+        {s.motor_position, s.intrinsics.fx, s.intrinsics.fy, s.intrinsics.cx, s.intrinsics.cy, sigma_px, s.distortion});
   }
   return geometry::ZoomLensModel<double>(rows, settings.front().intrinsics.width, settings.front().intrinsics.height);
 }

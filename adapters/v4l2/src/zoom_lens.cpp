@@ -38,6 +38,7 @@ hw::DeviceStatus ZoomLens::read_state(hw::LensState& state, hw::ReadingTime when
     const auto now = std::chrono::steady_clock::now();
     state.position = calibration_.clamp_position(double(value));
     state.intrinsics = calibration_.intrinsics(state.position);
+    state.distortion = calibration_.distortion(state.position);
     state.moving = has_command_ && (value != commanded_ || now - commanded_at_ < settle_time_);
     state.stamp = core::Stamp::from_steady(now);
     return hw::DeviceStatus::ok;

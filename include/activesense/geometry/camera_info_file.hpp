@@ -6,8 +6,8 @@
 /// rectification_matrix (R) and projection_matrix (P), each matrix as {rows, cols, data}.
 /// Files with OpenCV's `%YAML:1.0` directive (as RTAB-Map writes them) and without it (as ROS
 /// does) are read; save_camera_info() writes them without it, as plain YAML that PyYAML and
-/// yaml-cpp read. The pinhole part of section 2.1's observation function is K; D is kept for
-/// the tools that undistort (the task's trackers work on the raw image).
+/// yaml-cpp read. The pinhole part of section 2.1's observation function is K; D, as plumb_bob
+/// (plumb_bob_distortion()), is what the target tracker undistorts its raw-image measurements by.
 
 #include <algorithm>
 #include <cmath>
@@ -21,6 +21,8 @@
 #include "activesense/core/error.hpp"
 #include "activesense/core/yaml_file.hpp"
 #include "activesense/geometry/intrinsics.hpp"
+#include "activesense/geometry/lens_distortion.hpp"
+#include "activesense/geometry/zoom_lens.hpp"
 
 namespace activesense::geometry {
 
@@ -51,6 +53,32 @@ inline int distortion_coefficient_count(const std::string& model) {
   if (model == "rational_polynomial") return 8;
   if (model == "equidistant") return 4;
   return 0;
+}
+
+/// The plumb_bob distortion of a camera_info's model and D (CameraInfo's, or a ROS message's):
+/// "plumb_bob" (5 coefficients), or "rational_polynomial" (8) whose k4 k5 k6 are zero; an empty
+/// D, or all zeros under any model, is none. Throws core::InvalidArgument for non-finite
+/// coefficients, a count that does not fit the model, or a distortion the library does not model
+/// (nonzero rational terms, "equidistant", another model), which undistorting as plumb_bob would
+/// get wrong.
+inline PlumbBobDistortion<double> plumb_bob_distortion(const std::string& model, const std::vector<double>& d) {
+  for (const double value : d) core::require_finite("distortion coefficient", value);
+  if (std::all_of(d.begin(), d.end(), [](double value) { return value == 0.0; })) return {};
+  const std::size_t count = model == "plumb_bob" ? 5 : model == "rational_polynomial" ? 8 : 0;
+  core::require(count > 0, "distortion_model", model,
+                "is not modelled (plumb_bob, and rational_polynomial without k4-k6, are)");
+  core::require(d.size() == count, "distortion coefficients", d.size(), "do not fit '" + model + "'");
+  core::require(count == 5 || (d[5] == 0.0 && d[6] == 0.0 && d[7] == 0.0), "rational_polynomial k4", d[5],
+                "(and k5, k6) must be zero: the rational terms are not modelled");
+  return {d[0], d[1], d[2], d[3], d[4]};
+}
+
+/// A camera_info of one zoom setting: K and D of the lens model at `position`, R = I, P = [K | 0].
+inline CameraInfo camera_info_at(const ZoomLensModel<double>& lens, double position, const std::string& name) {
+  CameraInfo info = CameraInfo::pinhole(lens.intrinsics(position), name);
+  const auto d = lens.distortion(position).coefficients();
+  info.distortion.assign(d.begin(), d.end());
+  return info;
 }
 
 /// Reads a camera_info file. Throws core::ParseError naming the file and the key for a missing

@@ -1,7 +1,10 @@
 #pragma once
 /// \file
 /// A zoom lens calibration table on disk (plain YAML; JSON and OpenCV FileStorage files are read
-/// too, core/yaml_file.hpp): width, height and an N x 6 matrix `table_position_fx_fy_cx_cy_sigma`, one row per calibrated motor position.
+/// too, core/yaml_file.hpp): width, height and an N x 6 matrix `table_position_fx_fy_cx_cy_sigma`,
+/// one row per calibrated motor position; when the calibration measured the lens' distortion, an
+/// N x 5 matrix `distortion_k1_k2_p1_p2_k3` beside it, row for row (plumb_bob, camera_info's D;
+/// a file without it is a lens without distortion, as files before it were read).
 /// The lens calibration tool (examples/calibrate_zoom) writes it, the V4L2 lens reads it, and
 /// recorded runs (adapters/replay) embed the same node per lens.
 
@@ -21,6 +24,14 @@ inline void write_lens_fields(YAML::Emitter& out, const ZoomLensModel<double>& l
   out << YAML::Key << "width" << YAML::Value << lens.width() << YAML::Key << "height" << YAML::Value << lens.height()
       << YAML::Key << "table_position_fx_fy_cx_cy_sigma" << YAML::Value;
   core::emit_matrix(out, int(table.size() / 6), 6, core::FileMatrixElement::f64, table);
+  if (!lens.has_distortion()) return;
+  std::vector<double> distortion;
+  for (const auto& r : lens.table()) {
+    const auto d = r.distortion.coefficients();
+    distortion.insert(distortion.end(), d.begin(), d.end());
+  }
+  out << YAML::Key << "distortion_k1_k2_p1_p2_k3" << YAML::Value;
+  core::emit_matrix(out, int(distortion.size() / 5), 5, core::FileMatrixElement::f64, distortion);
 }
 
 /// The largest image side a lens file may declare, in pixels.
@@ -28,8 +39,8 @@ inline constexpr int max_lens_image_px = 1 << 16;
 
 /// Reads what write_lens_fields() wrote from `node`. Throws core::ParseError naming `file` and
 /// the key for a missing or malformed table (checked before it is allocated), an image side
-/// outside [1, max_lens_image_px] or a calibration the model rejects (focal lengths not
-/// increasing, ...). `where` prefixes the keys in messages ("lenses[0].").
+/// outside [1, max_lens_image_px], a distortion matrix whose rows are not the table's, or a
+/// calibration the model rejects (focal lengths not increasing, non-finite numbers, ...). `where` prefixes the keys in messages ("lenses[0].").
 inline ZoomLensModel<double> read_lens_fields(const YAML::Node& node, const std::string& file,
                                               const std::string& where = "") {
   const core::FileKey key{file, where};
@@ -39,6 +50,18 @@ inline ZoomLensModel<double> read_lens_fields(const YAML::Node& node, const std:
   for (std::size_t i = 0; i < table.data.size(); i += 6) {
     const double* r = table.data.data() + i;
     rows.push_back({r[0], r[1], r[2], r[3], r[4], r[5]});
+  }
+  if (core::FileKey::has(node, "distortion_k1_k2_p1_p2_k3")) {
+    const core::FileMatrix distortion =
+        key.matrix(node, "distortion_k1_k2_p1_p2_k3", core::FileMatrixElement::f64, 5);
+    if (distortion.rows != table.rows) {
+      key.fail("distortion_k1_k2_p1_p2_k3", "must have one row per row of table_position_fx_fy_cx_cy_sigma (" +
+                                                std::to_string(table.rows) + "), has " + std::to_string(distortion.rows));
+    }
+    for (std::size_t i = 0; i < rows.size(); ++i) {
+      const double* d = distortion.data.data() + 5 * i;
+      rows[i].distortion = {d[0], d[1], d[2], d[3], d[4]};
+    }
   }
   const int width = key.integer(node, "width", 1, max_lens_image_px);
   const int height = key.integer(node, "height", 1, max_lens_image_px);

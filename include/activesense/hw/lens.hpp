@@ -14,10 +14,12 @@
 
 namespace activesense::hw {
 
-/// The lens at one instant: its motor position, the intrinsics it gives, whether it moves.
+/// The lens at one instant: its motor position, the intrinsics and distortion it gives (from its
+/// calibration, geometry::ZoomLensModel), whether it moves.
 struct LensState {
   double position = 0.0;
   geometry::PinholeIntrinsics<double> intrinsics;
+  geometry::PlumbBobDistortion<double> distortion;  ///< zeros when the calibration has none
   bool moving = false;
   core::Stamp stamp;
 };

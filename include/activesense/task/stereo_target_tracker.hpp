@@ -60,6 +60,12 @@ struct StereoTrackerParameters {
   /// switches the check off; 3 px is the value measured.
   double match_max_row_offset_px = std::numeric_limits<double>::infinity();
   double row_offset_smoothing = 0.2;    ///< the tracked pair's row offset follows each stereo update by this fraction
+  /// The trackers measure in the raw image; with this on, their positions are undistorted by
+  /// the lens' calibration (hw::LensState::distortion) before the filter and the filter's
+  /// predictions distorted back for them (ours, docs/paper_map.md "lens distortion"); off, the
+  /// raw pixels go to the pinhole observation function as the paper's do. Without a calibrated
+  /// distortion both are the same.
+  bool undistort = true;
 
   void validate() const {
     tracker.validate();
@@ -128,8 +134,11 @@ class StereoTargetTracker {
     std::array<vision::HierarchicalTracker, 2> trackers{vision::HierarchicalTracker(parameters_.tracker),
                                                         vision::HierarchicalTracker(parameters_.tracker)};
     if (!trackers[0].initialise(frame.left, left) || !trackers[1].initialise(frame.right, right)) return false;
+    const auto l = pinhole_px(frame.left_lens, trackers[0].position());
+    const auto r = pinhole_px(frame.right_lens, trackers[1].position());
+    if (!l || !r) return false;
     const double sl = parameters_.sigma_px, sr = parameters_.sigma_px;
-    const auto t = geometry::triangulate(cameras, trackers[0].position(), trackers[1].position(), sl, sr);
+    const auto t = geometry::triangulate(cameras, *l, *r, sl, sr);
     if (!t.ok()) return false;
     Eigen::Matrix<double, 9, 1> x = Eigen::Matrix<double, 9, 1>::Zero();
     x.head<3>() = t.point;
@@ -141,8 +150,7 @@ class StereoTargetTracker {
     trackers_ = std::move(trackers);
     row_offset_rad_ = 0.0;
     if (row_check()) {
-      row_offset_rad_ = row_offset(cameras, trackers_[0].position(), trackers_[1].position()).value_or(0.0) /
-                        cameras.right.intrinsics.fy;
+      row_offset_rad_ = row_offset(cameras, *l, *r).value_or(0.0) / cameras.right.intrinsics.fy;
     }
     last_ = frame;
     stamp_ = frame.stamp;
@@ -151,7 +159,7 @@ class StereoTargetTracker {
     return true;
   }
 
-  /// A point the right image confirms (confirm()): where it is seen in each image and the
+  /// A point the right image confirms (confirm()): where it is seen in each (raw) image and the
   /// triangulation of the two, head frame.
   struct ConfirmedPoint {
     Eigen::Vector2d left_px, right_px;
@@ -170,12 +178,14 @@ class StereoTargetTracker {
     const auto cameras = frame.cameras(head);
     const auto l = geometry::project(cameras.left, point), r = geometry::project(cameras.right, point);
     if (!l.ok() || !r.ok()) return std::nullopt;
-    const auto right_px =
-        match_in_right(frame, cameras, l.pixel, on_pair_rows(cameras, r.pixel), parameters_.confirm_min_zncc);
-    if (!right_px) return std::nullopt;
-    const auto t = geometry::triangulate(cameras, l.pixel, *right_px, parameters_.sigma_px, parameters_.sigma_px);
+    const Eigen::Vector2d left_raw = raw_px(frame.left_lens, l.pixel);
+    const auto right_raw = match_in_right(frame, cameras, left_raw, raw_px(frame.right_lens, on_pair_rows(cameras, r.pixel)),
+                                          parameters_.confirm_min_zncc);
+    const auto right = right_raw ? pinhole_px(frame.right_lens, *right_raw) : std::nullopt;
+    if (!right) return std::nullopt;
+    const auto t = geometry::triangulate(cameras, l.pixel, *right, parameters_.sigma_px, parameters_.sigma_px);
     if (!t.ok() || !(std::abs(t.point.norm() - point.norm()) <= range_tolerance_m)) return std::nullopt;
-    return ConfirmedPoint{l.pixel, *right_px, t.point};
+    return ConfirmedPoint{left_raw, *right_raw, t.point};
   }
 
   /// Moves the tracked point to a confirmed one: both templates are taken again where it is
@@ -200,11 +210,16 @@ class StereoTargetTracker {
     const auto cameras = frame.cameras(head);
     const auto l = geometry::project(cameras.left, point), r = geometry::project(cameras.right, point);
     if (!l.ok() || !r.ok()) return false;
-    const Eigen::Vector2d on_rows = on_pair_rows(cameras, r.pixel);
-    const Eigen::Vector2d right_px =
-        match_in_right(frame, cameras, l.pixel, on_rows, parameters_.recentre_min_zncc).value_or(on_rows);
-    const auto t = geometry::triangulate(cameras, l.pixel, right_px, parameters_.sigma_px, parameters_.sigma_px);
-    return retake(frame, l.pixel, right_px, t.ok() ? t.point : point);
+    const Eigen::Vector2d left_raw = raw_px(frame.left_lens, l.pixel);
+    const Eigen::Vector2d on_rows = raw_px(frame.right_lens, on_pair_rows(cameras, r.pixel));
+    const Eigen::Vector2d right_raw =
+        match_in_right(frame, cameras, left_raw, on_rows, parameters_.recentre_min_zncc).value_or(on_rows);
+    Eigen::Vector3d position = point;
+    if (const auto right = pinhole_px(frame.right_lens, right_raw)) {
+      const auto t = geometry::triangulate(cameras, l.pixel, *right, parameters_.sigma_px, parameters_.sigma_px);
+      if (t.ok()) position = t.point;
+    }
+    return retake(frame, left_raw, right_raw, position);
   }
 
   /// The head moved rigidly since the last frame: a point p of the old head frame is
@@ -259,25 +274,30 @@ class StereoTargetTracker {
       const auto projection = geometry::project(cameras[side(i)], predicted);
       double scale = tracker.scale();
       if (std::abs(ratio - 1.0) > 1e-9) scale *= ratio;
-      if (projection.ok()) tracker.set_prediction(projection.pixel, scale);
+      if (projection.ok()) tracker.set_prediction(raw_px(*lenses[std::size_t(i)], projection.pixel), scale);
       out.tracks[std::size_t(i)] = tracker.track(*images[std::size_t(i)]);
     }
     // The update: both cameras, else each one alone. A camera whose position the gate rejects
     // while the other's is accepted has lost the target as surely as one that reports it.
     const double sl = parameters_.sigma_px, sr = parameters_.sigma_px;
-    std::array<bool, 2> tracking{out.tracks[0].status == vision::TrackStatus::tracking,
-                                 out.tracks[1].status == vision::TrackStatus::tracking};
+    // The tracked positions in the pinhole image (a position the lens model cannot undistort is
+    // not measured).
+    std::array<std::optional<Eigen::Vector2d>, 2> measured;
+    for (int i = 0; i < 2; ++i) {
+      if (out.tracks[std::size_t(i)].status != vision::TrackStatus::tracking) continue;
+      measured[std::size_t(i)] = pinhole_px(*lenses[std::size_t(i)], out.tracks[std::size_t(i)].position);
+    }
+    const std::array<bool, 2> tracking{measured[0].has_value(), measured[1].has_value()};
     bool updated = false;
     if (tracking[0] && tracking[1]) {
       Eigen::Vector4d z;
-      z << out.tracks[0].position, out.tracks[1].position;
+      z << *measured[0], *measured[1];
       updated = estimation::update_stereo(filter_, cameras, z, estimation::stereo_noise(sl, sr),
                                           estimation::chi_square_quantile(parameters_.gate_probability, 4))
                     .accepted();
       if (updated) {
         out.status = TargetStatus::stereo;
-        const auto offset = row_check() ? row_offset(cameras, out.tracks[0].position, out.tracks[1].position)
-                                        : std::nullopt;
+        const auto offset = row_check() ? row_offset(cameras, *measured[0], *measured[1]) : std::nullopt;
         if (offset) {
           row_offset_rad_ += parameters_.row_offset_smoothing * (*offset / cameras.right.intrinsics.fy - row_offset_rad_);
         }
@@ -288,7 +308,7 @@ class StereoTargetTracker {
       for (int i = 0; i < 2 && !updated; ++i) {
         if (!tracking[std::size_t(i)]) continue;
         accepted[std::size_t(i)] =
-            estimation::update_mono(filter_, cameras[side(i)], Eigen::Vector2d(out.tracks[std::size_t(i)].position),
+            estimation::update_mono(filter_, cameras[side(i)], *measured[std::size_t(i)],
                                     Eigen::Matrix2d(Eigen::Matrix2d::Identity() * sl * sl),
                                     estimation::chi_square_quantile(parameters_.gate_probability, 2))
                 .accepted();
@@ -355,8 +375,8 @@ class StereoTargetTracker {
   static geometry::Side side(int i) { return i == 0 ? geometry::Side::left : geometry::Side::right; }
 
   // Where the left image's patch around `left_px` is seen in the right image, searched around
-  // `right_guess`; none when nothing correlates to `min_zncc` or the best match lies off the
-  // tracked pair's rows (match_max_row_offset_px).
+  // `right_guess` (raw image pixels, as the result); none when nothing correlates to `min_zncc`
+  // or the best match lies off the tracked pair's rows (match_max_row_offset_px).
   std::optional<Eigen::Vector2d> match_in_right(const hw::StereoFrame& frame, const geometry::StereoCameras<double>& cameras,
                                                 const Eigen::Vector2d& left_px, const Eigen::Vector2d& right_guess,
                                                 double min_zncc) const {
@@ -375,7 +395,8 @@ class StereoTargetTracker {
     const Eigen::Vector2d right_px = Eigen::Vector2d(match->top_left.x, match->top_left.y) +
                                      scale * (left_px - Eigen::Vector2d(patch_box.x, patch_box.y));
     if (!row_check()) return right_px;
-    const auto offset = row_offset(cameras, left_px, right_px);
+    const auto left = pinhole_px(frame.left_lens, left_px), right = pinhole_px(frame.right_lens, right_px);
+    const auto offset = left && right ? row_offset(cameras, *left, *right) : std::nullopt;
     const double expected = row_offset_px(cameras.right.intrinsics.fy);
     if (!offset || !(std::abs(*offset - expected) <= parameters_.match_max_row_offset_px)) return std::nullopt;
     return right_px;
@@ -409,6 +430,18 @@ class StereoTargetTracker {
     Eigen::Vector2d normal(-along.y(), along.x());
     if (normal.y() < 0.0) normal = -normal;
     return (right_px - near.pixel).dot(normal);
+  }
+
+  // A raw-image pixel of the lens' camera in the pinhole image the filter and the geometry see
+  // (the lens' distortion removed), and back; the identity with `undistort` off or a lens
+  // without distortion. Empty where the lens model cannot undistort it.
+  std::optional<Eigen::Vector2d> pinhole_px(const hw::LensState& lens, const Eigen::Vector2d& raw) const {
+    if (!parameters_.undistort) return raw;
+    return lens.distortion.undistort_pixel(lens.intrinsics, raw);
+  }
+  Eigen::Vector2d raw_px(const hw::LensState& lens, const Eigen::Vector2d& pinhole) const {
+    if (!parameters_.undistort) return pinhole;
+    return lens.distortion.distort_pixel(lens.intrinsics, pinhole);
   }
 
   cv::Rect2d region_at(const Eigen::Vector2d& centre) const {

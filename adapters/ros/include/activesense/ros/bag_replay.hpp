@@ -22,6 +22,7 @@
 #include <vector>
 
 #include "activesense/geometry/intrinsics.hpp"
+#include "activesense/geometry/lens_distortion.hpp"
 #include "activesense/hw/camera.hpp"
 #include "activesense/hw/head.hpp"
 #include "activesense/hw/lens.hpp"
@@ -77,8 +78,10 @@ class BagCamera final : public hw::Camera {
   /// decoded (last_error() says which and why). Frames carry header.stamp.
   hw::DeviceStatus grab(hw::Frame& frame, std::chrono::nanoseconds timeout) override;
 
-  /// The camera_info in force at `stamp` (the last at or before it; the first before any).
+  /// The camera_info in force at `stamp` (the last at or before it; the first before any): K
+  /// and the image size, and D.
   const geometry::PinholeIntrinsics<double>& intrinsics(core::Stamp stamp) const;
+  const geometry::PlumbBobDistortion<double>& distortion(core::Stamp stamp) const;
   ImageTransport transport() const { return transport_; }
   std::size_t messages() const { return messages_; }
   const std::string& last_error() const { return last_error_; }
@@ -88,6 +91,7 @@ class BagCamera final : public hw::Camera {
   BagReader& bag_;
   ImageTransport transport_ = ImageTransport::raw;
   StampedHistory<geometry::PinholeIntrinsics<double>> calibration_;
+  StampedHistory<geometry::PlumbBobDistortion<double>> distortion_;
   std::unique_ptr<Cursor> cursor_;
   std::size_t messages_ = 0;
   std::uint64_t sequence_ = 0;
@@ -126,7 +130,8 @@ class BagHead final : public hw::Head {
 };
 
 /// A lens as recorded: its motor position (a joint) at the stamp asked and, with a camera, the
-/// intrinsics of that camera's camera_info in force then (otherwise the calibration's).
+/// intrinsics and distortion of that camera's camera_info in force then (otherwise the
+/// calibration's).
 class BagLens final : public hw::Lens {
  public:
   BagLens(BagReader& bag, geometry::ZoomLensModel<double> calibration, const std::string& joint_states,

@@ -1,8 +1,8 @@
 #pragma once
 /// \file
 /// Between ROS 1 messages and the library's types: stamps (ros::Time <-> core::Stamp, both
-/// nanoseconds), topic names (with or without the leading slash), camera intrinsics
-/// (sensor_msgs/CameraInfo's K), images (sensor_msgs/Image and CompressedImage through
+/// nanoseconds), topic names (with or without the leading slash), camera intrinsics and
+/// distortion (sensor_msgs/CameraInfo's K and D), images (sensor_msgs/Image and CompressedImage through
 /// cv_bridge), planar poses (REP 103: yaw about z) and odometry.
 
 #include <string>
@@ -19,6 +19,7 @@
 
 #include "activesense/core/time.hpp"
 #include "activesense/geometry/intrinsics.hpp"
+#include "activesense/geometry/lens_distortion.hpp"
 #include "activesense/hw/base.hpp"
 
 namespace activesense::ros {
@@ -37,9 +38,14 @@ std::string global_topic(const std::string& topic);
 /// core::InvalidArgument when K is not a pinhole matrix (zero or non-finite focal lengths,
 /// non-zero skew, last row not (0 0 1)) or the size is zero.
 geometry::PinholeIntrinsics<double> to_intrinsics(const sensor_msgs::CameraInfo& info);
-/// A CameraInfo with K and P from the intrinsics, no distortion ("plumb_bob", all zeros).
+/// The lens distortion of a CameraInfo message's model and D, by the rules of
+/// geometry::plumb_bob_distortion(); throws core::InvalidArgument where it does.
+geometry::PlumbBobDistortion<double> to_distortion(const sensor_msgs::CameraInfo& info);
+/// A CameraInfo with K and P from the intrinsics and D from `distortion` ("plumb_bob"; zeros:
+/// none). P is [K | 0]: the image is not rectified, as camera_calibration's monocular files.
 sensor_msgs::CameraInfo to_camera_info(const geometry::PinholeIntrinsics<double>& intrinsics, core::Stamp stamp,
-                                       const std::string& frame_id);
+                                       const std::string& frame_id,
+                                       const geometry::PlumbBobDistortion<double>& distortion = {});
 
 /// An image message as an 8-bit image the trackers read: mono8 stays grey, colour encodings
 /// become BGR. Throws core::InvalidArgument naming the encoding for anything else (16-bit,

@@ -21,6 +21,7 @@
 #include <ros/node_handle.h>
 
 #include "activesense/geometry/intrinsics.hpp"
+#include "activesense/geometry/lens_distortion.hpp"
 #include "activesense/hw/camera.hpp"
 
 namespace activesense::ros {
@@ -38,9 +39,10 @@ struct CameraTopics {
   ImageTransport transport = ImageTransport::raw;
 };
 
-/// The latest CameraInfo a camera heard, as intrinsics.
+/// The latest CameraInfo a camera heard, as intrinsics and distortion.
 struct CameraCalibration {
   geometry::PinholeIntrinsics<double> intrinsics;
+  geometry::PlumbBobDistortion<double> distortion;
   core::Stamp stamp;
 };
 

@@ -42,10 +42,11 @@ struct LensCalibrationError {
   /// Per calibration row: the table's principal point error (x and y), in pixels at the wide
   /// end and growing with the focal length (a constant angle, 0.06 deg at the default).
   double principal_point_error_sd_px = 0.5;
-  /// Radial distortion of the true lens, not in the table: the viewing ray of the normalised
-  /// image point x is x (1 + k1 |x|^2); k1 = mean + N(0, sd) per lens at the wide end, falling
-  /// linearly with the motor position to 0 at the longest focal length. Positive is barrel
-  /// distortion (about 8 px in the corners of 640 x 480 at 500 px).
+  /// Radial distortion of the true lens: the viewing ray of the normalised image point x is
+  /// x (1 + k1 |x|^2); k1 = mean + N(0, sd) per lens at the wide end, falling linearly with the
+  /// motor position to 0 at the longest focal length. Positive is barrel distortion (about 8 px
+  /// in the corners of 640 x 480 at 500 px). The calibration table carries it as the plumb_bob
+  /// coefficients a chessboard calibration would fit (draw_lens()), with the row's focal error.
   double distortion_k1_wide = 0.03;
   double distortion_k1_sd = 0.01;
 

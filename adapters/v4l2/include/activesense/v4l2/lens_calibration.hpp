@@ -1,9 +1,9 @@
 #pragma once
 /// \file
 /// Calibrating a zoom lens (the table of geometry::ZoomLensModel): at each of several zoom
-/// settings, views of a chessboard give the focal lengths and principal point by OpenCV's
-/// calibrateCamera (Zhang's method); the settings together give the lens model whose motor
-/// positions are the device's zoom units. examples/calibrate_zoom runs it on folders of images.
+/// settings, views of a chessboard give the focal lengths, principal point and radial distortion
+/// by OpenCV's calibrateCamera (Zhang's method); the settings together give the lens model whose
+/// motor positions are the device's zoom units. examples/calibrate_zoom runs it on folders of images.
 
 #include <string>
 #include <vector>
@@ -24,7 +24,7 @@ struct Chessboard {
 struct ZoomSettingCalibration {
   double motor_position = 0.0;
   geometry::PinholeIntrinsics<double> intrinsics;
-  cv::Mat distortion;        ///< k1, k2, p1, p2, k3 (tangential terms and k3 fixed at 0)
+  geometry::PlumbBobDistortion<double> distortion;  ///< k1, k2 (tangential terms and k3 fixed at 0)
   double rms_px = 0.0;       ///< reprojection error over all corners
   int views_used = 0;        ///< views in which the whole board was found
   int views_given = 0;
@@ -40,8 +40,8 @@ bool find_chessboard(const cv::Mat& grey, const Chessboard& board, std::vector<c
 ZoomSettingCalibration calibrate_zoom_setting(double motor_position, const std::vector<cv::Mat>& views,
                                               const Chessboard& board);
 
-/// The lens model from calibrated settings (sorted by motor position), every row with pixel
-/// noise `sigma_px`. Throws core::InvalidArgument for fewer than 2 settings, settings of
+/// The lens model from calibrated settings (sorted by motor position), with their distortion,
+/// every row with pixel noise `sigma_px`. Throws core::InvalidArgument for fewer than 2 settings, settings of
 /// different image sizes, or focal lengths that do not increase with motor position (a lens
 /// that counts the other way: negate its positions).
 geometry::ZoomLensModel<double> zoom_lens_model(std::vector<ZoomSettingCalibration> settings, double sigma_px = 0.5);
