@@ -222,6 +222,31 @@ TEST_CASE("hw: a pair older than a device's readings is dropped for the next one
   CHECK(frame.left.empty());
 }
 
+TEST_CASE("hw: a pair not after the last one delivered is dropped, a clock that jumped back ends in too_old") {
+  Rig r;
+  // A driver that repeats a frame, then delivers one out of order: both dropped for the next.
+  r.left.script = {{DeviceStatus::ok, 40'000'000}, {DeviceStatus::ok, 40'000'000}, {DeviceStatus::ok, 20'000'000},
+                   {DeviceStatus::ok, 60'000'000}};
+  r.right.script = r.left.script;
+  as::hw::StereoFrame frame;
+  REQUIRE(r.rig.grab(frame, 100ms) == DeviceStatus::ok);
+  CHECK(frame.stamp.ns() == 40'000'000);
+  REQUIRE(r.rig.grab(frame, 100ms) == DeviceStatus::ok);
+  CHECK(frame.stamp.ns() == 60'000'000);
+  CHECK(r.left.grabs == 4);
+  CHECK(r.rig.dropped_out_of_order() == 2);
+  // The clock jumped back an hour: every later pair is older than the last one delivered; the
+  // caller gets too_old at the deadline, the frame as it was (the task fails on it).
+  for (int i = 0; i < 100000; ++i) {
+    r.left.script.push_back({DeviceStatus::ok, 1'000'000 + i});
+    r.right.script.push_back({DeviceStatus::ok, 1'000'000 + i});
+  }
+  const auto start = std::chrono::steady_clock::now();
+  CHECK(r.rig.grab(frame, 30ms) == DeviceStatus::too_old);
+  CHECK(std::chrono::steady_clock::now() - start < 1s);
+  CHECK(frame.stamp.ns() == 60'000'000);
+}
+
 TEST_CASE("hw: a camera's timeout or fault reaches the caller and leaves the frame as it was") {
   Rig r;
   as::hw::StereoFrame frame;

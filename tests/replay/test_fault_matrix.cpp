@@ -7,7 +7,10 @@
 
 #include <algorithm>
 #include <filesystem>
+#include <limits>
 #include <optional>
+
+#include <opencv2/core.hpp>
 
 #include <unistd.h>
 
@@ -42,18 +45,88 @@ class IgnoringBase final : public as::hw::Base {
   as::hw::Base& inner_;
 };
 
+// A camera that misbehaves from world time `from` on (none until told): it delivers every frame
+// twice (a driver that re-queues its buffer), stamps an hour early (the host's clock jumped
+// back), or delivers noise (a broken sensor or cable).
+enum class CameraFault { none, repeat, clock_back, garbage };
+class FaultyCamera final : public as::hw::Camera {
+ public:
+  explicit FaultyCamera(as::hw::Camera& inner) : inner_(inner) {}
+  CameraFault fault = CameraFault::none;
+  as::core::Stamp from;
+  DeviceStatus grab(as::hw::Frame& frame, std::chrono::nanoseconds timeout) override {
+    if (!active()) return DeviceStatus::not_active;
+    if (repeat_) {
+      frame = *repeat_;
+      repeat_.reset();
+      return DeviceStatus::ok;
+    }
+    const DeviceStatus status = inner_.grab(frame, timeout);
+    if (status != DeviceStatus::ok || fault == CameraFault::none || frame.stamp < from) return status;
+    if (fault == CameraFault::repeat) repeat_ = frame;
+    if (fault == CameraFault::clock_back) frame.stamp = frame.stamp - std::chrono::hours(1);
+    if (fault == CameraFault::garbage) {
+      frame.image = cv::Mat(frame.image.size(), frame.image.type());
+      cv::randu(frame.image, 0, 256);
+    }
+    return DeviceStatus::ok;
+  }
+
+ private:
+  as::hw::Camera& inner_;
+  std::optional<as::hw::Frame> repeat_;
+};
+
+// A head whose readings turn to nonsense (NaN joint angles) from world time `from` on, or, with
+// `stick`, stay at the reading of that time (a stuck encoder) while the head moves on.
+class NonsenseHead final : public as::hw::Head {
+ public:
+  explicit NonsenseHead(as::hw::Head& inner) : inner_(inner) {}
+  std::optional<as::core::Stamp> from;
+  bool stick = false;
+  const as::geometry::StereoHead<double>& geometry() const override { return inner_.geometry(); }
+  DeviceStatus command(const as::geometry::HeadJointState<double>& goal, const as::hw::HeadSpeeds& speeds,
+                       std::chrono::nanoseconds timeout) override {
+    return inner_.command(goal, speeds, timeout);
+  }
+  DeviceStatus read_state(as::hw::HeadState& state, as::hw::ReadingTime when, std::chrono::nanoseconds timeout) override {
+    const DeviceStatus status = inner_.read_state(state, when, timeout);
+    if (status != DeviceStatus::ok || !from || state.stamp < *from) return status;
+    if (!stick) {
+      state.joints.vergence_left_rad = std::numeric_limits<double>::quiet_NaN();
+      return status;
+    }
+    if (!stuck_) stuck_ = state.joints;
+    state.joints = *stuck_;
+    state.moving = false;
+    return status;
+  }
+
+ private:
+  as::hw::Head& inner_;
+  std::optional<as::geometry::HeadJointState<double>> stuck_;
+};
+
+// A run folder of its own (two recorded tasks may live at once).
+fs::path unique_folder() {
+  static int count = 0;
+  return fs::temp_directory_path() / ("activesense_fault_" + std::to_string(::getpid()) + "_" + std::to_string(++count));
+}
+
 // The simulated robot with every device recorded into a fresh run folder, and the gripping task
 // on the recording devices; `base` is the base the recorder wraps (the robot's by default).
 struct RecordedTask {
-  fs::path folder = fs::temp_directory_path() / ("activesense_fault_" + std::to_string(::getpid()));
+  fs::path folder = unique_folder();
   as::sim::SimRobot robot{as::sim::WorldParameters{}};
   IgnoringBase ignoring{robot.base()};
   as::replay::RunWriter writer{(fs::remove_all(folder), folder)};
-  as::replay::RecordingCamera left{robot.left_camera(), writer, "camera_left"};
-  as::replay::RecordingCamera right{robot.right_camera(), writer, "camera_right"};
+  FaultyCamera faulty_left{robot.left_camera()}, faulty_right{robot.right_camera()};
+  NonsenseHead nonsense_head{robot.head()};
+  as::replay::RecordingCamera left{faulty_left, writer, "camera_left"};
+  as::replay::RecordingCamera right{faulty_right, writer, "camera_right"};
   as::replay::RecordingLens left_lens{robot.left_lens(), writer, "lens_left"};
   as::replay::RecordingLens right_lens{robot.right_lens(), writer, "lens_right"};
-  as::replay::RecordingHead head{robot.head(), writer, "head"};
+  as::replay::RecordingHead head{nonsense_head, writer, "head"};
   as::replay::RecordingBase base;
   as::replay::RecordingGripper gripper{robot.gripper(), writer, "gripper"};
   as::hw::StereoRig rig{left, right, left_lens, right_lens, head, 1ms};
@@ -62,8 +135,9 @@ struct RecordedTask {
 
   explicit RecordedTask(bool base_ignores_commands = false)
       : base(base_ignores_commands ? static_cast<as::hw::Base&>(ignoring) : robot.base(), writer, "base") {
-    for (as::hw::Device* d :
-         std::initializer_list<as::hw::Device*>{&left, &right, &left_lens, &right_lens, &head, &base, &gripper}) {
+    for (as::hw::Device* d : std::initializer_list<as::hw::Device*>{&faulty_left, &faulty_right, &nonsense_head, &left,
+                                                                    &right, &left_lens, &right_lens, &head, &base,
+                                                                    &gripper}) {
       REQUIRE(as::hw::bring_up(*d) == DeviceStatus::ok);
     }
     parameters.head_in_base_m = as::sim::WorldParameters{}.robot.head_in_base_m;
@@ -81,6 +155,9 @@ struct RecordedTask {
     if (after_selection) after_selection();
     task.emplace(as::task::TaskDevices{rig, base, gripper}, classifier, learner.policy(), std::move(selector),
                  parameters);
+    task->on_frame = [this](const as::task::FrameRecord& record, const as::hw::StereoFrame&) {
+      stamps.push_back(record.stamp);
+    };
     return task->run(frames);
   }
 
@@ -90,6 +167,7 @@ struct RecordedTask {
   }
 
   std::optional<as::task::GrippingTask> task;
+  std::vector<as::core::Stamp> stamps;  ///< of the frames the task saw
   std::function<void()> after_selection;  ///< called once the operator has selected (world time has run)
 };
 
@@ -159,4 +237,96 @@ TEST_CASE("fault matrix: a base that ignores its commands fails the run by the p
   as::replay::RunReader run(t.folder);
   CHECK_FALSE(run.incomplete_tail());
   CHECK(run.next("base", "velocity"));  // the commands the base ignored are recorded
+}
+
+TEST_CASE("fault matrix: a camera that repeats every frame goes on, the repeats dropped, each frame seen once") {
+  // Both cameras deliver each frame twice from the start of the approach; the rig drops the
+  // repeated pairs (not after the last one delivered): the task sees every frame once, in order,
+  // and runs on as a plain run does.
+  test_fault_matrix::RecordedTask plain;
+  const auto& expected = plain.run(300);
+  test_fault_matrix::RecordedTask t;
+  t.after_selection = [&t] {
+    for (auto* camera : {&t.faulty_left, &t.faulty_right}) {
+      camera->fault = test_fault_matrix::CameraFault::repeat;
+      camera->from = t.robot.world().now();
+    }
+  };
+  const auto& report = t.run(300);
+  CHECK(report.frames == expected.frames);
+  REQUIRE(report.failure.has_value() == expected.failure.has_value());
+  if (expected.failure) CHECK(report.failure->cause == expected.failure->cause);  // the frame limit
+  CHECK(report.last_phase == expected.last_phase);
+  CHECK(t.rig.dropped_out_of_order() > 100);
+  CHECK(plain.rig.dropped_out_of_order() == 0);
+  REQUIRE(t.stamps.size() == std::size_t(report.frames));
+  CHECK(std::adjacent_find(t.stamps.begin(), t.stamps.end(),
+                           [](as::core::Stamp a, as::core::Stamp b) { return !(a < b); }) == t.stamps.end());
+}
+
+TEST_CASE("fault matrix: a clock that jumps back fails the run with too_old and stops the base") {
+  test_fault_matrix::RecordedTask t;
+  t.after_selection = [&t] {
+    for (auto* camera : {&t.faulty_left, &t.faulty_right}) {
+      camera->fault = test_fault_matrix::CameraFault::clock_back;
+      camera->from = t.robot.world().now() + 6s;
+    }
+  };
+  test_fault_matrix::check_device_failure(t, t.run(2000), as::task::DeviceCall::camera, DeviceStatus::too_old);
+  as::replay::RunReader run(t.folder);
+  CHECK_FALSE(run.incomplete_tail());
+}
+
+TEST_CASE("fault matrix: a camera that delivers noise loses the target and stops the base") {
+  test_fault_matrix::RecordedTask t;
+  t.after_selection = [&t] {
+    t.faulty_left.fault = test_fault_matrix::CameraFault::garbage;
+    t.faulty_left.from = t.robot.world().now() + 6s;
+  };
+  const auto& report = t.run(2000);
+  REQUIRE(report.failure);
+  // The right camera alone holds the target a little (one-camera updates), then the templates
+  // taken again in the noise find nothing: lost, in the approach.
+  CHECK(report.failure->cause == as::task::FailureCause::target_lost);
+  CHECK(report.failure->phase == as::task::Phase::approach);
+  CHECK(t.base_stopped());
+  as::replay::RunReader run(t.folder);
+  CHECK_FALSE(run.incomplete_tail());
+}
+
+TEST_CASE("fault matrix: a head whose joints read NaN fails the run as an invalid reading and stops the base") {
+  test_fault_matrix::RecordedTask t;
+  t.after_selection = [&t] { t.nonsense_head.from = t.robot.world().now() + 6s; };
+  test_fault_matrix::check_device_failure(t, t.run(2000), as::task::DeviceCall::camera,
+                                          DeviceStatus::invalid_reading);
+  // The recording keeps the nonsense as the head gave it and replays it as an invalid reading.
+  as::replay::RunReader run(t.folder);
+  CHECK_FALSE(run.incomplete_tail());
+  std::optional<as::replay::Record> last;
+  while (auto record = run.next("head", "state")) last = record;
+  REQUIRE(last);
+  CHECK(last->fields.at(1) == "nan");
+  as::replay::ReplayHead replay(run, "head");
+  REQUIRE(as::hw::bring_up(replay) == DeviceStatus::ok);
+  as::hw::HeadState state;
+  CHECK(replay.read_state(state, as::hw::ReadingTime::at(as::core::Stamp(last->stamp_ns)), 1ms) ==
+        DeviceStatus::invalid_reading);
+}
+
+TEST_CASE("fault matrix: a head whose encoders stick goes on undetected to the classification") {
+  // The readings stay at those of 6 s into the approach while the head turns on. The task does
+  // not compare commanded and read angles, and the tracking holds: the run goes on as far as
+  // the classification, where this fixture's untrained classifier ends it (empty_model). A gap
+  // the fault matrix records (docs/reliability.md), not a behaviour to keep.
+  test_fault_matrix::RecordedTask t;
+  t.after_selection = [&t] {
+    t.nonsense_head.stick = true;
+    t.nonsense_head.from = t.robot.world().now() + 6s;
+  };
+  const auto& report = t.run(2000);
+  REQUIRE(report.failure);
+  INFO("failure: " << report.failure_message());
+  CHECK(report.failure->cause == as::task::FailureCause::classification);
+  CHECK(report.failure->phase == as::task::Phase::classify);
+  CHECK(t.base_stopped());
 }

@@ -321,7 +321,8 @@ TEST_CASE("replay: corrupted, truncated and missing files are rejected with file
   expect_error("12x camera_left frame ok 1 frames/a.png", 3, "stamp");
   expect_error("0 camera_left frame ok", 3, "fields");
   expect_error("0 head state sideways 1 2 3 0", 3, "unknown status");
-  expect_error("0 head state ok 0.1 nan 0.3 0", 4, "not a finite number");
+  expect_error("0 head state ok 0.1 abc 0.3 0", 4, "not a finite number");
+  expect_error("0 head command ok 0.1 nan 0.3 0 0", 4, "not a finite number");
   expect_error("0 head teleport ok", 4, "unknown record kind");
   expect_error("0 camera_left frame ok 7 frames/none.png", 3, "missing");
 
@@ -447,6 +448,11 @@ TEST_CASE("replay: hostile records are refused while reading so that replaying c
   };
   for (const auto& [line, reason] : refused) CHECK_THAT(read_with(folder, line), Catch::Contains(reason));
   CHECK(read_with(folder, "0 gripper state ok 1 0 0 0 nan").empty());
+  // A device that reported nonsense (a NaN angle, an infinite odometry) is kept as it gave it;
+  // the replay gives it as an invalid reading (docs/reliability.md, the fault matrix).
+  CHECK(read_with(folder, "0 head state ok 0.1 nan 0.3 0").empty());
+  CHECK(read_with(folder, "0 base odometry ok 0 0 inf 0 0 0 0").empty());
+  CHECK(read_with(folder, "0 lens_left state ok 500 nan 1581 319.5 239.5 640 480 0").empty());
   fs::remove_all(folder);
 }
 

@@ -82,16 +82,46 @@ bool frame_inside(const fs::path& folder, const std::string& name) {
   return f == real_folder.end();
 }
 
+// Whether `text` is a whole number in strtod's syntax, finite or not.
+bool whole_number(const std::string& text) {
+  char* end = nullptr;
+  std::strtod(text.c_str(), &end);
+  return !text.empty() && end == text.c_str() + text.size();
+}
+
+// Whether an ok reading carries a number that is not finite (a device that reported nonsense,
+// a NaN joint angle): it is kept as the device gave it and replayed as invalid_reading, so that
+// the replay's ok readings stay finite and the run's outcome is the recorded one. The gripper's
+// grip position may be "nan" by design and does not count.
+bool nonfinite_reading(const Record& r) {
+  if (r.status != DeviceStatus::ok || (r.kind != "state" && r.kind != "odometry")) return false;
+  const std::size_t n = r.kind == "state" && r.fields.size() == 5 ? 4 : r.fields.size();
+  for (std::size_t i = 0; i < n; ++i) {
+    if (whole_number(r.fields[i]) && !std::isfinite(std::strtod(r.fields[i].c_str(), nullptr))) return true;
+  }
+  return false;
+}
+
 // Every check a replay device relies on, made while reading, so that replaying cannot throw: a
 // failed call's record carries no fields (or a command's arguments); an ok record has its kind's
 // fields, numbers where numbers are due, a lens state positive focal lengths and an image size,
-// a gripper state a grip position or "nan", a frame its sequence number and a file in the run.
+// a gripper state a grip position or "nan", a frame its sequence number and a file in the run; a
+// reading with a non-finite number only that its fields are numbers (nonfinite_reading()).
 void check_record(const Record& r, const fs::path& folder, const std::string& file) {
   if (!known_kind(r.kind)) throw core::ParseError(file, r.line, "unknown record kind '" + r.kind + "'");
   if (r.status != DeviceStatus::ok && r.fields.empty()) return;
   if (!valid_length(r)) {
     throw core::ParseError(file, r.line, r.device + " " + r.kind + " record has " + std::to_string(r.fields.size()) +
                                              " fields, which no device writes");
+  }
+  if (nonfinite_reading(r)) {
+    for (std::size_t i = 0; i < r.fields.size(); ++i) {
+      if (!whole_number(r.fields[i])) {
+        throw core::ParseError(file, r.line, "field " + std::to_string(i + 1) + " '" + r.fields[i].substr(0, 40) +
+                                                 "' of " + r.device + " " + r.kind + " is not a number");
+      }
+    }
+    return;
   }
   for (std::size_t i = 0; i < numeric_fields(r); ++i) number_field(r, i, file);
   if (r.status != DeviceStatus::ok) return;
@@ -280,7 +310,7 @@ DeviceStatus ReplayLens::read_state(hw::LensState& state, hw::ReadingTime when, 
   Record r;
   const DeviceStatus status = run_.reading(device_, "state", when, r);
   if (status != DeviceStatus::ok) return status;
-  if (r.fields.size() != 8) return DeviceStatus::invalid_reading;
+  if (r.fields.size() != 8 || nonfinite_reading(r)) return DeviceStatus::invalid_reading;
   state.position = number(run_, r, 0);
   state.intrinsics = {number(run_, r, 1), number(run_, r, 2), number(run_, r, 3),
                       number(run_, r, 4), int(number(run_, r, 5)), int(number(run_, r, 6))};
@@ -308,7 +338,7 @@ DeviceStatus ReplayHead::read_state(hw::HeadState& state, hw::ReadingTime when, 
   Record r;
   const DeviceStatus status = run_.reading(device_, "state", when, r);
   if (status != DeviceStatus::ok) return status;
-  if (r.fields.size() != 4) return DeviceStatus::invalid_reading;
+  if (r.fields.size() != 4 || nonfinite_reading(r)) return DeviceStatus::invalid_reading;
   state.joints = {number(run_, r, 0), number(run_, r, 1), number(run_, r, 2)};
   state.moving = number(run_, r, 3) != 0.0;
   state.stamp = core::Stamp(r.stamp_ns);
@@ -326,6 +356,7 @@ DeviceStatus ReplayBase::read_odometry(hw::Odometry& odometry, hw::ReadingTime w
   Record r;
   const DeviceStatus status = run_.reading(device_, "odometry", when, r);
   if (status != DeviceStatus::ok) return status;
+  if (nonfinite_reading(r)) return DeviceStatus::invalid_reading;
   odometry.pose = {number(run_, r, 0), number(run_, r, 1), number(run_, r, 2)};
   odometry.velocity = {number(run_, r, 3), number(run_, r, 4), number(run_, r, 5)};
   odometry.moving = number(run_, r, 6) != 0.0;
@@ -359,7 +390,7 @@ DeviceStatus ReplayGripper::read_state(hw::GripperState& state, hw::ReadingTime 
   Record r;
   const DeviceStatus status = run_.reading(device_, "state", when, r);
   if (status != DeviceStatus::ok) return status;
-  if (r.fields.size() != 5) return DeviceStatus::invalid_reading;
+  if (r.fields.size() != 5 || nonfinite_reading(r)) return DeviceStatus::invalid_reading;
   state.closed = number(run_, r, 0) != 0.0;
   state.lifted = number(run_, r, 1) != 0.0;
   state.holding = number(run_, r, 2) != 0.0;

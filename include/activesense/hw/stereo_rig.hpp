@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cstdint>
+#include <utility>
 
 #include "activesense/geometry/stereo_cameras.hpp"
 #include "activesense/hw/camera.hpp"
@@ -39,6 +40,9 @@ class StereoRig {
       : left_(left), right_(right), left_lens_(left_lens), right_lens_(right_lens), head_(head),
         max_skew_(max_skew) {}
 
+  /// Pairs dropped because their stamp was not after the last pair delivered.
+  std::uint64_t dropped_out_of_order() const { return dropped_out_of_order_; }
+
   Camera& left_camera() { return left_; }
   Camera& right_camera() { return right_; }
   Lens& left_lens() { return left_lens_; }
@@ -49,8 +53,10 @@ class StereoRig {
   /// that lags is grabbed again (its older frame dropped) until the pair agrees or the timeout
   /// (timeout). A pair older than a device keeps readings for (too_old: a frame queued before
   /// the joint states began, a task far behind its topics) is dropped and the next one grabbed,
-  /// until the timeout, when too_old reaches the caller (also when the last grab timed out); not_yet
-  /// and the devices' failures reach it as they are.
+  /// and so is a pair not after the last one delivered (a driver repeating a frame, frames out
+  /// of order, a clock that jumped back; counted in dropped_out_of_order()), until the timeout,
+  /// when too_old reaches the caller (also when the last grab timed out); not_yet and the
+  /// devices' failures reach it as they are.
   DeviceStatus grab(StereoFrame& frame, std::chrono::nanoseconds timeout) {
     const auto deadline = std::chrono::steady_clock::now() + timeout;
     const auto remaining = [&] {
@@ -59,7 +65,18 @@ class StereoRig {
     };
     bool stale = false;  // a pair was dropped as too old
     for (;;) {
-      const DeviceStatus status = grab_once(frame, remaining);
+      StereoFrame next;
+      DeviceStatus status = grab_once(next, remaining);
+      if (status == DeviceStatus::ok && delivered_ && next.stamp <= last_stamp_) {
+        ++dropped_out_of_order_;
+        status = DeviceStatus::too_old;
+      }
+      if (status == DeviceStatus::ok) {
+        frame = std::move(next);
+        last_stamp_ = frame.stamp;
+        delivered_ = true;
+        return status;
+      }
       if (status == DeviceStatus::too_old) {
         stale = true;
         if (remaining() > std::chrono::nanoseconds(0)) continue;
@@ -108,6 +125,9 @@ class StereoRig {
   Lens& right_lens_;
   Head& head_;
   std::chrono::nanoseconds max_skew_;
+  core::Stamp last_stamp_;
+  bool delivered_ = false;
+  std::uint64_t dropped_out_of_order_ = 0;
 };
 
 }  // namespace activesense::hw
