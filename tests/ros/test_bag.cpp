@@ -309,6 +309,39 @@ TEST_CASE("ros bag: an image that cannot be decoded is an invalid reading, and t
   fs::remove(file);
 }
 
+TEST_CASE("ros bag: a message that declares more than it holds is refused before it is decoded") {
+  // An 8 x 8 image whose data length says 2^31 - 1 bytes: ros::serialization would zero-fill 2 GB
+  // before it found the message short; the layout check names the field at once.
+  const as::ros::RobotTopics topics;
+  cv::Mat grey(8, 8, CV_8UC1, cv::Scalar(0xA7));
+  const fs::path file = write_bag("declared_length", [&](rosbag::Bag& bag) {
+    bag.write(topics.left_camera.image, ros::Time(1, 0), as::ros::to_image_message(grey, as::core::Stamp(1), ""));
+    bag.write(topics.left_camera.image, ros::Time(2, 0), as::ros::to_image_message(grey, as::core::Stamp(2000000000), ""));
+    bag.write(topics.left_camera.camera_info, ros::Time(1, 0),
+              as::ros::to_camera_info({}, as::core::Stamp(1000000000), ""));
+  });
+  {
+    // The first image's data: its length (64, little-endian) before 64 bytes of 0xA7.
+    std::string content(std::size_t(fs::file_size(file)), '\0');
+    std::ifstream(file, std::ios::binary).read(content.data(), std::streamsize(content.size()));
+    const std::string data = std::string("\x40\0\0\0", 4) + std::string(64, '\xA7');
+    const std::size_t at = content.find(data);
+    REQUIRE(at != std::string::npos);
+    std::fstream bytes(file, std::ios::in | std::ios::out | std::ios::binary);
+    bytes.seekp(std::streamoff(at));
+    bytes.write("\xff\xff\xff\x7f", 4);
+  }
+  as::ros::BagReader bag(file);
+  as::ros::BagCamera camera(bag, topics.left_camera);
+  REQUIRE(as::hw::bring_up(camera) == DeviceStatus::ok);
+  as::hw::Frame frame;
+  CHECK(camera.grab(frame, 10ms) == DeviceStatus::invalid_reading);
+  CHECK_THAT(camera.last_error(), Contains("malformed sensor_msgs/Image message") && Contains("2147483647 elements"));
+  REQUIRE(camera.grab(frame, 10ms) == DeviceStatus::ok);  // the replay goes on
+  CHECK(frame.stamp.ns() == 2000000000);
+  fs::remove(file);
+}
+
 TEST_CASE("ros bag: the recorder refuses a file it cannot write") {
   CHECK_THROWS_WITH(as::ros::BagRecorder("/nonexistent/folder/run.bag"),
                     Contains("/nonexistent/folder/run.bag") && Contains("cannot write"));

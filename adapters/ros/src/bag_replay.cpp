@@ -5,6 +5,9 @@
 #include <fstream>
 #include <limits>
 #include <system_error>
+#include <vector>
+
+#include <boost/make_shared.hpp>
 
 #include <rosbag/bag.h>
 #include <rosbag/view.h>
@@ -79,6 +82,116 @@ std::string check_bag_records(std::istream& in, std::uint64_t begin, std::uint64
     at += 4 + std::uint64_t(data_length);
   }
   return "";
+}
+
+// One field of a message's serialized layout (ROS 1 serialization: little-endian, a string or
+// a variable-length array prefixed by its uint32 length).
+struct Field {
+  enum Kind { fixed, string, array, string_array } kind;
+  std::uint32_t bytes = 0;  ///< fixed: the field's size; array: one element's
+};
+constexpr Field fixed(std::uint32_t bytes) { return {Field::fixed, bytes}; }
+constexpr Field string_field{Field::string, 0};
+constexpr Field array_of(std::uint32_t element_bytes) { return {Field::array, element_bytes}; }
+constexpr Field string_array{Field::string_array, 0};
+// Why a serialized message does not fit `layout` (a length declaring more bytes than the
+// message has, or the message shorter than its fields), or "". ros::serialization resizes a
+// vector to its declared length before it finds the message too short: a length of 2^31 would
+// zero-fill 2 GB first.
+std::string check_layout(const std::vector<std::uint8_t>& data, const std::vector<Field>& layout) {
+  std::size_t at = 0;
+  const auto remaining = [&] { return data.size() - at; };
+  const auto length = [&](std::uint32_t& n) {
+    if (remaining() < 4) return false;
+    n = std::uint32_t(data[at]) | std::uint32_t(data[at + 1]) << 8 | std::uint32_t(data[at + 2]) << 16 |
+        std::uint32_t(data[at + 3]) << 24;
+    at += 4;
+    return true;
+  };
+  int index = 0;
+  for (const Field& field : layout) {
+    const std::string where = "field " + std::to_string(index++);
+    std::uint32_t n = 0;
+    switch (field.kind) {
+      case Field::fixed:
+        if (remaining() < field.bytes) return where + " is cut short";
+        at += field.bytes;
+        break;
+      case Field::string:
+      case Field::array: {
+        if (!length(n)) return where + "'s length is cut short";
+        const std::uint64_t bytes = std::uint64_t(n) * (field.kind == Field::string ? 1 : field.bytes);
+        if (bytes > remaining()) {
+          return where + " declares " + std::to_string(n) + " elements, more than the message's " +
+                 std::to_string(remaining()) + " remaining bytes";
+        }
+        at += std::size_t(bytes);
+        break;
+      }
+      case Field::string_array:
+        if (!length(n)) return where + "'s length is cut short";
+        if (std::uint64_t(n) * 4 > remaining()) {
+          return where + " declares " + std::to_string(n) + " strings, more than the message's " +
+                 std::to_string(remaining()) + " remaining bytes hold";
+        }
+        for (std::uint32_t i = 0; i < n; ++i) {
+          std::uint32_t characters = 0;
+          if (!length(characters) || characters > remaining()) return where + " has a string longer than the message";
+          at += characters;
+        }
+        break;
+    }
+  }
+  return "";
+}
+
+// The layouts of the messages the bag devices read; each begins with std_msgs/Header (seq and
+// stamp: 12 bytes, frame_id).
+template <typename Message>
+const std::vector<Field>& layout_of();
+template <>
+const std::vector<Field>& layout_of<sensor_msgs::Image>() {
+  // height, width; encoding; is_bigendian, step; data
+  static const std::vector<Field> layout{fixed(12), string_field, fixed(8), string_field, fixed(5), array_of(1)};
+  return layout;
+}
+template <>
+const std::vector<Field>& layout_of<sensor_msgs::CompressedImage>() {
+  static const std::vector<Field> layout{fixed(12), string_field, string_field, array_of(1)};  // format; data
+  return layout;
+}
+template <>
+const std::vector<Field>& layout_of<sensor_msgs::CameraInfo>() {
+  // height, width; distortion_model; D; K, R, P; binning_x, binning_y; roi (4 uint32, do_rectify)
+  static const std::vector<Field> layout{fixed(12),   string_field,  fixed(8), string_field,
+                                         array_of(8), fixed(30 * 8), fixed(8), fixed(17)};
+  return layout;
+}
+template <>
+const std::vector<Field>& layout_of<sensor_msgs::JointState>() {
+  // name; position, velocity, effort
+  static const std::vector<Field> layout{fixed(12), string_field, string_array, array_of(8), array_of(8), array_of(8)};
+  return layout;
+}
+
+// A bag's message decoded after its declared lengths are checked against its size (a
+// core::InvalidArgument naming the field otherwise), instead of MessageInstance::instantiate,
+// which trusts them. Empty for a message of another type.
+template <typename Message>
+boost::shared_ptr<Message> decoded(const rosbag::MessageInstance& m) {
+  if (!m.isType<Message>()) return nullptr;
+  std::vector<std::uint8_t> data(m.size());
+  ::ros::serialization::OStream out(data.data(), std::uint32_t(data.size()));
+  m.write(out);
+  const std::string problem = check_layout(data, layout_of<Message>());
+  if (!problem.empty()) {
+    throw core::InvalidArgument(std::string("malformed ") + ::ros::message_traits::datatype<Message>() +
+                                " message on " + m.getTopic() + ": " + problem);
+  }
+  auto message = boost::make_shared<Message>();
+  ::ros::serialization::IStream in(data.data(), std::uint32_t(data.size()));
+  ::ros::serialization::deserialize(in, *message);
+  return message;
 }
 
 }  // namespace
@@ -167,7 +280,7 @@ BagCamera::BagCamera(BagReader& bag, const CameraTopics& topics) : bag_(bag) {
   const std::string info = bag.require(topics.camera_info, {camera_info_type});
   try {
     for (const rosbag::MessageInstance& m : rosbag::View(bag.impl().bag, rosbag::TopicQuery(info))) {
-      const auto message = m.instantiate<sensor_msgs::CameraInfo>();
+      const auto message = decoded<sensor_msgs::CameraInfo>(m);
       if (!message) continue;
       try {
         const auto distortion = to_distortion(*message);  // before either is kept
@@ -195,11 +308,11 @@ hw::DeviceStatus BagCamera::grab(hw::Frame& frame, std::chrono::nanoseconds) {
     const rosbag::MessageInstance& m = *cursor_->next;
     hw::Frame next;
     if (transport_ == ImageTransport::raw) {
-      const auto message = m.instantiate<sensor_msgs::Image>();
+      const auto message = decoded<sensor_msgs::Image>(m);
       next.image = to_image(*message);
       next.stamp = stamp_of(*message, m);
     } else {
-      const auto message = m.instantiate<sensor_msgs::CompressedImage>();
+      const auto message = decoded<sensor_msgs::CompressedImage>(m);
       next.image = to_image(*message);
       next.stamp = stamp_of(*message, m);
     }
@@ -234,7 +347,7 @@ BagJointStates::BagJointStates(BagReader& bag, const std::string& topic, const s
   const std::string name = bag.require(topic, {joint_state_type});
   try {
     for (const rosbag::MessageInstance& m : rosbag::View(bag.impl().bag, rosbag::TopicQuery(name))) {
-      const auto message = m.instantiate<sensor_msgs::JointState>();
+      const auto message = decoded<sensor_msgs::JointState>(m);
       if (!message || message->position.size() != message->name.size()) continue;
       const core::Stamp stamp = stamp_of(*message, m);
       constexpr double nan = std::numeric_limits<double>::quiet_NaN();
