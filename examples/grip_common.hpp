@@ -116,7 +116,7 @@ struct IdealParts {
 struct Without {
   bool align = false, confirm = false, height = false, turn = false, recentre = false, refresh = false,
        search = false, shading = false, texture = false, visibility = false, templates = false, locate = false,
-       undistort = false;
+       undistort = false, head_follow = false;
 
   static constexpr const char* help =
       "our additions switched off (all: every one of these): align (the classifier's search over small shifts and "
@@ -126,10 +126,11 @@ struct Without {
       "(templates re-taken when their match drops), search (the classification searched over shifts), shading "
       "(the classifier's features normalised against shading), texture (the zoom's texture limit), visibility "
       "(the zoom's visibility floor), templates (the templates sized to cover the footprint), locate (the locate phase "
-      "after circling), undistort (the trackers' positions undistorted by the lens calibration before the filter)";
+      "after circling), undistort (the trackers' positions undistorted by the lens calibration before the filter), "
+      "head_follow (a run fails when a head joint stands off its commanded goal: a stuck joint or encoder)";
   static std::vector<std::string> names() {
     return {"all",     "align",  "confirm", "height",  "turn",       "recentre",  "refresh",
-            "search",  "shading", "texture", "visibility", "templates", "locate", "undistort"};
+            "search",  "shading", "texture", "visibility", "templates", "locate", "undistort", "head_follow"};
   }
 
   static Without from(const std::vector<std::string>& parts) {
@@ -139,7 +140,7 @@ struct Without {
     };
     return {has("align"),   has("confirm"), has("height"),  has("turn"),       has("recentre"),  has("refresh"),
             has("search"),  has("shading"), has("texture"), has("visibility"), has("templates"), has("locate"),
-            has("undistort")};
+            has("undistort"), has("head_follow")};
   }
   // The classifier's parameters: the paper's features with `shading`, no alignment search with
   // `align`.
@@ -165,6 +166,7 @@ struct Without {
     if (templates) p.vision.fit_templates = false;
     if (locate) p.locate_after_circling = false;
     if (undistort) p.vision.tracking.undistort = false;
+    if (head_follow) p.head_follow.stall_s = 0.0;
   }
 };
 

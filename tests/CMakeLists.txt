@@ -109,6 +109,7 @@ if(ACTIVESENSE_UNIT_TESTS)
       task/test_base_controllers.cpp
       task/test_ego_motion.cpp
       task/test_frame_period.cpp
+      task/test_head_follow_monitor.cpp
       task/test_gaze_controller.cpp
       task/test_gripping_task.cpp
       task/test_pose_search.cpp

@@ -77,21 +77,24 @@ class FaultyCamera final : public as::hw::Camera {
   std::optional<as::hw::Frame> repeat_;
 };
 
-// A head whose readings turn to nonsense (NaN joint angles) from world time `from` on, or, with
-// `stick`, stay at the reading of that time (a stuck encoder) while the head moves on.
+// A head whose readings turn to nonsense (NaN joint angles) from world time `from` on; with
+// `stick`, stay at the reading of that time (a frozen encoder) while the head moves on; with
+// `stall`, whose commands from then on move nothing (a stalled motor: the readings stay true).
 class NonsenseHead final : public as::hw::Head {
  public:
   explicit NonsenseHead(as::hw::Head& inner) : inner_(inner) {}
   std::optional<as::core::Stamp> from;
-  bool stick = false;
+  bool stick = false, stall = false;
   const as::geometry::StereoHead<double>& geometry() const override { return inner_.geometry(); }
   DeviceStatus command(const as::geometry::HeadJointState<double>& goal, const as::hw::HeadSpeeds& speeds,
                        std::chrono::nanoseconds timeout) override {
+    if (stall && from && last_stamp_ >= *from) return DeviceStatus::ok;
     return inner_.command(goal, speeds, timeout);
   }
   DeviceStatus read_state(as::hw::HeadState& state, as::hw::ReadingTime when, std::chrono::nanoseconds timeout) override {
     const DeviceStatus status = inner_.read_state(state, when, timeout);
-    if (status != DeviceStatus::ok || !from || state.stamp < *from) return status;
+    if (status == DeviceStatus::ok) last_stamp_ = std::max(last_stamp_, state.stamp);
+    if (status != DeviceStatus::ok || !from || state.stamp < *from || stall) return status;
     if (!stick) {
       state.joints.vergence_left_rad = std::numeric_limits<double>::quiet_NaN();
       return status;
@@ -105,6 +108,7 @@ class NonsenseHead final : public as::hw::Head {
  private:
   as::hw::Head& inner_;
   std::optional<as::geometry::HeadJointState<double>> stuck_;
+  as::core::Stamp last_stamp_;
 };
 
 // A run folder of its own (two recorded tasks may live at once).
@@ -313,20 +317,53 @@ TEST_CASE("fault matrix: a head whose joints read NaN fails the run as an invali
         DeviceStatus::invalid_reading);
 }
 
-TEST_CASE("fault matrix: a head whose encoders stick goes on undetected to the classification") {
-  // The readings stay at those of 6 s into the approach while the head turns on. The task does
-  // not compare commanded and read angles, and the tracking holds: the run goes on as far as
-  // the classification, where this fixture's untrained classifier ends it (empty_model). A gap
-  // the fault matrix records (docs/reliability.md), not a behaviour to keep.
-  test_fault_matrix::RecordedTask t;
-  t.after_selection = [&t] {
-    t.nonsense_head.stick = true;
-    t.nonsense_head.from = t.robot.world().now() + 6s;
+namespace test_fault_matrix {
+
+// A recorded run whose head fails 2 s after the selection (`stall`: its motors; otherwise its
+// encoders freeze), with or without the head-follow monitor.
+const as::task::TaskReport& run_with_head_fault(RecordedTask& t, bool stall, bool watched = true) {
+  if (!watched) t.parameters.head_follow.stall_s = 0.0;
+  t.after_selection = [&t, stall] {
+    (stall ? t.nonsense_head.stall : t.nonsense_head.stick) = true;
+    t.nonsense_head.from = t.robot.world().now() + 2s;
   };
-  const auto& report = t.run(2000);
+  return t.run(2000);
+}
+
+// The monitor ended the run in the approach, not before its second had passed and soon after.
+void check_ended_by_the_monitor(RecordedTask& t, const as::task::TaskReport& report) {
   REQUIRE(report.failure);
   INFO("failure: " << report.failure_message());
-  CHECK(report.failure->cause == as::task::FailureCause::classification);
-  CHECK(report.failure->phase == as::task::Phase::classify);
+  CHECK(report.failure->cause == as::task::FailureCause::head_not_following);
+  CHECK(report.failure->phase == as::task::Phase::approach);
+  REQUIRE_FALSE(t.stamps.empty());
+  const double detected_after_s = as::core::seconds_between(*t.nonsense_head.from, t.stamps.back());
+  CHECK(detected_after_s > 1.0);
+  CHECK(detected_after_s < 4.0);
   CHECK(t.base_stopped());
+}
+
+}  // namespace test_fault_matrix
+
+TEST_CASE("fault matrix: a head whose encoders stick fails the run as not following, and the base stops") {
+  // The readings stay at those of 2 s into the approach while the head turns on: the gaze's
+  // goals leave the frozen readings, and the head-follow monitor ends the run.
+  test_fault_matrix::RecordedTask t;
+  test_fault_matrix::check_ended_by_the_monitor(t, test_fault_matrix::run_with_head_fault(t, false));
+  as::replay::RunReader run(t.folder);
+  CHECK_FALSE(run.incomplete_tail());
+}
+
+TEST_CASE("fault matrix: a head whose motors stall fails the run as not following, naming the joint") {
+  // From 2 s into the approach the head's commands move nothing; its readings stay true.
+  test_fault_matrix::RecordedTask t;
+  const auto& report = test_fault_matrix::run_with_head_fault(t, true);
+  test_fault_matrix::check_ended_by_the_monitor(t, report);
+  // Without the monitor (the paper's robot) the stall goes unnoticed: the run goes on.
+  test_fault_matrix::RecordedTask unwatched;
+  const auto& unwatched_report = test_fault_matrix::run_with_head_fault(unwatched, true, false);
+  REQUIRE(unwatched_report.failure);
+  INFO("without the monitor: " << unwatched_report.failure_message());
+  CHECK(unwatched_report.failure->cause != as::task::FailureCause::head_not_following);
+  CHECK(unwatched_report.frames > report.frames);
 }

@@ -27,6 +27,10 @@ TEST_CASE("task failure: each cause says what happened, naming the device, the p
   CHECK(f.message() == "classification: wrong_size");
   f.phase = Phase::locate;
   CHECK(f.message() == "locating the object: wrong_size");
+  f.cause = FailureCause::head_not_following;
+  f.joint = as::task::HeadJoint::vergence_left;
+  CHECK(f.message() == "the head's left vergence does not follow its command (stuck)");
+  CHECK(std::string(as::task::to_string(f.cause)) == "head_not_following");
   for (const FailureCause cause : {FailureCause::no_target, FailureCause::no_grip_action, FailureCause::not_holding,
                                    FailureCause::frame_limit}) {
     f.cause = cause;

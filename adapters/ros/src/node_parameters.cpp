@@ -125,6 +125,7 @@ task::GrippingTaskParameters task_parameters(const ::ros::NodeHandle& p) {
   t.approach.max_omega_rad_s = t.circle.max_omega_rad_s = degrees_param(p, "max_omega_deg_s", t.approach.max_omega_rad_s);
   t.phase_timeout_s = param(p, "phase_timeout_s", t.phase_timeout_s);
   t.measure_pause_s = param(p, "measure_pause_s", t.measure_pause_s);
+  t.head_follow.stall_s = param(p, "head_stall_s", t.head_follow.stall_s);
   t.device_timeout = seconds_param(p, "device_timeout_s", 1.0);
   t.validate();
   return t;

@@ -52,6 +52,7 @@
 #include "activesense/hw/stereo_rig.hpp"
 #include "activesense/task/active_vision.hpp"
 #include "activesense/task/base_controllers.hpp"
+#include "activesense/task/head_follow_monitor.hpp"
 #include "activesense/task/phase.hpp"
 #include "activesense/task/pose_search.hpp"
 #include "activesense/task/target_geometry.hpp"
@@ -103,6 +104,8 @@ struct GrippingTaskParameters {
   double back_off_m = 0.5;                  ///< backing off with the object, straight back
   double measure_pause_s = 0.0;             ///< > 0: the measure phase (the paper's distance measurement)
   double phase_timeout_s = 60.0;            ///< a phase that takes longer fails the run
+  /// Ours: a joint that stands off its commanded goal fails the run (head_follow_monitor.hpp).
+  HeadFollowParameters head_follow;
   std::chrono::nanoseconds device_timeout = std::chrono::milliseconds(200);
 
   void validate() const {
@@ -112,6 +115,7 @@ struct GrippingTaskParameters {
     final_approach.validate();
     back_off.validate();
     pose_search.validate();
+    head_follow.validate();
     core::require(head_in_base_m.allFinite(), "head_in_base_m", head_in_base_m.x(), "must be finite");
     core::require(object_radius_m >= 0.0, "object_radius_m", object_radius_m, "must not be negative");
     core::require_positive("classification_distance_m", classification_distance_m);
@@ -176,6 +180,12 @@ class GrippingTask {
       phase_start_ = frame.stamp;
       phase_started_ = true;
     }
+    if (const auto joint = head_follow_.update(frame.joints, frame.stamp)) {
+      TaskFailure failure;
+      failure.cause = FailureCause::head_not_following;
+      failure.joint = *joint;
+      return fail(failure);
+    }
     if (resume_after_rating_) {
       // The judge may have held this thread while the world's time went on: the robot and the
       // object stood, so the phase's time and the belief start again at this frame.
@@ -214,7 +224,7 @@ class GrippingTask {
   GrippingTask(TaskDevices devices, const classify::PoseClassifier& classifier, Mission mission,
                TargetSelector selector, GrippingTaskParameters parameters)
       : devices_(devices), classifier_(classifier), mission_(std::move(mission)), selector_(std::move(selector)),
-        parameters_(validated(std::move(parameters))),
+        parameters_(validated(std::move(parameters))), head_follow_(parameters_.head_follow),
         vision_(devices.rig.head().geometry(), devices.rig.left_lens().calibration(),
                 devices.rig.right_lens().calibration(), parameters_.head_in_base_m, parameters_.vision,
                 LensSpeeds{devices.rig.left_lens().max_speed(), devices.rig.right_lens().max_speed()}) {}
@@ -464,7 +474,10 @@ class GrippingTask {
 
   bool send(const GazeZoomCommand& command) {
     const auto t = parameters_.device_timeout;
-    if (command.head && !check(devices_.rig.head().command(*command.head, {}, t), DeviceCall::head)) return false;
+    if (command.head) {
+      if (!check(devices_.rig.head().command(*command.head, {}, t), DeviceCall::head)) return false;
+      head_follow_.commanded(*command.head);
+    }
     if (command.left_position &&
         !check(devices_.rig.left_lens().command_position(*command.left_position, t), DeviceCall::left_lens)) {
       return false;
@@ -542,6 +555,7 @@ class GrippingTask {
   Mission mission_;
   TargetSelector selector_;
   GrippingTaskParameters parameters_;
+  HeadFollowMonitor head_follow_;
   ActiveVision vision_;
   TargetObservation observation_;
   TaskReport report_;

@@ -8,6 +8,7 @@
 
 #include "activesense/classify/pose_classifier.hpp"
 #include "activesense/hw/status.hpp"
+#include "activesense/task/head_follow_monitor.hpp"
 #include "activesense/task/phase.hpp"
 
 namespace activesense::task {
@@ -22,6 +23,7 @@ enum class FailureCause {
   no_grip_action,  ///< the grip policy has no action for the classified class and pose
   not_holding,     ///< the gripper closed without holding the object
   frame_limit,     ///< the run exceeded the frames run() was given
+  head_not_following,  ///< a joint stood off its commanded goal (`joint`; HeadFollowMonitor): stuck
 };
 
 /// The device call that failed.
@@ -37,6 +39,7 @@ inline const char* to_string(FailureCause cause) {
     case FailureCause::no_grip_action: return "no_grip_action";
     case FailureCause::not_holding: return "not_holding";
     case FailureCause::frame_limit: return "frame_limit";
+    case FailureCause::head_not_following: return "head_not_following";
   }
   return "unknown";
 }
@@ -62,6 +65,7 @@ struct TaskFailure {
   DeviceCall call = DeviceCall::none;                   ///< cause == device
   hw::DeviceStatus status = hw::DeviceStatus::ok;       ///< cause == device
   classify::ClassifyStatus classifier_status = classify::ClassifyStatus::ok;  ///< cause == classification
+  HeadJoint joint = HeadJoint::tilt;                    ///< cause == head_not_following
 
   /// One sentence, e.g. "camera: timeout", "target lost in approach", "phase circle timed out".
   std::string message() const {
@@ -76,6 +80,8 @@ struct TaskFailure {
       case FailureCause::no_grip_action: return "the grip policy has no action for this class and pose";
       case FailureCause::not_holding: return "the gripper closed without holding the object";
       case FailureCause::frame_limit: return "the run exceeded max_frames";
+      case FailureCause::head_not_following:
+        return std::string("the head's ") + to_string(joint) + " does not follow its command (stuck)";
     }
     return "unknown failure";
   }
