@@ -35,6 +35,12 @@ if(TARGET activesense_sim)
     activesense_add_example(${program} ${program}.cpp)
     target_link_libraries(${program} PRIVATE activesense_sim Threads::Threads)
   endforeach()
+  target_link_libraries(grip_demo PRIVATE activesense_replay)  # --record
+endif()
+
+if(TARGET activesense_replay)
+  activesense_add_example(replay_info replay_info.cpp)
+  target_link_libraries(replay_info PRIVATE activesense_replay)
 endif()
 
 if(TARGET activesense_head)
@@ -45,7 +51,7 @@ endif()
 # The bring-up tools a real robot needs, and the demo, go into the prefix's bin/ (the other
 # simulated programs are run from the build tree).
 if(ACTIVESENSE_INSTALL)
-  foreach(tool calibrate_zoom head_bringup track_sequence grip_demo)
+  foreach(tool calibrate_zoom head_bringup track_sequence replay_info grip_demo)
     if(TARGET ${tool})
       install(TARGETS ${tool} RUNTIME DESTINATION "${CMAKE_INSTALL_BINDIR}")
     endif()
@@ -64,7 +70,7 @@ endfunction()
 # Every program: --version ends with 0, an unknown option with 2.
 if(ACTIVESENSE_BUILD_TESTS)
   foreach(program stereo_tracking grip_cost_bias track_sequence calibrate_zoom eval_pose grip_demo train_grip
-                  grip_experiment head_bringup)
+                  grip_experiment head_bringup replay_info)
     if(TARGET ${program})
       activesense_add_exit_status_test("${program} --version prints the version and ends with 0" ${program} 0
                                        ARGS --version MATCH "^ActiveSense [0-9]+\\.[0-9]+\\.[0-9]+")
@@ -78,6 +84,15 @@ if(ACTIVESENSE_BUILD_TESTS AND TARGET head_bringup)
   activesense_add_exit_status_test("head_bringup with a malformed configuration says which and ends with 1"
                                    head_bringup 1 ARGS bad_head.yml SETUP "bad_head.yml=ptu: [\n"
                                    MATCH "bad_head.yml:2: malformed")
+  find_package(Python3 COMPONENTS Interpreter)
+  if(Python3_Interpreter_FOUND)
+    set(name "examples: the example head configuration is plain YAML: PyYAML reads it and head_bringup reads PyYAML's copy")
+    add_test(NAME "${name}"
+             COMMAND ${CMAKE_COMMAND} -DPROGRAM=$<TARGET_FILE:head_bringup> -DPYTHON=${Python3_EXECUTABLE}
+                     -DCONFIG=${CMAKE_CURRENT_SOURCE_DIR}/config/head.yml
+                     -DWORK=${CMAKE_CURRENT_BINARY_DIR}/smoke_head_config
+                     -P ${CMAKE_CURRENT_SOURCE_DIR}/check_head_config_yaml.cmake)
+  endif()
 endif()
 if(ACTIVESENSE_BUILD_TESTS AND TARGET track_sequence)
   activesense_add_exit_status_test("track_sequence with an input that is no sequence says so and ends with 1"
@@ -173,10 +188,10 @@ endif()
 if(ACTIVESENSE_BUILD_TESTS AND TARGET grip_demo)
   find_package(Python3 COMPONENTS Interpreter)
   if(Python3_Interpreter_FOUND)
-    set(name "examples: grip_demo's report of a small run: summary.json agrees with frames.csv, matplotlib draws it, cached models of other settings trained again")
+    set(name "examples: grip_demo's report of a small run: summary.json agrees with frames.csv, matplotlib draws it, cached models of other settings trained again, the recorded run read by replay_info and PyYAML, a killed recording readable")
     add_test(NAME "${name}"
-             COMMAND ${CMAKE_COMMAND} -DPROGRAM=$<TARGET_FILE:grip_demo> -DPYTHON=${Python3_EXECUTABLE}
-                     -DPLOT=${CMAKE_CURRENT_SOURCE_DIR}/python/plot_figures.py
+             COMMAND ${CMAKE_COMMAND} -DPROGRAM=$<TARGET_FILE:grip_demo> -DREPLAY_INFO=$<TARGET_FILE:replay_info>
+                     -DPYTHON=${Python3_EXECUTABLE} -DPLOT=${CMAKE_CURRENT_SOURCE_DIR}/python/plot_figures.py
                      -DWORK=${CMAKE_CURRENT_BINARY_DIR}/smoke_grip_demo
                      -P ${CMAKE_CURRENT_SOURCE_DIR}/check_grip_demo_report.cmake)
     set_tests_properties("${name}" PROPERTIES TIMEOUT 900)

@@ -84,9 +84,7 @@ int run(int argc, char** argv) {
     }
     settings.push_back(setting);
     if (camera_info_prefix.empty()) return;
-    auto info = as::geometry::CameraInfo::pinhole(setting.intrinsics, "zoom_" + position_text);
-    const auto d = setting.distortion.coefficients();
-    info.distortion.assign(d.begin(), d.end());
+    const auto info = as::geometry::CameraInfo::pinhole(setting.intrinsics, "zoom_" + position_text, setting.distortion);
     const std::string file = camera_info_prefix + position_text + ".yaml";
     as::geometry::save_camera_info(file, info);
     std::printf("%10s camera_info written to %s\n", "", file.c_str());

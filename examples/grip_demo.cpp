@@ -4,17 +4,19 @@
 // runs, a summary at the end, and a report folder with pictures (--out).
 //
 //   grip_demo [--seed N] [--object bottle|can|flask] [--start x,y,yaw_deg] [--object-yaw-deg D] [--fixed-zoom]
-//             [--trials N] [--models DIR] [--out DIR] [--trace] [--processing-s S]
+//             [--trials N] [--models DIR] [--out DIR] [--record DIR] [--trace] [--processing-s S]
 //             [--ideal head,lens,time,light,operator,judge,bodies] [--without confirm,height,...|all]
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <optional>
 
 #include <CLI/CLI.hpp>
 #include <opencv2/imgcodecs.hpp>
 
+#include "activesense/replay/recorder.hpp"
 #include "grip_common.hpp"
 #include "grip_report.hpp"
 #include "program.hpp"
@@ -31,7 +33,7 @@ int run(int argc, char** argv) {
   double object_yaw_deg = 30.0;
   bool fixed_zoom = false, trace = false;
   int trials = 30;
-  std::string models, out = "grip_demo_report";
+  std::string models, out = "grip_demo_report", record;
   app.add_option("--seed", seed, "random seed of the world");
   app.add_option("--start", start, "the robot's start pose x_m,y_m,yaw_deg (the object is at the origin)")
       ->delimiter(',')->expected(3);
@@ -40,6 +42,8 @@ int run(int argc, char** argv) {
   app.add_option("--trials", trials, "grip-training trials (section 3.1)")->check(CLI::Range(4, 400));
   app.add_option("--models", models, "folder to load the trained models from, or to save them to");
   app.add_option("--out", out, "the report folder");
+  app.add_option("--record", record,
+                 "record the gripping run's devices into this new run folder (docs/replay.md; replay_info reads it)");
   app.add_flag("--trace", trace, "print every frame: phase, estimate, focal lengths, tracker positions, joints");
   demo::WorldOptions options;
   options.add_to(app);
@@ -79,7 +83,22 @@ int run(int argc, char** argv) {
 
   // 3. The gripping run.
   as::sim::SimRobot robot(world);
-  as::task::GrippingTask task(demo::devices(robot), classifier, learner.policy(),
+  // --record: every device call of the run, with its result, into a run folder (the frames as PNG).
+  std::optional<as::replay::RunWriter> writer;
+  std::optional<as::replay::RecordingRobot> recording;
+  if (!record.empty()) {
+    writer.emplace(record, std::map<std::string, std::string>{{"program", "grip_demo"},
+                                                              {"seed", std::to_string(seed)},
+                                                              {"object", options.object_names[0]},
+                                                              {"fixed_zoom", fixed_zoom ? "true" : "false"}});
+    recording.emplace(robot.rig(), robot.base(), robot.gripper(), *writer);
+    if (const auto status = recording->bring_up(); status != as::hw::DeviceStatus::ok) {
+      throw std::runtime_error("the recorded devices did not come up: " + std::string(as::hw::to_string(status)));
+    }
+  }
+  const as::task::TaskDevices devices =
+      recording ? as::task::TaskDevices{recording->rig(), recording->base(), recording->gripper()} : demo::devices(robot);
+  as::task::GrippingTask task(devices, classifier, learner.policy(),
                               demo::operator_selection(robot, parameters, ideal_parts.click), parameters);
   demo::RunRecorder recorder(robot.world(), out);
   task.on_frame = [&](const as::task::FrameRecord& r, const as::hw::StereoFrame& frame) {
@@ -100,12 +119,13 @@ int run(int argc, char** argv) {
   };
   const auto& report = task.run();
   const auto truth = robot.world().truth();
-  recorder.finish(report);
+  recorder.finish();
   const double wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
   const auto& object = robot.world().parameters().object;
   demo::print_summary(report, truth, object, recorder, wall_s);
   demo::write_summary_json(out, report, truth, object, recorder, wall_s);
   std::printf("report folder: %s\n", out.c_str());
+  if (writer) std::printf("recorded run: %s (replay_info %s)\n", record.c_str(), record.c_str());
   return report.success ? program::success : program::run_failed;
 }
 

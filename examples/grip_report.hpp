@@ -1,7 +1,8 @@
 // The report of a simulated gripping run: every frame's estimate beside the ground truth
 // (frames.csv, from which examples/python/plot_figures.py draws the zoom levels, the position
-// uncertainty and the distance over time), the camera views with the tracker's regions at key
-// moments and a top view of the robot's path (PNG), and summary.json.
+// uncertainty and the distance over time, and with summary.json's scene the top view of the
+// robot's path), the camera views with the tracker's regions at key moments (PNG), and
+// summary.json.
 #pragma once
 
 #include <cmath>
@@ -20,6 +21,14 @@
 namespace demo {
 
 namespace as = activesense;
+
+// A number for summary.json: 6 significant digits, null when not finite.
+inline std::string json_number(double v) {
+  if (!std::isfinite(v)) return "null";
+  char text[32];
+  std::snprintf(text, sizeof text, "%.6g", v);
+  return text;
+}
 
 struct FrameRow {
   as::task::FrameRecord record;
@@ -42,28 +51,55 @@ class RunRecorder {
 
   const std::vector<FrameRow>& rows() const { return rows_; }
 
-  void finish(const as::task::TaskReport& report) {
+  // summary.json's "scene", for the top view: the object's centre, yaw and semi-axes, the
+  // headings from which the base sees each grippable pose, and the robot's start pose.
+  std::string scene_json() const {
+    const auto number = json_number;
+    const auto& object = world_.parameters().object;
+    const double yaw = world_.scene().object_yaw_rad();
+    const Eigen::Vector2d c = world_.scene().object_xy();
+    const auto start = world_.parameters().robot_start;
+    std::string grip_from;
+    for (const double g : object.grip_poses_rad) {
+      // The base sees pose g when its heading is yaw - g: it stands on the opposite side.
+      grip_from += (grip_from.empty() ? "" : ", ") + number(as::core::rad_to_deg(yaw - g + as::core::pi<double>));
+    }
+    return "{\"object_x_m\": " + number(c.x()) + ", \"object_y_m\": " + number(c.y()) +
+           ", \"object_yaw_deg\": " + number(as::core::rad_to_deg(yaw)) +
+           ", \"semi_axis_x_m\": " + number(object.semi_axis_x_m) + ", \"semi_axis_y_m\": " +
+           number(object.semi_axis_y_m) + ", \"grip_from_deg\": [" + grip_from + "], \"start_x_m\": " +
+           number(start.x_m) + ", \"start_y_m\": " + number(start.y_m) +
+           ", \"start_yaw_deg\": " + number(as::core::rad_to_deg(start.yaw_rad)) + "}";
+  }
+
+  void finish() {
     namespace fs = std::filesystem;
     fs::create_directories(folder_);
     std::ofstream csv(folder_ + "/frames.csv");
     csv << "t_s,phase,target,est_x_m,est_y_m,est_z_m,true_x_m,true_y_m,true_z_m,error_mm,sd_mm,distance_est_m,"
-           "distance_true_m,focal_left_px,focal_right_px,robot_x_m,robot_y_m,robot_yaw_deg,zoom_bound\n";
+           "distance_true_m,focal_left_px,focal_right_px,robot_x_m,robot_y_m,robot_yaw_deg,zoom_bound,odometry_x_m,"
+           "odometry_y_m\n";
+    // The odometry in the world's frame: from the start pose, where it began.
+    const auto start = world_.parameters().robot_start;
     for (const auto& row : rows_) {
       const auto& r = row.record;
       const Eigen::Vector3d truth = row.truth.object_in_head;
       const double e = (r.position - truth).norm();
       const double true_distance = std::hypot(truth.x(), truth.y());
+      const auto& o = r.odometry;
+      const double odometry_x = start.x_m + std::cos(start.yaw_rad) * o.x_m - std::sin(start.yaw_rad) * o.y_m;
+      const double odometry_y = start.y_m + std::sin(start.yaw_rad) * o.x_m + std::cos(start.yaw_rad) * o.y_m;
       char line[512];
-      std::snprintf(line, sizeof line, "%.3f,%s,%s,%.5f,%.5f,%.5f,%.5f,%.5f,%.5f,%.2f,%.2f,%.4f,%.4f,%.1f,%.1f,%.4f,%.4f,%.2f,%s\n",
+      std::snprintf(line, sizeof line,
+                    "%.3f,%s,%s,%.5f,%.5f,%.5f,%.5f,%.5f,%.5f,%.2f,%.2f,%.4f,%.4f,%.1f,%.1f,%.4f,%.4f,%.2f,%s,%.4f,%.4f\n",
                     r.stamp.seconds(), as::task::to_string(r.phase), as::task::to_string(r.target), r.position.x(),
                     r.position.y(), r.position.z(), truth.x(), truth.y(), truth.z(), 1000.0 * e,
                     1000.0 * r.position_sd_m, r.distance_m, true_distance, r.focal_left_px, r.focal_right_px,
                     row.truth.robot.x_m, row.truth.robot.y_m, as::core::rad_to_deg(row.truth.robot.yaw_rad),
-                    r.zoom_bound ? as::zoom::to_string(*r.zoom_bound) : "");
+                    r.zoom_bound ? as::zoom::to_string(*r.zoom_bound) : "", odometry_x, odometry_y);
       csv << line;
     }
-    // The charts over time: examples/python/plot_figures.py run frames.csv (matplotlib).
-    cv::imwrite(folder_ + "/top_view.png", top_view(report));
+    // The charts: examples/python/plot_figures.py run frames.csv, top summary.json frames.csv.
   }
 
  private:
@@ -85,65 +121,6 @@ class RunRecorder {
     cv::Mat both;
     cv::hconcat(views[0], views[1], both);
     cv::imwrite(folder_ + "/views_" + name + ".png", both);
-  }
-
-  cv::Mat top_view(const as::task::TaskReport& report) const {
-    const int size = 700;
-    cv::Mat image(size, size, CV_8UC3, cv::Scalar(255, 255, 255));
-    double reach = 1.0;
-    for (const auto& row : rows_) reach = std::max({reach, std::abs(row.truth.robot.x_m), std::abs(row.truth.robot.y_m)});
-    const double scale = 0.45 * size / (reach + 0.3);
-    const auto px = [&](double x, double y) { return cv::Point(int(size / 2 - y * scale), int(size / 2 - x * scale)); };
-    // The object: its axes and the grippable directions.
-    const auto& object = world_.parameters().object;
-    const double yaw = world_.scene().object_yaw_rad();
-    const Eigen::Vector2d c = world_.scene().object_xy();
-    std::vector<cv::Point> outline;
-    for (int i = 0; i < 64; ++i) {
-      const double a = i * as::core::two_pi<double> / 64.0;
-      const double x = object.semi_axis_x_m * std::cos(a), y = object.semi_axis_y_m * std::sin(a);
-      outline.push_back(px(c.x() + std::cos(yaw) * x - std::sin(yaw) * y, c.y() + std::sin(yaw) * x + std::cos(yaw) * y));
-    }
-    cv::fillConvexPoly(image, outline, cv::Scalar(60, 60, 60), cv::LINE_AA);
-    for (const double g : object.grip_poses_rad) {
-      // The base sees pose g when its heading is yaw - g; it then stands at the opposite side.
-      const double heading = yaw - g;
-      const double from = heading + as::core::pi<double>;
-      cv::arrowedLine(image, px(c.x() + 0.6 * std::cos(from), c.y() + 0.6 * std::sin(from)),
-                      px(c.x() + 0.12 * std::cos(from), c.y() + 0.12 * std::sin(from)), cv::Scalar(40, 160, 40), 2,
-                      cv::LINE_AA, 0, 0.15);
-    }
-    // The robot's true path, coloured by phase, and its odometry.
-    std::map<as::task::Phase, cv::Scalar> colour{{as::task::Phase::approach, {200, 60, 20}},
-                                                 {as::task::Phase::classify, {0, 160, 220}},
-                                                 {as::task::Phase::circle, {160, 40, 160}},
-                                                 {as::task::Phase::final_approach, {20, 20, 200}},
-                                                 {as::task::Phase::back_off, {120, 120, 120}}};
-    const auto start = world_.parameters().robot_start;
-    for (std::size_t i = 1; i < rows_.size(); ++i) {
-      const auto& a = rows_[i - 1].truth.robot;
-      const auto& b = rows_[i].truth.robot;
-      const auto it = colour.find(rows_[i].record.phase);
-      cv::line(image, px(a.x_m, a.y_m), px(b.x_m, b.y_m), it == colour.end() ? cv::Scalar(0, 0, 0) : it->second, 2,
-               cv::LINE_AA);
-      const auto& oa = rows_[i - 1].record.odometry;
-      const auto& ob = rows_[i].record.odometry;
-      const auto odom = [&](const as::hw::Pose2& o) {
-        return px(start.x_m + std::cos(start.yaw_rad) * o.x_m - std::sin(start.yaw_rad) * o.y_m,
-                  start.y_m + std::sin(start.yaw_rad) * o.x_m + std::cos(start.yaw_rad) * o.y_m);
-      };
-      if (i % 3 == 0) cv::line(image, odom(oa), odom(ob), cv::Scalar(180, 180, 180), 1, cv::LINE_AA);
-    }
-    int y = 20;
-    for (const auto& [phase, c2] : colour) {
-      cv::putText(image, as::task::to_string(phase), {10, y}, cv::FONT_HERSHEY_SIMPLEX, 0.5, c2, 1, cv::LINE_AA);
-      y += 18;
-    }
-    cv::putText(image, "grey: odometry; green arrows: grippable directions", {10, size - 30}, cv::FONT_HERSHEY_SIMPLEX, 0.45,
-                cv::Scalar(0, 0, 0), 1, cv::LINE_AA);
-    cv::putText(image, report.success ? "gripped" : ("failed: " + report.failure_message()), {10, size - 10}, cv::FONT_HERSHEY_SIMPLEX,
-                0.5, report.success ? cv::Scalar(40, 160, 40) : cv::Scalar(20, 20, 200), 1, cv::LINE_AA);
-    return image;
   }
 
   as::sim::World& world_;
@@ -197,12 +174,7 @@ inline void print_summary(const as::task::TaskReport& report, const as::sim::Gro
 inline void write_summary_json(const std::string& folder, const as::task::TaskReport& report,
                                const as::sim::GroundTruth& truth, const as::sim::ObjectParameters& object,
                                const RunRecorder& recorder, double wall_s) {
-  const auto number = [](double v) {
-    if (!std::isfinite(v)) return std::string("null");
-    char text[32];
-    std::snprintf(text, sizeof text, "%.6g", v);
-    return std::string(text);
-  };
+  const auto number = json_number;
   const auto quoted = [](const std::string& text) {
     std::string out = "\"";
     for (const char c : text) {
@@ -234,7 +206,7 @@ inline void write_summary_json(const std::string& folder, const as::task::TaskRe
       << ",\n  \"axis_in_mouth_mm\": " << number(1000.0 * truth.grip_position_m)
       << ",\n  \"grip_position_mm\": " << number(1000.0 * report.gripper.grip_position_m)
       << ",\n  \"knocked_over\": " << (truth.knocked_over ? "true" : "false")
-      << ",\n  \"blocked_steps\": " << truth.blocked_steps << "\n}\n";
+      << ",\n  \"blocked_steps\": " << truth.blocked_steps << ",\n  \"scene\": " << recorder.scene_json() << "\n}\n";
 }
 
 }  // namespace demo

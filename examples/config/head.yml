@@ -1,5 +1,3 @@
-%YAML:1.0
----
 # A head configuration (adapters/head/include/activesense/head/head_config.hpp): the paper's
 # stereo head with a FLIR PTU's tilt axis and two Dynamixel X-series servos as the vergence
 # axes. Adjust ports, servo ids, signs and offsets to your robot (docs/bring-up.md), then run

@@ -4,6 +4,7 @@
     /usr/bin/python3 examples/python/plot_figures.py experiment EXPERIMENT/experiments.csv --out figure8.png
     /usr/bin/python3 examples/python/plot_figures.py study FIGURES.json EXPERIMENT/experiments.csv --out DIR
     /usr/bin/python3 examples/python/plot_figures.py run REPORT/frames.csv --out run.png
+    /usr/bin/python3 examples/python/plot_figures.py top REPORT/summary.json REPORT/frames.csv --out top_view.png
 
 `experiment` reads grip_experiment's experiments.csv (--out DIR of grip_experiment) and draws the
 paper's Fig. 8: the distance estimation error and the final grip position against the true
@@ -12,7 +13,9 @@ reads grip_experiment's JSON (--json) and experiments.csv and writes into DIR, a
 Fig. 8, the 3-D error per arm with its interval, the loss rates per arm with theirs, the
 planner's error reduction against each ablation, and the grip planning error. `run` reads
 grip_demo's frames.csv (its report folder) and draws the zoom levels, the position uncertainty
-and error, and the estimated and true distance over time, the phases marked.
+and error, and the estimated and true distance over time, the phases marked. `top` reads grip_demo's
+summary.json (its scene) and frames.csv and draws the top view: the object with the directions
+it can be gripped from, the robot's true path coloured by phase, and its odometry.
 
 Readable at a glance where the C++ charts (cv::line and putText) were not: ticks and labels by
 matplotlib, and no single value decides an axis: values outside the range that holds the bulk
@@ -63,6 +66,9 @@ def _number(text):
 EXPERIMENT_COLUMNS = ("arm", "series", "true_distance_m", "measured_distance_m", "grip_position_mm")
 RUN_COLUMNS = ("t_s", "phase", "sd_mm", "error_mm", "distance_est_m", "distance_true_m", "focal_left_px",
                "focal_right_px")
+TOP_COLUMNS = ("phase", "robot_x_m", "robot_y_m", "odometry_x_m", "odometry_y_m")
+SCENE_KEYS = ("object_x_m", "object_y_m", "object_yaw_deg", "semi_axis_x_m", "semi_axis_y_m", "grip_from_deg",
+              "start_x_m", "start_y_m", "start_yaw_deg")
 
 
 def read_rows(path, columns=()):
@@ -176,6 +182,58 @@ def run_figure(rows):
                            fontsize=7, va="top", ha="right")
     figure.tight_layout()
     return figure, zoom_axis, sd_axis, distance_axis
+
+
+GRIP_COLOUR = "tab:green"
+
+
+def top_figure(scene, rows, outcome=None):
+    """The top view (x forward from the start, y to the left; metres, equal axes): the object's
+    outline, arrows from the directions it can be gripped from, the robot's true path coloured
+    by phase, its odometry dashed, the start marked. `outcome` titles the figure."""
+    figure, axis = plt.subplots(figsize=(8, 8))
+    yaw = math.radians(scene["object_yaw_deg"])
+    a = np.linspace(0.0, 2.0 * math.pi, 97)
+    ex, ey = scene["semi_axis_x_m"] * np.cos(a), scene["semi_axis_y_m"] * np.sin(a)
+    cx, cy = scene["object_x_m"], scene["object_y_m"]
+    axis.fill(cx + math.cos(yaw) * ex - math.sin(yaw) * ey, cy + math.sin(yaw) * ex + math.cos(yaw) * ey,
+              color="0.25", label="object")
+    reach_x, reach_y = [cx - 0.7, cx + 0.7], [cy - 0.7, cy + 0.7]  # the arrows' tails within the axes
+    for direction in scene["grip_from_deg"]:
+        d = math.radians(direction)
+        axis.annotate("", xy=(cx + 0.12 * math.cos(d), cy + 0.12 * math.sin(d)),
+                      xytext=(cx + 0.6 * math.cos(d), cy + 0.6 * math.sin(d)),
+                      arrowprops=dict(arrowstyle="->", color=GRIP_COLOUR, linewidth=2))
+    axis.plot([], [], color=GRIP_COLOUR, linewidth=2, label="grippable from")
+    axis.plot(reach_x, reach_y, linestyle="none")
+    x = np.asarray([_number(r["robot_x_m"]) for r in rows])
+    y = np.asarray([_number(r["robot_y_m"]) for r in rows])
+    phases = [r["phase"] for r in rows]
+    colours = [c for i, c in enumerate(plt.get_cmap("tab10").colors) if i != 2]  # green: the grip arrows
+    seen = []  # the phases in the order they first appear: one colour and one legend entry each
+    begin = 0
+    for i in range(1, len(rows) + 1):
+        if i < len(rows) and phases[i] == phases[begin]:
+            continue
+        phase = phases[begin]
+        label = None if phase in seen else phase
+        if label:
+            seen.append(phase)
+        # Each stretch starts at the last point of the one before: the path has no gaps.
+        start = max(begin - 1, 0)
+        axis.plot(x[start:i], y[start:i], color=colours[seen.index(phase) % len(colours)], linewidth=2, label=label)
+        begin = i
+    axis.plot([_number(r["odometry_x_m"]) for r in rows], [_number(r["odometry_y_m"]) for r in rows], "--",
+              color="0.55", linewidth=1, label="odometry")
+    axis.plot(scene["start_x_m"], scene["start_y_m"], "o", color="black", label="start")
+    axis.set_aspect("equal", adjustable="datalim")
+    axis.set_xlabel("x (m)")
+    axis.set_ylabel("y (m)")
+    axis.grid(True, alpha=0.3)
+    axis.legend(fontsize=8, loc="best")
+    axis.set_title("top view" + (": " + outcome if outcome else ""))
+    figure.tight_layout()
+    return figure, axis
 
 
 def _value(x):
@@ -306,22 +364,24 @@ def study_figures(figures, rows, out):
 def main(argv=None):
     import json
     parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
-    parser.add_argument("kind", choices=("experiment", "study", "run"),
-                        help="experiments.csv, grip_experiment's JSON and experiments.csv, or frames.csv")
+    parser.add_argument("kind", choices=("experiment", "study", "run", "top"),
+                        help="experiments.csv, grip_experiment's JSON and experiments.csv, frames.csv, or grip_demo's "
+                        "summary.json and frames.csv")
     parser.add_argument("files", nargs="+", help="grip_experiment's experiments.csv, its JSON and experiments.csv, "
-                        "or grip_demo's frames.csv")
+                        "grip_demo's frames.csv, or its summary.json and frames.csv")
     parser.add_argument("--out", required=True, help="the picture to write (.png or .pdf: both are written; .svg); "
                         "for study a folder")
     args = parser.parse_args(argv)
-    wanted = 2 if args.kind == "study" else 1
+    wanted = 2 if args.kind in ("study", "top") else 1
     if len(args.files) != wanted:
         parser.error("%s takes %d file%s" % (args.kind, wanted, "s" if wanted > 1 else ""))
     csv_file = args.files[-1]
-    experiment = args.kind != "run"
+    experiment = args.kind in ("experiment", "study")
+    columns = {"experiment": EXPERIMENT_COLUMNS, "study": EXPERIMENT_COLUMNS, "run": RUN_COLUMNS, "top": TOP_COLUMNS}
     try:
-        rows = read_rows(csv_file, EXPERIMENT_COLUMNS if experiment else RUN_COLUMNS)
+        rows = read_rows(csv_file, columns[args.kind])
         figures = None
-        if args.kind == "study":
+        if args.kind in ("study", "top"):
             with open(args.files[0]) as f:
                 figures = json.load(f)
     except OSError as error:
@@ -344,7 +404,17 @@ def main(argv=None):
         for path in study_figures(figures, rows, args.out):
             print("%s written" % path)
         return 0
-    figure = (experiment_figure if experiment else run_figure)(rows)[0]
+    if args.kind == "top":
+        scene = figures.get("scene") if isinstance(figures, dict) else None
+        missing = [key for key in SCENE_KEYS if not isinstance(scene, dict) or key not in scene]
+        if missing:
+            print("plot_figures.py: %s has no scene %s: not grip_demo's summary.json" % (args.files[0], missing[0]),
+                  file=sys.stderr)
+            return 1
+        outcome = "gripped" if figures.get("success") else "failed: %s" % figures.get("failure")
+        figure = top_figure(scene, rows, outcome)[0]
+    else:
+        figure = (experiment_figure if experiment else run_figure)(rows)[0]
     for path in both_formats(args.out):
         figure.savefig(path, dpi=110)
         print("%s written" % path)

@@ -247,3 +247,21 @@ TEST_CASE("yaml_number writes numbers that yaml-cpp reads back exactly, with a '
         }) == "1");
   CHECK_THROWS_AS(activesense::core::write_yaml_file("/nonexistent/dir/x.yml", out), ParseError);
 }
+
+TEST_CASE("write_yaml_file replaces a file whole, and leaves nothing behind when it cannot", "[core][yaml_file]") {
+  const std::string file = written("replaced.yml", "old: 1\n");
+  YAML::Emitter out;
+  out << YAML::BeginMap << YAML::Key << "new" << YAML::Value << 2 << YAML::EndMap;
+  activesense::core::write_yaml_file(file, out);
+  std::string text(std::size_t(std::filesystem::file_size(file)), '\0');
+  std::ifstream(file, std::ios::binary).read(text.data(), std::streamsize(text.size()));
+  CHECK(text == "new: 2\n");
+  CHECK_FALSE(std::filesystem::exists(file + ".part"));
+  // A folder in the file's place: the rename fails, the folder stays, the part file is removed.
+  const std::filesystem::path folder = std::filesystem::path(file).parent_path() / "folder_in_the_way.yml";
+  std::filesystem::create_directories(folder / "inside");
+  CHECK_THROWS_WITH(activesense::core::write_yaml_file(folder.string(), out), Catch::Contains("renaming"));
+  CHECK(std::filesystem::is_directory(folder / "inside"));
+  CHECK_FALSE(std::filesystem::exists(folder.string() + ".part"));
+  std::filesystem::remove_all(folder);
+}

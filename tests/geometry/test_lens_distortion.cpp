@@ -108,8 +108,8 @@ TEST_CASE("lens distortion: none is the identity, bad points and folded models g
   const auto inside = folded.undistort(Eigen::Vector2d(0.3, 0.1));
   REQUIRE(inside);
   CHECK((folded.distort(*inside) - Eigen::Vector2d(0.3, 0.1)).norm() < 1e-12);
-  // From and to camera_info's D.
-  const auto back = PlumbBobDistortion<double>::from_coefficients(sample_barrel.coefficients());
-  CHECK(back.coefficients() == sample_barrel.coefficients());
+  // camera_info's D, in its order.
+  CHECK(sample_barrel.coefficients() ==
+        std::array<double, 5>{sample_barrel.k1, sample_barrel.k2, sample_barrel.p1, sample_barrel.p2, sample_barrel.k3});
   CHECK_THROWS_AS((PlumbBobDistortion<double>{0.1, std::nan(""), 0, 0, 0}.validate()), as::core::InvalidArgument);
 }

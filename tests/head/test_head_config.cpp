@@ -64,6 +64,12 @@ TEST_CASE("The example head configuration loads with its units converted", "[hea
   CHECK(config.vergence_right.mapping.sign == -1.0);
 }
 
+TEST_CASE("A head configuration that OpenCV wrote, with its %YAML:1.0 directive, still loads", "[head]") {
+  const head::HeadConfig config = head::load_head_config(variant("^# A head", "%YAML:1.0\n---\n# A head"));
+  CHECK(config.baseline_m == 0.30);
+  CHECK(config.vergence_right.servo_id == 2);
+}
+
 TEST_CASE("Head configurations with mistakes are refused with the key named", "[head]") {
   CHECK_THROWS_WITH(head::load_head_config("/no/such/head.yml"), Catch::Contains("cannot be opened"));
   const std::vector<std::pair<std::pair<std::string, std::string>, std::string>> cases{
@@ -83,8 +89,8 @@ TEST_CASE("Head configurations with mistakes are refused with the key named", "[
       {{"port: \"/dev/ttyUSB1\", ", ""}, "'dynamixel.port' is missing"},
       {{"reply_timeout_ms: 500", "reply_timeout_ms: 0"}, "'ptu.reply_timeout_ms' must be a finite number in [1, 600000], got 0"},
       {{"format_version: 1", "format_version: 2"}, "format_version must be 1"},
-      {{"---\n", "---\n[[[ : :\n"}, "malformed"},
-      {{"%YAML:1.0", "%YAML:1.0\n[[[ : :"}, ":3: malformed"},
+      {{"format: activesense-head\n", "[[[ : :\nformat: activesense-head\n"}, ":6: malformed"},
+      {{"^# A head", "%YAML:1.0\n---\n[[[ : :\n# A head"}, ":8: malformed"},
       // Hostile values (issue #24): each refused by name before a conversion or a later failure.
       {{"baud_rate: 9600", "baud_rate: 1e20"}, "'ptu.baud_rate' must be a finite number in [1, 100000000], got 1e+20"},
       {{"baud_rate: 9600", "baud_rate: 9600.5"}, "'ptu.baud_rate' must be an integer"},

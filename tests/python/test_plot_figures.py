@@ -2,6 +2,8 @@
 does, the run's uncertainty axis ends at the grip, and bad files give a message and status 1."""
 import csv
 import importlib.util
+import json
+import math
 import os
 
 
@@ -15,7 +17,8 @@ EXPERIMENT_COLUMNS = ("series,run,attempt,object,classified_class,arm,start_x_m,
                       "object_yaw_deg,success,early_loss,late_loss,lost_in,true_distance_m,measured_distance_m,pose_error_deg,"
                       "planning_error_deg,grip_angle_error_deg,grip_position_mm,knocked_over,frames,failure").split(",")
 FRAME_COLUMNS = ("t_s,phase,target,est_x_m,est_y_m,est_z_m,true_x_m,true_y_m,true_z_m,error_mm,sd_mm,distance_est_m,"
-                 "distance_true_m,focal_left_px,focal_right_px,robot_x_m,robot_y_m,robot_yaw_deg,zoom_bound").split(",")
+                 "distance_true_m,focal_left_px,focal_right_px,robot_x_m,robot_y_m,robot_yaw_deg,zoom_bound,odometry_x_m,"
+                 "odometry_y_m").split(",")
 
 
 def write_csv(path, columns, rows):
@@ -96,6 +99,38 @@ def test_it_writes_the_picture(tmp_path):
     figure, error_axis, _ = plot_figures.experiment_figure(plot_figures.read_rows(path))
     assert "5 runs" in figure._suptitle.get_text()
     assert len(error_axis.collections) == 1  # the planner's points drawn
+
+
+def test_top_view_draws_the_path_by_phase_and_the_grip_directions(tmp_path, capsys):
+    # The robot drives 2 m towards the object at the origin, circles a quarter turn, and drives in.
+    rows = [{"phase": "approach", "robot_x_m": -2.5 + 0.1 * i, "robot_y_m": 0.0} for i in range(20)]
+    rows += [{"phase": "circle", "robot_x_m": -0.5 * math.cos(a), "robot_y_m": -0.5 * math.sin(a)}
+             for a in [k * math.pi / 40 for k in range(21)]]
+    rows += [{"phase": "final_approach", "robot_x_m": 0.0, "robot_y_m": -0.5 + 0.02 * i} for i in range(10)]
+    for row in rows:
+        row["odometry_x_m"], row["odometry_y_m"] = row["robot_x_m"] + 0.01, row["robot_y_m"]
+    frames = tmp_path / "frames.csv"
+    write_csv(frames, FRAME_COLUMNS, rows)
+    scene = {"object_x_m": 0.0, "object_y_m": 0.0, "object_yaw_deg": 30.0, "semi_axis_x_m": 0.03, "semi_axis_y_m": 0.045,
+             "grip_from_deg": [-90.0, 90.0], "start_x_m": -2.5, "start_y_m": 0.0, "start_yaw_deg": 0.0}
+    summary = tmp_path / "summary.json"
+    summary.write_text(json.dumps({"success": True, "failure": None, "scene": scene}))
+    figure, axis = plot_figures.top_figure(scene, plot_figures.read_rows(frames), "gripped")
+    labels = axis.get_legend_handles_labels()[1]
+    assert [label for label in labels if label in ("approach", "circle", "final_approach")] == [
+        "approach", "circle", "final_approach"]
+    assert "grippable from" in labels and "odometry" in labels
+    assert len(axis.texts) == 2  # one arrow per grip direction
+    low, high = axis.get_ylim()
+    assert low <= -0.6 and high >= 0.6  # the arrows' tails inside the axes
+    out = tmp_path / "top_view.png"
+    assert plot_figures.main(["top", str(summary), str(frames), "--out", str(out)]) == 0
+    assert out.stat().st_size > 10000 and (tmp_path / "top_view.pdf").exists()
+    # A summary without the scene (an older grip_demo's) is named, status 1.
+    old = tmp_path / "old_summary.json"
+    old.write_text(json.dumps({"success": True}))
+    assert plot_figures.main(["top", str(old), str(frames), "--out", str(out)]) == 1
+    assert "no scene" in capsys.readouterr().err
 
 
 def study_json(arms, ablations):

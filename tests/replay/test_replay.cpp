@@ -38,31 +38,18 @@ fs::path fresh_folder(const std::string& name) {
 
 struct Recording {
   as::replay::RunWriter writer;
-  as::replay::RecordingCamera left, right;
-  as::replay::RecordingLens left_lens, right_lens;
-  as::replay::RecordingHead head;
-  as::hw::StereoRig rig{left, right, left_lens, right_lens, head, 1ms};
-  Recording(const fs::path& folder, as::sim::SimRobot& robot)
-      : writer(folder, {{"purpose", "test"}}), left(robot.left_camera(), writer, "camera_left"),
-        right(robot.right_camera(), writer, "camera_right"), left_lens(robot.left_lens(), writer, "lens_left"),
-        right_lens(robot.right_lens(), writer, "lens_right"), head(robot.head(), writer, "head") {
-    for (as::hw::Device* d : std::initializer_list<as::hw::Device*>{&left, &right, &left_lens, &right_lens, &head}) {
-      REQUIRE(as::hw::bring_up(*d) == DeviceStatus::ok);
-    }
+  as::replay::RecordingRobot robot;
+  Recording(const fs::path& folder, as::sim::SimRobot& sim)
+      : writer(folder, {{"purpose", "test"}}), robot(sim.rig(), sim.base(), sim.gripper(), writer) {
+    REQUIRE(robot.bring_up() == DeviceStatus::ok);
   }
 };
 
 struct Replay {
   as::replay::RunReader run;
-  as::replay::ReplayCamera left{run, "camera_left"}, right{run, "camera_right"};
-  as::replay::ReplayLens left_lens{run, "lens_left"}, right_lens{run, "lens_right"};
-  as::replay::ReplayHead head{run, "head"};
-  as::hw::StereoRig rig{left, right, left_lens, right_lens, head, 1ms};
-  explicit Replay(const fs::path& folder) : run(folder) {
-    for (as::hw::Device* d : std::initializer_list<as::hw::Device*>{&left, &right, &left_lens, &right_lens, &head}) {
-      REQUIRE(as::hw::bring_up(*d) == DeviceStatus::ok);
-    }
-  }
+  as::replay::ReplayRobot robot{run, 1ms};
+  as::hw::StereoRig& rig = robot.rig();
+  explicit Replay(const fs::path& folder) : run(folder) { REQUIRE(robot.bring_up() == DeviceStatus::ok); }
 };
 
 // One recorded run shared by the tests (recording writes PNGs: do it once).
@@ -73,7 +60,7 @@ const fs::path& recorded_run(std::vector<Estimate>* live = nullptr) {
   if (!done) {
     Scenario scenario;
     Recording recording(folder, scenario.robot);
-    estimates = track(recording.rig, recording.head, scenario.left_region, scenario.right_region, 20);
+    estimates = track(recording.robot.rig(), recording.robot.rig().head(), scenario.left_region, scenario.right_region, 20);
     done = true;
   }
   if (live) *live = estimates;
@@ -251,7 +238,7 @@ TEST_CASE("replay: a recorded sim run replays through the tracker and the EKF bi
   CHECK_FALSE(replay.run.incomplete_tail());
   CHECK(replay.run.metadata().configuration.at("purpose") == "test");
   CHECK(replay.run.metadata().heads.at("head").baseline_m == 0.30);
-  const auto replayed = track(replay.rig, replay.head, scenario.left_region, scenario.right_region, 20);
+  const auto replayed = track(replay.rig, replay.rig.head(), scenario.left_region, scenario.right_region, 20);
   REQUIRE(replayed.size() == live.size());
   for (std::size_t i = 0; i < live.size(); ++i) CHECK(replayed[i] == live[i]);
   // Every head command of the replay was the recorded one.
@@ -264,25 +251,85 @@ TEST_CASE("replay: a recorded sim run replays through the tracker and the EKF bi
   replay.run.verify_frames();
 }
 
+TEST_CASE("replay: a whole robot recorded and replayed, its records tallied by device, kind and status") {
+  const fs::path folder = fresh_folder("robot");
+  std::vector<as::hw::StereoFrame> frames(3);
+  std::vector<as::hw::Odometry> odometry(3);
+  {
+    Scenario scenario;
+    Recording recording(folder, scenario.robot);
+    auto& robot = recording.robot;
+    for (std::size_t i = 0; i < frames.size(); ++i) {
+      REQUIRE(robot.rig().grab(frames[i], 100ms) == DeviceStatus::ok);
+      REQUIRE(robot.base().read_odometry(odometry[i], as::hw::ReadingTime::at(frames[i].stamp), 10ms) == DeviceStatus::ok);
+    }
+    as::hw::Odometry stale;
+    CHECK(robot.base().read_odometry(stale, as::hw::ReadingTime::at(frames[0].stamp - 1s), 10ms) ==
+          DeviceStatus::too_old);
+    REQUIRE(robot.base().command_velocity({0.1, 0.0, 0.02}, 10ms) == DeviceStatus::ok);
+    as::hw::GripperState gripper;
+    REQUIRE(robot.gripper().read_state(gripper, as::hw::ReadingTime::latest(), 10ms) == DeviceStatus::ok);
+    REQUIRE(robot.gripper().close(10ms) == DeviceStatus::ok);
+  }
+  Replay replay(folder);
+  const auto& tallies = replay.run.tallies();
+  const auto tally = [&](const char* device, const char* kind) { return tallies.at({device, kind}); };
+  CHECK(tally("camera_left", "frame").total() == 3);
+  CHECK(tally("camera_right", "frame").count(DeviceStatus::ok) == 3);
+  CHECK(tally("camera_left", "frame").first_stamp_ns == frames.front().stamp.ns());
+  CHECK(tally("camera_left", "frame").last_stamp_ns == frames.back().stamp.ns());
+  CHECK(tally("lens_left", "state").count(DeviceStatus::ok) == 3);
+  CHECK(tally("head", "state").count(DeviceStatus::ok) == 3);
+  const auto odometry_tally = tally("base", "odometry");
+  CHECK(odometry_tally.total() == 4);
+  CHECK(odometry_tally.count(DeviceStatus::ok) == 3);
+  CHECK(odometry_tally.count(DeviceStatus::too_old) == 1);
+  CHECK(tally("base", "velocity").total() == 1);
+  CHECK(tally("gripper", "state").total() == 1);
+  CHECK(tally("gripper", "close").total() == 1);
+  std::size_t total = 0;
+  for (const auto& [key, t] : tallies) total += t.total();
+  CHECK(total == replay.run.record_count());
+
+  for (std::size_t i = 0; i < frames.size(); ++i) {
+    as::hw::StereoFrame frame;
+    REQUIRE(replay.rig.grab(frame, 10ms) == DeviceStatus::ok);
+    CHECK(frame.stamp == frames[i].stamp);
+    CHECK(frame.joints.tilt_rad == frames[i].joints.tilt_rad);
+    CHECK(frame.left_lens.position == frames[i].left_lens.position);
+    as::hw::Odometry read;
+    REQUIRE(replay.robot.base().read_odometry(read, as::hw::ReadingTime::at(frame.stamp), 10ms) == DeviceStatus::ok);
+    CHECK(read.pose.x_m == odometry[i].pose.x_m);
+    CHECK(read.pose.yaw_rad == odometry[i].pose.yaw_rad);
+  }
+  CHECK(replay.robot.base().command_velocity({0.1, 0.0, 0.02}, 10ms) == DeviceStatus::ok);
+  as::hw::GripperState gripper;
+  CHECK(replay.robot.gripper().read_state(gripper, as::hw::ReadingTime::latest(), 10ms) == DeviceStatus::ok);
+  CHECK(replay.robot.gripper().close(10ms) == DeviceStatus::ok);
+  CHECK(replay.run.commands().matched == 2);
+  CHECK(replay.run.commands().mismatched == 0);
+  fs::remove_all(folder);
+}
+
 TEST_CASE("replay: readings come back with their original stamps, in order or at a stamp") {
   Replay replay(recorded_run());
   as::hw::Frame a, b;
-  REQUIRE(replay.left.grab(a, 10ms) == DeviceStatus::ok);
-  REQUIRE(replay.left.grab(b, 10ms) == DeviceStatus::ok);
+  REQUIRE(replay.rig.left_camera().grab(a, 10ms) == DeviceStatus::ok);
+  REQUIRE(replay.rig.left_camera().grab(b, 10ms) == DeviceStatus::ok);
   CHECK((b.stamp - a.stamp) == 40ms);
   CHECK(b.sequence == a.sequence + 1);
   as::hw::LensState lens;
   // latest(): the lens' readings in the order the run read them.
-  REQUIRE(replay.left_lens.read_state(lens, as::hw::ReadingTime::latest(), 10ms) == DeviceStatus::ok);
+  REQUIRE(replay.rig.left_lens().read_state(lens, as::hw::ReadingTime::latest(), 10ms) == DeviceStatus::ok);
   CHECK(lens.position == 500.0);
   CHECK(lens.stamp == a.stamp);
   // At a stamp, whatever was read before: the reading recorded at that frame.
-  REQUIRE(replay.left_lens.read_state(lens, as::hw::ReadingTime::at(b.stamp), 10ms) == DeviceStatus::ok);
+  REQUIRE(replay.rig.left_lens().read_state(lens, as::hw::ReadingTime::at(b.stamp), 10ms) == DeviceStatus::ok);
   CHECK(lens.stamp == b.stamp);
-  REQUIRE(replay.left_lens.read_state(lens, as::hw::ReadingTime::at(a.stamp), 10ms) == DeviceStatus::ok);
+  REQUIRE(replay.rig.left_lens().read_state(lens, as::hw::ReadingTime::at(a.stamp), 10ms) == DeviceStatus::ok);
   CHECK(lens.stamp == a.stamp);
   // A different command than recorded is counted, with where it differs.
-  replay.head.command({0.0, 0.0, 0.0}, {}, 10ms);
+  replay.rig.head().command({0.0, 0.0, 0.0}, {}, 10ms);
   CHECK(replay.run.commands().mismatched == 1);
   CHECK_THAT(replay.run.commands().first_mismatch, Catch::Contains("run.log:"));
 }

@@ -4,6 +4,7 @@
 #include <charconv>
 #include <cmath>
 #include <fstream>
+#include <initializer_list>
 #include <system_error>
 
 #include <opencv2/imgcodecs.hpp>
@@ -187,6 +188,11 @@ RunReader::RunReader(const fs::path& folder) : folder_(folder) {
     if ((r.kind == "state" || r.kind == "odometry") && r.status == DeviceStatus::ok) {
       readings_[{r.device, r.kind}].push_back(r);
     }
+    RecordTally& tally = tallies_[{r.device, r.kind}];
+    if (tally.by_status.empty()) tally.first_stamp_ns = tally.last_stamp_ns = r.stamp_ns;
+    tally.first_stamp_ns = std::min(tally.first_stamp_ns, r.stamp_ns);
+    tally.last_stamp_ns = std::max(tally.last_stamp_ns, r.stamp_ns);
+    ++tally.by_status[r.status];
     queues_[{r.device, r.kind}].push_back(std::move(r));
     ++record_count_;
   }
@@ -397,6 +403,23 @@ DeviceStatus ReplayGripper::read_state(hw::GripperState& state, hw::ReadingTime 
   state.busy = number(run_, r, 3) != 0.0;
   state.grip_position_m = r.fields[4] == "nan" ? std::numeric_limits<double>::quiet_NaN() : number(run_, r, 4);
   state.stamp = core::Stamp(r.stamp_ns);
+  return DeviceStatus::ok;
+}
+
+// ---------------------------------------------------------------- robot
+
+ReplayRobot::ReplayRobot(RunReader& run, std::chrono::nanoseconds max_skew)
+    : left_(run, robot_device::camera_left), right_(run, robot_device::camera_right),
+      left_lens_(run, robot_device::lens_left), right_lens_(run, robot_device::lens_right),
+      head_(run, robot_device::head), base_(run, robot_device::base), gripper_(run, robot_device::gripper),
+      rig_(left_, right_, left_lens_, right_lens_, head_, max_skew) {}
+
+DeviceStatus ReplayRobot::bring_up() {
+  for (hw::Device* device : std::initializer_list<hw::Device*>{&left_, &right_, &left_lens_, &right_lens_, &head_,
+                                                              &base_, &gripper_}) {
+    const DeviceStatus status = hw::bring_up(*device);
+    if (status != DeviceStatus::ok) return status;
+  }
   return DeviceStatus::ok;
 }
 

@@ -1,6 +1,7 @@
 #include "activesense/replay/recorder.hpp"
 
 #include <cstdio>
+#include <initializer_list>
 
 #include <opencv2/imgcodecs.hpp>
 
@@ -50,8 +51,7 @@ RunWriter::RunWriter(const fs::path& folder, std::map<std::string, std::string> 
   }
   fs::create_directories(folder_ / "frames", error);
   if (error) throw core::ParseError(folder_.string(), 0, "cannot be created: " + error.message());
-  metadata_.software_version = std::to_string(version.major) + '.' + std::to_string(version.minor) + '.' +
-                               std::to_string(version.patch);
+  metadata_.software_version = version_string();
   metadata_.configuration = std::move(configuration);
   write_metadata(folder_ / "metadata.yml", metadata_);
   log_.open(folder_ / "run.log");
@@ -244,6 +244,26 @@ DeviceStatus RecordingGripper::read_state(hw::GripperState& state, hw::ReadingTi
                                     std::isfinite(state.grip_position_m) ? format_number(state.grip_position_m)
                                                                          : "nan"};
   });
+}
+
+// ---------------------------------------------------------------- robot
+
+RecordingRobot::RecordingRobot(hw::StereoRig& rig, hw::Base& base, hw::Gripper& gripper, RunWriter& writer)
+    : left_(rig.left_camera(), writer, robot_device::camera_left),
+      right_(rig.right_camera(), writer, robot_device::camera_right),
+      left_lens_(rig.left_lens(), writer, robot_device::lens_left),
+      right_lens_(rig.right_lens(), writer, robot_device::lens_right), head_(rig.head(), writer, robot_device::head),
+      base_(base, writer, robot_device::base), gripper_(gripper, writer, robot_device::gripper),
+      rig_(left_, right_, left_lens_, right_lens_, head_, rig.max_skew()) {}
+
+DeviceStatus RecordingRobot::bring_up() {
+  for (hw::Device* device : std::initializer_list<hw::Device*>{&left_, &right_, &left_lens_, &right_lens_, &head_,
+                                                              &base_, &gripper_}) {
+    if (device->lifecycle_state() == hw::LifecycleState::active) continue;
+    const DeviceStatus status = hw::bring_up(*device);
+    if (status != DeviceStatus::ok) return status;
+  }
+  return DeviceStatus::ok;
 }
 
 }  // namespace activesense::replay

@@ -207,14 +207,25 @@ inline void emit_string_map(YAML::Emitter& out, const std::map<std::string, std:
   out << YAML::EndMap;
 }
 
-/// Writes the document of `out` to `file`. Throws core::ParseError when the file cannot be
-/// written or the emitter is in error (a map left open, ...).
+/// Writes the document of `out` to `file`, whole or not at all: into `file`.part, then renamed
+/// over `file`, so that a program killed while writing (a recorder rewriting a run's
+/// metadata.yml, a training saving its models) leaves the old file or the new one, never half
+/// of one. Throws core::ParseError when the file cannot be written or the emitter is in error (a
+/// map left open, ...).
 inline void write_yaml_file(const std::string& file, const YAML::Emitter& out) {
   if (!out.good()) throw ParseError(file, 0, "cannot be written: " + out.GetLastError());
-  std::ofstream stream(file, std::ios::binary);
+  const std::string part = file + ".part";
+  std::ofstream stream(part, std::ios::binary);
   stream << out.c_str() << '\n';
   stream.close();  // the last bytes reach the disk here: a full disk fails here
-  if (!stream) throw ParseError(file, 0, "cannot be written");
+  if (!stream) {
+    std::remove(part.c_str());
+    throw ParseError(file, 0, "cannot be written");
+  }
+  if (std::rename(part.c_str(), file.c_str()) != 0) {
+    std::remove(part.c_str());
+    throw ParseError(file, 0, "cannot be written (renaming " + part + " over it failed)");
+  }
 }
 
 /// Where a key is read: the file, and the path of the enclosing map ("ptu." or "") that the

@@ -37,11 +37,15 @@ struct CameraInfo {
   Eigen::Matrix3d rectification = Eigen::Matrix3d::Identity();   ///< R
   Eigen::Matrix<double, 3, 4> projection = Eigen::Matrix<double, 3, 4>::Zero();  ///< P
 
-  /// A camera_info of `intrinsics` without distortion: R = I, P = [K | 0].
-  static CameraInfo pinhole(const PinholeIntrinsics<double>& intrinsics, const std::string& name = "camera") {
+  /// A camera_info of `intrinsics` with the plumb_bob `distortion` (none by default): R = I,
+  /// P = [K | 0].
+  static CameraInfo pinhole(const PinholeIntrinsics<double>& intrinsics, const std::string& name = "camera",
+                            const PlumbBobDistortion<double>& distortion = {}) {
     CameraInfo info;
     info.camera_name = name;
     info.intrinsics = intrinsics;
+    const auto d = distortion.coefficients();
+    info.distortion.assign(d.begin(), d.end());
     info.projection.leftCols<3>() = intrinsics.camera_matrix();
     return info;
   }
@@ -75,10 +79,7 @@ inline PlumbBobDistortion<double> plumb_bob_distortion(const std::string& model,
 
 /// A camera_info of one zoom setting: K and D of the lens model at `position`, R = I, P = [K | 0].
 inline CameraInfo camera_info_at(const ZoomLensModel<double>& lens, double position, const std::string& name) {
-  CameraInfo info = CameraInfo::pinhole(lens.intrinsics(position), name);
-  const auto d = lens.distortion(position).coefficients();
-  info.distortion.assign(d.begin(), d.end());
-  return info;
+  return CameraInfo::pinhole(lens.intrinsics(position), name, lens.distortion(position));
 }
 
 /// Reads a camera_info file. Throws core::ParseError naming the file and the key for a missing

@@ -31,8 +31,6 @@ struct PlumbBobDistortion {
   Scalar p1 = Scalar(0), p2 = Scalar(0);  ///< tangential
   Scalar k3 = Scalar(0);                  ///< radial, 6th order
 
-  /// From camera_info's D or OpenCV's distCoeffs, in their order k1 k2 p1 p2 k3.
-  static PlumbBobDistortion from_coefficients(const std::array<Scalar, 5>& d) { return {d[0], d[1], d[2], d[3], d[4]}; }
   /// D in camera_info's order k1 k2 p1 p2 k3.
   std::array<Scalar, 5> coefficients() const { return {k1, k2, p1, p2, k3}; }
 

@@ -40,6 +40,8 @@ class StereoRig {
       : left_(left), right_(right), left_lens_(left_lens), right_lens_(right_lens), head_(head),
         max_skew_(max_skew) {}
 
+  /// How far apart the two cameras' stamps of one pair may be.
+  std::chrono::nanoseconds max_skew() const { return max_skew_; }
   /// Pairs dropped because their stamp was not after the last pair delivered.
   std::uint64_t dropped_out_of_order() const { return dropped_out_of_order_; }
 

@@ -19,6 +19,7 @@
 #include "activesense/hw/head.hpp"
 #include "activesense/hw/lens.hpp"
 #include "activesense/hw/on_request.hpp"
+#include "activesense/hw/stereo_rig.hpp"
 #include "activesense/replay/run_format.hpp"
 
 namespace activesense::replay {
@@ -29,6 +30,22 @@ struct CommandComparison {
   std::size_t mismatched = 0;  ///< same device and kind, other values
   std::size_t unrecorded = 0;  ///< the run has no further command of that kind for the device
   std::string first_mismatch;  ///< "run.log:<line>: recorded ..., replayed ..."
+};
+
+/// How many records of one kind a device left, by status, and the stretch of time they span.
+struct RecordTally {
+  std::map<hw::DeviceStatus, std::size_t> by_status;
+  std::int64_t first_stamp_ns = 0, last_stamp_ns = 0;
+
+  std::size_t count(hw::DeviceStatus status) const {
+    const auto it = by_status.find(status);
+    return it == by_status.end() ? 0 : it->second;
+  }
+  std::size_t total() const {
+    std::size_t n = 0;
+    for (const auto& [status, count] : by_status) n += count;
+    return n;
+  }
 };
 
 /// A parsed run folder. The constructor reads and checks run.log and metadata.yml completely:
@@ -45,6 +62,8 @@ class RunReader {
   const RunMetadata& metadata() const { return metadata_; }
   bool incomplete_tail() const { return incomplete_tail_; }
   std::size_t record_count() const { return record_count_; }
+  /// Every device's records by kind ({device, kind}, in name order), counted when the folder was read.
+  const std::map<std::pair<std::string, std::string>, RecordTally>& tallies() const { return tallies_; }
 
   /// The next unread record of a device and kind, if any.
   std::optional<Record> next(const std::string& device, const std::string& kind);
@@ -79,6 +98,7 @@ class RunReader {
   std::map<std::pair<std::string, std::string>, std::deque<Record>> queues_;
   std::map<std::pair<std::string, std::string>, std::vector<Record>> readings_;  // ok readings by stamp
   std::vector<Record> frames_;
+  std::map<std::pair<std::string, std::string>, RecordTally> tallies_;
   std::size_t record_count_ = 0;
   bool incomplete_tail_ = false;
   CommandComparison commands_;
@@ -157,6 +177,31 @@ class ReplayGripper final : public hw::Gripper {
  private:
   RunReader& run_;
   std::string device_;
+};
+
+/// A whole recorded robot read back: the devices RecordingRobot wrote, by their names in
+/// `robot_device`, and a rig over the replayed cameras, lenses and head. Throws core::ParseError
+/// when metadata.yml lacks a lens' calibration or the head's geometry. Holds a reference: the
+/// run must outlive it.
+class ReplayRobot {
+ public:
+  explicit ReplayRobot(RunReader& run, std::chrono::nanoseconds max_skew = std::chrono::milliseconds(5));
+  ReplayRobot(const ReplayRobot&) = delete;
+  ReplayRobot& operator=(const ReplayRobot&) = delete;
+
+  /// Configures and activates every replayed device: ok, or the first failure.
+  hw::DeviceStatus bring_up();
+  hw::StereoRig& rig() { return rig_; }
+  hw::Base& base() { return base_; }
+  hw::Gripper& gripper() { return gripper_; }
+
+ private:
+  ReplayCamera left_, right_;
+  ReplayLens left_lens_, right_lens_;
+  ReplayHead head_;
+  ReplayBase base_;
+  ReplayGripper gripper_;
+  hw::StereoRig rig_;
 };
 
 }  // namespace activesense::replay

@@ -16,6 +16,7 @@
 #include "activesense/hw/gripper.hpp"
 #include "activesense/hw/head.hpp"
 #include "activesense/hw/lens.hpp"
+#include "activesense/hw/stereo_rig.hpp"
 #include "activesense/replay/run_format.hpp"
 
 namespace activesense::replay {
@@ -145,6 +146,33 @@ class RecordingGripper final : public hw::Gripper {
   hw::Gripper& inner_;
   RunWriter& writer_;
   std::string device_;
+};
+
+/// A whole robot recorded into one run folder: the rig's cameras, lenses and head, the base and
+/// the gripper, each wrapped under its name in `robot_device`, and a rig over the recorded
+/// devices that pairs frames as the original rig does (its max_skew). Give rig(), base() and
+/// gripper() to the task (task::TaskDevices) in place of the originals; ReplayRobot reads the
+/// folder back. Holds references: the devices and the writer must outlive it.
+class RecordingRobot {
+ public:
+  RecordingRobot(hw::StereoRig& rig, hw::Base& base, hw::Gripper& gripper, RunWriter& writer);
+  RecordingRobot(const RecordingRobot&) = delete;
+  RecordingRobot& operator=(const RecordingRobot&) = delete;
+
+  /// Configures and activates every recorded device (a device already active stays as it is):
+  /// ok, or the first failure.
+  hw::DeviceStatus bring_up();
+  hw::StereoRig& rig() { return rig_; }
+  hw::Base& base() { return base_; }
+  hw::Gripper& gripper() { return gripper_; }
+
+ private:
+  RecordingCamera left_, right_;
+  RecordingLens left_lens_, right_lens_;
+  RecordingHead head_;
+  RecordingBase base_;
+  RecordingGripper gripper_;
+  hw::StereoRig rig_;
 };
 
 }  // namespace activesense::replay

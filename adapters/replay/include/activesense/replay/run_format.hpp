@@ -36,6 +36,18 @@ struct Record {
   std::size_t line = 0;  ///< where it was read (0 when not read from a file)
 };
 
+/// The names a whole robot's devices are recorded under (RecordingRobot) and replayed by
+/// (ReplayRobot).
+namespace robot_device {
+inline constexpr const char* camera_left = "camera_left";
+inline constexpr const char* camera_right = "camera_right";
+inline constexpr const char* lens_left = "lens_left";
+inline constexpr const char* lens_right = "lens_right";
+inline constexpr const char* head = "head";
+inline constexpr const char* base = "base";
+inline constexpr const char* gripper = "gripper";
+}  // namespace robot_device
+
 /// What metadata.yml holds.
 struct RunMetadata {
   std::string software_version;
