@@ -51,25 +51,28 @@ class RunRecorder {
 
   const std::vector<FrameRow>& rows() const { return rows_; }
 
-  // summary.json's "scene", for the top view: the object's centre, yaw and semi-axes, the
-  // headings from which the base sees each grippable pose, and the robot's start pose.
+  // summary.json's "scene", for the top view: the object's centre, yaw and semi-axes on its
+  // stand, the headings from which the base sees each grippable pose, where the object is at the
+  // end (carried and placed, or knocked over), and the robot's start pose.
   std::string scene_json() const {
     const auto number = json_number;
-    const auto& object = world_.parameters().object;
-    const double yaw = world_.scene().object_yaw_rad();
-    const Eigen::Vector2d c = world_.scene().object_xy();
-    const auto start = world_.parameters().robot_start;
+    const auto& parameters = world_.parameters();
+    const auto& object = parameters.object;
+    const double yaw = parameters.object_pose.yaw_rad;
     std::string grip_from;
     for (const double g : object.grip_poses_rad) {
       // The base sees pose g when its heading is yaw - g: it stands on the opposite side.
       grip_from += (grip_from.empty() ? "" : ", ") + number(as::core::rad_to_deg(yaw - g + as::core::pi<double>));
     }
-    return "{\"object_x_m\": " + number(c.x()) + ", \"object_y_m\": " + number(c.y()) +
-           ", \"object_yaw_deg\": " + number(as::core::rad_to_deg(yaw)) +
+    const Eigen::Vector2d end = world_.scene().object_xy();
+    const auto start = parameters.robot_start;
+    return "{\"object_x_m\": " + number(parameters.object_pose.x_m) + ", \"object_y_m\": " +
+           number(parameters.object_pose.y_m) + ", \"object_yaw_deg\": " + number(as::core::rad_to_deg(yaw)) +
            ", \"semi_axis_x_m\": " + number(object.semi_axis_x_m) + ", \"semi_axis_y_m\": " +
-           number(object.semi_axis_y_m) + ", \"grip_from_deg\": [" + grip_from + "], \"start_x_m\": " +
-           number(start.x_m) + ", \"start_y_m\": " + number(start.y_m) +
-           ", \"start_yaw_deg\": " + number(as::core::rad_to_deg(start.yaw_rad)) + "}";
+           number(object.semi_axis_y_m) + ", \"grip_from_deg\": [" + grip_from + "], \"object_end_x_m\": " +
+           number(end.x()) + ", \"object_end_y_m\": " + number(end.y()) + ", \"start_x_m\": " + number(start.x_m) +
+           ", \"start_y_m\": " + number(start.y_m) + ", \"start_yaw_deg\": " +
+           number(as::core::rad_to_deg(start.yaw_rad)) + "}";
   }
 
   void finish() {

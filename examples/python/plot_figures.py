@@ -68,7 +68,7 @@ RUN_COLUMNS = ("t_s", "phase", "sd_mm", "error_mm", "distance_est_m", "distance_
                "focal_right_px")
 TOP_COLUMNS = ("phase", "robot_x_m", "robot_y_m", "odometry_x_m", "odometry_y_m")
 SCENE_KEYS = ("object_x_m", "object_y_m", "object_yaw_deg", "semi_axis_x_m", "semi_axis_y_m", "grip_from_deg",
-              "start_x_m", "start_y_m", "start_yaw_deg")
+              "object_end_x_m", "object_end_y_m", "start_x_m", "start_y_m", "start_yaw_deg")
 
 
 def read_rows(path, columns=()):
@@ -188,9 +188,10 @@ GRIP_COLOUR = "tab:green"
 
 
 def top_figure(scene, rows, outcome=None):
-    """The top view (x forward from the start, y to the left; metres, equal axes): the object's
-    outline, arrows from the directions it can be gripped from, the robot's true path coloured
-    by phase, its odometry dashed, the start marked. `outcome` titles the figure."""
+    """The top view (the world's x and y; metres, equal axes): the object's outline on its stand,
+    arrows from the directions it can be gripped from, where it is at the end, the robot's true
+    path coloured by the phases it moved in (dotted after the grip), its odometry dashed, the start marked. `outcome`
+    titles the figure."""
     figure, axis = plt.subplots(figsize=(8, 8))
     yaw = math.radians(scene["object_yaw_deg"])
     a = np.linspace(0.0, 2.0 * math.pi, 97)
@@ -210,21 +211,27 @@ def top_figure(scene, rows, outcome=None):
     y = np.asarray([_number(r["robot_y_m"]) for r in rows])
     phases = [r["phase"] for r in rows]
     colours = [c for i, c in enumerate(plt.get_cmap("tab10").colors) if i != 2]  # green: the grip arrows
-    seen = []  # the phases in the order they first appear: one colour and one legend entry each
+    seen = []  # the phases the robot moved in, in order: one colour and one legend entry each
     begin = 0
     for i in range(1, len(rows) + 1):
         if i < len(rows) and phases[i] == phases[begin]:
             continue
         phase = phases[begin]
+        # Each stretch starts at the last point of the one before: the path has no gaps.
+        start = max(begin - 1, 0)
+        begin = i
+        if np.nansum(np.hypot(np.diff(x[start:i]), np.diff(y[start:i]))) < 0.01:
+            continue  # a phase the robot stood in
         label = None if phase in seen else phase
         if label:
             seen.append(phase)
-        # Each stretch starts at the last point of the one before: the path has no gaps.
-        start = max(begin - 1, 0)
-        axis.plot(x[start:i], y[start:i], color=colours[seen.index(phase) % len(colours)], linewidth=2, label=label)
-        begin = i
+        # After the grip (backing off with the object) dotted: it runs back over the final approach.
+        axis.plot(x[start:i], y[start:i], color=colours[seen.index(phase) % len(colours)], linewidth=2, label=label,
+                  linestyle=":" if phase in PHASES_AFTER_GRIP else "-")
     axis.plot([_number(r["odometry_x_m"]) for r in rows], [_number(r["odometry_y_m"]) for r in rows], "--",
               color="0.55", linewidth=1, label="odometry")
+    axis.plot(scene["object_end_x_m"], scene["object_end_y_m"], "x", color="0.25", markersize=9,
+              label="object at the end")
     axis.plot(scene["start_x_m"], scene["start_y_m"], "o", color="black", label="start")
     axis.set_aspect("equal", adjustable="datalim")
     axis.set_xlabel("x (m)")

@@ -5,6 +5,8 @@
 
 #include <catch2/catch.hpp>
 
+#include <atomic>
+#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -147,6 +149,54 @@ TEST_CASE("A configured head on pseudo-terminals sweeps its limits", "[head]") {
   settings.fraction = 1.5;
   CHECK(head::sweep_limits(configured.head(), settings, [](const head::SweepStop&) {}) ==
         DeviceStatus::invalid_argument);
+}
+
+TEST_CASE("A configured head whose serial devices send garbage or are unplugged mid-run fails its calls with "
+          "the reason, promptly", "[head]") {
+  // The fault matrix's serial rows (docs/reliability.md): the PTU answers noise for a while,
+  // then sanely again; then the servos' adapter is pulled out.
+  activesense::test::FakePtu ptu_device;
+  activesense::test::FakeDynamixelBus servo_bus({1, 2});
+  std::atomic<bool> garbage{false};
+  activesense::test::PseudoTerminal ptu_line([&](const std::vector<std::uint8_t>& in) {
+    return garbage ? std::vector<std::uint8_t>{'x', 0xff, '\n', '?', '9', '9', 'e', '9', '9', '\r', '\n'}
+                   : ptu_device(in);
+  });
+  activesense::test::PseudoTerminal servo_line([&](const std::vector<std::uint8_t>& in) { return servo_bus(in); });
+  const std::string file = variant("/dev/ttyUSB0", ptu_line.path());
+  const std::string with_ptu = read_text(file);
+  std::ofstream(file) << std::regex_replace(with_ptu, std::regex("/dev/ttyUSB1"), servo_line.path());
+  head::ConfiguredHead configured(head::load_head_config(file));
+  activesense::hw::Head& head = configured.head();
+  REQUIRE(activesense::hw::bring_up(head) == DeviceStatus::ok);
+  const auto read = [&] {
+    activesense::hw::HeadState state;
+    const auto start = std::chrono::steady_clock::now();
+    const DeviceStatus status = head.read_state(state, activesense::hw::ReadingTime::latest(), 2s);
+    const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    CHECK(seconds < 2.5);  // within the call's timeout (the PTU's reply timeout is 0.5 s), never hanging
+    if (status == DeviceStatus::ok) CHECK(state.joints.all_finite());
+    return status;
+  };
+  REQUIRE(read() == DeviceStatus::ok);
+
+  garbage = true;
+  const DeviceStatus noisy = read();
+  INFO(configured.last_error());
+  CHECK(noisy == DeviceStatus::invalid_reading);
+  CHECK(head.command({0.1, 0.0, 0.0}, {}, 2s) == DeviceStatus::invalid_reading);
+  garbage = false;
+  // The PTU answers sanely again: the head reads again (within a few calls, the noise drained).
+  bool recovered = false;
+  for (int attempt = 0; attempt < 5 && !recovered; ++attempt) recovered = read() == DeviceStatus::ok;
+  CHECK(recovered);
+
+  servo_line.hang_up();
+  const DeviceStatus unplugged = read();
+  CHECK(unplugged == DeviceStatus::fault);
+  CHECK_THAT(configured.last_error(), Catch::Contains("dynamixel") || Catch::Contains(servo_line.path()));
+  CHECK(read() == DeviceStatus::fault);  // and stays failed, promptly
+  CHECK(head.command({0.0, 0.05, -0.05}, {}, 2s) == DeviceStatus::fault);
 }
 
 TEST_CASE("A configured head whose ports do not exist fails at configure with the reason", "[head]") {

@@ -107,19 +107,22 @@ def test_top_view_draws_the_path_by_phase_and_the_grip_directions(tmp_path, caps
     rows += [{"phase": "circle", "robot_x_m": -0.5 * math.cos(a), "robot_y_m": -0.5 * math.sin(a)}
              for a in [k * math.pi / 40 for k in range(21)]]
     rows += [{"phase": "final_approach", "robot_x_m": 0.0, "robot_y_m": -0.5 + 0.02 * i} for i in range(10)]
+    rows += [{"phase": "grip", "robot_x_m": 0.0, "robot_y_m": -0.32} for i in range(5)]  # standing: not drawn
     for row in rows:
         row["odometry_x_m"], row["odometry_y_m"] = row["robot_x_m"] + 0.01, row["robot_y_m"]
     frames = tmp_path / "frames.csv"
     write_csv(frames, FRAME_COLUMNS, rows)
     scene = {"object_x_m": 0.0, "object_y_m": 0.0, "object_yaw_deg": 30.0, "semi_axis_x_m": 0.03, "semi_axis_y_m": 0.045,
-             "grip_from_deg": [-90.0, 90.0], "start_x_m": -2.5, "start_y_m": 0.0, "start_yaw_deg": 0.0}
+             "grip_from_deg": [-90.0, 90.0], "object_end_x_m": -0.4, "object_end_y_m": 0.0, "start_x_m": -2.5,
+             "start_y_m": 0.0, "start_yaw_deg": 0.0}
     summary = tmp_path / "summary.json"
     summary.write_text(json.dumps({"success": True, "failure": None, "scene": scene}))
     figure, axis = plot_figures.top_figure(scene, plot_figures.read_rows(frames), "gripped")
     labels = axis.get_legend_handles_labels()[1]
     assert [label for label in labels if label in ("approach", "circle", "final_approach")] == [
         "approach", "circle", "final_approach"]
-    assert "grippable from" in labels and "odometry" in labels
+    assert "grip" not in labels
+    assert "grippable from" in labels and "odometry" in labels and "object at the end" in labels
     assert len(axis.texts) == 2  # one arrow per grip direction
     low, high = axis.get_ylim()
     assert low <= -0.6 and high >= 0.6  # the arrows' tails inside the axes

@@ -34,14 +34,21 @@ class PseudoTerminal {
   PseudoTerminal(const PseudoTerminal&) = delete;
   PseudoTerminal& operator=(const PseudoTerminal&) = delete;
   ~PseudoTerminal() {
-    stop_ = true;
-    thread_.join();
-    ::close(master_);
+    hang_up();
     ::close(slave_);
   }
 
   /// The slave's path, e.g. /dev/pts/7: what the adapter opens.
   const std::string& path() const { return path_; }
+
+  /// The device is unplugged: its side closes, and the adapter's reads and writes on the slave
+  /// fail from then on (EIO), as a USB serial adapter's do when it is pulled out.
+  void hang_up() {
+    if (stop_.exchange(true)) return;
+    thread_.join();
+    ::close(master_);
+    master_ = -1;
+  }
 
  private:
   void serve() {
