@@ -223,7 +223,7 @@ if(differ)
 endif()
 execute_process(COMMAND ${PROGRAM} --merge ${OUT}/old_shard_1 ${OUT}/slurm/shard_2 --json ${OUT}/bad.json
                 RESULT_VARIABLE result OUTPUT_VARIABLE output ERROR_VARIABLE output)
-if(NOT result EQUAL 1 OR NOT output MATCHES "another study")
+if(NOT result EQUAL 1 OR NOT output MATCHES "another study's than [^\n]*: its [a-z_]+ is [^\n]*, not ")
   message(FATAL_ERROR "--merge of an old and a new shard: exit ${result}:\n${output}")
 endif()
 message(STATUS "grip_experiment: two shards (scripts/slurm_experiment) merged into the unsharded run's figures and experiments.csv")

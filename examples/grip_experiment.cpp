@@ -605,8 +605,19 @@ int merge(const std::vector<std::string>& folders, const std::string& json, cons
     }
     auto a = st.to_map(), b = first->to_map();
     a.erase("shard"), b.erase("shard");
-    if (a != b || st.shards != first->shards) {
-      throw as::core::ParseError(settings_file, 0, "is another study's than " + folders.front() + "'s");
+    if (st.shards != first->shards) a["shards"] = std::to_string(st.shards), b["shards"] = std::to_string(first->shards);
+    // The first setting the shards differ in, named.
+    for (const auto* settings : {&a, &b}) {
+      for (const auto& [name, unused] : *settings) {
+        const auto value = [&](const std::map<std::string, std::string>& m) {
+          const auto it = m.find(name);
+          return it == m.end() ? std::string("missing") : "'" + it->second + "'";
+        };
+        if (value(a) != value(b)) {
+          throw as::core::ParseError(settings_file, 0, "is another study's than " + folders.front() + "'s: its " +
+                                                           name + " is " + value(a) + ", not " + value(b));
+        }
+      }
     }
     if (seen[std::size_t(st.shard - 1)]++ > 0) {
       throw as::core::ParseError(settings_file, 0, "shard " + std::to_string(st.shard) + " is given twice");
