@@ -11,50 +11,25 @@ if(NOT ACTIVESENSE_BUILD_ROS)
   return()
 endif()
 
-# ROS's CMake configs (catkin) run Python helpers that need Debian's python3 with its ROS
-# modules; a python3 earlier on PATH (pyenv, a virtualenv) lacks them, so point them at it.
-if(EXISTS /usr/bin/python3)
-  set(PYTHON_EXECUTABLE /usr/bin/python3)
-  set(Python3_EXECUTABLE /usr/bin/python3)
+include(ActiveSenseFindRos)
+activesense_find_ros(_activesense_ros roscpp rosbag cv_bridge message_filters tf2_ros std_msgs std_srvs sensor_msgs
+                     geometry_msgs nav_msgs trajectory_msgs diagnostic_msgs visualization_msgs)
+if(NOT _activesense_ros_FOUND)
+  message(STATUS "ActiveSense: ROS 1 package ${_activesense_ros_MISSING} not found, component ros not built")
+  return()
 endif()
-# catkin turns BUILD_SHARED_LIBS on in the cache unless it is defined: keep the project's default.
-if(NOT DEFINED CACHE{BUILD_SHARED_LIBS})
-  set(BUILD_SHARED_LIBS OFF CACHE BOOL "Build shared libraries")
-endif()
-
-set(_activesense_ros_packages roscpp rosbag cv_bridge message_filters tf2_ros std_msgs std_srvs sensor_msgs
-    geometry_msgs nav_msgs trajectory_msgs diagnostic_msgs visualization_msgs)
-# roscpp first: the others' configs require it. The first one missing ends the search.
-foreach(package IN LISTS _activesense_ros_packages)
-  find_package(${package} QUIET CONFIG)
-  if(NOT ${package}_FOUND)
-    message(STATUS "ActiveSense: ROS 1 package ${package} not found, component ros not built")
-    return()
-  endif()
-endforeach()
-
 # The ROS packages give include folders and libraries (absolute paths and -l flags), which the
 # component exports as they are: a consumer needs no ROS CMake (nor its Python) to link it.
-set(_activesense_ros_includes "")
-set(_activesense_ros_libraries "")
-foreach(package IN LISTS _activesense_ros_packages)
-  list(APPEND _activesense_ros_includes ${${package}_INCLUDE_DIRS})
-  list(APPEND _activesense_ros_libraries ${${package}_LIBRARIES})
-endforeach()
-list(REMOVE_DUPLICATES _activesense_ros_includes)
-list(REMOVE_DUPLICATES _activesense_ros_libraries)
-# cv_bridge lists every OpenCV module; the component needs only these.
-list(FILTER _activesense_ros_libraries EXCLUDE REGEX "^-lopencv_")
 
 find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc imgcodecs)
 activesense_add_component(ros
   SOURCES src/conversions.cpp src/joint_topics.cpp src/topic_camera.cpp src/topic_head.cpp src/topic_lens.cpp
           src/topic_base.cpp src/topic_gripper.cpp src/bag_replay.cpp src/bag_recorder.cpp src/topic_robot.cpp
           src/task_publisher.cpp src/task_markers.cpp src/head_description.cpp src/node_parameters.cpp
-  PUBLIC_LINK opencv_core opencv_imgproc opencv_imgcodecs ${_activesense_ros_libraries}
+  PUBLIC_LINK opencv_core opencv_imgproc opencv_imgcodecs ${_activesense_ros_LIBRARIES}
   DEPENDENCIES "OpenCV 4 COMPONENTS core imgproc imgcodecs")
 # ROS's headers are system headers: their warnings are not ours.
-target_include_directories(activesense_ros SYSTEM PUBLIC ${_activesense_ros_includes})
+target_include_directories(activesense_ros SYSTEM PUBLIC ${_activesense_ros_INCLUDE_DIRS})
 
 # The ROS package in the build tree: package.xml, the launch files and the programs in one
 # folder, found by roslaunch through ROS_PACKAGE_PATH=<build>/ros.

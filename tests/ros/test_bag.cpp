@@ -9,6 +9,7 @@
 #include <unistd.h>
 
 #include <rosbag/bag.h>
+#include <sensor_msgs/Image.h>
 #include <sensor_msgs/JointState.h>
 #include <std_msgs/String.h>
 
@@ -339,6 +340,37 @@ TEST_CASE("ros bag: a message that declares more than it holds is refused before
   CHECK_THAT(camera.last_error(), Contains("malformed sensor_msgs/Image message") && Contains("2147483647 elements"));
   REQUIRE(camera.grab(frame, 10ms) == DeviceStatus::ok);  // the replay goes on
   CHECK(frame.stamp.ns() == 2000000000);
+  fs::remove(file);
+}
+
+TEST_CASE("ros bag: an image whose md5sum is not its type's is an invalid reading, and a foreign first line an error") {
+  // Found by fuzz_bag: such a message decoded to nothing, which grab() dereferenced; and
+  // librosbag read past a heap buffer behind a first line "#ROSBA...#ROSBAG V2.0".
+  const as::ros::RobotTopics topics;
+  cv::Mat grey(8, 8, CV_8UC1, cv::Scalar(9));
+  const fs::path file = write_bag("md5sum", [&](rosbag::Bag& bag) {
+    bag.write(topics.left_camera.image, ros::Time(1, 0), as::ros::to_image_message(grey, as::core::Stamp(1), ""));
+    bag.write(topics.left_camera.camera_info, ros::Time(1, 0),
+              as::ros::to_camera_info({}, as::core::Stamp(1000000000), ""));
+  });
+  std::string content(std::size_t(fs::file_size(file)), '\0');
+  std::ifstream(file, std::ios::binary).read(content.data(), std::streamsize(content.size()));
+  const std::string md5 = ros::message_traits::md5sum<sensor_msgs::Image>();
+  for (std::size_t at = content.find(md5); at != std::string::npos; at = content.find(md5, at)) {
+    content.replace(at, md5.size(), std::string(md5.size(), '0'));
+  }
+  std::ofstream(file, std::ios::binary | std::ios::trunc) << content;
+  {
+    as::ros::BagReader bag(file);
+    as::ros::BagCamera camera(bag, topics.left_camera);
+    REQUIRE(as::hw::bring_up(camera) == DeviceStatus::ok);
+    as::hw::Frame frame;
+    CHECK(camera.grab(frame, 10ms) == DeviceStatus::invalid_reading);
+    CHECK_THAT(camera.last_error(), Contains("sensor_msgs/Image message whose md5sum"));
+    CHECK(camera.grab(frame, 10ms) == DeviceStatus::end_of_stream);
+  }
+  std::ofstream(file, std::ios::binary | std::ios::trunc) << "#ROSBA\xff\xff\xff\x04" << content;
+  CHECK_THROWS_WITH(as::ros::BagReader(file), Contains("first line is not '#ROSBAG V2.0'"));
   fs::remove(file);
 }
 

@@ -4,6 +4,9 @@
 #include <cstdint>
 #include <fstream>
 #include <limits>
+#include <map>
+#include <optional>
+#include <set>
 #include <system_error>
 #include <vector>
 
@@ -43,41 +46,107 @@ bool read_u32(std::istream& in, std::uint32_t& value) {
   return true;
 }
 
+// The fields <field_len><name>=<value> of a record's header, or of a connection record's data
+// (the connection header), by name; why they are malformed in `problem`.
+std::map<std::string, std::string> header_fields(const std::string& header, std::string& problem) {
+  std::map<std::string, std::string> fields;
+  for (std::size_t at = 0; at < header.size();) {
+    if (header.size() - at < 4) {
+      problem = "has a field cut short";
+      return fields;
+    }
+    const auto* b = reinterpret_cast<const unsigned char*>(header.data() + at);
+    const std::uint32_t length =
+        std::uint32_t(b[0]) | std::uint32_t(b[1]) << 8 | std::uint32_t(b[2]) << 16 | std::uint32_t(b[3]) << 24;
+    if (length > header.size() - at - 4) {
+      problem = "has a field longer than its header";
+      return fields;
+    }
+    const std::string text = header.substr(at + 4, length);
+    const std::size_t equals = text.find('=');
+    if (equals == std::string::npos) {
+      problem = "has a header field without '='";
+      return fields;
+    }
+    fields[text.substr(0, equals)] = text.substr(equals + 1);
+    at += 4 + length;
+  }
+  return fields;
+}
+
+// A little-endian uint64 field of a record's header (index_pos, chunk_pos), if it has one.
+std::optional<std::uint64_t> u64_field(const std::map<std::string, std::string>& fields, const std::string& name) {
+  const auto it = fields.find(name);
+  if (it == fields.end() || it->second.size() != 8) return std::nullopt;
+  std::uint64_t value = 0;
+  for (int i = 7; i >= 0; --i) value = value << 8 | std::uint64_t(static_cast<unsigned char>(it->second[std::size_t(i)]));
+  return value;
+}
+
 // A ROS bag 2.0 is "#ROSBAG V2.0\n" and records <header_len><header><data_len><data>, a header
 // being fields <field_len><name>=<value>. librosbag trusts these lengths: it reads past a
 // header's end and allocates what a length declares (4 GB for a 15-byte file). Every record of
-// [begin, end), and of an uncompressed chunk's data, is checked to lie within its parent before
-// librosbag reads the file. Returns why a record is malformed, or "" when all are whole.
-std::string check_bag_records(std::istream& in, std::uint64_t begin, std::uint64_t end, bool top) {
+// [begin, end), and of an uncompressed chunk's data, is checked to lie within its parent, with
+// its header's fields, and a connection record's connection header, within it; the positions
+// librosbag seeks to (the file header's index_pos, a chunk info's chunk_pos) must be records
+// checked so, and so must the chunk offsets an index record gives its messages at. Compressed
+// chunks (bz2, lz4) are not opened: their records reach librosbag unchecked. Returns why the
+// file is malformed, or "" when all is whole.
+std::string check_bag_records(std::istream& in, std::uint64_t begin, std::uint64_t end, bool top,
+                              std::set<std::uint64_t>& starts, std::vector<std::uint64_t>& seeks) {
   std::uint64_t at = begin;
+  std::optional<std::set<std::uint64_t>> chunk_starts;  // the last uncompressed chunk's record offsets
   while (at < end) {
     const std::string where = "the record at byte " + std::to_string(at);
+    starts.insert(at);
     std::uint32_t header_length = 0, data_length = 0;
     in.seekg(std::streamoff(at));
     if (end - at < 4 || !read_u32(in, header_length)) return where + " is cut short";
     if (header_length > end - at - 4) return where + " declares a header longer than its file or chunk";
     std::string header(header_length, '\0');
     if (!in.read(header.data(), std::streamsize(header_length))) return where + " is cut short";
-    std::string op, compression;
-    for (std::size_t field = 0; field < header.size();) {
-      if (header.size() - field < 4) return where + " has a field cut short";
-      const auto* b = reinterpret_cast<const unsigned char*>(header.data() + field);
-      const std::uint32_t length =
-          std::uint32_t(b[0]) | std::uint32_t(b[1]) << 8 | std::uint32_t(b[2]) << 16 | std::uint32_t(b[3]) << 24;
-      if (length > header.size() - field - 4) return where + " has a field longer than its header";
-      const std::string text = header.substr(field + 4, length);
-      const std::size_t equals = text.find('=');
-      if (equals == std::string::npos) return where + " has a header field without '='";
-      if (text.compare(0, equals, "op") == 0) op = text.substr(equals + 1);
-      if (text.compare(0, equals, "compression") == 0) compression = text.substr(equals + 1);
-      field += 4 + length;
+    std::string problem;
+    const auto fields = header_fields(header, problem);
+    if (!problem.empty()) return where + " " + problem;
+    const auto field = [&](const char* name) {
+      const auto it = fields.find(name);
+      return it == fields.end() ? std::string() : it->second;
+    };
+    const std::string op = field("op");
+    for (const char* position : {"index_pos", "chunk_pos"}) {
+      if (const auto p = u64_field(fields, position)) seeks.push_back(*p);
     }
     at += 4 + std::uint64_t(header_length);
     if (end - at < 4 || !read_u32(in, data_length)) return where + " is cut short before its data";
     if (data_length > end - at - 4) return where + " declares data longer than its file or chunk";
-    if (top && op == std::string(1, '\x05') && compression == "none") {
-      const std::string inner = check_bag_records(in, at + 4, at + 4 + data_length, false);
-      if (!inner.empty()) return inner;
+    if (op == std::string(1, '\x07')) {  // a connection: its data is the connection header
+      std::string data(data_length, '\0');
+      if (!in.read(data.data(), std::streamsize(data_length))) return where + " is cut short";
+      header_fields(data, problem);
+      if (!problem.empty()) return where + ": its connection header " + problem;
+    }
+    if (top && op == std::string(1, '\x04')) {  // the index of the chunk before: (sec, nsec, offset) each
+      if (data_length % 12 != 0) return where + " is an index whose data is not whole entries";
+      std::string data(data_length, '\0');
+      if (!in.read(data.data(), std::streamsize(data_length))) return where + " is cut short";
+      for (std::size_t entry = 0; entry < data.size(); entry += 12) {
+        const auto* b = reinterpret_cast<const unsigned char*>(data.data() + entry + 8);
+        const std::uint32_t offset =
+            std::uint32_t(b[0]) | std::uint32_t(b[1]) << 8 | std::uint32_t(b[2]) << 16 | std::uint32_t(b[3]) << 24;
+        if (chunk_starts && chunk_starts->count(offset) == 0) {
+          return where + " indexes a message at chunk offset " + std::to_string(offset) + ", where no record begins";
+        }
+      }
+    }
+    if (top && op == std::string(1, '\x05')) {
+      chunk_starts.reset();  // a compressed chunk's records are not known: its index is not checked
+      if (field("compression") == "none") {
+        std::set<std::uint64_t> inner;  // file positions; the index gives offsets within the data
+        const std::string why = check_bag_records(in, at + 4, at + 4 + data_length, false, inner, seeks);
+        if (!why.empty()) return why;
+        chunk_starts.emplace();
+        for (const std::uint64_t position : inner) chunk_starts->insert(position - (at + 4));
+      }
     }
     at += 4 + std::uint64_t(data_length);
   }
@@ -208,10 +277,22 @@ BagReader::BagReader(const std::filesystem::path& file) : file_(file), impl_(std
     std::ifstream in(file, std::ios::binary);
     const std::string magic = "#ROSBAG V2.0\n";
     std::string start(magic.size(), '\0');
-    if (in.read(start.data(), std::streamsize(start.size())) && start == magic) {
-      const std::string reason = check_bag_records(in, magic.size(), std::filesystem::file_size(file, io), true);
-      if (!reason.empty()) throw core::ParseError(file.string(), 0, "not a readable ROS 1 bag: " + reason);
+    // librosbag takes any first line of the form "#ROS<text> V<major>.<minor>" and reads the
+    // records after it (fuzz_bag found "#ROSBA\xff\xff\xff\x04#ROSBAG V2.0" read past a heap
+    // buffer): format 2.0 with its exact first line, or nothing.
+    if (!in.read(start.data(), std::streamsize(start.size())) || start != magic) {
+      throw core::ParseError(file.string(), 0, "not a readable ROS 1 bag: its first line is not '#ROSBAG V2.0'");
     }
+    std::set<std::uint64_t> starts;
+    std::vector<std::uint64_t> seeks;
+    std::string reason = check_bag_records(in, magic.size(), std::filesystem::file_size(file, io), true, starts, seeks);
+    for (const std::uint64_t position : seeks) {
+      // A position at the file's end is an empty index (a bag without messages).
+      if (reason.empty() && starts.count(position) == 0 && position != std::filesystem::file_size(file, io)) {
+        reason = "a record points at byte " + std::to_string(position) + ", where no record begins";
+      }
+    }
+    if (!reason.empty()) throw core::ParseError(file.string(), 0, "not a readable ROS 1 bag: " + reason);
   }
   try {
     impl_->bag.open(file.string(), rosbag::bagmode::Read);
@@ -307,12 +388,20 @@ hw::DeviceStatus BagCamera::grab(hw::Frame& frame, std::chrono::nanoseconds) {
     if (cursor_->next == cursor_->view.end()) return hw::DeviceStatus::end_of_stream;
     const rosbag::MessageInstance& m = *cursor_->next;
     hw::Frame next;
+    // A connection of the topic whose md5sum is not its type's decodes to nothing (fuzz_bag
+    // found it dereferenced).
+    const auto other_type = [&] {
+      return core::InvalidArgument("a " + m.getDataType() + " message whose md5sum " + m.getMD5Sum() +
+                                   " is not the topic's type's");
+    };
     if (transport_ == ImageTransport::raw) {
       const auto message = decoded<sensor_msgs::Image>(m);
+      if (!message) throw other_type();
       next.image = to_image(*message);
       next.stamp = stamp_of(*message, m);
     } else {
       const auto message = decoded<sensor_msgs::CompressedImage>(m);
+      if (!message) throw other_type();
       next.image = to_image(*message);
       next.stamp = stamp_of(*message, m);
     }
