@@ -3,15 +3,21 @@
 // the head's URDF; the node's published estimate of the target must converge on the simulator's
 // ground truth, TF must place the images' optical frames as geometry::StereoHead does at the
 // published joint states, the node's markers must show the target; ~stop and Ctrl-C end
-// everything, and no process of the launch is left behind.
+// everything, and no process of the launch is left behind; drivers that go silent mid-run fail
+// the run, and the node stays up.
 #include <catch2/catch.hpp>
 
+#include <csignal>
 #include <deque>
 #include <filesystem>
 #include <map>
+#include <optional>
+#include <regex>
+#include <string>
 #include <thread>
 
 #include <geometry_msgs/PointStamped.h>
+#include <geometry_msgs/Twist.h>
 #include <geometry_msgs/PoseWithCovarianceStamped.h>
 #include <sensor_msgs/CameraInfo.h>
 #include <sensor_msgs/JointState.h>
@@ -186,6 +192,60 @@ TEST_CASE("ros launch: sim.launch runs the task, its estimate converges on the s
   while (camera.grab(frame, std::chrono::milliseconds(10)) == as::hw::DeviceStatus::ok) ++replayed;
   CHECK(replayed == frames);
   CHECK(frame.image.cols == 640);
+}
+
+TEST_CASE("ros launch: drivers that stop publishing mid-run fail the run naming the camera, the base stopped, "
+          "the node up and reporting") {
+  // The fault matrix over ROS (docs/reliability.md): the simulated robot's drivers (the sim
+  // bridge) stopped with SIGSTOP in the approach, as a hung driver process or a cut network
+  // would leave the topics; the bridge is a required node, so killing it would end the launch.
+  auto& graph = as::test::RosGraph::instance();
+  const fs::path models = write_models(graph.home() / "models_silenced");
+  ::setenv("ROS_PACKAGE_PATH", fs::path(ACTIVESENSE_ROS_PACKAGE_DIR).parent_path().c_str(), 1);
+  ros::NodeHandle node;
+  std::string phase, report;
+  auto phase_subscriber =
+      node.subscribe<std_msgs::String>("/activesense_node/phase", 10, [&](const std_msgs::StringConstPtr& m) { phase = m->data; });
+  auto report_subscriber = node.subscribe<std_msgs::String>(
+      "/activesense_node/report", 1, [&](const std_msgs::StringConstPtr& m) { report = m->data; });
+  std::optional<geometry_msgs::Twist> last_velocity;
+  auto velocity_subscriber = node.subscribe<geometry_msgs::Twist>(
+      "/cmd_vel", 10, [&](const geometry_msgs::TwistConstPtr& m) { last_velocity = *m; });
+  const fs::path launch_output = graph.home() / "sim_launch_silenced.txt";
+  as::test::ChildProcess launch({"roslaunch", "activesense", "sim.launch", "models:=" + models.string(),
+                                 "autostart:=run", "rate_hz:=10"},
+                                launch_output);
+  const bool approaching = as::test::wait_until([&] { return phase == "approach" || !launch.running(); },
+                                                std::chrono::seconds(180));
+  INFO("phase " << phase << " (report: " << report << "); the end of roslaunch's output:\n"
+                << as::test::tail(launch_output, 40));
+  REQUIRE(approaching);
+  REQUIRE(phase == "approach");
+  std::this_thread::sleep_for(std::chrono::seconds(1));
+  // The bridge's process, as roslaunch announced it ("process[activesense_sim_bridge-2]: started
+  // with pid [581]"; roslaunch starts each node in a session of its own).
+  const std::string text = as::test::tail(launch_output, 100000);
+  std::smatch started;
+  REQUIRE(std::regex_search(text, started, std::regex(R"(activesense_sim_bridge-\d+\]: started with pid \[(\d+)\])")));
+  const pid_t bridge = pid_t(std::stol(started[1].str()));
+  REQUIRE(::kill(bridge, SIGSTOP) == 0);
+  const bool reported = as::test::wait_until([&] { return !report.empty() || !launch.running(); },
+                                             std::chrono::seconds(60));
+  ::kill(bridge, SIGCONT);
+  INFO("report: " << report);
+  REQUIRE(reported);
+  CHECK(report.rfind("failed: camera: timeout", 0) == 0);
+  CHECK(report.find("last phase approach") != std::string::npos);
+  CHECK(phase == "failed");
+  REQUIRE(last_velocity);  // the base's last command: stop
+  CHECK(last_velocity->linear.x == 0.0);
+  CHECK(last_velocity->linear.y == 0.0);
+  CHECK(last_velocity->angular.z == 0.0);
+  // The node is up: it answers its services, and the launch runs on.
+  CHECK(launch.running());
+  std_srvs::Trigger stop;
+  CHECK(ros::service::call("/activesense_node/stop", stop));
+  CHECK(launch.stop(std::chrono::seconds(30)));
 }
 
 TEST_CASE("ros launch: a training session waits for ratings that come seconds after each request") {

@@ -90,6 +90,8 @@ class ChildProcess {
   }
 
   bool running() { return pid_ > 0 && ::waitpid(pid_, &status_, WNOHANG) == 0; }
+  /// The process, and its group (until stop()).
+  pid_t pid() const { return pid_; }
 
  private:
   pid_t pid_ = -1;
