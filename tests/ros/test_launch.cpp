@@ -229,8 +229,10 @@ TEST_CASE("ros launch: drivers that stop publishing mid-run fail the run naming 
   REQUIRE(std::regex_search(text, started, std::regex(R"(activesense_sim_bridge-\d+\]: started with pid \[(\d+)\])")));
   const pid_t bridge = pid_t(std::stol(started[1].str()));
   REQUIRE(::kill(bridge, SIGSTOP) == 0);
-  const bool reported = as::test::wait_until([&] { return !report.empty() || !launch.running(); },
-                                             std::chrono::seconds(60));
+  // The node publishes its report, then its phase: wait for both (the test once read the phase
+  // between the two).
+  const bool reported = as::test::wait_until(
+      [&] { return (!report.empty() && phase == "failed") || !launch.running(); }, std::chrono::seconds(60));
   ::kill(bridge, SIGCONT);
   INFO("report: " << report);
   REQUIRE(reported);
