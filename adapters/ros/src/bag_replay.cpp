@@ -38,11 +38,17 @@ core::Stamp stamp_of(const Message& message, const rosbag::MessageInstance& inst
   return message.header.stamp.isZero() ? to_stamp(instance.getTime()) : to_stamp(message.header.stamp);
 }
 
+// The little-endian uint32 at `bytes` (a bag's lengths and offsets, ROS serialization's).
+std::uint32_t u32_at(const void* bytes) {
+  const auto* b = static_cast<const unsigned char*>(bytes);
+  return std::uint32_t(b[0]) | std::uint32_t(b[1]) << 8 | std::uint32_t(b[2]) << 16 | std::uint32_t(b[3]) << 24;
+}
+
 // A little-endian uint32 at the stream's position; false at the end.
 bool read_u32(std::istream& in, std::uint32_t& value) {
-  unsigned char b[4];
-  if (!in.read(reinterpret_cast<char*>(b), 4)) return false;
-  value = std::uint32_t(b[0]) | std::uint32_t(b[1]) << 8 | std::uint32_t(b[2]) << 16 | std::uint32_t(b[3]) << 24;
+  char b[4];
+  if (!in.read(b, 4)) return false;
+  value = u32_at(b);
   return true;
 }
 
@@ -55,9 +61,7 @@ std::map<std::string, std::string> header_fields(const std::string& header, std:
       problem = "has a field cut short";
       return fields;
     }
-    const auto* b = reinterpret_cast<const unsigned char*>(header.data() + at);
-    const std::uint32_t length =
-        std::uint32_t(b[0]) | std::uint32_t(b[1]) << 8 | std::uint32_t(b[2]) << 16 | std::uint32_t(b[3]) << 24;
+    const std::uint32_t length = u32_at(header.data() + at);
     if (length > header.size() - at - 4) {
       problem = "has a field longer than its header";
       return fields;
@@ -119,20 +123,22 @@ std::string check_bag_records(std::istream& in, std::uint64_t begin, std::uint64
     at += 4 + std::uint64_t(header_length);
     if (end - at < 4 || !read_u32(in, data_length)) return where + " is cut short before its data";
     if (data_length > end - at - 4) return where + " declares data longer than its file or chunk";
+    // The record's data, read where it is checked (a connection's, an index's).
+    const auto read_data = [&](std::string& data) {
+      data.assign(data_length, '\0');
+      return bool(in.read(data.data(), std::streamsize(data_length)));
+    };
+    std::string data;
     if (op == std::string(1, '\x07')) {  // a connection: its data is the connection header
-      std::string data(data_length, '\0');
-      if (!in.read(data.data(), std::streamsize(data_length))) return where + " is cut short";
+      if (!read_data(data)) return where + " is cut short";
       header_fields(data, problem);
       if (!problem.empty()) return where + ": its connection header " + problem;
     }
     if (top && op == std::string(1, '\x04')) {  // the index of the chunk before: (sec, nsec, offset) each
       if (data_length % 12 != 0) return where + " is an index whose data is not whole entries";
-      std::string data(data_length, '\0');
-      if (!in.read(data.data(), std::streamsize(data_length))) return where + " is cut short";
+      if (!read_data(data)) return where + " is cut short";
       for (std::size_t entry = 0; entry < data.size(); entry += 12) {
-        const auto* b = reinterpret_cast<const unsigned char*>(data.data() + entry + 8);
-        const std::uint32_t offset =
-            std::uint32_t(b[0]) | std::uint32_t(b[1]) << 8 | std::uint32_t(b[2]) << 16 | std::uint32_t(b[3]) << 24;
+        const std::uint32_t offset = u32_at(data.data() + entry + 8);
         if (chunk_starts && chunk_starts->count(offset) == 0) {
           return where + " indexes a message at chunk offset " + std::to_string(offset) + ", where no record begins";
         }
@@ -172,8 +178,7 @@ std::string check_layout(const std::vector<std::uint8_t>& data, const std::vecto
   const auto remaining = [&] { return data.size() - at; };
   const auto length = [&](std::uint32_t& n) {
     if (remaining() < 4) return false;
-    n = std::uint32_t(data[at]) | std::uint32_t(data[at + 1]) << 8 | std::uint32_t(data[at + 2]) << 16 |
-        std::uint32_t(data[at + 3]) << 24;
+    n = u32_at(data.data() + at);
     at += 4;
     return true;
   };
