@@ -143,6 +143,45 @@ TEST_CASE("visibility: strong u-v coupling falls back to Monte Carlo", "[zoom][v
   CHECK(std::abs(paired.both - ref.both) > 5e-3);            // the assumption's error
 }
 
+TEST_CASE("visibility: Monte Carlo's written-out triangular product counts as Eigen's product does", "[zoom][visibility]") {
+  // The estimator's samples drawn again from the same seed, in the constructor's order, and
+  // counted through Eigen's product: every count equal, for windows that cut the belief.
+  const int n = 5000;
+  std::mt19937_64 rng(11), again(11);
+  const VisibilityEstimator<double> estimator(n, rng);
+  std::normal_distribution<double> normal;
+  Eigen::Matrix<double, 7, Eigen::Dynamic> z(7, n);
+  for (int j = 0; j < n; ++j)
+    for (int i = 0; i < 7; ++i) z(i, j) = normal(again);
+  std::mt19937_64 draw(12);
+  std::uniform_real_distribution<double> uniform(-1.0, 1.0);
+  int cutting = 0;
+  for (int trial = 0; trial < 20; ++trial) {
+    Eigen::Matrix4d a = Eigen::Matrix4d::NullaryExpr([&] { return uniform(draw); });
+    ObservationPrediction<double> p;
+    p.covariance = a * a.transpose() * 400.0 + Eigen::Matrix4d::Identity();
+    p.mean = Eigen::Vector4d::NullaryExpr([&] { return 50.0 + 40.0 * uniform(draw); });
+    const SensorWindow<double> window{0.0, 60.0, 10.0, 70.0};
+    const Eigen::Matrix4d l = Eigen::LLT<Eigen::Matrix4d>(p.covariance).matrixL();
+    int both = 0, left = 0, right = 0;
+    for (int j = 0; j < n; ++j) {
+      const Eigen::Vector4d o = p.mean + l * z.col(j).tail<4>();
+      const bool in_l = window.contains(o(0), o(1)), in_r = window.contains(o(2), o(3));
+      both += in_l && in_r;
+      left += in_l;
+      right += in_r;
+    }
+    const auto v = estimator.monte_carlo(p, window, window);
+    INFO("trial " << trial << ": " << both << " in both, " << left << " left, " << right << " right");
+    REQUIRE(v.ok());
+    CHECK(v.both == double(both) / n);
+    CHECK(v.left() == Approx(double(left) / n).epsilon(0).margin(1e-15));
+    CHECK(v.right() == Approx(double(right) / n).epsilon(0).margin(1e-15));
+    cutting += both > 0 && both < n;
+  }
+  CHECK(cutting >= 15);  // the windows cut the belief: the counts are not all or nothing
+}
+
 TEST_CASE("visibility: common random numbers, nonlinear Monte Carlo, bad input", "[zoom][visibility]") {
   const Eigen::Vector3d target(3.0, 0.1, -0.3);
   const auto c = stereo_case("fixated, 10x", target, target, 0.15, 1000.0);

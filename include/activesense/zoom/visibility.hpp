@@ -184,9 +184,20 @@ class VisibilityEstimator {
     if (!detail::valid_prediction(p)) return {};
     const Eigen::Matrix<Scalar, 4, 4> l = Eigen::LLT<Eigen::Matrix<Scalar, 4, 4>>(p.covariance).matrixL();
     int both = 0, in_left = 0, in_right = 0;
-    for (Eigen::Index j = 0; j < samples_.cols(); ++j) {
-      const Eigen::Matrix<Scalar, 4, 1> o = p.mean + l * samples_.col(j).template tail<4>();
-      const bool a = left.contains(o(0), o(1)), b = right.contains(o(2), o(3));
+    // o = mean + L z with L lower triangular, written out: the task's planner calls this for
+    // every candidate zoom pair above the coupling limit, 4000 samples each. The sums run in
+    // Eigen's order (k = 0, 1, ...; the zeros above the diagonal add nothing), so that the
+    // result is Eigen's product's bit for bit.
+    const Scalar m0 = p.mean(0), m1 = p.mean(1), m2 = p.mean(2), m3 = p.mean(3);
+    const Scalar l00 = l(0, 0), l10 = l(1, 0), l11 = l(1, 1), l20 = l(2, 0), l21 = l(2, 1), l22 = l(2, 2);
+    const Scalar l30 = l(3, 0), l31 = l(3, 1), l32 = l(3, 2), l33 = l(3, 3);
+    const Scalar* z = samples_.data() + 3;  // column-major: sample j's last four at 7 j + 3
+    for (Eigen::Index j = 0; j < samples_.cols(); ++j, z += 7) {
+      const Scalar o0 = m0 + l00 * z[0];
+      const Scalar o1 = m1 + (l10 * z[0] + l11 * z[1]);
+      const Scalar o2 = m2 + ((l20 * z[0] + l21 * z[1]) + l22 * z[2]);
+      const Scalar o3 = m3 + (((l30 * z[0] + l31 * z[1]) + l32 * z[2]) + l33 * z[3]);
+      const bool a = left.contains(o0, o1), b = right.contains(o2, o3);
       both += a && b;
       in_left += a;
       in_right += b;
