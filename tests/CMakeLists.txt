@@ -117,11 +117,13 @@ if(ACTIVESENSE_UNIT_TESTS)
       task/test_target_geometry.cpp
       task/test_task_failure.cpp
       task/test_training_session.cpp)
-    target_link_libraries(test_task PRIVATE activesense_sim)
+    target_link_libraries(test_task PRIVATE activesense_sim_fixture)  # adapters/sim/CMakeLists.txt
   endif()
-  if(TARGET activesense_sim AND TARGET activesense_replay)
+  if(TARGET activesense_sim AND TARGET activesense_replay AND TARGET activesense_head)
+    # The fault matrix runs the task on the simulated robot, and on a serial head over
+    # pseudo-terminals (tests/support's fake PTU and servo bus).
     activesense_add_test_module(replay replay/test_fault_matrix.cpp replay/test_replay.cpp)
-    target_link_libraries(test_replay PRIVATE activesense_sim activesense_replay)
+    target_link_libraries(test_replay PRIVATE activesense_sim_fixture activesense_replay activesense_head)
   endif()
 
   if(TARGET activesense_v4l2)
