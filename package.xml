@@ -15,6 +15,8 @@
   <!-- The ros component (adapters/ros): the devices on topics, bags, the node and the sim bridge -->
   <depend>roscpp</depend>
   <depend>rosbag</depend>
+  <depend>roslz4</depend>  <!-- the bag reader checks lz4 and bz2 chunks before librosbag reads them -->
+  <depend>bzip2</depend>
   <depend>cv_bridge</depend>
   <depend>message_filters</depend>
   <depend>tf2_ros</depend>

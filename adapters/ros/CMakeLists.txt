@@ -12,8 +12,8 @@ if(NOT ACTIVESENSE_BUILD_ROS)
 endif()
 
 include(ActiveSenseFindRos)
-activesense_find_ros(_activesense_ros roscpp rosbag cv_bridge message_filters tf2_ros std_msgs std_srvs sensor_msgs
-                     geometry_msgs nav_msgs trajectory_msgs diagnostic_msgs visualization_msgs)
+activesense_find_ros(_activesense_ros roscpp rosbag roslz4 cv_bridge message_filters tf2_ros std_msgs std_srvs
+                     sensor_msgs geometry_msgs nav_msgs trajectory_msgs diagnostic_msgs visualization_msgs)
 if(NOT _activesense_ros_FOUND)
   message(STATUS "ActiveSense: ROS 1 package ${_activesense_ros_MISSING} not found, component ros not built")
   return()
@@ -22,11 +22,13 @@ endif()
 # component exports as they are: a consumer needs no ROS CMake (nor its Python) to link it.
 
 find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc imgcodecs)
+# The bag reader decompresses bz2 and lz4 chunks to check their records before librosbag reads them.
+find_package(BZip2 REQUIRED)
 activesense_add_component(ros
   SOURCES src/conversions.cpp src/joint_topics.cpp src/topic_camera.cpp src/topic_head.cpp src/topic_lens.cpp
           src/topic_base.cpp src/topic_gripper.cpp src/bag_replay.cpp src/bag_recorder.cpp src/topic_robot.cpp
           src/task_publisher.cpp src/task_markers.cpp src/head_description.cpp src/node_parameters.cpp
-  PUBLIC_LINK opencv_core opencv_imgproc opencv_imgcodecs ${_activesense_ros_LIBRARIES}
+  PUBLIC_LINK opencv_core opencv_imgproc opencv_imgcodecs ${_activesense_ros_LIBRARIES} ${BZIP2_LIBRARIES}
   DEPENDENCIES "OpenCV 4 COMPONENTS core imgproc imgcodecs")
 # ROS's headers are system headers: their warnings are not ours.
 target_include_directories(activesense_ros SYSTEM PUBLIC ${_activesense_ros_INCLUDE_DIRS})

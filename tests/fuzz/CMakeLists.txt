@@ -66,8 +66,8 @@ if(TARGET activesense_ros)
   return()
 endif()
 include(ActiveSenseFindRos)
-activesense_find_ros(_activesense_fuzz_ros roscpp rosbag cv_bridge std_msgs sensor_msgs geometry_msgs nav_msgs
-                     trajectory_msgs)
+activesense_find_ros(_activesense_fuzz_ros roscpp rosbag roslz4 cv_bridge std_msgs sensor_msgs geometry_msgs
+                     nav_msgs trajectory_msgs)
 if(_activesense_fuzz_ros_FOUND)
   set(ros_sources "${PROJECT_SOURCE_DIR}/adapters/ros/src")
   add_library(activesense_fuzz_bag_reader STATIC "${ros_sources}/bag_replay.cpp" "${ros_sources}/conversions.cpp"
@@ -75,8 +75,9 @@ if(_activesense_fuzz_ros_FOUND)
   target_include_directories(activesense_fuzz_bag_reader PUBLIC "${PROJECT_SOURCE_DIR}/adapters/ros/include")
   target_include_directories(activesense_fuzz_bag_reader SYSTEM PUBLIC ${_activesense_fuzz_ros_INCLUDE_DIRS})
   find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc imgcodecs)
+  find_package(BZip2 REQUIRED)
   target_link_libraries(activesense_fuzz_bag_reader PUBLIC activesense opencv_core opencv_imgproc opencv_imgcodecs
-                                                           ${_activesense_fuzz_ros_LIBRARIES}
+                                                           ${_activesense_fuzz_ros_LIBRARIES} ${BZIP2_LIBRARIES}
                                                     PRIVATE activesense_project_options)
   activesense_add_fuzzer(bag RUNS 1000 activesense_fuzz_bag_reader)
 else()

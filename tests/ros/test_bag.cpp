@@ -8,7 +8,10 @@
 
 #include <unistd.h>
 
+#include <bzlib.h>
 #include <rosbag/bag.h>
+#include <rosbag/view.h>
+#include <roslz4/lz4s.h>
 #include <sensor_msgs/Image.h>
 #include <sensor_msgs/JointState.h>
 #include <std_msgs/String.h>
@@ -88,6 +91,28 @@ fs::path write_bag(const std::string& name, Write write) {
   return file;
 }
 
+// A copy of `file` whose chunks librosbag compresses with `compression` (bz2 or lz4).
+fs::path compressed_copy(const fs::path& file, rosbag::compression::CompressionType compression,
+                         const std::string& name) {
+  const fs::path copy = temp_bag(name);
+  rosbag::Bag in(file.string(), rosbag::bagmode::Read);
+  rosbag::Bag out(copy.string(), rosbag::bagmode::Write);
+  out.setCompression(compression);
+  for (const rosbag::MessageInstance& m : rosbag::View(in)) out.write(m.getTopic(), m.getTime(), m, m.getConnectionHeader());
+  out.close();
+  return copy;
+}
+
+// A bag record: <header_len><fields><data_len><data>, each field <len><name>=<value>.
+std::string bag_record(const std::vector<std::pair<std::string, std::string>>& fields, const std::string& data) {
+  const auto u32 = [](std::size_t n) {
+    return std::string{char(n & 0xff), char(n >> 8 & 0xff), char(n >> 16 & 0xff), char(n >> 24 & 0xff)};
+  };
+  std::string header;
+  for (const auto& [name, value] : fields) header += u32(name.size() + 1 + value.size()) + name + "=" + value;
+  return u32(header.size()) + header + u32(data.size()) + data;
+}
+
 // Joint states at 1.00, 1.04, ..., 1.16 s: the head's tilt 0.1 k and the zoom 200 + 100 k,
 // every position of the third non-finite.
 struct JointStatesBag {
@@ -159,8 +184,25 @@ TEST_CASE("ros bag: the head and the lenses keep the reading contract, at the st
 TEST_CASE("ros bag: a recorded sim run replays through the tracker and the EKF bit-identically") {
   const RecordedRun& run = recorded_run();
   REQUIRE(run.live.size() == 20);
+  // As recorded, and copied with its chunks compressed (rosbag record --bz2, --lz4): the reader
+  // decompresses each chunk to check its records, librosbag then reads them.
+  const std::string compression = GENERATE(Catch::Generators::as<std::string>{}, "none", "bz2", "lz4");
+  INFO("chunks compressed: " << compression);
+  const fs::path file = compression == "none" ? run.file
+                        : compressed_copy(run.file, compression == "bz2" ? rosbag::compression::BZ2 : rosbag::compression::LZ4,
+                                          "run_" + compression);
+  struct Remove {
+    fs::path file;
+    bool copy;
+    ~Remove() { if (copy) fs::remove(file); }
+  } remove{file, compression != "none"};
+  if (compression != "none") {
+    std::string content(std::size_t(fs::file_size(file)), '\0');
+    std::ifstream(file, std::ios::binary).read(content.data(), std::streamsize(content.size()));
+    CHECK_THAT(content, Contains("compression=" + compression));
+  }
   as::test::Scenario scenario;  // the same initial regions (deterministic)
-  BagReplay replay(run.file, scenario.robot.world());
+  BagReplay replay(file, scenario.robot.world());
   const auto& topics = replay.bag.topics();
   CHECK(topics.at("/stereo/left/image_raw").type == "sensor_msgs/Image");
   CHECK(topics.at("/stereo/left/image_raw").messages == 21);
@@ -221,6 +263,56 @@ TEST_CASE("ros bag: record lengths beyond their file are refused before librosba
   };
   const fs::path file = temp_bag("hostile");
   for (const auto& [bytes, reason] : cases) {
+    { std::ofstream(file.string(), std::ios::binary) << bytes; }
+    CHECK_THROWS_AS(as::ros::BagReader(file), as::core::ParseError);
+    CHECK_THROWS_WITH(as::ros::BagReader(file), Contains("not a readable ROS 1 bag") && Contains(reason));
+  }
+  fs::remove(file);
+}
+
+TEST_CASE("ros bag: compressed chunks are decompressed and their records checked before librosbag reads them") {
+  const std::string magic = "#ROSBAG V2.0\n";
+  const auto u32 = [](std::uint32_t n) { return std::string{char(n & 0xff), char(n >> 8 & 0xff), char(n >> 16 & 0xff), char(n >> 24 & 0xff)}; };
+  // Inside the chunk: a record that declares more data than the chunk holds.
+  const std::string inner = bag_record({{"op", "\x02"}}, "") .substr(0, 12) + u32(0x7fffffff);
+  const auto chunk = [&](const std::string& compression, const std::string& data, std::uint32_t size) {
+    return magic + bag_record({{"op", "\x05"}, {"compression", compression}, {"size", u32(size)}}, data);
+  };
+  std::string bz2(inner.size() + 600, '\0');
+  unsigned int bz2_size = unsigned(bz2.size());
+  std::string input = inner;
+  REQUIRE(BZ2_bzBuffToBuffCompress(bz2.data(), &bz2_size, input.data(), unsigned(input.size()), 9, 0, 0) == BZ_OK);
+  bz2.resize(bz2_size);
+  std::string lz4(inner.size() + 600, '\0');
+  unsigned int lz4_size = unsigned(lz4.size());
+  REQUIRE(roslz4_buffToBuffCompress(input.data(), unsigned(input.size()), lz4.data(), &lz4_size, 4) == ROSLZ4_OK);
+  lz4.resize(lz4_size);
+  // roslz4 copies a block into a buffer of its stream's block size (64 KB here) without comparing
+  // the block's declared size: one declared larger overflowed that buffer.
+  std::string lz4_large_block = lz4;
+  lz4_large_block.replace(7, 4, u32((1u << 16) + 1));
+  lz4_large_block += std::string(1u << 17, 'x');
+  std::string bz2_corrupt = bz2;
+  bz2_corrupt[bz2_corrupt.size() / 2] = char(bz2_corrupt[bz2_corrupt.size() / 2] ^ 0x55);
+  const auto n = std::uint32_t(inner.size());
+  const std::vector<std::pair<std::string, std::string>> cases{
+      {chunk("bz2", bz2, n), "in the bz2 chunk at byte 13 (bytes counted in its decompressed data), the record at byte 0 declares data longer than its file or chunk"},
+      {chunk("lz4", lz4, n), "in the lz4 chunk at byte 13 (bytes counted in its decompressed data), the record at byte 0 declares data longer"},
+      {chunk("bz2", bz2, n + 1), "the bz2 chunk at byte 13 does not decompress to the " + std::to_string(n + 1) + " bytes it declares"},
+      {chunk("bz2", bz2, n - 1), "does not decompress to the " + std::to_string(n - 1) + " bytes it declares"},
+      {chunk("lz4", lz4, n + 1), "the lz4 chunk at byte 13 does not decompress to the"},
+      {chunk("lz4", lz4, 0x7fffffff), "more than 1073741824"},
+      {chunk("lz4", lz4_large_block, n), "has an lz4 block of 65537 bytes, more than its stream's blocks of 65536"},
+      {chunk("lz4", lz4.substr(0, lz4.size() - 2), n), "lz4 stream that does not end with its checksum"},
+      {chunk("lz4", "abc", n), "is not an lz4 stream"},
+      {chunk("bz2", bz2_corrupt, n), "is not a whole bz2 stream"},
+      {chunk("bz2", bz2.substr(0, bz2.size() / 2), n), "bz2 stream cut short"},
+      {chunk("zstd", bz2, n), "has an unknown compression 'zstd'"},
+      {magic + bag_record({{"op", "\x05"}, {"compression", "bz2"}}, bz2), "the bz2 chunk at byte 13 has no 4-byte size"},
+  };
+  const fs::path file = temp_bag("chunks");
+  for (const auto& [bytes, reason] : cases) {
+    INFO(reason);
     { std::ofstream(file.string(), std::ios::binary) << bytes; }
     CHECK_THROWS_AS(as::ros::BagReader(file), as::core::ParseError);
     CHECK_THROWS_WITH(as::ros::BagReader(file), Contains("not a readable ROS 1 bag") && Contains(reason));

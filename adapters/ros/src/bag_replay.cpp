@@ -7,12 +7,15 @@
 #include <map>
 #include <optional>
 #include <set>
+#include <sstream>
 #include <system_error>
 #include <vector>
 
 #include <boost/make_shared.hpp>
+#include <bzlib.h>
 
 #include <rosbag/bag.h>
+#include <roslz4/lz4s.h>
 #include <rosbag/view.h>
 #include <sensor_msgs/CameraInfo.h>
 #include <sensor_msgs/CompressedImage.h>
@@ -87,19 +90,110 @@ std::optional<std::uint64_t> u64_field(const std::map<std::string, std::string>&
   return value;
 }
 
+// The most a chunk may declare it decompresses to (rosbag closes a chunk past 768 KB by default;
+// one chunk holds at least one whole message).
+constexpr std::uint32_t max_chunk_bytes = 1u << 30;
+
+// Why the lz4 stream of a chunk (roslz4's frame: magic, descriptor, blocks <size><data> whose
+// size's top bit marks a stored block, an end mark 0 and a checksum) is malformed, or "".
+// roslz4 copies a block into a buffer of the descriptor's block size without comparing the two
+// (a heap overflow for a larger block), so every block is checked against it before roslz4 runs;
+// `most` is then the most the stream can decompress to (an lz4 byte stands for at most 255).
+std::string check_lz4_frame(const std::string& data, std::uint64_t& most) {
+  if (data.size() < 7 || u32_at(data.data()) != 0x184D2204u) return "is not an lz4 stream";
+  const int block_id = (static_cast<unsigned char>(data[5]) >> 4) & 7;
+  if (block_id < 4) return "declares an lz4 block size other than 64 KB, 256 KB, 1 MB or 4 MB";
+  const std::uint32_t block_bytes = 1u << (8 + 2 * block_id);
+  most = 0;
+  for (std::size_t at = 7;;) {
+    if (data.size() - at < 4) return "has an lz4 stream cut short";
+    const std::uint32_t word = u32_at(data.data() + at);
+    at += 4;
+    if (word == 0) {
+      if (data.size() - at != 4) return "has an lz4 stream that does not end with its checksum";
+      return "";
+    }
+    const std::uint32_t size = word & 0x7FFFFFFFu;
+    if (size > block_bytes) {
+      return "has an lz4 block of " + std::to_string(size) + " bytes, more than its stream's blocks of " +
+             std::to_string(block_bytes);
+    }
+    if (size > data.size() - at) return "has an lz4 block longer than its stream";
+    most += (word >> 31) ? size : 255 * std::uint64_t(size);
+    at += size;
+  }
+}
+
+// A chunk's data decompressed (bz2 or lz4) to the `size` its header declares, or why it cannot
+// be: a stream that is malformed, or decompresses to more or less. The output grows with what
+// the stream gives, so that a small file that declares a large chunk allocates little.
+std::string decompressed_chunk(const std::string& compression, const std::string& data, std::uint32_t size,
+                               std::string& out) {
+  if (size > max_chunk_bytes) {
+    return "declares a chunk of " + std::to_string(size) + " bytes, more than " + std::to_string(max_chunk_bytes);
+  }
+  const std::string whole = "does not decompress to the " + std::to_string(size) + " bytes it declares";
+  if (compression == "lz4") {
+    std::uint64_t most = 0;
+    const std::string problem = check_lz4_frame(data, most);
+    if (!problem.empty()) return problem;
+    if (size > most) return whole;
+    out.assign(size, '\0');
+    std::string input = data;  // roslz4 takes non-const pointers
+    unsigned int produced = size;
+    if (roslz4_buffToBuffDecompress(input.data(), unsigned(input.size()), out.data(), &produced) != ROSLZ4_OK ||
+        produced != size) {
+      return whole;
+    }
+    return "";
+  }
+  if (compression != "bz2") return "has an unknown compression '" + compression + "'";
+  bz_stream stream{};
+  if (BZ2_bzDecompressInit(&stream, 0, 0) != BZ_OK) return "could not start a bz2 decompression";
+  std::string input = data;  // libbz2 takes non-const pointers
+  stream.next_in = input.data();
+  stream.avail_in = unsigned(input.size());
+  out.assign(std::min<std::uint32_t>(size, 1u << 20), '\0');
+  std::size_t produced = 0;
+  std::string problem;
+  for (;;) {
+    stream.next_out = out.data() + produced;
+    stream.avail_out = unsigned(out.size() - produced);
+    const int result = BZ2_bzDecompress(&stream);
+    produced = out.size() - stream.avail_out;
+    if (result == BZ_STREAM_END) break;
+    if (result != BZ_OK) {
+      problem = "is not a whole bz2 stream";
+      break;
+    }
+    if (stream.avail_out == 0) {
+      if (out.size() == size) {
+        problem = whole;
+        break;
+      }
+      out.resize(std::min<std::size_t>(size, 2 * out.size()));
+    } else if (stream.avail_in == 0) {
+      problem = "has a bz2 stream cut short";
+      break;
+    }
+  }
+  BZ2_bzDecompressEnd(&stream);
+  if (problem.empty() && produced != size) problem = whole;
+  return problem;
+}
+
 // A ROS bag 2.0 is "#ROSBAG V2.0\n" and records <header_len><header><data_len><data>, a header
 // being fields <field_len><name>=<value>. librosbag trusts these lengths: it reads past a
 // header's end and allocates what a length declares (4 GB for a 15-byte file). Every record of
-// [begin, end), and of an uncompressed chunk's data, is checked to lie within its parent, with
-// its header's fields, and a connection record's connection header, within it; the positions
-// librosbag seeks to (the file header's index_pos, a chunk info's chunk_pos) must be records
-// checked so, and so must the chunk offsets an index record gives its messages at. Compressed
-// chunks (bz2, lz4) are not opened: their records reach librosbag unchecked. Returns why the
-// file is malformed, or "" when all is whole.
+// [begin, end), and of a chunk's data (decompressed: bz2, lz4), is checked to lie within its
+// parent, with its header's fields, and a connection record's connection header, within it; the
+// positions librosbag seeks to (the file header's index_pos, a chunk info's chunk_pos) must be
+// records checked so, and so must the chunk offsets an index record gives its messages at.
+// Returns why the file is malformed, or "" when all is whole.
 std::string check_bag_records(std::istream& in, std::uint64_t begin, std::uint64_t end, bool top,
                               std::set<std::uint64_t>& starts, std::vector<std::uint64_t>& seeks) {
   std::uint64_t at = begin;
-  std::optional<std::set<std::uint64_t>> chunk_starts;  // the last uncompressed chunk's record offsets
+  std::optional<std::set<std::uint64_t>> chunk_starts;  // the last chunk's record offsets in its data
   while (at < end) {
     const std::string where = "the record at byte " + std::to_string(at);
     starts.insert(at);
@@ -145,13 +239,25 @@ std::string check_bag_records(std::istream& in, std::uint64_t begin, std::uint64
       }
     }
     if (top && op == std::string(1, '\x05')) {
-      chunk_starts.reset();  // a compressed chunk's records are not known: its index is not checked
-      if (field("compression") == "none") {
-        std::set<std::uint64_t> inner;  // file positions; the index gives offsets within the data
+      const std::string compression = field("compression");
+      std::set<std::uint64_t> inner;  // positions in the file, or in the decompressed data
+      chunk_starts.emplace();
+      if (compression == "none") {
         const std::string why = check_bag_records(in, at + 4, at + 4 + data_length, false, inner, seeks);
         if (!why.empty()) return why;
-        chunk_starts.emplace();
         for (const std::uint64_t position : inner) chunk_starts->insert(position - (at + 4));
+      } else {
+        const std::string chunk = "the " + compression + " chunk at byte " + std::to_string(at - 4 - header_length);
+        const auto size = fields.find("size");
+        if (size == fields.end() || size->second.size() != 4) return chunk + " has no 4-byte size";
+        std::string decompressed;
+        if (!read_data(data)) return chunk + " is cut short";
+        const std::string why_not = decompressed_chunk(compression, data, u32_at(size->second.data()), decompressed);
+        if (!why_not.empty()) return chunk + " " + why_not;
+        std::istringstream records(decompressed);
+        const std::string why = check_bag_records(records, 0, decompressed.size(), false, inner, seeks);
+        if (!why.empty()) return "in " + chunk + " (bytes counted in its decompressed data), " + why;
+        *chunk_starts = std::move(inner);
       }
     }
     at += 4 + std::uint64_t(data_length);
