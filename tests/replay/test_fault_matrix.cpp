@@ -6,20 +6,27 @@
 #include <catch2/catch.hpp>
 
 #include <algorithm>
+#include <atomic>
 #include <filesystem>
+#include <fstream>
 #include <limits>
 #include <optional>
+#include <utility>
 
 #include <opencv2/core.hpp>
 
 #include <unistd.h>
 
 #include "activesense/classify/wavelet_classifier.hpp"
+#include "activesense/head/head_config.hpp"
 #include "activesense/replay/player.hpp"
 #include "activesense/replay/recorder.hpp"
 #include "activesense/sim/devices.hpp"
 #include "activesense/sim/operator.hpp"
 #include "activesense/task/gripping_task.hpp"
+#include "support/fake_dynamixel.hpp"
+#include "support/fake_ptu.hpp"
+#include "support/pseudo_terminal.hpp"
 
 namespace as = activesense;
 namespace fs = std::filesystem;
@@ -80,20 +87,34 @@ class FaultyCamera final : public as::hw::Camera {
 // A head whose readings turn to nonsense (NaN joint angles) from world time `from` on; with
 // `stick`, stay at the reading of that time (a frozen encoder) while the head moves on; with
 // `stall`, whose commands from then on move nothing (a stalled motor: the readings stay true).
+// With `serial`, every command and read goes to that head too, whose failures are this head's
+// (the joints stay the simulator's: they move what the cameras see), and at `from` the serial
+// head's devices are spoiled by `spoil_serial`, once.
 class NonsenseHead final : public as::hw::Head {
  public:
   explicit NonsenseHead(as::hw::Head& inner) : inner_(inner) {}
   std::optional<as::core::Stamp> from;
   bool stick = false, stall = false;
+  as::hw::Head* serial = nullptr;
+  std::function<void()> spoil_serial;
   const as::geometry::StereoHead<double>& geometry() const override { return inner_.geometry(); }
   DeviceStatus command(const as::geometry::HeadJointState<double>& goal, const as::hw::HeadSpeeds& speeds,
                        std::chrono::nanoseconds timeout) override {
     if (stall && from && last_stamp_ >= *from) return DeviceStatus::ok;
+    if (serial) {
+      if (const DeviceStatus status = serial->command(goal, speeds, timeout); status != DeviceStatus::ok) return status;
+    }
     return inner_.command(goal, speeds, timeout);
   }
   DeviceStatus read_state(as::hw::HeadState& state, as::hw::ReadingTime when, std::chrono::nanoseconds timeout) override {
     const DeviceStatus status = inner_.read_state(state, when, timeout);
     if (status == DeviceStatus::ok) last_stamp_ = std::max(last_stamp_, state.stamp);
+    if (serial) {
+      if (status != DeviceStatus::ok) return status;
+      if (spoil_serial && from && state.stamp >= *from) std::exchange(spoil_serial, nullptr)();
+      as::hw::HeadState wire;
+      return serial->read_state(wire, as::hw::ReadingTime::latest(), timeout);
+    }
     if (status != DeviceStatus::ok || !from || state.stamp < *from || stall) return status;
     if (!stick) {
       state.joints.vergence_left_rad = std::numeric_limits<double>::quiet_NaN();
@@ -109,6 +130,35 @@ class NonsenseHead final : public as::hw::Head {
   as::hw::Head& inner_;
   std::optional<as::geometry::HeadJointState<double>> stuck_;
   as::core::Stamp last_stamp_;
+};
+
+// The head of examples/config/head.yml (a FLIR PTU for the tilt, two Dynamixel servos for the
+// vergences) on pseudo-terminals served by the fake PTU and servo bus, brought up: a serial head
+// whose devices a test spoils mid-run (the PTU answering noise, the servos' adapter pulled out).
+struct SerialHead {
+  as::test::FakePtu ptu_device;
+  as::test::FakeDynamixelBus servo_bus{{1, 2}};
+  std::atomic<bool> ptu_garbage{false};
+  as::test::PseudoTerminal ptu_line{[this](const std::vector<std::uint8_t>& in) {
+    return ptu_garbage ? std::vector<std::uint8_t>{'x', 0xff, '\n', '?', '9', '9', 'e', '9', '9', '\r', '\n'}
+                       : ptu_device(in);
+  }};
+  as::test::PseudoTerminal servo_line{[this](const std::vector<std::uint8_t>& in) { return servo_bus(in); }};
+  std::optional<as::head::ConfiguredHead> configured;
+  SerialHead() {
+    const fs::path file = fs::temp_directory_path() / ("activesense_fault_head_" + std::to_string(::getpid()) + ".yml");
+    std::ofstream(file) << "format: activesense-head\nformat_version: 1\nbaseline_m: 0.30\n"
+                        << "tilt_min_deg: -45\ntilt_max_deg: 30\nvergence_min_deg: -30\nvergence_max_deg: 30\n"
+                        << "ptu: { port: \"" << ptu_line.path() << "\", baud_rate: 9600, reply_timeout_ms: 500 }\n"
+                        << "dynamixel: { port: \"" << servo_line.path() << "\", baud_rate: 1000000, reply_timeout_ms: 100 }\n"
+                        << "tilt: { device: ptu, axis: tilt, sign: 1, offset_deg: 0 }\n"
+                        << "vergence_left: { device: dynamixel, id: 1, sign: 1, offset_deg: 0 }\n"
+                        << "vergence_right: { device: dynamixel, id: 2, sign: -1, offset_deg: 0 }\n";
+    configured.emplace(as::head::load_head_config(file.string()));
+    fs::remove(file);
+    REQUIRE(as::hw::bring_up(configured->head()) == DeviceStatus::ok);
+  }
+  as::hw::Head& head() { return configured->head(); }
 };
 
 // A run folder of its own (two recorded tasks may live at once).
@@ -366,4 +416,42 @@ TEST_CASE("fault matrix: a head whose motors stall fails the run as not followin
   INFO("without the monitor: " << unwatched_report.failure_message());
   CHECK(unwatched_report.failure->cause != as::task::FailureCause::head_not_following);
   CHECK(unwatched_report.frames > report.frames);
+}
+
+namespace test_fault_matrix {
+
+// A recorded run on the serial head whose devices `spoil` spoils 2 s into the approach.
+const as::task::TaskReport& run_with_serial_fault(RecordedTask& t, SerialHead& serial, std::function<void()> spoil) {
+  t.nonsense_head.serial = &serial.head();
+  t.after_selection = [&t, spoil = std::move(spoil)] {
+    t.nonsense_head.from = t.robot.world().now() + 2s;
+    t.nonsense_head.spoil_serial = spoil;
+  };
+  return t.run(2000);
+}
+
+}  // namespace test_fault_matrix
+
+TEST_CASE("fault matrix: a serial head whose PTU answers noise mid-run fails the run as an invalid reading") {
+  // The serial rows inside a task run: the head's every read and command also crosses the
+  // pseudo-terminals to the fake PTU and servos (the joints stay the simulator's).
+  test_fault_matrix::SerialHead serial;
+  test_fault_matrix::RecordedTask t;
+  const auto& report = test_fault_matrix::run_with_serial_fault(t, serial, [&serial] { serial.ptu_garbage = true; });
+  INFO(report.failure_message() << "; the head: " << serial.configured->last_error());
+  test_fault_matrix::check_device_failure(t, report, as::task::DeviceCall::camera, DeviceStatus::invalid_reading);
+  CHECK_THAT(serial.configured->last_error(), Catch::Contains("ptu"));
+  as::replay::RunReader run(t.folder);
+  CHECK_FALSE(run.incomplete_tail());
+}
+
+TEST_CASE("fault matrix: a serial head whose servos' adapter is pulled out mid-run fails the run as a fault") {
+  test_fault_matrix::SerialHead serial;
+  test_fault_matrix::RecordedTask t;
+  const auto& report = test_fault_matrix::run_with_serial_fault(t, serial, [&serial] { serial.servo_line.hang_up(); });
+  INFO(report.failure_message() << "; the head: " << serial.configured->last_error());
+  test_fault_matrix::check_device_failure(t, report, as::task::DeviceCall::camera, DeviceStatus::fault);
+  CHECK_THAT(serial.configured->last_error(), Catch::Contains(serial.servo_line.path()));
+  as::replay::RunReader run(t.folder);
+  CHECK_FALSE(run.incomplete_tail());
 }

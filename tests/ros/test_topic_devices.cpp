@@ -634,3 +634,76 @@ TEST_CASE("ros devices: a robot whose drivers are silent does not deliver, namin
   running = false;
   drivers.join();
 }
+
+TEST_CASE("ros devices: drivers that repeat stamps, jump back in time or publish NaN joints give the rig's statuses") {
+  // The fault matrix's rows over topics (docs/reliability.md): what the simulated robot's rig
+  // gives the task for these faults, the topic robot's rig gives it too.
+  as::test::RosGraph::instance();
+  ros::NodeHandle node(unique("faults"));
+  const auto lens = as::geometry::ZoomLensModel<double>::parametric({}, 10.0);
+  as::ros::TopicRobot robot(node, as::ros::TopicRobotConfiguration(lens, lens));
+  const as::ros::RobotTopics topics;
+  auto left = node.advertise<sensor_msgs::Image>(topics.left_camera.image, 5);
+  auto right = node.advertise<sensor_msgs::Image>(topics.right_camera.image, 5);
+  auto joints = node.advertise<sensor_msgs::JointState>(topics.joint_states, 5);
+  auto odom = node.advertise<nav_msgs::Odometry>(topics.base.odometry, 5);
+  // plain; every pair published twice, 10 ms apart (a driver re-queuing its buffer); every stamp
+  // an hour early (the drivers' host's clock jumped back); the left vergence NaN.
+  enum class Driver { plain, repeat, clock_back, nan_joint };
+  std::atomic<Driver> driver{Driver::plain};
+  std::atomic<bool> running{true};
+  std::thread drivers([&] {
+    const cv::Mat grey(48, 64, CV_8UC1, cv::Scalar(90));
+    for (std::int64_t t = 10'000'000'000'000; running; t += 20'000'000) {
+      const Driver d = driver;
+      const as::core::Stamp stamp(d == Driver::clock_back ? t - 3'600'000'000'000 : t);
+      const double vergence = d == Driver::nan_joint ? std::nan("") : 0.0;
+      joints.publish(joint_state({"head_tilt", "head_vergence_left", "head_vergence_right", "zoom_left", "zoom_right"},
+                                 {0.0, vergence, 0.0, 100.0, 100.0}, {}, {}, stamp.ns()));
+      odom.publish(as::ros::to_odometry_message(as::hw::Odometry{{}, {}, false, stamp}, stamp, "odom", "base_link"));
+      for (int copy = 0; copy < (d == Driver::repeat ? 2 : 1); ++copy) {
+        left.publish(as::ros::to_image_message(grey, stamp, "l"));
+        right.publish(as::ros::to_image_message(grey, stamp, "r"));
+        std::this_thread::sleep_for(d == Driver::repeat ? 10ms : 20ms);
+      }
+    }
+  });
+  struct Join {
+    std::atomic<bool>& running;
+    std::thread& thread;
+    ~Join() {
+      running = false;
+      thread.join();
+    }
+  } join{running, drivers};
+  std::string failure;
+  REQUIRE(robot.wait_until_delivering(10s, failure) == DeviceStatus::ok);
+  as::hw::StereoRig& rig = robot.rig();
+  as::hw::StereoFrame frame;
+  // Grabs until a grab fails or `count` frames came, each after the last; returns the status.
+  as::core::Stamp last;
+  const auto grab = [&](int count) {
+    DeviceStatus status = DeviceStatus::ok;
+    for (int i = 0; i < count && (status = rig.grab(frame, 500ms)) == DeviceStatus::ok; ++i) {
+      CHECK(frame.stamp > last);
+      last = frame.stamp;
+    }
+    return status;
+  };
+  REQUIRE(grab(5) == DeviceStatus::ok);
+
+  driver = Driver::repeat;
+  const std::uint64_t dropped_before = rig.dropped_out_of_order();
+  CHECK(grab(20) == DeviceStatus::ok);  // each stamp once, in order
+  CHECK(rig.dropped_out_of_order() > dropped_before);
+
+  driver = Driver::clock_back;  // a pair queued before the jump may still come first
+  CHECK(grab(3) == DeviceStatus::too_old);
+  driver = Driver::plain;  // the clock set right again: the rig delivers again
+  CHECK(grab(5) == DeviceStatus::ok);
+
+  driver = Driver::nan_joint;
+  CHECK(grab(3) == DeviceStatus::invalid_reading);
+  driver = Driver::plain;
+  CHECK(grab(5) == DeviceStatus::ok);
+}
