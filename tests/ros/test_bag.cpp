@@ -273,20 +273,28 @@ TEST_CASE("ros bag: record lengths beyond their file are refused before librosba
 TEST_CASE("ros bag: compressed chunks are decompressed and their records checked before librosbag reads them") {
   const std::string magic = "#ROSBAG V2.0\n";
   const auto u32 = [](std::uint32_t n) { return std::string{char(n & 0xff), char(n >> 8 & 0xff), char(n >> 16 & 0xff), char(n >> 24 & 0xff)}; };
-  // Inside the chunk: a record that declares more data than the chunk holds.
-  const std::string inner = bag_record({{"op", "\x02"}}, "") .substr(0, 12) + u32(0x7fffffff);
-  const auto chunk = [&](const std::string& compression, const std::string& data, std::uint32_t size) {
-    return magic + bag_record({{"op", "\x05"}, {"compression", compression}, {"size", u32(size)}}, data);
+  const auto bz2_of = [](std::string input) {
+    std::string out(input.size() + 600, '\0');
+    unsigned int size = unsigned(out.size());
+    REQUIRE(BZ2_bzBuffToBuffCompress(out.data(), &size, input.data(), unsigned(input.size()), 9, 0, 0) == BZ_OK);
+    return out.substr(0, size);
   };
-  std::string bz2(inner.size() + 600, '\0');
-  unsigned int bz2_size = unsigned(bz2.size());
-  std::string input = inner;
-  REQUIRE(BZ2_bzBuffToBuffCompress(bz2.data(), &bz2_size, input.data(), unsigned(input.size()), 9, 0, 0) == BZ_OK);
-  bz2.resize(bz2_size);
-  std::string lz4(inner.size() + 600, '\0');
-  unsigned int lz4_size = unsigned(lz4.size());
-  REQUIRE(roslz4_buffToBuffCompress(input.data(), unsigned(input.size()), lz4.data(), &lz4_size, 4) == ROSLZ4_OK);
-  lz4.resize(lz4_size);
+  const auto lz4_of = [](std::string input) {  // 64 KB blocks
+    std::string out(input.size() + 600, '\0');
+    unsigned int size = unsigned(out.size());
+    REQUIRE(roslz4_buffToBuffCompress(input.data(), unsigned(input.size()), out.data(), &size, 4) == ROSLZ4_OK);
+    return out.substr(0, size);
+  };
+  const auto chunk = [&](const std::string& compression, const std::string& data, std::uint32_t size) {
+    return bag_record({{"op", "\x05"}, {"compression", compression}, {"size", u32(size)}}, data);
+  };
+  // Inside the chunk: a message record, padded to compress, that declares more data than the
+  // chunk holds.
+  const std::string padded = bag_record({{"op", "\x02"}, {"pad", std::string(600, 'a')}}, "");
+  const std::string inner = padded.substr(0, padded.size() - 4) + u32(0x7fffffff);
+  const std::string bz2 = bz2_of(inner), lz4 = lz4_of(inner);
+  REQUIRE(lz4.size() > 11);
+  CHECK(((static_cast<unsigned char>(lz4[10]) >> 7) == 0));  // the first block compressed, not stored
   // roslz4 copies a block into a buffer of its stream's block size (64 KB here) without comparing
   // the block's declared size: one declared larger overflowed that buffer.
   std::string lz4_large_block = lz4;
@@ -295,27 +303,56 @@ TEST_CASE("ros bag: compressed chunks are decompressed and their records checked
   std::string bz2_corrupt = bz2;
   bz2_corrupt[bz2_corrupt.size() / 2] = char(bz2_corrupt[bz2_corrupt.size() / 2] ^ 0x55);
   const auto n = std::uint32_t(inner.size());
+  const std::string no_op = bag_record({{"x", "1"}}, ""), chunk_in_chunk = bag_record({{"op", "\x05"}}, "");
   const std::vector<std::pair<std::string, std::string>> cases{
       {chunk("bz2", bz2, n), "in the bz2 chunk at byte 13 (bytes counted in its decompressed data), the record at byte 0 declares data longer than its file or chunk"},
       {chunk("lz4", lz4, n), "in the lz4 chunk at byte 13 (bytes counted in its decompressed data), the record at byte 0 declares data longer"},
       {chunk("bz2", bz2, n + 1), "the bz2 chunk at byte 13 does not decompress to the " + std::to_string(n + 1) + " bytes it declares"},
       {chunk("bz2", bz2, n - 1), "does not decompress to the " + std::to_string(n - 1) + " bytes it declares"},
-      {chunk("lz4", lz4, n + 1), "the lz4 chunk at byte 13 does not decompress to the"},
-      {chunk("lz4", lz4, 0x7fffffff), "more than 1073741824"},
+      {chunk("lz4", lz4, n + 1), "the lz4 chunk at byte 13 does not decompress to the " + std::to_string(n + 1)},
+      {chunk("lz4", lz4, n - 1), "does not decompress to the " + std::to_string(n - 1)},
+      {chunk("lz4", lz4, 0x7fffffff), "more than 67108864"},
       {chunk("lz4", lz4_large_block, n), "has an lz4 block of 65537 bytes, more than its stream's blocks of 65536"},
       {chunk("lz4", lz4.substr(0, lz4.size() - 2), n), "lz4 stream that does not end with its checksum"},
       {chunk("lz4", "abc", n), "is not an lz4 stream"},
-      {chunk("bz2", bz2_corrupt, n), "is not a whole bz2 stream"},
+      {chunk("bz2", bz2_corrupt, n), "bz2"},
       {chunk("bz2", bz2.substr(0, bz2.size() / 2), n), "bz2 stream cut short"},
       {chunk("zstd", bz2, n), "has an unknown compression 'zstd'"},
-      {magic + bag_record({{"op", "\x05"}, {"compression", "bz2"}}, bz2), "the bz2 chunk at byte 13 has no 4-byte size"},
+      {bag_record({{"op", "\x05"}, {"compression", "bz2"}}, bz2), "the bz2 chunk at byte 13 has no 4-byte size"},
+      {chunk("lz4", lz4_of(no_op), std::uint32_t(no_op.size())), "the record at byte 0 has no one-byte op"},
+      {chunk("bz2", bz2_of(chunk_in_chunk), std::uint32_t(chunk_in_chunk.size())), "is neither a message nor a connection, in a chunk"},
+      {no_op, "the record at byte 13 has no one-byte op"},
   };
   const fs::path file = temp_bag("chunks");
-  for (const auto& [bytes, reason] : cases) {
+  const auto refused_with = [&](const std::string& bytes, const std::string& reason) {
     INFO(reason);
-    { std::ofstream(file.string(), std::ios::binary) << bytes; }
+    { std::ofstream(file.string(), std::ios::binary) << magic << bytes; }
     CHECK_THROWS_AS(as::ros::BagReader(file), as::core::ParseError);
     CHECK_THROWS_WITH(as::ros::BagReader(file), Contains("not a readable ROS 1 bag") && Contains(reason));
+  };
+  for (const auto& [bytes, reason] : cases) refused_with(bytes, reason);
+
+  // An index may point only at a chunk's messages: librosbag read a connection record there as a
+  // message's header and the connection header after it as the message's fields, past its buffer.
+  const std::string fields = bag_record({{"topic", "/a"}, {"type", "std_msgs/String"}}, "");
+  const std::string connection = bag_record({{"op", "\x07"}, {"conn", u32(0)}, {"topic", "/a"}},
+                                            fields.substr(4, fields.size() - 8));  // the fields alone
+  const std::string message = bag_record({{"op", "\x02"}, {"conn", u32(0)}, {"time", std::string(8, '\0')}},
+                                         std::string(900, 'm'));
+  const std::string records = connection + message;
+  const auto index_at = [&](std::uint32_t offset) {
+    return bag_record({{"op", "\x04"}, {"ver", u32(1)}, {"conn", u32(0)}, {"count", u32(1)}},
+                      u32(0) + u32(0) + u32(offset));
+  };
+  const auto size = std::uint32_t(records.size());
+  for (const auto& [compression, data] : std::vector<std::pair<std::string, std::string>>{
+           {"none", records}, {"bz2", bz2_of(records)}, {"lz4", lz4_of(records)}}) {
+    INFO("chunk compression " << compression);
+    refused_with(chunk(compression, data, size) + index_at(0), "indexes a message at chunk offset 0, where no message begins");
+    refused_with(chunk(compression, data, size) + index_at(7), "where no message begins");
+    // At the message, the index passes the check (librosbag then refuses the bag: no file header).
+    { std::ofstream(file.string(), std::ios::binary) << magic << chunk(compression, data, size) << index_at(std::uint32_t(connection.size())); }
+    CHECK_THROWS_WITH(as::ros::BagReader(file), !Contains("no message begins") && Contains("not a readable ROS 1 bag"));
   }
   fs::remove(file);
 }

@@ -6,8 +6,7 @@
 #include <limits>
 #include <map>
 #include <optional>
-#include <set>
-#include <sstream>
+#include <streambuf>
 #include <system_error>
 #include <vector>
 
@@ -90,9 +89,10 @@ std::optional<std::uint64_t> u64_field(const std::map<std::string, std::string>&
   return value;
 }
 
-// The most a chunk may declare it decompresses to (rosbag closes a chunk past 768 KB by default;
-// one chunk holds at least one whole message).
-constexpr std::uint32_t max_chunk_bytes = 1u << 30;
+// The most a compressed chunk may declare it decompresses to: rosbag closes a chunk once it
+// holds 768 KB (its default), so a chunk is that and one message; the check holds one
+// decompressed chunk at a time, and a small file of such chunks costs time, not memory.
+constexpr std::uint32_t max_chunk_bytes = 64u << 20;
 
 // Why the lz4 stream of a chunk (roslz4's frame: magic, descriptor, blocks <size><data> whose
 // size's top bit marks a stored block, an end mark 0 and a checksum) is malformed, or "".
@@ -109,7 +109,7 @@ std::string check_lz4_frame(const std::string& data, std::uint64_t& most) {
     if (data.size() - at < 4) return "has an lz4 stream cut short";
     const std::uint32_t word = u32_at(data.data() + at);
     at += 4;
-    if (word == 0) {
+    if ((word & 0x7FFFFFFFu) == 0) {  // the end mark, as roslz4 reads it (the stored bit masked off)
       if (data.size() - at != 4) return "has an lz4 stream that does not end with its checksum";
       return "";
     }
@@ -148,8 +148,15 @@ std::string decompressed_chunk(const std::string& compression, const std::string
     return "";
   }
   if (compression != "bz2") return "has an unknown compression '" + compression + "'";
-  bz_stream stream{};
-  if (BZ2_bzDecompressInit(&stream, 0, 0) != BZ_OK) return "could not start a bz2 decompression";
+  struct Bz2Stream {
+    bz_stream stream{};
+    bool started = BZ2_bzDecompressInit(&stream, 0, 0) == BZ_OK;
+    ~Bz2Stream() {
+      if (started) BZ2_bzDecompressEnd(&stream);
+    }
+  } bz2;
+  if (!bz2.started) return "could not start a bz2 decompression";
+  bz_stream& stream = bz2.stream;
   std::string input = data;  // libbz2 takes non-const pointers
   stream.next_in = input.data();
   stream.avail_in = unsigned(input.size());
@@ -177,10 +184,26 @@ std::string decompressed_chunk(const std::string& compression, const std::string
       break;
     }
   }
-  BZ2_bzDecompressEnd(&stream);
   if (problem.empty() && produced != size) problem = whole;
   return problem;
 }
+
+// A stream over bytes held elsewhere (a decompressed chunk, read in place), seekable.
+class BytesBuffer final : public std::streambuf {
+ public:
+  explicit BytesBuffer(std::string& bytes) { setg(bytes.data(), bytes.data(), bytes.data() + bytes.size()); }
+
+ protected:
+  pos_type seekoff(off_type offset, std::ios_base::seekdir dir, std::ios_base::openmode) override {
+    char* base = dir == std::ios_base::beg ? eback() : dir == std::ios_base::cur ? gptr() : egptr();
+    if (offset < eback() - base || offset > egptr() - base) return pos_type(off_type(-1));
+    setg(eback(), base + offset, egptr());
+    return pos_type(off_type(gptr() - eback()));
+  }
+  pos_type seekpos(pos_type position, std::ios_base::openmode which) override {
+    return seekoff(off_type(position), std::ios_base::beg, which);
+  }
+};
 
 // A ROS bag 2.0 is "#ROSBAG V2.0\n" and records <header_len><header><data_len><data>, a header
 // being fields <field_len><name>=<value>. librosbag trusts these lengths: it reads past a
@@ -188,15 +211,20 @@ std::string decompressed_chunk(const std::string& compression, const std::string
 // [begin, end), and of a chunk's data (decompressed: bz2, lz4), is checked to lie within its
 // parent, with its header's fields, and a connection record's connection header, within it; the
 // positions librosbag seeks to (the file header's index_pos, a chunk info's chunk_pos) must be
-// records checked so, and so must the chunk offsets an index record gives its messages at.
-// Returns why the file is malformed, or "" when all is whole.
+// records checked so, and the chunk offsets an index record gives its messages at must be
+// message records of the chunk (librosbag reads a connection record there as a message's
+// header and its connection header as the message's fields: past its buffer). Every record
+// has an op; a chunk holds messages and connections only. `starts` gets the records' positions
+// in order, `messages` (in a chunk) its messages'. Returns why the file is malformed, or "" when
+// all is whole.
 std::string check_bag_records(std::istream& in, std::uint64_t begin, std::uint64_t end, bool top,
-                              std::set<std::uint64_t>& starts, std::vector<std::uint64_t>& seeks) {
+                              std::vector<std::uint64_t>& starts, std::vector<std::uint64_t>& seeks,
+                              std::vector<std::uint64_t>* messages = nullptr) {
   std::uint64_t at = begin;
-  std::optional<std::set<std::uint64_t>> chunk_starts;  // the last chunk's record offsets in its data
+  std::optional<std::vector<std::uint64_t>> chunk_messages;  // the last chunk's message offsets in its data
   while (at < end) {
     const std::string where = "the record at byte " + std::to_string(at);
-    starts.insert(at);
+    starts.push_back(at);
     std::uint32_t header_length = 0, data_length = 0;
     in.seekg(std::streamoff(at));
     if (end - at < 4 || !read_u32(in, header_length)) return where + " is cut short";
@@ -211,6 +239,9 @@ std::string check_bag_records(std::istream& in, std::uint64_t begin, std::uint64
       return it == fields.end() ? std::string() : it->second;
     };
     const std::string op = field("op");
+    if (op.size() != 1) return where + " has no one-byte op";
+    if (!top && op != "\x02" && op != "\x07") return where + " is neither a message nor a connection, in a chunk";
+    if (messages && op == "\x02") messages->push_back(at);
     for (const char* position : {"index_pos", "chunk_pos"}) {
       if (const auto p = u64_field(fields, position)) seeks.push_back(*p);
     }
@@ -233,19 +264,20 @@ std::string check_bag_records(std::istream& in, std::uint64_t begin, std::uint64
       if (!read_data(data)) return where + " is cut short";
       for (std::size_t entry = 0; entry < data.size(); entry += 12) {
         const std::uint32_t offset = u32_at(data.data() + entry + 8);
-        if (chunk_starts && chunk_starts->count(offset) == 0) {
-          return where + " indexes a message at chunk offset " + std::to_string(offset) + ", where no record begins";
+        if (chunk_messages && !std::binary_search(chunk_messages->begin(), chunk_messages->end(), offset)) {
+          return where + " indexes a message at chunk offset " + std::to_string(offset) + ", where no message begins";
         }
       }
     }
     if (top && op == std::string(1, '\x05')) {
       const std::string compression = field("compression");
-      std::set<std::uint64_t> inner;  // positions in the file, or in the decompressed data
-      chunk_starts.emplace();
+      std::vector<std::uint64_t> inner, inner_messages;  // positions in the file, or in the decompressed data
+      chunk_messages.emplace();
       if (compression == "none") {
-        const std::string why = check_bag_records(in, at + 4, at + 4 + data_length, false, inner, seeks);
+        const std::string why =
+            check_bag_records(in, at + 4, at + 4 + data_length, false, inner, seeks, &inner_messages);
         if (!why.empty()) return why;
-        for (const std::uint64_t position : inner) chunk_starts->insert(position - (at + 4));
+        for (const std::uint64_t position : inner_messages) chunk_messages->push_back(position - (at + 4));
       } else {
         const std::string chunk = "the " + compression + " chunk at byte " + std::to_string(at - 4 - header_length);
         const auto size = fields.find("size");
@@ -254,10 +286,12 @@ std::string check_bag_records(std::istream& in, std::uint64_t begin, std::uint64
         if (!read_data(data)) return chunk + " is cut short";
         const std::string why_not = decompressed_chunk(compression, data, u32_at(size->second.data()), decompressed);
         if (!why_not.empty()) return chunk + " " + why_not;
-        std::istringstream records(decompressed);
-        const std::string why = check_bag_records(records, 0, decompressed.size(), false, inner, seeks);
+        BytesBuffer bytes(decompressed);
+        std::istream records(&bytes);
+        const std::string why =
+            check_bag_records(records, 0, decompressed.size(), false, inner, seeks, &inner_messages);
         if (!why.empty()) return "in " + chunk + " (bytes counted in its decompressed data), " + why;
-        *chunk_starts = std::move(inner);
+        *chunk_messages = std::move(inner_messages);
       }
     }
     at += 4 + std::uint64_t(data_length);
@@ -394,12 +428,17 @@ BagReader::BagReader(const std::filesystem::path& file) : file_(file), impl_(std
     if (!in.read(start.data(), std::streamsize(start.size())) || start != magic) {
       throw core::ParseError(file.string(), 0, "not a readable ROS 1 bag: its first line is not '#ROSBAG V2.0'");
     }
-    std::set<std::uint64_t> starts;
-    std::vector<std::uint64_t> seeks;
-    std::string reason = check_bag_records(in, magic.size(), std::filesystem::file_size(file, io), true, starts, seeks);
+    std::vector<std::uint64_t> starts, seeks;
+    std::string reason;
+    try {
+      reason = check_bag_records(in, magic.size(), std::filesystem::file_size(file, io), true, starts, seeks);
+    } catch (const std::bad_alloc&) {
+      reason = "it needs more memory to check than this machine gives";
+    }
     for (const std::uint64_t position : seeks) {
       // A position at the file's end is an empty index (a bag without messages).
-      if (reason.empty() && starts.count(position) == 0 && position != std::filesystem::file_size(file, io)) {
+      if (reason.empty() && !std::binary_search(starts.begin(), starts.end(), position) &&
+          position != std::filesystem::file_size(file, io)) {
         reason = "a record points at byte " + std::to_string(position) + ", where no record begins";
       }
     }
