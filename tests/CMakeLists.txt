@@ -124,6 +124,7 @@ if(ACTIVESENSE_UNIT_TESTS)
     # pseudo-terminals (tests/support's fake PTU and servo bus).
     activesense_add_test_module(replay replay/test_fault_matrix.cpp replay/test_replay.cpp)
     target_link_libraries(test_replay PRIVATE activesense_sim_fixture activesense_replay activesense_head)
+    target_compile_definitions(test_replay PRIVATE ACTIVESENSE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   endif()
 
   if(TARGET activesense_v4l2)

@@ -62,11 +62,6 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   const std::string file = as::fuzz::write_input("input.bag", data, size);
   std::optional<as::ros::BagReader> bag;
   if (!as::fuzz::loads([&] { bag.emplace(file); })) return 0;
-  try {
-    replay(*bag);
-  } catch (const std::exception& e) {
-    std::fprintf(stderr, "replaying an accepted bag threw: %s\n", e.what());
-    std::abort();
-  }
+  as::fuzz::replays_without_throwing("bag", [&] { replay(*bag); });
   return 0;
 }

@@ -54,5 +54,17 @@ bool loads(Load&& load) {
   }
 }
 
+/// Runs replay() on what loaded: any exception aborts, naming `what` (replaying a loaded input
+/// reports its failures as statuses, never by throwing).
+template <typename Replay>
+void replays_without_throwing(const char* what, Replay&& replay) {
+  try {
+    replay();
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "replaying an accepted %s threw: %s\n", what, e.what());
+    std::abort();
+  }
+}
+
 }  // namespace activesense::fuzz
 

@@ -102,11 +102,6 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   }
   std::optional<as::replay::RunReader> run;
   if (!as::fuzz::loads([&] { run.emplace(folder); })) return 0;
-  try {
-    replay(*run);
-  } catch (const std::exception& e) {
-    std::fprintf(stderr, "replaying an accepted run threw: %s\n", e.what());
-    std::abort();
-  }
+  as::fuzz::replays_without_throwing("run", [&] { replay(*run); });
   return 0;
 }

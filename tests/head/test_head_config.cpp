@@ -159,8 +159,7 @@ TEST_CASE("A configured head whose serial devices send garbage or are unplugged 
   activesense::test::FakeDynamixelBus servo_bus({1, 2});
   std::atomic<bool> garbage{false};
   activesense::test::PseudoTerminal ptu_line([&](const std::vector<std::uint8_t>& in) {
-    return garbage ? std::vector<std::uint8_t>{'x', 0xff, '\n', '?', '9', '9', 'e', '9', '9', '\r', '\n'}
-                   : ptu_device(in);
+    return garbage ? activesense::test::FakePtu::noise_reply() : ptu_device(in);
   });
   activesense::test::PseudoTerminal servo_line([&](const std::vector<std::uint8_t>& in) { return servo_bus(in); });
   const std::string file = variant("/dev/ttyUSB0", ptu_line.path());

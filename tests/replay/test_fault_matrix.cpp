@@ -8,7 +8,6 @@
 #include <algorithm>
 #include <atomic>
 #include <filesystem>
-#include <fstream>
 #include <limits>
 #include <optional>
 #include <utility>
@@ -140,22 +139,17 @@ struct SerialHead {
   as::test::FakeDynamixelBus servo_bus{{1, 2}};
   std::atomic<bool> ptu_garbage{false};
   as::test::PseudoTerminal ptu_line{[this](const std::vector<std::uint8_t>& in) {
-    return ptu_garbage ? std::vector<std::uint8_t>{'x', 0xff, '\n', '?', '9', '9', 'e', '9', '9', '\r', '\n'}
-                       : ptu_device(in);
+    return ptu_garbage ? as::test::FakePtu::noise_reply() : ptu_device(in);
   }};
   as::test::PseudoTerminal servo_line{[this](const std::vector<std::uint8_t>& in) { return servo_bus(in); }};
   std::optional<as::head::ConfiguredHead> configured;
   SerialHead() {
-    const fs::path file = fs::temp_directory_path() / ("activesense_fault_head_" + std::to_string(::getpid()) + ".yml");
-    std::ofstream(file) << "format: activesense-head\nformat_version: 1\nbaseline_m: 0.30\n"
-                        << "tilt_min_deg: -45\ntilt_max_deg: 30\nvergence_min_deg: -30\nvergence_max_deg: 30\n"
-                        << "ptu: { port: \"" << ptu_line.path() << "\", baud_rate: 9600, reply_timeout_ms: 500 }\n"
-                        << "dynamixel: { port: \"" << servo_line.path() << "\", baud_rate: 1000000, reply_timeout_ms: 100 }\n"
-                        << "tilt: { device: ptu, axis: tilt, sign: 1, offset_deg: 0 }\n"
-                        << "vergence_left: { device: dynamixel, id: 1, sign: 1, offset_deg: 0 }\n"
-                        << "vergence_right: { device: dynamixel, id: 2, sign: -1, offset_deg: 0 }\n";
-    configured.emplace(as::head::load_head_config(file.string()));
-    fs::remove(file);
+    as::head::HeadConfig config = as::head::load_head_config(ACTIVESENSE_SOURCE_DIR "/examples/config/head.yml");
+    REQUIRE(config.ptu);
+    REQUIRE(config.dynamixel);
+    config.ptu->port.path = ptu_line.path();
+    config.dynamixel->port.path = servo_line.path();
+    configured.emplace(config);
     REQUIRE(as::hw::bring_up(configured->head()) == DeviceStatus::ok);
   }
   as::hw::Head& head() { return configured->head(); }

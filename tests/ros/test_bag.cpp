@@ -103,11 +103,13 @@ fs::path compressed_copy(const fs::path& file, rosbag::compression::CompressionT
   return copy;
 }
 
+// `n` as a bag's little-endian uint32.
+std::string u32(std::size_t n) {
+  return std::string{char(n & 0xff), char(n >> 8 & 0xff), char(n >> 16 & 0xff), char(n >> 24 & 0xff)};
+}
+
 // A bag record: <header_len><fields><data_len><data>, each field <len><name>=<value>.
 std::string bag_record(const std::vector<std::pair<std::string, std::string>>& fields, const std::string& data) {
-  const auto u32 = [](std::size_t n) {
-    return std::string{char(n & 0xff), char(n >> 8 & 0xff), char(n >> 16 & 0xff), char(n >> 24 & 0xff)};
-  };
   std::string header;
   for (const auto& [name, value] : fields) header += u32(name.size() + 1 + value.size()) + name + "=" + value;
   return u32(header.size()) + header + u32(data.size()) + data;
@@ -272,7 +274,6 @@ TEST_CASE("ros bag: record lengths beyond their file are refused before librosba
 
 TEST_CASE("ros bag: compressed chunks are decompressed and their records checked before librosbag reads them") {
   const std::string magic = "#ROSBAG V2.0\n";
-  const auto u32 = [](std::uint32_t n) { return std::string{char(n & 0xff), char(n >> 8 & 0xff), char(n >> 16 & 0xff), char(n >> 24 & 0xff)}; };
   const auto bz2_of = [](std::string input) {
     std::string out(input.size() + 600, '\0');
     unsigned int size = unsigned(out.size());

@@ -17,6 +17,10 @@ namespace activesense::test {
 
 class FakePtu {
  public:
+  /// What a PTU on a noisy line answers: bytes that are no reply (a NUL-free mix of text and
+  /// 0xff, with line ends).
+  static std::vector<std::uint8_t> noise_reply() { return {'x', 0xff, '\n', '?', '9', '9', 'e', '9', '9', '\r', '\n'}; }
+
   struct Axis {
     double resolution_arcsec;
     long min, max;

@@ -126,8 +126,9 @@ std::string check_lz4_frame(const std::string& data, std::uint64_t& most) {
 
 // A chunk's data decompressed (bz2 or lz4) to the `size` its header declares, or why it cannot
 // be: a stream that is malformed, or decompresses to more or less. The output grows with what
-// the stream gives, so that a small file that declares a large chunk allocates little.
-std::string decompressed_chunk(const std::string& compression, const std::string& data, std::uint32_t size,
+// the stream gives, so that a small file that declares a large chunk allocates little. `data`
+// is the decompressors' input (they take non-const pointers) and is left as it was.
+std::string decompressed_chunk(const std::string& compression, std::string& data, std::uint32_t size,
                                std::string& out) {
   if (size > max_chunk_bytes) {
     return "declares a chunk of " + std::to_string(size) + " bytes, more than " + std::to_string(max_chunk_bytes);
@@ -139,9 +140,8 @@ std::string decompressed_chunk(const std::string& compression, const std::string
     if (!problem.empty()) return problem;
     if (size > most) return whole;
     out.assign(size, '\0');
-    std::string input = data;  // roslz4 takes non-const pointers
     unsigned int produced = size;
-    if (roslz4_buffToBuffDecompress(input.data(), unsigned(input.size()), out.data(), &produced) != ROSLZ4_OK ||
+    if (roslz4_buffToBuffDecompress(data.data(), unsigned(data.size()), out.data(), &produced) != ROSLZ4_OK ||
         produced != size) {
       return whole;
     }
@@ -157,9 +157,8 @@ std::string decompressed_chunk(const std::string& compression, const std::string
   } bz2;
   if (!bz2.started) return "could not start a bz2 decompression";
   bz_stream& stream = bz2.stream;
-  std::string input = data;  // libbz2 takes non-const pointers
-  stream.next_in = input.data();
-  stream.avail_in = unsigned(input.size());
+  stream.next_in = data.data();
+  stream.avail_in = unsigned(data.size());
   out.assign(std::min<std::uint32_t>(size, 1u << 20), '\0');
   std::size_t produced = 0;
   std::string problem;
@@ -214,17 +213,15 @@ class BytesBuffer final : public std::streambuf {
 // records checked so, and the chunk offsets an index record gives its messages at must be
 // message records of the chunk (librosbag reads a connection record there as a message's
 // header and its connection header as the message's fields: past its buffer). Every record
-// has an op; a chunk holds messages and connections only. `starts` gets the records' positions
-// in order, `messages` (in a chunk) its messages'. Returns why the file is malformed, or "" when
-// all is whole.
+// has an op; a chunk holds messages and connections only. `starts` gets, in order, the
+// positions librosbag may read a record at: every record's at the top, a chunk's messages' in
+// a chunk. Returns why the file is malformed, or "" when all is whole.
 std::string check_bag_records(std::istream& in, std::uint64_t begin, std::uint64_t end, bool top,
-                              std::vector<std::uint64_t>& starts, std::vector<std::uint64_t>& seeks,
-                              std::vector<std::uint64_t>* messages = nullptr) {
+                              std::vector<std::uint64_t>& starts, std::vector<std::uint64_t>& seeks) {
   std::uint64_t at = begin;
   std::optional<std::vector<std::uint64_t>> chunk_messages;  // the last chunk's message offsets in its data
   while (at < end) {
     const std::string where = "the record at byte " + std::to_string(at);
-    starts.push_back(at);
     std::uint32_t header_length = 0, data_length = 0;
     in.seekg(std::streamoff(at));
     if (end - at < 4 || !read_u32(in, header_length)) return where + " is cut short";
@@ -238,10 +235,10 @@ std::string check_bag_records(std::istream& in, std::uint64_t begin, std::uint64
       const auto it = fields.find(name);
       return it == fields.end() ? std::string() : it->second;
     };
-    const std::string op = field("op");
-    if (op.size() != 1) return where + " has no one-byte op";
-    if (!top && op != "\x02" && op != "\x07") return where + " is neither a message nor a connection, in a chunk";
-    if (messages && op == "\x02") messages->push_back(at);
+    if (field("op").size() != 1) return where + " has no one-byte op";
+    const char op = field("op")[0];
+    if (!top && op != '\x02' && op != '\x07') return where + " is neither a message nor a connection, in a chunk";
+    if (top || op == '\x02') starts.push_back(at);
     for (const char* position : {"index_pos", "chunk_pos"}) {
       if (const auto p = u64_field(fields, position)) seeks.push_back(*p);
     }
@@ -254,12 +251,12 @@ std::string check_bag_records(std::istream& in, std::uint64_t begin, std::uint64
       return bool(in.read(data.data(), std::streamsize(data_length)));
     };
     std::string data;
-    if (op == std::string(1, '\x07')) {  // a connection: its data is the connection header
+    if (op == '\x07') {  // a connection: its data is the connection header
       if (!read_data(data)) return where + " is cut short";
       header_fields(data, problem);
       if (!problem.empty()) return where + ": its connection header " + problem;
     }
-    if (top && op == std::string(1, '\x04')) {  // the index of the chunk before: (sec, nsec, offset) each
+    if (top && op == '\x04') {  // the index of the chunk before: (sec, nsec, offset) each
       if (data_length % 12 != 0) return where + " is an index whose data is not whole entries";
       if (!read_data(data)) return where + " is cut short";
       for (std::size_t entry = 0; entry < data.size(); entry += 12) {
@@ -269,15 +266,14 @@ std::string check_bag_records(std::istream& in, std::uint64_t begin, std::uint64
         }
       }
     }
-    if (top && op == std::string(1, '\x05')) {
+    if (top && op == '\x05') {
       const std::string compression = field("compression");
-      std::vector<std::uint64_t> inner, inner_messages;  // positions in the file, or in the decompressed data
+      std::vector<std::uint64_t> messages;  // positions in the file, or in the decompressed data
       chunk_messages.emplace();
       if (compression == "none") {
-        const std::string why =
-            check_bag_records(in, at + 4, at + 4 + data_length, false, inner, seeks, &inner_messages);
+        const std::string why = check_bag_records(in, at + 4, at + 4 + data_length, false, messages, seeks);
         if (!why.empty()) return why;
-        for (const std::uint64_t position : inner_messages) chunk_messages->push_back(position - (at + 4));
+        for (const std::uint64_t position : messages) chunk_messages->push_back(position - (at + 4));
       } else {
         const std::string chunk = "the " + compression + " chunk at byte " + std::to_string(at - 4 - header_length);
         const auto size = fields.find("size");
@@ -288,10 +284,9 @@ std::string check_bag_records(std::istream& in, std::uint64_t begin, std::uint64
         if (!why_not.empty()) return chunk + " " + why_not;
         BytesBuffer bytes(decompressed);
         std::istream records(&bytes);
-        const std::string why =
-            check_bag_records(records, 0, decompressed.size(), false, inner, seeks, &inner_messages);
+        const std::string why = check_bag_records(records, 0, decompressed.size(), false, messages, seeks);
         if (!why.empty()) return "in " + chunk + " (bytes counted in its decompressed data), " + why;
-        *chunk_messages = std::move(inner_messages);
+        *chunk_messages = std::move(messages);
       }
     }
     at += 4 + std::uint64_t(data_length);
@@ -428,17 +423,17 @@ BagReader::BagReader(const std::filesystem::path& file) : file_(file), impl_(std
     if (!in.read(start.data(), std::streamsize(start.size())) || start != magic) {
       throw core::ParseError(file.string(), 0, "not a readable ROS 1 bag: its first line is not '#ROSBAG V2.0'");
     }
+    const std::uint64_t file_size = std::filesystem::file_size(file, io);
     std::vector<std::uint64_t> starts, seeks;
     std::string reason;
     try {
-      reason = check_bag_records(in, magic.size(), std::filesystem::file_size(file, io), true, starts, seeks);
+      reason = check_bag_records(in, magic.size(), file_size, true, starts, seeks);
     } catch (const std::bad_alloc&) {
       reason = "it needs more memory to check than this machine gives";
     }
     for (const std::uint64_t position : seeks) {
       // A position at the file's end is an empty index (a bag without messages).
-      if (reason.empty() && !std::binary_search(starts.begin(), starts.end(), position) &&
-          position != std::filesystem::file_size(file, io)) {
+      if (reason.empty() && !std::binary_search(starts.begin(), starts.end(), position) && position != file_size) {
         reason = "a record points at byte " + std::to_string(position) + ", where no record begins";
       }
     }
